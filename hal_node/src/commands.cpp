@@ -1,0 +1,74 @@
+#include "openral_hal/commands.hpp"
+#include "openral_hal/drop_reason.hpp"
+
+namespace openral::hal
+{
+
+const char * mode_name(Mode mode) noexcept
+{
+  switch (mode) {
+    case Mode::kJointPosition:
+      return "JOINT_POSITION";
+    case Mode::kCartesianDelta:
+      return "CARTESIAN_DELTA";
+    case Mode::kGripperPosition:
+      return "GRIPPER_POSITION";
+    case Mode::kBodyTwist:
+      return "BODY_TWIST";
+  }
+  return "UNKNOWN";
+}
+
+Mode chunk_mode(const AnyChunk & chunk) noexcept
+{
+  return std::visit([](const auto & c) { return std::decay_t<decltype(c)>::kMode; }, chunk);
+}
+
+const ChunkHeader & chunk_header(const AnyChunk & chunk) noexcept
+{
+  return std::visit([](const auto & c) -> const ChunkHeader & { return c.header; }, chunk);
+}
+
+std::size_t chunk_width(const AnyChunk & chunk) noexcept
+{
+  return std::visit([](const auto & c) { return std::decay_t<decltype(c)>::kWidth; }, chunk);
+}
+
+const char * drop_reason_name(DropReason reason) noexcept
+{
+  switch (reason) {
+    case DropReason::kNonFinite:
+      return "NON_FINITE";
+    case DropReason::kOutOfRange:
+      return "OUT_OF_RANGE";
+    case DropReason::kWrongWidth:
+      return "WRONG_WIDTH";
+    case DropReason::kUnknownMode:
+      return "UNKNOWN_MODE";
+    case DropReason::kBadHorizon:
+      return "BAD_HORIZON";
+    case DropReason::kBadHeader:
+      return "BAD_HEADER";
+    case DropReason::kUnknownFrame:
+      return "UNKNOWN_FRAME";
+    case DropReason::kUnknownEe:
+      return "UNKNOWN_EE";
+    case DropReason::kNonPlanarTwist:
+      return "NON_PLANAR_TWIST";
+    case DropReason::kStale:
+      return "STALE";
+    case DropReason::kDuplicate:
+      return "DUPLICATE";
+    case DropReason::kInconsistent:
+      return "INCONSISTENT";
+    case DropReason::kOverflow:
+      return "OVERFLOW";
+    case DropReason::kSuperseded:
+      return "SUPERSEDED";
+    case DropReason::kQueueFull:
+      return "QUEUE_FULL";
+  }
+  return "UNKNOWN";
+}
+
+}  // namespace openral::hal

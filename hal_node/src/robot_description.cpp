@@ -1,0 +1,355 @@
+#include "openral_hal/robot_description.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "openral_hal/config_error.hpp"
+
+namespace openral::hal
+{
+namespace
+{
+
+struct Ctx
+{
+  const std::string & source;
+  [[noreturn]] void fail(const std::string & field, const std::string & expected) const
+  {
+    throw ConfigError(source + ": field '" + field + "': expected " + expected);
+  }
+};
+
+const YAML::Node require(const YAML::Node & parent, const std::string & key, const std::string & path, const Ctx & ctx)
+{
+  if (!parent.IsMap()) {
+    ctx.fail(path, "a mapping");
+  }
+  const YAML::Node node = parent[key];
+  if (!node) {
+    ctx.fail(path.empty() ? key : path + "." + key, "to be present");
+  }
+  return node;
+}
+
+double as_double(const YAML::Node & node, const std::string & field, const Ctx & ctx)
+{
+  try {
+    const double v = node.as<double>();
+    if (!std::isfinite(v)) {
+      ctx.fail(field, "a finite number");
+    }
+    return v;
+  } catch (const YAML::Exception &) {
+    ctx.fail(field, "a number");
+  }
+}
+
+std::string as_string(const YAML::Node & node, const std::string & field, const Ctx & ctx)
+{
+  if (!node.IsScalar()) {
+    ctx.fail(field, "a string");
+  }
+  return node.as<std::string>();
+}
+
+std::size_t as_size(const YAML::Node & node, const std::string & field, const Ctx & ctx)
+{
+  try {
+    const long long v = node.as<long long>();
+    if (v < 0) {
+      ctx.fail(field, "a non-negative integer");
+    }
+    return static_cast<std::size_t>(v);
+  } catch (const YAML::Exception &) {
+    ctx.fail(field, "a non-negative integer");
+  }
+}
+
+std::vector<double> as_doubles(const YAML::Node & node, const std::string & field, const Ctx & ctx)
+{
+  if (!node.IsSequence()) {
+    ctx.fail(field, "a list of numbers");
+  }
+  std::vector<double> out;
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    out.push_back(as_double(node[i], field + "[" + std::to_string(i) + "]", ctx));
+  }
+  return out;
+}
+
+std::vector<std::string> as_strings(const YAML::Node & node, const std::string & field, const Ctx & ctx)
+{
+  if (!node.IsSequence()) {
+    ctx.fail(field, "a list of strings");
+  }
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    out.push_back(as_string(node[i], field + "[" + std::to_string(i) + "]", ctx));
+  }
+  return out;
+}
+
+const char * const kWireJoints[kJointCount] = {
+  "base_x", "base_y", "base_yaw", "panda_joint1", "panda_joint2", "panda_joint3",
+  "panda_joint4", "panda_joint5", "panda_joint6", "panda_joint7", "panda_gripper"};
+
+std::vector<JointSpec> parse_joints(const YAML::Node & node, const Ctx & ctx)
+{
+  if (!node.IsSequence()) {
+    ctx.fail("joints", "a list of joints");
+  }
+  if (node.size() != kJointCount) {
+    ctx.fail("joints", std::to_string(kJointCount) + " joints, got " + std::to_string(node.size()));
+  }
+  std::vector<JointSpec> joints;
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    const std::string f = "joints[" + std::to_string(i) + "]";
+    JointSpec j;
+    j.name = as_string(require(node[i], "name", f, ctx), f + ".name", ctx);
+    if (j.name != kWireJoints[i]) {
+      ctx.fail(f + ".name", std::string("'") + kWireJoints[i] + "' (wire order), got '" + j.name + "'");
+    }
+    j.lower = as_double(require(node[i], "lower", f, ctx), f + ".lower", ctx);
+    j.upper = as_double(require(node[i], "upper", f, ctx), f + ".upper", ctx);
+    if (!(j.lower < j.upper)) {
+      ctx.fail(f + ".upper", "a value greater than lower");
+    }
+    j.velocity = as_double(require(node[i], "velocity", f, ctx), f + ".velocity", ctx);
+    if (node[i]["effort"]) {
+      j.effort = as_double(node[i]["effort"], f + ".effort", ctx);
+    }
+    joints.push_back(j);
+  }
+  return joints;
+}
+
+SliceSource parse_source(const std::string & s, const std::string & field, const Ctx & ctx)
+{
+  if (s == "body_twist") return SliceSource::kBodyTwist;
+  if (s == "cartesian_delta") return SliceSource::kCartesianDelta;
+  if (s == "gripper") return SliceSource::kGripper;
+  if (s == "constant") return SliceSource::kConstant;
+  ctx.fail(field, "one of body_twist, cartesian_delta, gripper, constant; got '" + s + "'");
+}
+
+std::vector<std::string> field_names(SliceSource source)
+{
+  switch (source) {
+    case SliceSource::kBodyTwist:
+      return {"vx", "vy", "vz", "wx", "wy", "wz"};
+    case SliceSource::kCartesianDelta:
+      return {"dx", "dy", "dz", "ax", "ay", "az"};
+    case SliceSource::kGripper:
+      return {"opening"};
+    case SliceSource::kConstant:
+      return {};
+  }
+  return {};
+}
+
+LayoutSlice parse_slice(const YAML::Node & node, const std::string & f, const Ctx & ctx)
+{
+  LayoutSlice s;
+  s.name = as_string(require(node, "name", f, ctx), f + ".name", ctx);
+  s.source = parse_source(as_string(require(node, "source", f, ctx), f + ".source", ctx), f + ".source", ctx);
+  s.start = as_size(require(node, "start", f, ctx), f + ".start", ctx);
+  std::size_t width = 0;
+  if (s.source == SliceSource::kConstant) {
+    s.defaults = as_doubles(require(node, "default", f, ctx), f + ".default", ctx);
+    width = s.defaults.size();
+    if (width == 0) {
+      ctx.fail(f + ".default", "at least one value");
+    }
+    if (node["fields"]) {
+      ctx.fail(f + ".fields", "no fields on a constant slice");
+    }
+  } else {
+    const auto names = field_names(s.source);
+    const auto fields = as_strings(require(node, "fields", f, ctx), f + ".fields", ctx);
+    if (fields.empty()) {
+      ctx.fail(f + ".fields", "at least one field");
+    }
+    for (std::size_t i = 0; i < fields.size(); ++i) {
+      std::size_t k = 0;
+      while (k < names.size() && names[k] != fields[i]) ++k;
+      if (k == names.size()) {
+        std::string all;
+        for (const auto & n : names) all += (all.empty() ? "" : ", ") + n;
+        ctx.fail(f + ".fields[" + std::to_string(i) + "]", "one of " + all + "; got '" + fields[i] + "'");
+      }
+      s.fields.push_back(k);
+    }
+    width = fields.size();
+    s.defaults = node["default"] ? as_doubles(node["default"], f + ".default", ctx) : std::vector<double>(width, 0.0);
+  }
+  s.scale = node["scale"] ? as_doubles(node["scale"], f + ".scale", ctx) : std::vector<double>(width, 1.0);
+  s.offset = node["offset"] ? as_doubles(node["offset"], f + ".offset", ctx) : std::vector<double>(width, 0.0);
+  const auto check_width = [&](const std::vector<double> & v, const char * key) {
+    if (v.size() != width) {
+      ctx.fail(f + "." + key, std::to_string(width) + " values (one per field), got " + std::to_string(v.size()));
+    }
+  };
+  check_width(s.defaults, "default");
+  check_width(s.scale, "scale");
+  check_width(s.offset, "offset");
+  return s;
+}
+
+ActionLayout parse_layout(const std::string & name, const YAML::Node & node, const Ctx & ctx)
+{
+  const std::string f = "layouts." + name;
+  ActionLayout layout;
+  layout.name = name;
+  layout.size = as_size(require(node, "size", f, ctx), f + ".size", ctx);
+  if (layout.size == 0 || layout.size > 64) {
+    ctx.fail(f + ".size", "1..64 slots");
+  }
+  const YAML::Node slices = require(node, "slices", f, ctx);
+  if (!slices.IsSequence() || slices.size() == 0) {
+    ctx.fail(f + ".slices", "a non-empty list of slices");
+  }
+  layout.defaults.assign(layout.size, 0.0);
+  std::vector<std::string> owner(layout.size);
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < slices.size(); ++i) {
+    const std::string sf = f + ".slices[" + std::to_string(i) + "]";
+    LayoutSlice s = parse_slice(slices[i], sf, ctx);
+    if (!names.insert(s.name).second) {
+      ctx.fail(sf + ".name", "a unique slice name, '" + s.name + "' repeats");
+    }
+    if (s.start + s.width() > layout.size) {
+      ctx.fail(sf + ".start", "slots inside 0.." + std::to_string(layout.size - 1));
+    }
+    for (std::size_t k = 0; k < s.width(); ++k) {
+      const std::size_t slot = s.start + k;
+      if (!owner[slot].empty()) {
+        ctx.fail(sf + ".start", "slot " + std::to_string(slot) + " free, but slice '" + owner[slot] + "' has it");
+      }
+      owner[slot] = s.name;
+      layout.defaults[slot] = s.defaults[k];
+    }
+    layout.slices.push_back(std::move(s));
+  }
+  return layout;
+}
+
+}  // namespace
+
+const LayoutSlice * ActionLayout::find(const std::string & slice_name) const
+{
+  for (const auto & s : slices) {
+    if (s.name == slice_name) {
+      return &s;
+    }
+  }
+  return nullptr;
+}
+
+RobotDescription RobotDescription::load(const std::filesystem::path & path)
+{
+  std::ifstream in(path);
+  if (!in) {
+    throw ConfigError(path.string() + ": cannot open robot description file");
+  }
+  std::stringstream buf;
+  buf << in.rdbuf();
+  return parse(buf.str(), path.parent_path(), path.string());
+}
+
+RobotDescription RobotDescription::parse(
+  const std::string & yaml_text, const std::filesystem::path & base_dir, const std::string & source_name)
+{
+  const Ctx ctx{source_name};
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception & e) {
+    throw ConfigError(source_name + ": not valid YAML: " + e.what());
+  }
+  if (!root.IsMap()) {
+    ctx.fail("<root>", "a mapping");
+  }
+  RobotDescription d;
+  d.name = as_string(require(root, "name", "", ctx), "name", ctx);
+  const std::filesystem::path model = as_string(require(root, "model", "", ctx), "model", ctx);
+  d.model_path = model.is_absolute() ? model : (base_dir / model).lexically_normal();
+  d.joints = parse_joints(require(root, "joints", "", ctx), ctx);
+  d.frames = as_strings(require(root, "frames", "", ctx), "frames", ctx);
+  d.end_effectors = as_strings(require(root, "end_effectors", "", ctx), "end_effectors", ctx);
+  const auto check_name = [&](const std::string & n, const std::string & f) {
+    if (n.size() > 32) ctx.fail(f, "a name of at most 32 characters");
+  };
+  for (std::size_t i = 0; i < d.frames.size(); ++i) check_name(d.frames[i], "frames[" + std::to_string(i) + "]");
+  for (std::size_t i = 0; i < d.end_effectors.size(); ++i) check_name(d.end_effectors[i], "end_effectors[" + std::to_string(i) + "]");
+
+  if (const YAML::Node lim = root["command_limits"]) {
+    const auto positive = [&](const char * key, double & out) {
+      if (lim[key]) {
+        out = as_double(lim[key], std::string("command_limits.") + key, ctx);
+        if (out <= 0) ctx.fail(std::string("command_limits.") + key, "a positive number");
+      }
+    };
+    positive("max_linear_speed", d.max_linear_speed);
+    positive("max_angular_speed", d.max_angular_speed);
+    positive("max_cartesian_delta", d.max_cartesian_delta);
+  }
+  if (const YAML::Node c = root["controller"]) {
+    const auto read = [&](const char * key, double & out) {
+      if (c[key]) {
+        out = as_double(c[key], std::string("controller.") + key, ctx);
+        if (out < 0) ctx.fail(std::string("controller.") + key, "a non-negative number");
+      }
+    };
+    read("kp", d.gains.kp);
+    read("damping_ratio", d.gains.damping_ratio);
+    read("kp_null", d.gains.kp_null);
+    read("joint_kp", d.gains.joint_kp);
+    read("joint_damping_ratio", d.gains.joint_damping_ratio);
+    read("base_kp", d.gains.base_kp);
+    if (c["output_max"]) {
+      const auto v = as_doubles(c["output_max"], "controller.output_max", ctx);
+      if (v.size() != 6) ctx.fail("controller.output_max", "6 values (3 [m], 3 [rad])");
+      for (std::size_t i = 0; i < 6; ++i) {
+        if (v[i] <= 0) ctx.fail("controller.output_max", "positive values");
+        d.gains.output_max[i] = v[i];
+      }
+    }
+  }
+  const YAML::Node layouts = require(root, "layouts", "", ctx);
+  if (!layouts.IsMap() || layouts.size() == 0) {
+    ctx.fail("layouts", "a non-empty mapping of layout name to layout");
+  }
+  for (const auto & kv : layouts) {
+    const std::string name = kv.first.as<std::string>();
+    d.layouts.emplace(name, parse_layout(name, kv.second, ctx));
+  }
+  d.default_layout = as_string(require(root, "default_layout", "", ctx), "default_layout", ctx);
+  if (d.layouts.count(d.default_layout) == 0) {
+    ctx.fail("default_layout", "the name of a layout under 'layouts', got '" + d.default_layout + "'");
+  }
+  return d;
+}
+
+const ActionLayout & RobotDescription::layout(const std::string & layout_name) const
+{
+  const std::string & n = layout_name.empty() ? default_layout : layout_name;
+  const auto it = layouts.find(n);
+  if (it == layouts.end()) {
+    throw ConfigError("robot description '" + name + "': no layout named '" + n + "'");
+  }
+  return it->second;
+}
+
+std::size_t RobotDescription::joint_index(const std::string & joint_name) const
+{
+  for (std::size_t i = 0; i < joints.size(); ++i) {
+    if (joints[i].name == joint_name) return i;
+  }
+  throw ConfigError("robot description '" + name + "': no joint named '" + joint_name + "'");
+}
+
+}  // namespace openral::hal

@@ -1,0 +1,2 @@
+ChunkHeader header
+BodyTwistRow[] rows  # 1..64

@@ -1,0 +1,1 @@
+float64[7] q  # panda_joint1..7 [rad]

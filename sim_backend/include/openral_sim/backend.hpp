@@ -1,0 +1,69 @@
+#ifndef OPENRAL_SIM__BACKEND_HPP_
+#define OPENRAL_SIM__BACKEND_HPP_
+
+/// @file
+/// The world the HAL drives: one step per tick, a snapshot after it. Implementations: the
+/// MuJoCo backend (physics) and the digital twin (kinematic bookkeeping, ADR-0028c).
+
+#include <array>
+#include <cstdint>
+
+#include "openral_hal/robot_description.hpp"
+#include "openral_hal/tick_command.hpp"
+
+namespace openral::sim
+{
+
+using hal::EnvAction;
+using hal::kJointCount;
+
+/// State after a step, in DESIGN §4 joint order. Plain data, fixed size.
+struct Snapshot
+{
+  std::int64_t sim_time_ns{0};      ///< exactly ticks * period_ns
+  std::uint64_t ticks{0};           ///< step() calls that advanced time
+  std::uint64_t physics_steps{0};   ///< one per tick (MuJoCo substeps are not counted here)
+  std::array<double, kJointCount> position{};  ///< [m] / [rad]; gripper = opening [m]
+  std::array<double, kJointCount> velocity{};  ///< [m/s] / [rad/s]
+  std::array<double, kJointCount> effort{};    ///< [N] / [N·m] applied by the actuators
+  std::array<double, 3> ee_position{};         ///< world frame [m]
+  std::array<double, 4> ee_orientation{0, 0, 0, 1};  ///< quaternion x, y, z, w (ROS order)
+  std::array<double, 3> base_pose{};           ///< x [m], y [m], yaw [rad] in the world
+  double gripper_opening{0.0};                 ///< [m]
+  bool has_object{false};
+  std::array<double, 3> object_position{};     ///< the graspable object's world position [m]
+  std::array<double, 4> object_orientation{0, 0, 0, 1};
+  std::array<double, 6> last_cartesian_delta{};  ///< last commanded OSC delta (normalized)
+};
+
+/// Result of one step. The step never throws; a refused action leaves the commands of the
+/// previous tick in force and still advances time by one period.
+enum class StepResult : std::uint8_t
+{
+  kOk,
+  kRejectedAction,  ///< wrong size or non-finite value: ignored, world held, time advanced
+  kDiverged,        ///< physics produced NaN/Inf: state reset to the last good one
+};
+
+class Backend
+{
+public:
+  virtual ~Backend() = default;
+
+  /// Advance the world by exactly one tick period under `action`.
+  /// @note Tick-safe: no allocation, no blocking, no exceptions.
+  [[nodiscard]] virtual StepResult step(const EnvAction & action) noexcept = 0;
+
+  /// Copy the current state into `out`. @note Tick-safe.
+  virtual void snapshot(Snapshot & out) const noexcept = 0;
+
+  /// @return the tick period this backend was configured with [ns]. @note Tick-safe.
+  virtual std::int64_t period_ns() const noexcept = 0;
+
+  /// @return "mujoco" or "twin". @note Tick-safe.
+  virtual const char * name() const noexcept = 0;
+};
+
+}  // namespace openral::sim
+
+#endif  // OPENRAL_SIM__BACKEND_HPP_
