@@ -1,9 +1,7 @@
 # Core: typed commands, robot description, decoder, packer, accumulator, tick timing.
-add_library(openral_hal_core
-  src/commands.cpp
-  src/robot_description.cpp
-  src/packer.cpp
-)
+# Every src/*.cpp is core library code; the node's DDS/threads code lives in src/node/.
+file(GLOB OPENRAL_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(openral_hal_core ${OPENRAL_CORE_SOURCES})
 target_include_directories(openral_hal_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(openral_hal_core

@@ -1,1 +1,24 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+# Tests run with the loopback-only Cyclone config, whatever the caller's environment says.
+set(OPENRAL_TEST_ENV "CYCLONEDDS_URI=file://${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml"
+  "OPENRAL_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+
+# Core (HAL logic) unit tests: one file per concept, tests/cpp/core/test_<concept>.cpp.
+file(GLOB OPENRAL_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/core/*.cpp)
+if(OPENRAL_CORE_TESTS)
+  add_executable(openral_core_tests ${OPENRAL_CORE_TESTS})
+  target_link_libraries(openral_core_tests PRIVATE openral::hal_core GTest::gtest_main openral::warnings)
+  target_compile_definitions(openral_core_tests PRIVATE OPENRAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(openral_core_tests PROPERTIES ENVIRONMENT "${OPENRAL_TEST_ENV}" DISCOVERY_TIMEOUT 30)
+endif()
+
+# Simulation backend tests (MuJoCo, digital twin) are defined next to their sources' owner.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/sim/CMakeLists.txt)
+  add_subdirectory(cpp/sim)
+endif()
+# Node (DDS, tick loop) tests.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/node/CMakeLists.txt)
+  add_subdirectory(cpp/node)
+endif()
