@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,25 @@
 namespace openral::hal
 {
 
+/// Checks run in a fixed order and the first failure is the reason:
+///   1. header: trace_id != 0, chunk_count 1..4, frame_id / ee_name at most kMaxNameLength
+///      (BAD_HEADER); frame_id "" or declared (UNKNOWN_FRAME); ee_name "" or declared
+///      (UNKNOWN_EE);
+///   2. legacy only: control_mode 1..4 (UNKNOWN_MODE), n_dof the mode's width (WRONG_WIDTH);
+///      per-mode joint chunk: exactly one of rows7 / rows10 / rows11 non-empty (WRONG_WIDTH);
+///   3. horizon 1..kMaxHorizon rows; legacy data a nonzero whole number of n_dof rows
+///      (BAD_HORIZON);
+///   4. every value finite (NON_FINITE), then body twist vz = wx = wy = 0 (NON_PLANAR_TWIST),
+///      then every value inside the description's inclusive ranges (OUT_OF_RANGE).
+///
+/// A Refusal always carries the header's trace_id (even if the header is what was refused), the
+/// raw mode value and two widths:
+///   - typed chunks: expected = received = the row width (6, 1, 6, or 7 / 10 / 11);
+///   - joint chunk with no or several row sequences: expected = 11, received = the sum of the
+///     widths present (0 = none; 17, 18, 21, 28 are unambiguous combinations);
+///   - legacy: received = n_dof; expected = the mode's width (6 / 1 / 6), for JOINT_POSITION
+///     n_dof itself when accepted and 11 (the full row) when not; 0 for an unknown mode.
+/// On refusal `out` is left untouched. stamp_ns = sec * 1e9 + nanosec (nanosec not range-checked).
 class Decoder
 {
 public:
@@ -49,6 +69,17 @@ public:
   [[nodiscard]] bool validate(const AnyChunk & chunk, Refusal & why) const noexcept;
 
 private:
+  /// Header rules shared by the wire and typed paths; `frame_id` / `ee_name` may be null (= "").
+  bool check_header(
+    std::uint64_t trace_id, std::uint8_t chunk_count, const char * frame_id, const char * ee_name,
+    Refusal & why) const noexcept;
+  /// Value rules for `horizon` rows of `width` values of `mode`: all finite, then planar
+  /// (body twist), then inside the description's ranges. `row_at(k)` returns a pointer to the
+  /// `width` contiguous values of row k. Defined (and only instantiated) in decoder.cpp.
+  template <typename RowAt>
+  bool check_rows(
+    Mode mode, std::size_t width, std::size_t horizon, RowAt row_at, Refusal & why) const noexcept;
+
   std::array<double, kJointCount> lower_{};
   std::array<double, kJointCount> upper_{};
   double max_linear_speed_{1.0};
