@@ -1,0 +1,55 @@
+#ifndef OPENRAL_HAL__DEADLINE_TIMER_HPP_
+#define OPENRAL_HAL__DEADLINE_TIMER_HPP_
+
+/// @file
+/// Absolute-deadline periodic tick on CLOCK_MONOTONIC (after ros2_control's
+/// sleeping_policies): deadline += period, sleep until it; a tick that wakes more than a
+/// period late counts an overrun and skips the missed deadlines instead of bursting them.
+
+#include <cstdint>
+
+namespace openral::hal
+{
+
+/// Where the next deadline lands, given the one just served and the time work finished.
+struct NextDeadline
+{
+  std::int64_t deadline_ns{0};  ///< next absolute wake-up time
+  std::uint64_t missed{0};      ///< deadlines skipped (0 = on time)
+};
+
+/// Pure scheduling rule: the next deadline is `deadline + period`, or if `now` is already past
+/// it, the first deadline on the period grid after `now`. Tick-safe.
+NextDeadline next_deadline(std::int64_t deadline_ns, std::int64_t now_ns, std::int64_t period_ns) noexcept;
+
+/// @return CLOCK_MONOTONIC now [ns]. Tick-safe.
+std::int64_t monotonic_now_ns() noexcept;
+
+class DeadlineTimer
+{
+public:
+  /// First deadline one period after `start_ns`. Not tick-safe only in that it is setup.
+  DeadlineTimer(std::int64_t period_ns, std::int64_t start_ns) noexcept;
+
+  /// Sleep until the current deadline (clock_nanosleep, TIMER_ABSTIME, retried on EINTR).
+  /// @return lateness of the wake-up [ns] (>= 0). Tick-safe.
+  std::int64_t wait() noexcept;
+
+  /// Call after the tick's work: advances the deadline, counting and skipping missed ones.
+  /// @return the number of deadlines skipped. Tick-safe.
+  std::uint64_t advance(std::int64_t now_ns) noexcept;
+
+  std::int64_t deadline_ns() const noexcept { return deadline_ns_; }
+  std::uint64_t overruns() const noexcept { return overruns_; }
+  std::uint64_t missed() const noexcept { return missed_; }
+
+private:
+  std::int64_t period_ns_;
+  std::int64_t deadline_ns_;
+  std::uint64_t overruns_{0};
+  std::uint64_t missed_{0};
+};
+
+}  // namespace openral::hal
+
+#endif  // OPENRAL_HAL__DEADLINE_TIMER_HPP_
