@@ -1,6 +1,7 @@
 #include "openral_hal/packer.hpp"
 
 #include <cmath>
+#include <string>
 
 #include "openral_hal/config_error.hpp"
 
@@ -14,11 +15,38 @@ Packer::Packer(const ActionLayout & layout) : size_(layout.size)
       "layout '" + layout.name + "': size " + std::to_string(layout.size) + " exceeds " +
       std::to_string(kMaxEnvSlots) + " slots");
   }
+  // A layout built in code (not by RobotDescription::parse) is checked here too: every table
+  // access below must stay inside `layout` and `slots_`.
+  const auto fail = [&layout](const std::string & what) {
+    throw ConfigError("layout '" + layout.name + "': " + what);
+  };
+  if (layout.defaults.size() != layout.size) {
+    fail("defaults has " + std::to_string(layout.defaults.size()) + " values, size is " +
+         std::to_string(layout.size));
+  }
   for (std::size_t i = 0; i < size_; ++i) {
     slots_[i].fallback = layout.defaults[i];
   }
   for (const auto & slice : layout.slices) {
-    for (std::size_t k = 0; k < slice.width(); ++k) {
+    const std::size_t w = slice.width();
+    const std::size_t source_width = slice.source == SliceSource::kGripper ? 1
+                                     : slice.source == SliceSource::kConstant ? 0
+                                                                                : 6;
+    if (slice.start > size_ || w > size_ - slice.start) {
+      fail("slice '" + slice.name + "' runs past slot " + std::to_string(size_ - 1));
+    }
+    if (slice.scale.size() != w || slice.offset.size() != w ||
+        (source_width != 0 && slice.fields.size() != w))
+    {
+      fail("slice '" + slice.name + "' needs one field, scale and offset per default");
+    }
+    for (std::size_t k = 0; source_width != 0 && k < w; ++k) {
+      if (slice.fields[k] >= source_width) {
+        fail("slice '" + slice.name + "' field index " + std::to_string(slice.fields[k]) +
+             " is outside its source row");
+      }
+    }
+    for (std::size_t k = 0; k < w; ++k) {
       Slot & s = slots_[slice.start + k];
       s.source = slice.source;
       s.field = slice.source == SliceSource::kConstant ? 0 : slice.fields[k];
