@@ -1,24 +1,31 @@
-std_msgs/Header header
-string backend
-uint64 tick
-int64 sim_time_ns
-uint64 physics_steps
-uint64 overruns
-uint64 missed_ticks
+# Published every status_every_ticks ticks. Conservation: received == applied + pending + sum(dropped).
+std_msgs/Header header          # stamp = sim time
+string backend                  # mujoco | twin
+uint64 tick                     # ticks run so far
+int64 sim_time_ns               # exactly tick * period_ns
+int64 period_ns
+uint64 physics_steps            # Backend::step calls that advanced time (one per tick)
+uint64 overruns                 # ticks whose work ran past the next deadline
+uint64 missed_ticks             # deadlines skipped because of overruns
 int64 lateness_p50_ns
 int64 lateness_p99_ns
 int64 lateness_max_ns
 int64 work_p50_ns
 int64 work_p99_ns
 int64 work_max_ns
-uint64 received
-uint64 applied
-uint64 pending
-uint64[16] dropped
-uint64 partial_flushes
+uint64 received                 # chunks received (incl. refused and lost to a full queue)
+uint64 applied                  # chunks of traces taken by the accumulator
+uint64 pending                  # chunks waiting in incomplete traces
+uint64[16] dropped              # per DropReason (see DropEvent.reason)
+uint64 partial_flushes          # traces taken incomplete
 uint64 cmd_vel_received
-uint64 publish_dropped
+uint64 publish_dropped          # tick records the publisher missed
 uint64 last_applied_trace_id
+uint64 trace_id                 # trace whose rows drove this tick (0 = none)
+uint64 traces_taken
+uint64 rejected_actions         # env actions the backend refused
+uint64 diverged_steps           # physics steps restored after a non-finite state
+uint64 drop_events_lost         # drop events counted but not published
 bool watchdog_tripped
 bool cmd_vel_active
 float64[6] last_cartesian_delta
