@@ -260,7 +260,9 @@ RobotDescription RobotDescription::load(const std::filesystem::path & path)
   return parse(buf.str(), path.parent_path(), path.string());
 }
 
-RobotDescription RobotDescription::parse(
+namespace
+{
+RobotDescription parse_checked(
   const std::string & yaml_text, const std::filesystem::path & base_dir, const std::string & source_name)
 {
   const Ctx ctx{source_name};
@@ -287,6 +289,9 @@ RobotDescription RobotDescription::parse(
   for (std::size_t i = 0; i < d.end_effectors.size(); ++i) check_name(d.end_effectors[i], "end_effectors[" + std::to_string(i) + "]");
 
   if (const YAML::Node lim = root["command_limits"]) {
+    if (!lim.IsMap()) {
+      ctx.fail("command_limits", "a mapping");
+    }
     const auto positive = [&](const char * key, double & out) {
       if (lim[key]) {
         out = as_double(lim[key], std::string("command_limits.") + key, ctx);
@@ -298,6 +303,9 @@ RobotDescription RobotDescription::parse(
     positive("max_cartesian_delta", d.max_cartesian_delta);
   }
   if (const YAML::Node c = root["controller"]) {
+    if (!c.IsMap()) {
+      ctx.fail("controller", "a mapping");
+    }
     const auto read = [&](const char * key, double & out) {
       if (c[key]) {
         out = as_double(c[key], std::string("controller.") + key, ctx);
@@ -324,6 +332,9 @@ RobotDescription RobotDescription::parse(
     ctx.fail("layouts", "a non-empty mapping of layout name to layout");
   }
   for (const auto & kv : layouts) {
+    if (!kv.first.IsScalar()) {
+      ctx.fail("layouts", "layout names that are strings");
+    }
     const std::string name = kv.first.as<std::string>();
     d.layouts.emplace(name, parse_layout(name, kv.second, ctx));
   }
@@ -332,6 +343,19 @@ RobotDescription RobotDescription::parse(
     ctx.fail("default_layout", "the name of a layout under 'layouts', got '" + d.default_layout + "'");
   }
   return d;
+}
+
+}  // namespace
+
+RobotDescription RobotDescription::parse(
+  const std::string & yaml_text, const std::filesystem::path & base_dir, const std::string & source_name)
+{
+  try {
+    return parse_checked(yaml_text, base_dir, source_name);
+  } catch (const YAML::Exception & e) {
+    // Backstop: a yaml-cpp error the checks above did not anticipate is still a ConfigError.
+    throw ConfigError(source_name + ": malformed robot description: " + e.what());
+  }
 }
 
 const ActionLayout & RobotDescription::layout(const std::string & layout_name) const
