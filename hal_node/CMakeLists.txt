@@ -8,3 +8,12 @@ target_link_libraries(openral_hal_core
   PUBLIC openral::msgs
   PRIVATE yaml-cpp openral::warnings)
 add_library(openral::hal_core ALIAS openral_hal_core)
+
+# The node: DDS graph, command reader, tick loop, state publisher, real-time helpers.
+file(GLOB OPENRAL_NODE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/node/*.cpp)
+add_library(openral_hal_node ${OPENRAL_NODE_SOURCES})
+target_link_libraries(openral_hal_node
+  PUBLIC openral::hal_core openral::sim Threads::Threads
+  PRIVATE yaml-cpp spdlog::spdlog openral::warnings)
+add_library(openral::hal_node ALIAS openral_hal_node)
+

@@ -1,0 +1,194 @@
+// panda_mobile_hal: the HAL node executable. Thin: parse flags, build the parts, run three
+// threads (DDS input, real-time tick, DDS output) until SIGINT/SIGTERM or --duration.
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <pthread.h>
+#include <signal.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <future>
+#include <memory>
+#include <numeric>
+#include <thread>
+
+#include "openral_hal/config_error.hpp"
+#include "openral_hal/node/backend_factory.hpp"
+#include "openral_hal/node/channels.hpp"
+#include "openral_hal/node/command_reader.hpp"
+#include "openral_hal/node/dds_graph.hpp"
+#include "openral_hal/node/node_config.hpp"
+#include "openral_hal/node/realtime.hpp"
+#include "openral_hal/node/state_publisher.hpp"
+#include "openral_hal/node/tick_loop.hpp"
+
+namespace
+{
+
+using namespace openral::hal;
+
+struct Flags
+{
+  std::string config = OPENRAL_DEFAULT_NODE_CONFIG;
+  std::string backend;
+  std::string layout;
+  double rate_hz{0.0};
+  int domain{-1};
+  double duration_s{0.0};
+  RealtimeOptions realtime;
+  std::string log_level{"info"};
+};
+
+/// Apply the real-time options that belong to the tick thread itself.
+RealtimeResult tick_thread_realtime(const RealtimeOptions & rt)
+{
+  std::string notes;
+  bool ok = true;
+  const auto take = [&](const RealtimeResult & r) {
+    ok = ok && r.ok;
+    notes += (notes.empty() ? "" : "; ") + r.message;
+  };
+  if (rt.priority > 0) take(set_fifo_priority(rt.priority));
+  if (rt.cpu >= 0) take(pin_to_cpu(rt.cpu));
+  return {ok, notes};
+}
+
+int run(const Flags & flags)
+{
+  NodeConfig config = NodeConfig::load(flags.config);
+  if (!flags.backend.empty()) config.backend = flags.backend;
+  if (!flags.layout.empty()) config.layout = flags.layout;
+  if (flags.rate_hz > 0.0) config.rate_hz = flags.rate_hz;
+  if (flags.domain >= 0) config.domain = static_cast<std::uint32_t>(flags.domain);
+  config.duration_s = flags.duration_s;
+  config.realtime = flags.realtime;
+  config.validate();
+
+  const RobotDescription description = RobotDescription::load(config.robot_description);
+  const std::int64_t period_ns = config.period_ns();
+  const ActionLayout & layout = description.layout(config.layout);
+  std::unique_ptr<openral::sim::Backend> backend = make_backend(config.backend, description, config.layout, period_ns);
+
+  if (std::getenv("CYCLONEDDS_URI") == nullptr) {
+    // Never let Cyclone fall back to its default (multicast on the external interface).
+    setenv("CYCLONEDDS_URI", "file://" OPENRAL_LOOPBACK_CYCLONE_CONFIG, 1);
+    spdlog::info("CYCLONEDDS_URI unset: using the loopback-only config {}", OPENRAL_LOOPBACK_CYCLONE_CONFIG);
+  }
+  if (config.realtime.lock_memory) {
+    const RealtimeResult r = lock_memory();
+    if (!r.ok && config.realtime.require) throw ConfigError("--require-rt: " + r.message);
+    if (!r.ok) spdlog::warn("{} (continuing without)", r.message);
+  }
+  if (config.realtime.require && !kernel_is_preempt_rt()) {
+    spdlog::warn("--require-rt: kernel is not PREEMPT_RT; SCHED_FIFO still applies but latency is not bounded");
+  }
+
+  auto channels = std::make_unique<Channels>();
+  DdsGraph graph(config.domain, config.command_qos_depth);
+  CommandReader reader(graph, description, *channels);
+  StatePublisher publisher(graph, description, *channels, backend->name(), period_ns);
+  TickLoop loop(*backend, layout, config.accumulator(), *channels, config.status_every_ticks);
+
+  // Signals are taken synchronously by this thread only.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  std::atomic<bool> stop{false};
+  std::atomic<bool> tick_done{false};
+  const std::uint64_t max_ticks = config.duration_s > 0.0
+    ? static_cast<std::uint64_t>(std::llround(config.duration_s * 1e9 / static_cast<double>(period_ns)))
+    : 0;
+
+  std::thread input_thread([&] { reader.run(); });
+  std::thread output_thread([&] { publisher.run(); });
+  std::promise<RealtimeResult> rt_promise;
+  std::future<RealtimeResult> rt_future = rt_promise.get_future();
+  std::atomic<bool> go{false};
+  std::thread tick_thread([&] {
+    rt_promise.set_value(tick_thread_realtime(config.realtime));
+    while (!go.load(std::memory_order_acquire) && !stop.load(std::memory_order_acquire)) {
+      std::this_thread::yield();
+    }
+    if (!stop.load()) loop.run(stop, max_ticks);
+    tick_done.store(true, std::memory_order_release);
+  });
+
+  int exit_code = 0;
+  const RealtimeResult rt = rt_future.get();
+  if (!rt.message.empty()) {
+    if (rt.ok) {
+      spdlog::info("real-time: {}", rt.message);
+    } else if (config.realtime.require) {
+      spdlog::error("--require-rt: {}", rt.message);
+      exit_code = 3;
+      stop.store(true);
+    } else {
+      spdlog::warn("real-time: {} (continuing without)", rt.message);
+    }
+  }
+  spdlog::info(
+    "panda_mobile_hal: backend {}, layout {}, {} Hz, domain {}, {}", backend->name(), layout.name,
+    config.rate_hz, config.domain, max_ticks ? std::to_string(max_ticks) + " ticks" : "until signalled");
+  go.store(true, std::memory_order_release);
+
+  const timespec poll{0, 50000000};
+  while (!tick_done.load(std::memory_order_acquire)) {
+    const int sig = sigtimedwait(&signals, nullptr, &poll);
+    if (sig == SIGINT || sig == SIGTERM) {
+      spdlog::info("signal {}: stopping", sig);
+      break;
+    }
+  }
+  stop.store(true, std::memory_order_release);
+  tick_thread.join();
+  reader.stop();
+  input_thread.join();
+  publisher.stop();
+  output_thread.join();
+
+  const TickRecord & last = loop.last_record();
+  const AccumulatorCounters & k = last.counters;
+  const std::uint64_t dropped = std::accumulate(k.dropped.begin(), k.dropped.end(), std::uint64_t{0});
+  spdlog::info(
+    "stopped after {} ticks: sim time {:.3f} s, physics steps {}, chunks received {} applied {} "
+    "pending {} dropped {}, overruns {}, conservation {}",
+    last.tick, static_cast<double>(last.snapshot.sim_time_ns) * 1e-9, last.snapshot.physics_steps,
+    k.received, k.applied, k.pending, dropped, last.timing.overruns, k.conserved() ? "ok" : "BROKEN");
+  return exit_code;
+}
+
+}  // namespace
+
+int main(int argc, char ** argv)
+{
+  Flags flags;
+  CLI::App app{"panda_mobile HAL node: typed DDS chunks in, one physics step per tick, ROS 2 joint states out"};
+  app.add_option("--config", flags.config, "node config file (node.yaml)")->check(CLI::ExistingFile);
+  app.add_option("--backend", flags.backend, "mujoco | twin (overrides the config)")->check(CLI::IsMember({"mujoco", "twin"}));
+  app.add_option("--layout", flags.layout, "env action layout name (overrides the config)");
+  app.add_option("--rate", flags.rate_hz, "tick rate [Hz] (overrides the config)")->check(CLI::Range(0.1, 10000.0));
+  app.add_option("--domain", flags.domain, "DDS domain id (overrides the config)")->check(CLI::Range(0, 230));
+  app.add_option("--duration", flags.duration_s, "stop after this many seconds of ticks (0 = until signalled)")->check(CLI::NonNegativeNumber);
+  app.add_option("--rt-priority", flags.realtime.priority, "SCHED_FIFO priority for the tick thread (1..99)")->check(CLI::Range(1, 99));
+  app.add_flag("--lock-memory", flags.realtime.lock_memory, "mlockall the process");
+  app.add_option("--cpu", flags.realtime.cpu, "pin the tick thread to this CPU")->check(CLI::NonNegativeNumber);
+  app.add_flag("--require-rt", flags.realtime.require, "fail instead of warning when a real-time option cannot be applied");
+  app.add_option("--log-level", flags.log_level, "trace|debug|info|warn|error")->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
+  CLI11_PARSE(app, argc, argv);
+  spdlog::set_level(spdlog::level::from_str(flags.log_level));
+  try {
+    return run(flags);
+  } catch (const ConfigError & e) {
+    spdlog::error("configuration error: {}", e.what());
+    return 2;
+  } catch (const std::exception & e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,100 @@
+#ifndef OPENRAL_HAL__NODE__CHANNELS_HPP_
+#define OPENRAL_HAL__NODE__CHANNELS_HPP_
+
+/// @file
+/// The hand-offs between the node's three threads: DDS input → tick (InputQueue), tick → DDS
+/// output (RecordQueue, DropQueue, Doorbell). Fixed-size plain structs only; a full queue is
+/// a counted loss on the producer side.
+
+#include <semaphore.h>
+
+#include <atomic>
+#include <cstdint>
+#include <variant>
+
+#include "openral_hal/accumulator.hpp"
+#include "openral_hal/commands.hpp"
+#include "openral_hal/drop_reason.hpp"
+#include "openral_hal/spsc_queue.hpp"
+#include "openral_sim/backend.hpp"
+
+namespace openral::hal
+{
+
+/// A teleop twist from rt/cmd_vel, already checked (finite, planar, in limits).
+struct CmdVel
+{
+  BodyTwist twist;
+};
+
+/// One received sample, decoded: a typed chunk, a refusal, or a teleop twist.
+using InputEvent = std::variant<AnyChunk, Refusal, CmdVel>;
+
+/// Timing figures of the tick loop [ns]; quantiles refreshed at status rate.
+struct TickTiming
+{
+  std::int64_t lateness_ns{0};
+  std::int64_t work_ns{0};
+  std::int64_t lateness_p50_ns{0}, lateness_p99_ns{0}, lateness_max_ns{0};
+  std::int64_t work_p50_ns{0}, work_p99_ns{0}, work_max_ns{0};
+  std::uint64_t overruns{0};
+  std::uint64_t missed_ticks{0};
+};
+
+/// Everything the publisher needs about one tick.
+struct TickRecord
+{
+  std::uint64_t tick{0};
+  sim::Snapshot snapshot;
+  std::uint64_t trace_id{0};
+  bool watchdog_tripped{true};
+  bool cmd_vel_active{false};
+  bool publish_status{true};
+  AccumulatorCounters counters;
+  TickTiming timing;
+  std::uint64_t rejected_actions{0};  ///< backend refused the env action
+  std::uint64_t diverged_steps{0};    ///< backend restored a non-finite state
+  std::uint64_t records_lost{0};      ///< records the publisher could not take in time
+  std::uint64_t drop_events_lost{0};  ///< drop events the publisher could not take in time
+};
+
+struct DropRecord
+{
+  std::uint64_t tick{0};
+  Refusal refusal;
+};
+
+/// Wakes the publisher thread. ring() is sem_post: async-signal-safe, never blocks.
+class Doorbell
+{
+public:
+  Doorbell() { sem_init(&sem_, 0, 0); }
+  ~Doorbell() { sem_destroy(&sem_); }
+  Doorbell(const Doorbell &) = delete;
+  Doorbell & operator=(const Doorbell &) = delete;
+  /// @note Tick-safe.
+  void ring() noexcept { sem_post(&sem_); }
+  /// Wait up to `timeout_ns`. @return true if rung. Not tick-safe (blocks).
+  bool wait_for(std::int64_t timeout_ns) noexcept;
+
+private:
+  sem_t sem_;
+};
+
+inline constexpr std::size_t kInputQueueCapacity = 64;
+inline constexpr std::size_t kRecordQueueCapacity = 256;
+inline constexpr std::size_t kDropQueueCapacity = 512;
+
+/// All hand-offs of one node; large, so allocate it once (make_unique) at setup.
+struct Channels
+{
+  SpscQueue<InputEvent, kInputQueueCapacity> input;
+  std::atomic<std::uint64_t> input_lost{0};  ///< samples the reader could not queue
+  SpscQueue<TickRecord, kRecordQueueCapacity> records;
+  SpscQueue<DropRecord, kDropQueueCapacity> drops;
+  Doorbell doorbell;
+};
+
+}  // namespace openral::hal
+
+#endif  // OPENRAL_HAL__NODE__CHANNELS_HPP_

@@ -1,0 +1,54 @@
+#ifndef OPENRAL_HAL__NODE__COMMAND_READER_HPP_
+#define OPENRAL_HAL__NODE__COMMAND_READER_HPP_
+
+/// @file
+/// The non-real-time DDS input thread: a waitset over the six command readers, loaned takes,
+/// decode + validate, and a non-blocking push into the tick's input queue. Every taken sample
+/// becomes exactly one InputEvent (or one counted queue loss).
+
+#include <dds/dds.h>
+
+#include <atomic>
+#include <memory>
+
+#include "openral_hal/decoder.hpp"
+#include "openral_hal/node/channels.hpp"
+#include "openral_hal/node/dds_graph.hpp"
+
+namespace openral::hal
+{
+
+class CommandReader
+{
+public:
+  /// Setup: waitset and guard condition. @throws std::runtime_error. Not tick-safe.
+  CommandReader(const DdsGraph & graph, const RobotDescription & description, Channels & channels);
+  ~CommandReader();
+  CommandReader(const CommandReader &) = delete;
+  CommandReader & operator=(const CommandReader &) = delete;
+
+  /// Thread body: returns after stop(). Not tick-safe (blocks in the waitset).
+  void run();
+  /// Wake run() and make it return. Thread-safe.
+  void stop() noexcept;
+
+private:
+  template <typename Sample>
+  void take_all(dds_entity_t reader);
+  void push(const InputEvent & event) noexcept;
+  void on_cmd_vel(const void * twist);
+
+  const DdsGraph & graph_;
+  Decoder decoder_;
+  double max_linear_;
+  double max_angular_;
+  Channels & channels_;
+  dds_entity_t waitset_{0};
+  dds_entity_t guard_{0};
+  std::atomic<bool> stop_{false};
+  std::unique_ptr<InputEvent> event_;
+};
+
+}  // namespace openral::hal
+
+#endif  // OPENRAL_HAL__NODE__COMMAND_READER_HPP_

@@ -1,0 +1,70 @@
+#ifndef OPENRAL_HAL__NODE__DDS_GRAPH_HPP_
+#define OPENRAL_HAL__NODE__DDS_GRAPH_HPP_
+
+/// @file
+/// The node's DDS entities (one participant, its topics, readers and writers) with the QoS of
+/// DESIGN §3. Topic names follow rmw_cyclonedds (`rt/` prefix). Setup code: throws
+/// std::runtime_error with Cyclone's message when an entity cannot be created.
+
+#include <dds/dds.h>
+
+#include <cstdint>
+
+namespace openral::hal
+{
+
+namespace topics
+{
+inline constexpr const char * kJointPosition = "rt/openral/safe_action/joint_position";
+inline constexpr const char * kCartesianDelta = "rt/openral/safe_action/cartesian_delta";
+inline constexpr const char * kGripperPosition = "rt/openral/safe_action/gripper_position";
+inline constexpr const char * kBodyTwist = "rt/openral/safe_action/body_twist";
+inline constexpr const char * kLegacy = "rt/openral/safe_action";
+inline constexpr const char * kCmdVel = "rt/cmd_vel";
+inline constexpr const char * kJointStates = "rt/joint_states";
+inline constexpr const char * kStatus = "rt/openral/hal/status";
+inline constexpr const char * kDrops = "rt/openral/hal/drops";
+inline constexpr const char * kEePose = "rt/openral/hal/ee_pose";
+inline constexpr const char * kObjectPose = "rt/openral/hal/object_pose";
+inline constexpr const char * kClock = "rt/clock";
+}  // namespace topics
+
+/// Index of each command reader, also its waitset attach value.
+enum class CommandTopic : int
+{
+  kJointPosition,
+  kCartesianDelta,
+  kGripperPosition,
+  kBodyTwist,
+  kLegacy,
+  kCmdVel,
+  kCount,
+};
+
+class DdsGraph
+{
+public:
+  /// Create everything on `domain`. @throws std::runtime_error. Not tick-safe.
+  DdsGraph(std::uint32_t domain, std::uint32_t command_depth);
+  ~DdsGraph();
+  DdsGraph(const DdsGraph &) = delete;
+  DdsGraph & operator=(const DdsGraph &) = delete;
+
+  dds_entity_t participant() const noexcept { return participant_; }
+  dds_entity_t reader(CommandTopic t) const noexcept { return readers_[static_cast<int>(t)]; }
+
+  dds_entity_t joint_states{0};
+  dds_entity_t status{0};
+  dds_entity_t drops{0};
+  dds_entity_t ee_pose{0};
+  dds_entity_t object_pose{0};
+  dds_entity_t clock{0};
+
+private:
+  dds_entity_t participant_{0};
+  dds_entity_t readers_[static_cast<int>(CommandTopic::kCount)]{};
+};
+
+}  // namespace openral::hal
+
+#endif  // OPENRAL_HAL__NODE__DDS_GRAPH_HPP_

@@ -1,0 +1,53 @@
+#ifndef OPENRAL_HAL__NODE__NODE_CONFIG_HPP_
+#define OPENRAL_HAL__NODE__NODE_CONFIG_HPP_
+
+/// @file
+/// The node configuration file (config/<robot>/node.yaml) plus command-line overrides.
+/// Configuration code: everything here may throw ConfigError, nothing is tick-safe.
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include "openral_hal/accumulator.hpp"
+
+namespace openral::hal
+{
+
+struct RealtimeOptions
+{
+  int priority{0};      ///< SCHED_FIFO priority 1..99, 0 = leave the scheduler alone
+  bool lock_memory{false};
+  int cpu{-1};          ///< pin the tick thread to this CPU, -1 = no pinning
+  bool require{false};  ///< failing to get any of the above is an error, not a warning
+};
+
+struct NodeConfig
+{
+  std::filesystem::path robot_description;
+  std::string backend{"mujoco"};  ///< mujoco | twin
+  std::string layout;             ///< "" = description default
+  double rate_hz{20.0};
+  double max_wait_s{-1.0};        ///< < 0: one tick
+  double cmd_vel_timeout_s{0.5};
+  double command_timeout_s{1.0};
+  std::size_t pending_traces{8};
+  std::uint32_t command_qos_depth{16};
+  std::uint32_t status_every_ticks{1};
+  std::uint32_t domain{0};
+  double duration_s{0.0};  ///< 0 = run until SIGINT/SIGTERM
+  RealtimeOptions realtime;
+
+  /// Load a node.yaml. @throws ConfigError naming the file and field.
+  static NodeConfig load(const std::filesystem::path & path);
+  /// Check ranges after CLI overrides. @throws ConfigError naming the field.
+  void validate() const;
+  /// Tick period [ns]. @throws ConfigError if 1e9 / rate_hz is not a whole number of ns.
+  std::int64_t period_ns() const;
+  /// Seconds → ticks (rounded up, at least one) into the accumulator's config.
+  AccumulatorConfig accumulator() const;
+};
+
+}  // namespace openral::hal
+
+#endif  // OPENRAL_HAL__NODE__NODE_CONFIG_HPP_

@@ -1,0 +1,61 @@
+#ifndef OPENRAL_HAL__NODE__TICK_LOOP_HPP_
+#define OPENRAL_HAL__NODE__TICK_LOOP_HPP_
+
+/// @file
+/// The real-time tick: drain the input queue → accumulator → packer → exactly one
+/// Backend::step() → snapshot → hand-off to the publisher. Never calls DDS, never allocates,
+/// never blocks on a lock, never throws; the periodic loop around it sleeps to absolute
+/// deadlines and counts overruns.
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+
+#include "openral_hal/accumulator.hpp"
+#include "openral_hal/node/channels.hpp"
+#include "openral_hal/packer.hpp"
+#include "openral_hal/timing_histogram.hpp"
+#include "openral_sim/backend.hpp"
+
+namespace openral::hal
+{
+
+class TickLoop
+{
+public:
+  /// Setup: builds the accumulator and packer. @throws ConfigError. Not tick-safe.
+  TickLoop(
+    sim::Backend & backend, const ActionLayout & layout, const AccumulatorConfig & config,
+    Channels & channels, std::uint32_t status_every_ticks = 1);
+
+  /// One tick. `lateness_ns` is how late the wake-up was. Tick-safe.
+  void tick(std::int64_t lateness_ns) noexcept;
+
+  /// Periodic loop on CLOCK_MONOTONIC until `stop` or `max_ticks` ticks (0 = unbounded).
+  /// Tick-safe once started (the loop itself only sleeps and ticks).
+  void run(const std::atomic<bool> & stop, std::uint64_t max_ticks) noexcept;
+
+  const Accumulator & accumulator() const noexcept { return *accumulator_; }
+  const TickRecord & last_record() const noexcept { return record_; }
+  std::uint64_t ticks() const noexcept { return ticks_; }
+
+private:
+  sim::Backend & backend_;
+  Packer packer_;
+  Channels & channels_;
+  std::uint32_t status_every_;
+  std::unique_ptr<Accumulator> accumulator_;
+  std::unique_ptr<InputEvent> event_;  // scratch: too big for a comfortable stack frame
+  EnvAction action_{};
+  TickRecord record_{};
+  TimingHistogram lateness_;
+  TimingHistogram work_;
+  std::uint64_t ticks_{0};
+  std::uint64_t input_lost_seen_{0};
+  std::uint64_t overruns_{0};
+  std::uint64_t missed_{0};
+};
+
+}  // namespace openral::hal
+
+#endif  // OPENRAL_HAL__NODE__TICK_LOOP_HPP_

@@ -1,0 +1,165 @@
+#include "openral_hal/node/command_reader.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "geometry_msgs/msg/Twist.h"
+
+namespace openral::hal
+{
+namespace
+{
+
+constexpr int kTakeBatch = 32;
+constexpr dds_attach_t kGuardAttach = -1;
+
+}  // namespace
+
+CommandReader::CommandReader(const DdsGraph & graph, const RobotDescription & description, Channels & channels)
+: graph_(graph),
+  decoder_(description),
+  max_linear_(description.max_linear_speed),
+  max_angular_(description.max_angular_speed),
+  channels_(channels),
+  event_(std::make_unique<InputEvent>())
+{
+  waitset_ = dds_create_waitset(graph.participant());
+  guard_ = dds_create_guardcondition(graph.participant());
+  if (waitset_ < 0 || guard_ < 0) {
+    throw std::runtime_error("DDS: cannot create the command waitset");
+  }
+  for (int t = 0; t < static_cast<int>(CommandTopic::kCount); ++t) {
+    const dds_entity_t reader = graph.reader(static_cast<CommandTopic>(t));
+    const dds_entity_t cond = dds_create_readcondition(reader, DDS_ANY_STATE);
+    if (cond < 0 || dds_waitset_attach(waitset_, cond, t) < 0) {
+      throw std::runtime_error("DDS: cannot attach command reader " + std::to_string(t));
+    }
+  }
+  if (dds_waitset_attach(waitset_, guard_, kGuardAttach) < 0) {
+    throw std::runtime_error("DDS: cannot attach the stop guard condition");
+  }
+}
+
+CommandReader::~CommandReader()
+{
+  dds_delete(waitset_);
+  dds_delete(guard_);
+}
+
+void CommandReader::stop() noexcept
+{
+  stop_.store(true, std::memory_order_release);
+  dds_set_guardcondition(guard_, true);
+}
+
+void CommandReader::push(const InputEvent & event) noexcept
+{
+  if (!channels_.input.try_push(event)) {
+    channels_.input_lost.fetch_add(1, std::memory_order_acq_rel);
+  }
+}
+
+template <typename Sample>
+void CommandReader::take_all(dds_entity_t reader)
+{
+  void * samples[kTakeBatch] = {nullptr};
+  dds_sample_info_t infos[kTakeBatch];
+  for (;;) {
+    const dds_return_t n = dds_take(reader, samples, infos, kTakeBatch, kTakeBatch);
+    if (n <= 0) {
+      return;
+    }
+    for (dds_return_t i = 0; i < n; ++i) {
+      if (!infos[i].valid_data) {
+        continue;
+      }
+      const auto & sample = *static_cast<const Sample *>(samples[i]);
+      Refusal why;
+      AnyChunk & chunk = event_->template emplace<AnyChunk>();
+      if (decoder_.decode(sample, chunk, why)) {
+        push(*event_);
+      } else {
+        push(InputEvent{why});
+      }
+    }
+    dds_return_loan(reader, samples, n);
+  }
+}
+
+void CommandReader::on_cmd_vel(const void * raw)
+{
+  const auto & t = *static_cast<const geometry_msgs_msg_dds__Twist_ *>(raw);
+  const double v[6] = {t.linear.x, t.linear.y, t.linear.z, t.angular.x, t.angular.y, t.angular.z};
+  Refusal why;
+  why.mode = static_cast<std::uint8_t>(Mode::kBodyTwist);
+  why.expected_width = why.received_width = 6;
+  for (double x : v) {
+    if (!std::isfinite(x)) {
+      why.reason = DropReason::kNonFinite;
+      push(InputEvent{why});
+      return;
+    }
+  }
+  if (v[2] != 0.0 || v[3] != 0.0 || v[4] != 0.0) {
+    why.reason = DropReason::kNonPlanarTwist;
+    push(InputEvent{why});
+    return;
+  }
+  if (std::abs(v[0]) > max_linear_ || std::abs(v[1]) > max_linear_ || std::abs(v[5]) > max_angular_) {
+    why.reason = DropReason::kOutOfRange;
+    push(InputEvent{why});
+    return;
+  }
+  CmdVel cmd;
+  for (int i = 0; i < 6; ++i) cmd.twist.twist[static_cast<std::size_t>(i)] = v[i];
+  push(InputEvent{cmd});
+}
+
+void CommandReader::run()
+{
+  dds_attach_t triggered[static_cast<int>(CommandTopic::kCount) + 1];
+  while (!stop_.load(std::memory_order_acquire)) {
+    const dds_return_t n = dds_waitset_wait(waitset_, triggered, static_cast<size_t>(CommandTopic::kCount) + 1, DDS_MSECS(200));
+    for (dds_return_t i = 0; i < n; ++i) {
+      if (triggered[i] == kGuardAttach) {
+        continue;
+      }
+      const auto topic = static_cast<CommandTopic>(triggered[i]);
+      const dds_entity_t reader = graph_.reader(topic);
+      switch (topic) {
+        case CommandTopic::kJointPosition:
+          take_all<openral_msgs_msg_dds__JointPositionChunk_>(reader);
+          break;
+        case CommandTopic::kCartesianDelta:
+          take_all<openral_msgs_msg_dds__CartesianDeltaChunk_>(reader);
+          break;
+        case CommandTopic::kGripperPosition:
+          take_all<openral_msgs_msg_dds__GripperPositionChunk_>(reader);
+          break;
+        case CommandTopic::kBodyTwist:
+          take_all<openral_msgs_msg_dds__BodyTwistChunk_>(reader);
+          break;
+        case CommandTopic::kLegacy:
+          take_all<openral_msgs_msg_dds__ActionChunk_>(reader);
+          break;
+        case CommandTopic::kCmdVel: {
+          void * samples[kTakeBatch] = {nullptr};
+          dds_sample_info_t infos[kTakeBatch];
+          dds_return_t got = 0;
+          while ((got = dds_take(reader, samples, infos, kTakeBatch, kTakeBatch)) > 0) {
+            for (dds_return_t k = 0; k < got; ++k) {
+              if (infos[k].valid_data) on_cmd_vel(samples[k]);
+            }
+            dds_return_loan(reader, samples, got);
+          }
+          break;
+        }
+        case CommandTopic::kCount:
+          break;
+      }
+    }
+  }
+}
+
+}  // namespace openral::hal

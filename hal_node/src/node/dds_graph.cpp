@@ -1,0 +1,86 @@
+#include "openral_hal/node/dds_graph.hpp"
+
+#include <stdexcept>
+#include <string>
+
+#include "geometry_msgs/msg/PoseStamped.h"
+#include "geometry_msgs/msg/Twist.h"
+#include "openral_msgs/msg/ActionChunk.h"
+#include "openral_msgs/msg/BodyTwistChunk.h"
+#include "openral_msgs/msg/CartesianDeltaChunk.h"
+#include "openral_msgs/msg/DropEvent.h"
+#include "openral_msgs/msg/GripperPositionChunk.h"
+#include "openral_msgs/msg/HalStatus.h"
+#include "openral_msgs/msg/JointPositionChunk.h"
+#include "rosgraph_msgs/msg/Clock.h"
+#include "sensor_msgs/msg/JointState.h"
+
+namespace openral::hal
+{
+namespace
+{
+
+dds_entity_t check(dds_entity_t e, const std::string & what)
+{
+  if (e < 0) {
+    throw std::runtime_error("DDS: cannot create " + what + ": " + dds_strretcode(e));
+  }
+  return e;
+}
+
+/// ROS 2 default profile for outputs, deeper KEEP_LAST for commands; always XCDR1, which is
+/// what rmw_cyclonedds speaks.
+dds_qos_t * make_qos(std::int32_t depth)
+{
+  dds_qos_t * q = dds_create_qos();
+  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, depth);
+  dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
+  const dds_data_representation_id_t xcdr1 = DDS_DATA_REPRESENTATION_XCDR1;
+  dds_qset_data_representation(q, 1, &xcdr1);
+  return q;
+}
+
+}  // namespace
+
+DdsGraph::DdsGraph(std::uint32_t domain, std::uint32_t command_depth)
+{
+  participant_ = check(dds_create_participant(domain, nullptr, nullptr), "participant on domain " + std::to_string(domain));
+  try {
+    dds_qos_t * in = make_qos(static_cast<std::int32_t>(command_depth));
+    dds_qos_t * out = make_qos(10);
+    const auto topic = [&](const dds_topic_descriptor_t * d, const char * name) {
+      return check(dds_create_topic(participant_, d, name, nullptr, nullptr), std::string("topic ") + name);
+    };
+    const auto reader = [&](CommandTopic t, const dds_topic_descriptor_t * d, const char * name) {
+      readers_[static_cast<int>(t)] = check(dds_create_reader(participant_, topic(d, name), in, nullptr), std::string("reader ") + name);
+    };
+    const auto writer = [&](const dds_topic_descriptor_t * d, const char * name) {
+      return check(dds_create_writer(participant_, topic(d, name), out, nullptr), std::string("writer ") + name);
+    };
+    reader(CommandTopic::kJointPosition, &openral_msgs_msg_dds__JointPositionChunk__desc, topics::kJointPosition);
+    reader(CommandTopic::kCartesianDelta, &openral_msgs_msg_dds__CartesianDeltaChunk__desc, topics::kCartesianDelta);
+    reader(CommandTopic::kGripperPosition, &openral_msgs_msg_dds__GripperPositionChunk__desc, topics::kGripperPosition);
+    reader(CommandTopic::kBodyTwist, &openral_msgs_msg_dds__BodyTwistChunk__desc, topics::kBodyTwist);
+    reader(CommandTopic::kLegacy, &openral_msgs_msg_dds__ActionChunk__desc, topics::kLegacy);
+    reader(CommandTopic::kCmdVel, &geometry_msgs_msg_dds__Twist__desc, topics::kCmdVel);
+    joint_states = writer(&sensor_msgs_msg_dds__JointState__desc, topics::kJointStates);
+    status = writer(&openral_msgs_msg_dds__HalStatus__desc, topics::kStatus);
+    drops = writer(&openral_msgs_msg_dds__DropEvent__desc, topics::kDrops);
+    ee_pose = writer(&geometry_msgs_msg_dds__PoseStamped__desc, topics::kEePose);
+    object_pose = writer(&geometry_msgs_msg_dds__PoseStamped__desc, topics::kObjectPose);
+    clock = writer(&rosgraph_msgs_msg_dds__Clock__desc, topics::kClock);
+    dds_delete_qos(in);
+    dds_delete_qos(out);
+  } catch (...) {
+    dds_delete(participant_);
+    throw;
+  }
+}
+
+DdsGraph::~DdsGraph()
+{
+  dds_delete(participant_);
+}
+
+}  // namespace openral::hal

@@ -1,0 +1,206 @@
+#include "openral_hal/node/state_publisher.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include "geometry_msgs/msg/PoseStamped.h"
+#include "openral_msgs/msg/DropEvent.h"
+#include "openral_msgs/msg/HalStatus.h"
+#include "rosgraph_msgs/msg/Clock.h"
+#include "sensor_msgs/msg/JointState.h"
+
+namespace openral::hal
+{
+namespace
+{
+
+builtin_interfaces_msg_dds__Time_ to_time(std::int64_t ns)
+{
+  builtin_interfaces_msg_dds__Time_ t{};
+  t.sec = static_cast<std::int32_t>(ns / 1000000000LL);
+  t.nanosec = static_cast<std::uint32_t>(ns % 1000000000LL);
+  return t;
+}
+
+template <std::size_t N>
+dds_sequence_double view(const std::array<double, N> & a)
+{
+  dds_sequence_double s{};
+  s._maximum = s._length = static_cast<std::uint32_t>(N);
+  s._buffer = const_cast<double *>(a.data());
+  s._release = false;
+  return s;
+}
+
+char kWorld[] = "world";
+
+void write_pose(dds_entity_t writer, std::int64_t stamp_ns, const std::array<double, 3> & p, const std::array<double, 4> & q)
+{
+  geometry_msgs_msg_dds__PoseStamped_ m{};
+  m.header.stamp = to_time(stamp_ns);
+  m.header.frame_id = kWorld;
+  m.pose.position = {p[0], p[1], p[2]};
+  m.pose.orientation = {q[0], q[1], q[2], q[3]};
+  (void)dds_write(writer, &m);
+}
+
+}  // namespace
+
+StatePublisher::StatePublisher(
+  const DdsGraph & graph, const RobotDescription & description, Channels & channels,
+  std::string backend_name, std::int64_t period_ns)
+: graph_(graph),
+  channels_(channels),
+  backend_(std::move(backend_name)),
+  period_ns_(period_ns),
+  record_(std::make_unique<TickRecord>()),
+  last_(std::make_unique<TickRecord>())
+{
+  for (std::size_t i = 0; i < kJointCount; ++i) {
+    names_[i] = description.joints[i].name;
+    name_ptrs_[i] = names_[i].data();
+  }
+}
+
+void StatePublisher::publish(const TickRecord & rec)
+{
+  const sim::Snapshot & s = rec.snapshot;
+  const auto stamp = to_time(s.sim_time_ns);
+  char empty[] = "";
+
+  sensor_msgs_msg_dds__JointState_ js{};
+  js.header.stamp = stamp;
+  js.header.frame_id = empty;
+  js.name._maximum = js.name._length = kJointCount;
+  js.name._buffer = name_ptrs_.data();
+  js.position = view(s.position);
+  js.velocity = view(s.velocity);
+  js.effort = view(s.effort);
+  (void)dds_write(graph_.joint_states, &js);
+
+  rosgraph_msgs_msg_dds__Clock_ clock{};
+  clock.clock = stamp;
+  (void)dds_write(graph_.clock, &clock);
+
+  write_pose(graph_.ee_pose, s.sim_time_ns, s.ee_position, s.ee_orientation);
+  if (s.has_object) {
+    write_pose(graph_.object_pose, s.sim_time_ns, s.object_position, s.object_orientation);
+  }
+
+  if (rec.publish_status) {
+    publish_status(rec);
+  }
+}
+
+void StatePublisher::publish_status(const TickRecord & rec)
+{
+  const sim::Snapshot & s = rec.snapshot;
+  const auto stamp = to_time(s.sim_time_ns);
+  char empty[] = "";
+  openral_msgs_msg_dds__HalStatus_ st{};
+  st.header.stamp = stamp;
+  st.header.frame_id = empty;
+  st.backend = backend_.data();
+  st.tick = rec.tick;
+  st.sim_time_ns = s.sim_time_ns;
+  st.period_ns = period_ns_;
+  st.physics_steps = s.physics_steps;
+  st.overruns = rec.timing.overruns;
+  st.missed_ticks = rec.timing.missed_ticks;
+  st.lateness_p50_ns = rec.timing.lateness_p50_ns;
+  st.lateness_p99_ns = rec.timing.lateness_p99_ns;
+  st.lateness_max_ns = rec.timing.lateness_max_ns;
+  st.work_p50_ns = rec.timing.work_p50_ns;
+  st.work_p99_ns = rec.timing.work_p99_ns;
+  st.work_max_ns = rec.timing.work_max_ns;
+  const AccumulatorCounters & k = rec.counters;
+  st.received = k.received;
+  st.applied = k.applied;
+  st.pending = k.pending;
+  for (std::size_t i = 0; i < kDropReasonCount; ++i) st.dropped[i] = k.dropped[i];
+  st.partial_flushes = k.partial_flushes;
+  st.cmd_vel_received = k.cmd_vel_received;
+  st.publish_dropped = rec.records_lost + records_skipped_;
+  st.last_applied_trace_id = k.last_applied_trace_id;
+  st.trace_id = rec.trace_id;
+  st.traces_taken = k.traces_taken;
+  st.rejected_actions = rec.rejected_actions;
+  st.diverged_steps = rec.diverged_steps;
+  st.drop_events_lost = k.drop_events_lost + rec.drop_events_lost;
+  st.watchdog_tripped = rec.watchdog_tripped;
+  st.cmd_vel_active = rec.cmd_vel_active;
+  for (std::size_t i = 0; i < 6; ++i) st.last_cartesian_delta[i] = s.last_cartesian_delta[i];
+  (void)dds_write(graph_.status, &st);
+}
+
+void StatePublisher::publish_drop(const DropRecord & d)
+{
+  const Refusal & r = d.refusal;
+  openral_msgs_msg_dds__DropEvent_ ev{};
+  ev.header.stamp = to_time(static_cast<std::int64_t>(d.tick) * period_ns_);
+  char empty[] = "";
+  ev.header.frame_id = empty;
+  ev.tick = d.tick;
+  ev.trace_id = r.trace_id;
+  ev.mode = r.mode;
+  ev.reason = static_cast<std::uint8_t>(r.reason);
+  ev.reason_name = const_cast<char *>(drop_reason_name(r.reason));
+  ev.expected_width = r.expected_width;
+  ev.received_width = r.received_width;
+  (void)dds_write(graph_.drops, &ev);
+
+  Throttle & t = throttle_[static_cast<std::size_t>(r.reason)];
+  t.pending++;
+  t.last_trace = r.trace_id;
+  t.expected = r.expected_width;
+  t.received = r.received_width;
+}
+
+void StatePublisher::log_drops(bool force)
+{
+  const auto now = std::chrono::steady_clock::now();
+  for (std::size_t i = 0; i < kDropReasonCount; ++i) {
+    Throttle & t = throttle_[i];
+    if (t.pending == 0 || (!force && now - t.last_log < std::chrono::seconds(1))) {
+      continue;
+    }
+    spdlog::warn(
+      "dropped {} chunk(s): {} (last trace {}, expected width {}, received {})", t.pending,
+      drop_reason_name(static_cast<DropReason>(i)), t.last_trace, t.expected, t.received);
+    t.pending = 0;
+    t.last_log = now;
+  }
+}
+
+void StatePublisher::run()
+{
+  DropRecord drop;
+  const auto drain = [&]() {
+    while (channels_.drops.try_pop(drop)) {
+      publish_drop(drop);
+    }
+    while (channels_.records.try_pop(*record_)) {
+      if (last_tick_seen_ != 0 && record_->tick > last_tick_seen_ + 1) {
+        records_skipped_ += record_->tick - last_tick_seen_ - 1;
+      }
+      last_tick_seen_ = record_->tick;
+      publish(*record_);
+      ++records_published_;
+      std::swap(record_, last_);
+    }
+  };
+  while (!stop_.load(std::memory_order_acquire)) {
+    (void)channels_.doorbell.wait_for(100000000);  // 100 ms: also bounds shutdown latency
+    drain();
+    log_drops(false);
+  }
+  drain();
+  log_drops(true);
+  if (records_published_ > 0 && !last_->publish_status) {
+    publish_status(*last_);  // the final status goes out whatever the status rate
+  }
+  // Let reliable readers have the final status before the participant goes away.
+  (void)dds_wait_for_acks(graph_.status, DDS_MSECS(300));
+  (void)dds_wait_for_acks(graph_.joint_states, DDS_MSECS(300));
+}
+
+}  // namespace openral::hal

@@ -1,0 +1,118 @@
+#include "openral_hal/node/tick_loop.hpp"
+
+#include "openral_hal/deadline_timer.hpp"
+
+namespace openral::hal
+{
+namespace
+{
+
+// Bounded drain: a flood on the input cannot stretch one tick; the rest waits a tick.
+constexpr std::size_t kMaxEventsPerTick = kInputQueueCapacity;
+
+template <class... Ts>
+struct Overloaded : Ts...
+{
+  using Ts::operator()...;
+};
+template <class... Ts>
+Overloaded(Ts...) -> Overloaded<Ts...>;
+
+}  // namespace
+
+TickLoop::TickLoop(
+  sim::Backend & backend, const ActionLayout & layout, const AccumulatorConfig & config,
+  Channels & channels, std::uint32_t status_every_ticks)
+: backend_(backend),
+  packer_(layout),
+  channels_(channels),
+  status_every_(status_every_ticks == 0 ? 1 : status_every_ticks),
+  accumulator_(std::make_unique<Accumulator>(config)),
+  event_(std::make_unique<InputEvent>())
+{
+  backend_.snapshot(record_.snapshot);
+}
+
+void TickLoop::tick(std::int64_t lateness_ns) noexcept
+{
+  const std::int64_t start = monotonic_now_ns();
+  Accumulator & acc = *accumulator_;
+
+  const std::uint64_t lost = channels_.input_lost.load(std::memory_order_acquire);
+  if (lost != input_lost_seen_) {
+    acc.lost_to_full_queue(lost - input_lost_seen_);
+    input_lost_seen_ = lost;
+  }
+  for (std::size_t n = 0; n < kMaxEventsPerTick && channels_.input.try_pop(*event_); ++n) {
+    std::visit(
+      Overloaded{
+        [&acc](const AnyChunk & c) { acc.offer(c); },
+        [&acc](const Refusal & r) { acc.refuse(r); },
+        [&acc](const CmdVel & v) { acc.offer_cmd_vel(v.twist); }},
+      *event_);
+  }
+
+  const TickCommand cmd = acc.resolve();
+  packer_.pack(cmd, action_);
+  switch (backend_.step(action_)) {
+    case sim::StepResult::kOk:
+      break;
+    case sim::StepResult::kRejectedAction:
+      record_.rejected_actions++;
+      break;
+    case sim::StepResult::kDiverged:
+      record_.diverged_steps++;
+      break;
+  }
+  ++ticks_;
+
+  acc.drain_drops([this](const Refusal & r) {
+    if (!channels_.drops.try_push(DropRecord{ticks_, r})) {
+      record_.drop_events_lost++;
+    }
+  });
+
+  TickRecord & rec = record_;
+  backend_.snapshot(rec.snapshot);
+  rec.tick = ticks_;
+  rec.trace_id = cmd.trace_id;
+  rec.watchdog_tripped = cmd.watchdog_tripped;
+  rec.cmd_vel_active = acc.cmd_vel_active();
+  rec.counters = acc.counters();
+
+  const std::int64_t work = monotonic_now_ns() - start;
+  lateness_.add(lateness_ns);
+  work_.add(work);
+  rec.timing.lateness_ns = lateness_ns;
+  rec.timing.work_ns = work;
+  rec.timing.overruns = overruns_;
+  rec.timing.missed_ticks = missed_;
+  rec.publish_status = ticks_ % status_every_ == 0;
+  if (rec.publish_status) {
+    rec.timing.lateness_p50_ns = lateness_.quantile(0.5);
+    rec.timing.lateness_p99_ns = lateness_.quantile(0.99);
+    rec.timing.lateness_max_ns = lateness_.max();
+    rec.timing.work_p50_ns = work_.quantile(0.5);
+    rec.timing.work_p99_ns = work_.quantile(0.99);
+    rec.timing.work_max_ns = work_.max();
+  }
+  if (!channels_.records.try_push(rec)) {
+    rec.records_lost++;
+  }
+  channels_.doorbell.ring();
+}
+
+void TickLoop::run(const std::atomic<bool> & stop, std::uint64_t max_ticks) noexcept
+{
+  DeadlineTimer timer(backend_.period_ns(), monotonic_now_ns());
+  while (!stop.load(std::memory_order_acquire) && (max_ticks == 0 || ticks_ < max_ticks)) {
+    const std::int64_t late = timer.wait();
+    tick(late);
+    if (timer.advance(monotonic_now_ns()) > 0) {
+      overruns_ = timer.overruns();
+      missed_ = timer.missed();
+    }
+  }
+}
+
+}  // namespace openral::hal
