@@ -16,3 +16,42 @@ target_include_directories(openral_msgs PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT
 add_library(openral::msgs ALIAS openral_msgs)
 
 set(OPENRAL_IDL_FILES ${OPENRAL_IDL_FILES} PARENT_SCOPE)
+
+# Python classes from the same IDL (`idlc -l py`, the cyclonedds Python package's generator),
+# into ${CMAKE_BINARY_DIR}/python next to the openral_hal module. The script checks every
+# expected module, because idlc exits 0 having produced nothing when the generator is missing.
+if(OPENRAL_BUILD_PYTHON)
+  find_package(Python 3.8 REQUIRED COMPONENTS Interpreter)
+  find_program(OPENRAL_IDLC idlc REQUIRED)
+  execute_process(COMMAND ${Python_EXECUTABLE} -c "import cyclonedds.__idlc__"
+    RESULT_VARIABLE _openral_cdds_py OUTPUT_QUIET ERROR_QUIET)
+  if(NOT _openral_cdds_py EQUAL 0)
+    message(FATAL_ERROR
+      "OPENRAL_BUILD_PYTHON: ${Python_EXECUTABLE} has no cyclonedds package (idlc -l py needs it). "
+      "Run scripts/setup.sh, or configure with -DPython_EXECUTABLE=<venv>/bin/python, or "
+      "-DOPENRAL_BUILD_PYTHON=OFF.")
+  endif()
+
+  set(OPENRAL_PYTHON_DIR ${CMAKE_BINARY_DIR}/python)
+  set(_openral_py_outputs)
+  foreach(_f IN LISTS OPENRAL_IDL_FILES)
+    file(RELATIVE_PATH _rel ${CMAKE_CURRENT_SOURCE_DIR} ${_f})
+    get_filename_component(_dir ${_rel} DIRECTORY)
+    get_filename_component(_name ${_f} NAME_WE)
+    list(APPEND _openral_py_outputs ${OPENRAL_PYTHON_DIR}/${_dir}/dds_/_${_name}.py)
+  endforeach()
+  string(REPLACE ";" "|" _openral_idl_arg "${OPENRAL_IDL_FILES}")
+  set(_stamp ${CMAKE_CURRENT_BINARY_DIR}/openral_msgs_py.stamp)
+  add_custom_command(
+    OUTPUT ${_stamp} ${_openral_py_outputs}
+    COMMAND ${CMAKE_COMMAND}
+      -DIDLC=${OPENRAL_IDLC} -DPYTHON=${Python_EXECUTABLE}
+      -DBASE_DIR=${CMAKE_CURRENT_SOURCE_DIR} -DOUT_DIR=${OPENRAL_PYTHON_DIR}
+      "-DFILES=${_openral_idl_arg}" -DSTAMP=${_stamp}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/generate_python.cmake
+    DEPENDS ${OPENRAL_IDL_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/generate_python.cmake
+    COMMENT "Generating Python IDL types (idlc -l py) into ${OPENRAL_PYTHON_DIR}"
+    VERBATIM)
+  add_custom_target(openral_msgs_py ALL DEPENDS ${_stamp})
+  set(OPENRAL_PYTHON_DIR ${OPENRAL_PYTHON_DIR} PARENT_SCOPE)
+endif()

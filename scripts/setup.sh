@@ -1,0 +1,123 @@
+#!/usr/bin/env bash
+# Install everything this project needs on a Debian 12 machine and build it. Idempotent: apt
+# packages already installed and an up-to-date venv are skipped; the CMake build is incremental.
+#
+# Usage: bash scripts/setup.sh [--build-dir DIR] [--cmake-args "ARGS"] [--no-apt] [--no-build]
+# Environment (flags win):
+#   OPENRAL_BUILD_DIR   build directory, relative to the repo or absolute (default: build)
+#   OPENRAL_CMAKE_ARGS  extra CMake arguments, e.g. "-DOPENRAL_STRICT=ON"
+#   OPENRAL_SKIP_APT=1  do not touch apt (you installed the packages yourself)
+#   PYTHON              interpreter the venv is made from (default: python3, must be >= 3.8)
+#
+# Afterwards `.venv/bin/python -c "import openral_hal"` works, and so do the Python classes
+# generated from idl/ (`from openral_msgs.msg.dds_ import CartesianDeltaChunk_`).
+set -euo pipefail
+
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+BUILD_DIR="${OPENRAL_BUILD_DIR:-build}"
+CMAKE_EXTRA="${OPENRAL_CMAKE_ARGS:-}"
+DO_APT=1
+DO_BUILD=1
+[[ "${OPENRAL_SKIP_APT:-0}" == 1 ]] && DO_APT=0
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --build-dir) BUILD_DIR="$2"; shift 2 ;;
+    --cmake-args) CMAKE_EXTRA="$2"; shift 2 ;;
+    --no-apt) DO_APT=0; shift ;;
+    --no-build) DO_BUILD=0; shift ;;
+    -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
+    *) echo "setup.sh: unknown argument '$1' (try --help)" >&2; exit 2 ;;
+  esac
+done
+[[ "$BUILD_DIR" = /* ]] || BUILD_DIR="$ROOT/$BUILD_DIR"
+
+log() { printf '[setup %(%H:%M:%S)T] %s\n' -1 "$*"; }
+T0=$SECONDS
+
+# ---- 1. Debian packages -------------------------------------------------------------------------
+APT_PACKAGES=(
+  build-essential g++ cmake ninja-build git pkg-config
+  cyclonedds-dev cyclonedds-tools
+  libmujoco-dev libqhull-dev libeigen3-dev
+  pybind11-dev libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev libgtest-dev
+  python3 python3-dev python3-venv python3-pip
+  xvfb libosmesa6-dev libglfw3-dev
+)
+if [[ $DO_APT == 1 ]]; then
+  missing=()
+  for p in "${APT_PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if [[ ${#missing[@]} -gt 0 ]]; then
+    log "apt: installing ${missing[*]}"
+    SUDO=""
+    if [[ $(id -u) -ne 0 ]]; then
+      command -v sudo >/dev/null || { echo "setup.sh: need root (or sudo) to install: ${missing[*]}" >&2; exit 1; }
+      SUDO=sudo
+    fi
+    export DEBIAN_FRONTEND=noninteractive
+    $SUDO apt-get update -q
+    $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+  else
+    log "apt: all ${#APT_PACKAGES[@]} packages already installed"
+  fi
+fi
+
+# ---- 2. Python venv -----------------------------------------------------------------------------
+VENV="$ROOT/.venv"
+PY="$VENV/bin/python"
+# The PyPI cyclonedds 0.10.2 sdist is built against the system Cyclone DDS 0.10.2: it needs a
+# CYCLONEDDS_HOME laid out like an install prefix. The binding keeps using this folder at run
+# time (its idlc plugin and library lookup), so it lives inside the venv.
+CDDS_HOME="$VENV/cyclonedds-home"
+MULTIARCH="$(gcc -print-multiarch 2>/dev/null || echo x86_64-linux-gnu)"
+PY_REQUIREMENTS=(
+  "cyclonedds==0.10.2"
+  "numpy" "pytest" "pytest-timeout" "hypothesis" "rosbags" "matplotlib" "mcap"
+  "colcon-common-extensions"
+)
+REQ_STAMP="$VENV/.openral-requirements"
+want_stamp="$(printf '%s\n' "${PY_REQUIREMENTS[@]}")"
+
+if [[ ! -x "$PY" ]]; then
+  log "venv: creating $VENV"
+  "${PYTHON:-python3}" -m venv "$VENV"
+fi
+mkdir -p "$CDDS_HOME/bin" "$CDDS_HOME/lib"
+ln -sfn /usr/include "$CDDS_HOME/include"
+ln -sfn /usr/bin/idlc "$CDDS_HOME/bin/idlc"
+ln -sfn "/usr/lib/$MULTIARCH/libddsc.so" "$CDDS_HOME/lib/libddsc.so"
+ln -sfn "/usr/lib/$MULTIARCH/libcycloneddsidl.so" "$CDDS_HOME/lib/libcycloneddsidl.so"
+if [[ ! -f "$REQ_STAMP" || "$(cat "$REQ_STAMP")" != "$want_stamp" ]]; then
+  log "venv: installing ${PY_REQUIREMENTS[*]}"
+  "$PY" -m pip install -q --upgrade pip wheel setuptools
+  # --no-binary: build cyclonedds against the system library (one C library, and its idlc
+  # plugin matches the system idlc; 11.x's plugin crashes idlc 0.10.2).
+  CYCLONEDDS_HOME="$CDDS_HOME" "$PY" -m pip install -q --no-binary cyclonedds "${PY_REQUIREMENTS[@]}"
+  printf '%s' "$want_stamp" >"$REQ_STAMP"
+else
+  log "venv: requirements up to date"
+fi
+# Fail now, not in the middle of the build, if the binding or its idlc plugin is unusable.
+"$PY" -c "import cyclonedds.idl, cyclonedds.__idlc__, numpy, pytest, hypothesis, rosbags" \
+  || { echo "setup.sh: the venv is broken; remove $VENV and re-run" >&2; exit 1; }
+
+# ---- 3. Build -----------------------------------------------------------------------------------
+if [[ $DO_BUILD == 1 ]]; then
+  log "cmake: configuring $BUILD_DIR ${CMAKE_EXTRA}"
+  # shellcheck disable=SC2086  # CMAKE_EXTRA is a list of arguments on purpose
+  PATH="$VENV/bin:$PATH" cmake -S "$ROOT" -B "$BUILD_DIR" -G Ninja \
+    -DPython_EXECUTABLE="$PY" $CMAKE_EXTRA
+  log "cmake: building ($(nproc) cores)"
+  PATH="$VENV/bin:$PATH" cmake --build "$BUILD_DIR" -j "$(nproc)"
+
+  # Make `import openral_hal` and the generated IDL types importable from the venv.
+  if compgen -G "$BUILD_DIR/python/openral_hal*.so" >/dev/null; then
+    SITE="$("$PY" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')"
+    echo "$BUILD_DIR/python" >"$SITE/openral.pth"
+    (cd / && "$PY" -c "import openral_hal, openral_msgs.msg.dds_") \
+      || { echo "setup.sh: built, but 'import openral_hal' fails" >&2; exit 1; }
+    log "python: $SITE/openral.pth -> $BUILD_DIR/python"
+  fi
+fi
+log "done in $((SECONDS - T0)) s"
