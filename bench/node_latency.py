@@ -1,0 +1,175 @@
+"""End-to-end latency and tick lateness of the HAL node (twin backend), with ddsperf as floor.
+
+  End-to-end: a Python writer publishes the last chunk of a trace; we stop the clock when the
+  `rt/joint_states` of the tick that applied it arrives (matched through the status of that
+  tick: same sim-time stamp). Measured at 100 Hz and 500 Hz. Chunks are sent at a random
+  phase of the tick, so about T/2 of the figure is waiting for the next tick by design.
+  Floor: `ddsperf ping pong` round trip on the same loopback config (one-way ≈ half of it).
+  Tick lateness: the node's own histogram (p50/p99/max of wake-up lateness) over a 60 s run
+  at 500 Hz and at 1 kHz, read from its final rt/openral/hal/status.
+
+Reproduce: bash bench/run_node_bench.sh   (or: .venv/bin/python bench/node_latency.py --help)
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import random
+import re
+import signal
+import statistics
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+os.environ["CYCLONEDDS_URI"] = (REPO / "config" / "cyclonedds-loopback.xml").as_uri()
+sys.path.insert(0, str(REPO / "demo"))
+
+from hal_client import HalClient  # noqa: E402
+
+
+def percentile(values, q):
+    s = sorted(values)
+    return s[min(len(s) - 1, int(q * len(s)))]
+
+
+def start_node(exe: Path, domain: int, rate: int, *extra: str) -> subprocess.Popen:
+    return subprocess.Popen(
+        [str(exe), "--backend", "twin", "--rate", str(rate), "--domain", str(domain), *extra],
+        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=dict(os.environ))
+
+
+def stop_node(proc: subprocess.Popen) -> str:
+    if proc.poll() is None:
+        proc.send_signal(signal.SIGTERM)
+    out, _ = proc.communicate(timeout=10)
+    return out
+
+
+class Arrivals:
+    """A thread per output topic that stamps each sample as it is taken (blocking take_iter)."""
+
+    def __init__(self, client: HalClient) -> None:
+        self.joint_states: dict[int, int] = {}  # sim stamp ns -> arrival monotonic ns
+        self.status_by_trace: dict[int, int] = {}  # trace id -> sim stamp ns of first tick with it
+        self._stop = False
+        self._threads = [
+            threading.Thread(target=self._run, args=(client.joint_states, self._on_js), daemon=True),
+            threading.Thread(target=self._run, args=(client.status, self._on_status), daemon=True),
+        ]
+        for t in self._threads:
+            t.start()
+
+    def _run(self, reader, handle) -> None:
+        while not self._stop:
+            for sample in reader.take_iter(timeout=100_000_000):
+                handle(sample, time.monotonic_ns())
+
+    def _on_js(self, js, now) -> None:
+        self.joint_states.setdefault(js.header.stamp.sec * 1_000_000_000 + js.header.stamp.nanosec, now)
+
+    def _on_status(self, s, now) -> None:
+        if s.trace_id:
+            self.status_by_trace.setdefault(s.trace_id, s.sim_time_ns)
+
+    def stop(self) -> None:
+        self._stop = True
+        for t in self._threads:
+            t.join(timeout=1)
+
+
+def end_to_end(exe: Path, domain: int, rate: int, traces: int) -> list[float]:
+    proc = start_node(exe, domain, rate)
+    try:
+        client = HalClient(domain)
+        client.wait_matched()
+        arrivals = Arrivals(client)
+        period = 1.0 / rate
+        sent: dict[int, int] = {}
+        rng = random.Random(1)
+        time.sleep(0.5)
+        for trace in range(1, traces + 1):
+            sent[trace] = client.send_trace(
+                trace, cartesian=[[0.1, 0, 0, 0, 0, 0]], gripper=[0.04], body_twist=[[0.05, 0, 0, 0, 0, 0]])
+            time.sleep(period * (2 + rng.random()))  # a fresh trace every 2-3 ticks, random phase
+        time.sleep(0.5)
+        arrivals.stop()
+        lat_ms = []
+        for trace, t_send in sent.items():
+            stamp = arrivals.status_by_trace.get(trace)
+            if stamp is not None and stamp in arrivals.joint_states:
+                lat_ms.append((arrivals.joint_states[stamp] - t_send) / 1e6)
+        return lat_ms
+    finally:
+        stop_node(proc)
+
+
+def ddsperf_floor(seconds: int, domain: int) -> tuple[float, float]:
+    """Round-trip median/p99 [µs] from `ddsperf ping` against `ddsperf pong`."""
+    pong = subprocess.Popen(["ddsperf", "-D", str(seconds + 2), "-i", str(domain), "pong"],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        out = subprocess.run(["ddsperf", "-D", str(seconds), "-i", str(domain), "ping", "100Hz", "size", "256"],
+                             capture_output=True, text=True, timeout=seconds + 10).stdout
+    finally:
+        pong.wait(timeout=seconds + 10)
+    # lines like: "... mean 52.3us min 40.1us 50% 50.2us 90% 60.0us 99% 80.1us max 120us ..."
+    med = [float(m) for m in re.findall(r"50%\s+([\d.]+)us", out)]
+    p99 = [float(m) for m in re.findall(r"99%\s+([\d.]+)us", out)]
+    if not med:
+        raise RuntimeError("ddsperf printed no latency figures:\n" + out)
+    return statistics.median(med), max(p99)
+
+
+def lateness(exe: Path, domain: int, rate: int, seconds: int, extra: list[str]) -> dict:
+    proc = start_node(exe, domain, rate, "--duration", str(seconds), *extra)
+    client = HalClient(domain)
+    last = None
+    end = time.monotonic() + seconds + 15
+    while proc.poll() is None and time.monotonic() < end:
+        s = client.latest_status()
+        last = s or last
+        time.sleep(0.2)
+    s = client.latest_status() or last
+    stop_node(proc)
+    return {"ticks": s.tick, "overruns": s.overruns, "missed": s.missed_ticks,
+            "p50_us": s.lateness_p50_ns / 1e3, "p99_us": s.lateness_p99_ns / 1e3,
+            "max_us": s.lateness_max_ns / 1e3, "work_p50_us": s.work_p50_ns / 1e3,
+            "work_p99_us": s.work_p99_ns / 1e3}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--build", default=str(REPO / "build"))
+    ap.add_argument("--domain", type=int, default=150)
+    ap.add_argument("--traces", type=int, default=400)
+    ap.add_argument("--lateness-seconds", type=int, default=60)
+    ap.add_argument("--rt", action="store_true", help="run the lateness runs with --rt-priority 80 --lock-memory")
+    args = ap.parse_args()
+    exe = Path(args.build) / "hal_node" / "panda_mobile_hal"
+
+    print("# HAL node latency benchmark (twin backend, loopback DDS)")
+    rt_med, rt_p99 = ddsperf_floor(10, args.domain)
+    print(f"floor  ddsperf ping-pong round trip: median {rt_med:.1f} us, p99 {rt_p99:.1f} us "
+          f"(one way ~{rt_med / 2:.1f} us)")
+    for rate in (100, 500):
+        lat = end_to_end(exe, args.domain + 1, rate, args.traces)
+        print(f"e2e    {rate:4d} Hz: last chunk written -> joint_states of the applying tick: "
+              f"median {statistics.median(lat):.2f} ms, p99 {percentile(lat, 0.99):.2f} ms "
+              f"(n={len(lat)}/{args.traces}; T/2 = {500 / rate:.2f} ms is tick phase)")
+    extra = ["--rt-priority", "80", "--lock-memory"] if args.rt else []
+    for rate in (500, 1000):
+        r = lateness(exe, args.domain + 2, rate, args.lateness_seconds, extra)
+        print(f"tick   {rate:4d} Hz x {args.lateness_seconds} s{' (SCHED_FIFO 80, mlockall)' if args.rt else ''}: "
+              f"lateness p50 {r['p50_us']:.0f} us, p99 {r['p99_us']:.0f} us, max {r['max_us']:.0f} us; "
+              f"work p50 {r['work_p50_us']:.0f} us p99 {r['work_p99_us']:.0f} us; "
+              f"overruns {r['overruns']}, missed {r['missed']}, ticks {r['ticks']}")
+    print("reproduce: bash bench/run_node_bench.sh")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,239 @@
+"""A policy-side client of the panda_mobile HAL node over raw Cyclone DDS.
+
+Plays the upstream slot dispatcher: one trace = up to four typed chunks on their own topics,
+sharing a trace_id. Also reads what the node publishes. Used by the demo and by the
+over-the-wire tests. The wire types are the idlc-generated classes of idl/ (one definition).
+
+Every participant must use the loopback-only Cyclone config: this module refuses to start
+when CYCLONEDDS_URI is unset.
+"""
+
+from __future__ import annotations
+
+import os
+import threading
+import time
+from dataclasses import dataclass, field
+from typing import Iterable, Optional, Sequence
+
+if not os.environ.get("CYCLONEDDS_URI"):
+    raise RuntimeError(
+        "CYCLONEDDS_URI is unset: export it to file://<repo>/config/cyclonedds-loopback.xml "
+        "(Cyclone's default config multicasts on the external interface)"
+    )
+
+from cyclonedds.core import Listener, Policy, Qos  # noqa: E402
+from cyclonedds.domain import DomainParticipant  # noqa: E402
+from cyclonedds.pub import DataWriter  # noqa: E402
+from cyclonedds.sub import DataReader  # noqa: E402
+from cyclonedds.topic import Topic  # noqa: E402
+from cyclonedds.util import duration  # noqa: E402
+
+from builtin_interfaces.msg.dds_ import Time_  # noqa: E402
+from geometry_msgs.msg.dds_ import PoseStamped_, Twist_, Vector3_  # noqa: E402
+from openral_msgs.msg.dds_ import (  # noqa: E402
+    ActionChunk_,
+    BodyTwistChunk_,
+    BodyTwistRow_,
+    CartesianDeltaChunk_,
+    CartesianDeltaRow_,
+    ChunkHeader_,
+    DropEvent_,
+    GripperPositionChunk_,
+    HalStatus_,
+    JointPositionChunk_,
+    JointRow7_,
+    JointRow10_,
+    JointRow11_,
+)
+from sensor_msgs.msg.dds_ import JointState_  # noqa: E402
+
+MODES = {"JOINT_POSITION": 1, "CARTESIAN_DELTA": 2, "GRIPPER_POSITION": 3, "BODY_TWIST": 4}
+DROP_REASONS = [
+    "NON_FINITE", "OUT_OF_RANGE", "WRONG_WIDTH", "UNKNOWN_MODE", "BAD_HORIZON", "BAD_HEADER",
+    "UNKNOWN_FRAME", "UNKNOWN_EE", "NON_PLANAR_TWIST", "STALE", "DUPLICATE", "INCONSISTENT",
+    "OVERFLOW", "SUPERSEDED", "QUEUE_FULL",
+]
+
+
+def _qos(depth: int) -> Qos:
+    # Same profile as the node: RELIABLE, KEEP_LAST, VOLATILE, XCDR1 (what rmw_cyclonedds speaks).
+    return Qos(
+        Policy.Reliability.Reliable(duration(milliseconds=100)),
+        Policy.History.KeepLast(depth),
+        Policy.Durability.Volatile,
+        Policy.DataRepresentation(use_cdrv0_representation=True),
+    )
+
+
+class _Matches(Listener):
+    def __init__(self) -> None:
+        super().__init__()
+        self.count = 0
+
+    def on_publication_matched(self, writer, status) -> None:  # noqa: D401 - Cyclone callback
+        self.count = status.current_count
+
+
+@dataclass
+class Received:
+    """Samples read so far, with local arrival times (time.monotonic_ns)."""
+
+    samples: list = field(default_factory=list)
+    arrivals: list = field(default_factory=list)
+
+
+class HalClient:
+    """Writers for every command topic, readers for every output topic of the node."""
+
+    def __init__(self, domain: int, depth: int = 16, history: int = 4000) -> None:
+        self.participant = DomainParticipant(domain)
+        dp = self.participant
+        cmd = _qos(depth)
+        self._listeners: list[_Matches] = []
+
+        def writer(name: str, kind):
+            listener = _Matches()
+            self._listeners.append(listener)
+            return DataWriter(dp, Topic(dp, name, kind), qos=cmd, listener=listener)
+
+        self.joint_position = writer("rt/openral/safe_action/joint_position", JointPositionChunk_)
+        self.cartesian_delta = writer("rt/openral/safe_action/cartesian_delta", CartesianDeltaChunk_)
+        self.gripper_position = writer("rt/openral/safe_action/gripper_position", GripperPositionChunk_)
+        self.body_twist = writer("rt/openral/safe_action/body_twist", BodyTwistChunk_)
+        self.legacy = writer("rt/openral/safe_action", ActionChunk_)
+        self.cmd_vel = writer("rt/cmd_vel", Twist_)
+
+        out = _qos(history)
+
+        def reader(name: str, kind):
+            return DataReader(dp, Topic(dp, name, kind), qos=out)
+
+        self.joint_states = reader("rt/joint_states", JointState_)
+        self.status = reader("rt/openral/hal/status", HalStatus_)
+        self.drops = reader("rt/openral/hal/drops", DropEvent_)
+        self.ee_pose = reader("rt/openral/hal/ee_pose", PoseStamped_)
+        self.object_pose = reader("rt/openral/hal/object_pose", PoseStamped_)
+        self.received = {
+            "joint_states": Received(), "status": Received(), "drops": Received(),
+            "ee_pose": Received(), "object_pose": Received(),
+        }
+        self._lock = threading.Lock()
+
+    # --- discovery -------------------------------------------------------------------------
+    def wait_matched(self, timeout: float = 10.0) -> None:
+        """Block until every command writer has matched the node's reader."""
+        end = time.monotonic() + timeout
+        while time.monotonic() < end:
+            if all(m.count > 0 for m in self._listeners):
+                return
+            time.sleep(0.01)
+        missing = [i for i, m in enumerate(self._listeners) if m.count == 0]
+        raise TimeoutError(f"command writers {missing} never matched a HAL node reader")
+
+    # --- commands --------------------------------------------------------------------------
+    @staticmethod
+    def header(trace_id: int, chunk_count: int, stamp_ns: Optional[int] = None, frame_id: str = "",
+               ee_name: str = "") -> ChunkHeader_:
+        stamp_ns = time.time_ns() if stamp_ns is None else stamp_ns
+        return ChunkHeader_(
+            trace_id=trace_id, chunk_count=chunk_count,
+            stamp=Time_(sec=stamp_ns // 1_000_000_000, nanosec=stamp_ns % 1_000_000_000),
+            frame_id=frame_id, ee_name=ee_name,
+        )
+
+    def send_trace(
+        self,
+        trace_id: int,
+        cartesian: Optional[Sequence[Sequence[float]]] = None,
+        gripper: Optional[Sequence[float]] = None,
+        body_twist: Optional[Sequence[Sequence[float]]] = None,
+        joints: Optional[Sequence[Sequence[float]]] = None,
+        order: Optional[Iterable[str]] = None,
+        chunk_count: Optional[int] = None,
+        stamp_ns: Optional[int] = None,
+    ) -> int:
+        """Publish one trace as typed chunks (rows per surface). @return monotonic ns after the last write."""
+        parts = {}
+        if cartesian is not None:
+            parts["cartesian"] = lambda h: self.cartesian_delta.write(CartesianDeltaChunk_(
+                header=h, rows=[CartesianDeltaRow_(delta=list(map(float, r))) for r in cartesian]))
+        if gripper is not None:
+            parts["gripper"] = lambda h: self.gripper_position.write(GripperPositionChunk_(
+                header=h, opening=[float(g) for g in gripper]))
+        if body_twist is not None:
+            parts["body_twist"] = lambda h: self.body_twist.write(BodyTwistChunk_(
+                header=h, rows=[BodyTwistRow_(twist=list(map(float, r))) for r in body_twist]))
+        if joints is not None:
+            parts["joints"] = lambda h: self.joint_position.write(self.joint_chunk(h, joints))
+        count = len(parts) if chunk_count is None else chunk_count
+        stamp_ns = time.time_ns() if stamp_ns is None else stamp_ns
+        h = self.header(trace_id, count, stamp_ns, frame_id="base_link", ee_name="panda_hand")
+        for name in (order or parts.keys()):
+            parts[name](h)
+        return time.monotonic_ns()
+
+    @staticmethod
+    def joint_chunk(h: ChunkHeader_, rows: Sequence[Sequence[float]]) -> JointPositionChunk_:
+        width = len(rows[0])
+        kinds = {7: JointRow7_, 10: JointRow10_, 11: JointRow11_}
+        typed = [kinds[width](q=list(map(float, r))) for r in rows]
+        return JointPositionChunk_(
+            header=h, rows7=typed if width == 7 else [], rows10=typed if width == 10 else [],
+            rows11=typed if width == 11 else [])
+
+    def send_legacy(self, trace_id: int, mode: int, n_dof: int, data: Sequence[float], chunk_count: int = 1) -> None:
+        self.legacy.write(ActionChunk_(
+            header=self.header(trace_id, chunk_count), control_mode=mode, n_dof=n_dof,
+            data=[float(x) for x in data]))
+
+    def send_cmd_vel(self, vx: float = 0.0, vy: float = 0.0, wz: float = 0.0) -> None:
+        self.cmd_vel.write(Twist_(linear=Vector3_(x=vx, y=vy, z=0.0), angular=Vector3_(x=0.0, y=0.0, z=wz)))
+
+    # --- outputs ---------------------------------------------------------------------------
+    def poll(self) -> None:
+        """Move everything the readers hold into `received` (with arrival times)."""
+        now = time.monotonic_ns()
+        for name in self.received:
+            reader = getattr(self, name)
+            got = reader.take(N=4096)
+            if got:
+                with self._lock:
+                    self.received[name].samples.extend(got)
+                    self.received[name].arrivals.extend([now] * len(got))
+
+    def latest_status(self) -> Optional[HalStatus_]:
+        self.poll()
+        s = self.received["status"].samples
+        return s[-1] if s else None
+
+    def wait_status(self, predicate, timeout: float = 10.0, poll_s: float = 0.005) -> HalStatus_:
+        """Wait for a status that satisfies predicate(status)."""
+        end = time.monotonic() + timeout
+        seen = 0
+        while time.monotonic() < end:
+            self.poll()
+            samples = self.received["status"].samples
+            for s in samples[seen:]:
+                if predicate(s):
+                    return s
+            seen = len(samples)
+            time.sleep(poll_s)
+        last = self.received["status"].samples[-1] if self.received["status"].samples else None
+        raise TimeoutError(f"no status matched within {timeout} s; last status: {last}")
+
+    def latest_joint_state(self) -> Optional[JointState_]:
+        self.poll()
+        s = self.received["joint_states"].samples
+        return s[-1] if s else None
+
+    def close(self) -> None:
+        self.participant = None
+
+
+def dropped_by_reason(status: HalStatus_) -> dict[str, int]:
+    return {DROP_REASONS[i]: int(n) for i, n in enumerate(status.dropped) if n and i < len(DROP_REASONS)}
+
+
+def conserved(status: HalStatus_) -> bool:
+    return status.received == status.applied + status.pending + sum(status.dropped)
