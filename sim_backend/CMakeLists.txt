@@ -1,5 +1,27 @@
-add_library(openral_sim INTERFACE)
-target_include_directories(openral_sim INTERFACE
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(openral_sim INTERFACE openral::hal_core)
+# openral_sim: the Backend interface, the MuJoCo 2.2 backend (OSC, joint PD, gripper, base
+# servos) and the digital twin. MuJoCo and Eigen are PRIVATE: public headers pull in neither.
+add_library(openral_sim
+  src/arm_dynamics.cpp
+  src/base_servo.cpp
+  src/digital_twin.cpp
+  src/joint_pd_controller.cpp
+  src/model_map.cpp
+  src/mujoco_backend.cpp
+  src/mujoco_handles.cpp
+  src/osc_controller.cpp
+  src/scripted_pick.cpp)
+target_include_directories(openral_sim
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(openral_sim
+  PUBLIC openral::hal_core
+  PRIVATE mujoco::mujoco Eigen3::Eigen openral::warnings)
 add_library(openral::sim ALIAS openral_sim)
+
+# Absolute path of the shipped MJCF, for tests / benches that need it without a description.
+set(OPENRAL_SIM_MODEL_DIR ${CMAKE_CURRENT_SOURCE_DIR}/models CACHE INTERNAL "panda_mobile MJCF dir")
+
+# Step-time benchmark (bench/bench_backend_step.cpp).
+if(EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/bench ${CMAKE_BINARY_DIR}/bench)
+endif()

@@ -3,7 +3,8 @@
 
 /// @file
 /// The world the HAL drives: one step per tick, a snapshot after it. Implementations: the
-/// MuJoCo backend (physics) and the digital twin (kinematic bookkeeping, ADR-0028c).
+/// MuJoCo backend (physics, mujoco_backend.hpp) and the digital twin (kinematic bookkeeping,
+/// ADR-0028c, digital_twin.hpp).
 
 #include <array>
 #include <cstdint>
@@ -20,19 +21,19 @@ using hal::kJointCount;
 /// State after a step, in DESIGN §4 joint order. Plain data, fixed size.
 struct Snapshot
 {
-  std::int64_t sim_time_ns{0};      ///< exactly ticks * period_ns
+  std::int64_t sim_time_ns{0};      ///< exactly ticks * period_ns (integer counter)
   std::uint64_t ticks{0};           ///< step() calls that advanced time
   std::uint64_t physics_steps{0};   ///< one per tick (MuJoCo substeps are not counted here)
   std::array<double, kJointCount> position{};  ///< [m] / [rad]; gripper = opening [m]
-  std::array<double, kJointCount> velocity{};  ///< [m/s] / [rad/s]
+  std::array<double, kJointCount> velocity{};  ///< [m/s] / [rad/s]; gripper = opening rate
   std::array<double, kJointCount> effort{};    ///< [N] / [N·m] applied by the actuators
-  std::array<double, 3> ee_position{};         ///< world frame [m]
+  std::array<double, 3> ee_position{};         ///< grasp point, world frame [m]
   std::array<double, 4> ee_orientation{0, 0, 0, 1};  ///< quaternion x, y, z, w (ROS order)
   std::array<double, 3> base_pose{};           ///< x [m], y [m], yaw [rad] in the world
   double gripper_opening{0.0};                 ///< [m]
   bool has_object{false};
   std::array<double, 3> object_position{};     ///< the graspable object's world position [m]
-  std::array<double, 4> object_orientation{0, 0, 0, 1};
+  std::array<double, 4> object_orientation{0, 0, 0, 1};  ///< quaternion x, y, z, w
   std::array<double, 6> last_cartesian_delta{};  ///< last commanded OSC delta (normalized)
 };
 
@@ -41,17 +42,33 @@ struct Snapshot
 enum class StepResult : std::uint8_t
 {
   kOk,
-  kRejectedAction,  ///< wrong size or non-finite value: ignored, world held, time advanced
-  kDiverged,        ///< physics produced NaN/Inf: state reset to the last good one
+  kRejectedAction,  ///< wrong size or non-finite value: ignored, previous commands held, time advanced
+  kDiverged,        ///< physics produced NaN/Inf: state reset to the last good one, time advanced
 };
 
+/// @return "OK", "REJECTED_ACTION" or "DIVERGED". Tick-safe.
+constexpr const char * step_result_name(StepResult result) noexcept
+{
+  switch (result) {
+    case StepResult::kOk:
+      return "OK";
+    case StepResult::kRejectedAction:
+      return "REJECTED_ACTION";
+    case StepResult::kDiverged:
+      return "DIVERGED";
+  }
+  return "UNKNOWN";
+}
+
+/// A world driven one tick at a time. Construction (in the implementations) is setup code and
+/// throws hal::ConfigError; everything on this interface is tick-safe.
 class Backend
 {
 public:
   virtual ~Backend() = default;
 
   /// Advance the world by exactly one tick period under `action`.
-  /// @note Tick-safe: no allocation, no blocking, no exceptions.
+  /// @note Tick-safe: no allocation, no blocking, no exceptions, no logging.
   [[nodiscard]] virtual StepResult step(const EnvAction & action) noexcept = 0;
 
   /// Copy the current state into `out`. @note Tick-safe.

@@ -1,0 +1,74 @@
+#ifndef OPENRAL_SIM__MUJOCO_BACKEND_HPP_
+#define OPENRAL_SIM__MUJOCO_BACKEND_HPP_
+
+/// @file
+/// MuJoCo 2.2 physics backend for panda_mobile: per tick, T / timestep substeps of
+/// mj_step1 -> controller -> mj_step2, with OSC_POSE (robosuite 1.5) for the cartesian delta,
+/// joint-space PD for joint targets, finger position servos and a base velocity servo.
+/// MuJoCo and Eigen stay behind a pimpl so this header pulls in neither.
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "openral_sim/backend.hpp"
+
+namespace openral::sim
+{
+
+/// Names the backend looks up in the MJCF besides the description's joints.
+struct MujocoOptions
+{
+  std::string ee_site{"grip_site"};          ///< grasp point site (the OSC controls this)
+  std::string arm_mount_body{"panda_link0"};  ///< OSC delta frame; moves with the base
+  std::string object_body{"kettle"};          ///< graspable object (optional: "" or absent = none)
+  std::string home_key{"home"};               ///< keyframe for the initial state and OSC posture
+};
+
+/// The physics world. Joints are resolved by the robot description's names (wire order):
+/// the first 10 must be MJCF joints, each driven by exactly one actuator; the 11th (the
+/// gripper) must be a fixed tendon over the two finger joints, each position-actuated.
+class MujocoBackend final : public Backend
+{
+public:
+  /// Load `description.model_path`, resolve joints / actuators / sites, allocate every buffer
+  /// the step needs, reset to the home keyframe.
+  /// @param layout_name  env action layout ("" = the description's default)
+  /// @param period_ns    tick period; must be a positive integer multiple of the timestep
+  /// @throws hal::ConfigError naming the path and MuJoCo's error for a missing/broken model,
+  ///         the field for a non-integer period / timestep ratio, or a missing joint/actuator.
+  /// @note Not tick-safe (setup).
+  MujocoBackend(
+    const hal::RobotDescription & description, const std::string & layout_name,
+    std::int64_t period_ns, const MujocoOptions & options = MujocoOptions{});
+  ~MujocoBackend() override;
+  MujocoBackend(const MujocoBackend &) = delete;
+  MujocoBackend & operator=(const MujocoBackend &) = delete;
+
+  /// Unpack `action` through the layout (wrong size / non-finite -> kRejectedAction, previous
+  /// commands held), then run the substeps. A non-finite physics state is rolled back to the
+  /// tick's start (kDiverged). Time always advances by exactly one period.
+  /// @note Tick-safe: no allocation, no exceptions, no locks, no logging.
+  [[nodiscard]] StepResult step(const EnvAction & action) noexcept override;
+
+  /// @note Tick-safe.
+  void snapshot(Snapshot & out) const noexcept override;
+  /// @note Tick-safe.
+  std::int64_t period_ns() const noexcept override;
+  /// @return "mujoco". @note Tick-safe.
+  const char * name() const noexcept override { return "mujoco"; }
+
+  /// Physics substeps per tick (period / timestep). @note Tick-safe.
+  int substeps() const noexcept;
+  /// Back to the home keyframe, time 0, commands cleared. @note Tick-safe (no allocation).
+  void reset() noexcept;
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace openral::sim
+
+#endif  // OPENRAL_SIM__MUJOCO_BACKEND_HPP_

@@ -1,0 +1,104 @@
+#include "openral_sim/digital_twin.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "openral_hal/config_error.hpp"
+
+namespace openral::sim
+{
+
+namespace
+{
+constexpr std::size_t kBaseX = 0;
+constexpr std::size_t kBaseY = 1;
+constexpr std::size_t kBaseYaw = 2;
+constexpr std::size_t kArmFirst = 3;
+constexpr std::size_t kArmCount = 7;
+constexpr std::size_t kGripper = 10;
+
+std::int64_t checked_period(std::int64_t period_ns)
+{
+  if (period_ns <= 0) {
+    throw hal::ConfigError(
+      "digital twin: tick period must be > 0 ns, got " + std::to_string(period_ns));
+  }
+  return period_ns;
+}
+}  // namespace
+
+DigitalTwin::DigitalTwin(
+  const hal::RobotDescription & description, const std::string & layout_name,
+  std::int64_t period_ns, const std::array<double, kJointCount> & initial)
+: packer_(description.layout(layout_name)),
+  period_ns_(checked_period(period_ns)),
+  period_s_(static_cast<double>(period_ns) * 1e-9),
+  q_(initial)
+{
+}
+
+StepResult DigitalTwin::step(const EnvAction & action) noexcept
+{
+  const std::array<double, kJointCount> before = q_;
+  hal::UnpackedAction u;
+  const bool accepted = packer_.unpack(action, u);
+  bool base_set = false;
+  if (accepted) {
+    last_cartesian_delta_ = u.cartesian.delta;  // observed, never actuated
+    twist_ = {u.base_twist.twist[0], u.base_twist.twist[1], u.base_twist.twist[5]};
+    if (action.joints.arm) {
+      for (std::size_t i = 0; i < kArmCount; ++i) {
+        q_[kArmFirst + i] = action.joints.q[kArmFirst + i];
+      }
+    }
+    if (action.joints.base) {
+      q_[kBaseX] = action.joints.q[kBaseX];
+      q_[kBaseY] = action.joints.q[kBaseY];
+      q_[kBaseYaw] = action.joints.q[kBaseYaw];
+      base_set = true;
+    }
+    if (u.has_gripper) {
+      q_[kGripper] = u.gripper_opening;
+    }
+  }
+  if (!base_set) {
+    // Constant base-frame twist over T: exact planar motion (arc), then rotate into the world.
+    const double vx = twist_[0];
+    const double vy = twist_[1];
+    const double wz = twist_[2];
+    const double theta = wz * period_s_;
+    double dx = vx * period_s_;
+    double dy = vy * period_s_;
+    if (std::abs(theta) > 1e-12) {
+      const double s = std::sin(theta);
+      const double c = std::cos(theta);
+      dx = (vx * s + vy * (c - 1.0)) / wz;
+      dy = (vx * (1.0 - c) + vy * s) / wz;
+    }
+    const double yaw = q_[kBaseYaw];
+    q_[kBaseX] += std::cos(yaw) * dx - std::sin(yaw) * dy;
+    q_[kBaseY] += std::sin(yaw) * dx + std::cos(yaw) * dy;
+    q_[kBaseYaw] += theta;
+  }
+  for (std::size_t i = 0; i < kJointCount; ++i) {
+    qd_[i] = (q_[i] - before[i]) / period_s_;
+  }
+  ++ticks_;
+  time_ns_ += period_ns_;
+  return accepted ? StepResult::kOk : StepResult::kRejectedAction;
+}
+
+void DigitalTwin::snapshot(Snapshot & out) const noexcept
+{
+  out = Snapshot{};
+  out.sim_time_ns = time_ns_;
+  out.ticks = ticks_;
+  out.physics_steps = ticks_;
+  out.position = q_;
+  out.velocity = qd_;
+  out.base_pose = {q_[kBaseX], q_[kBaseY], q_[kBaseYaw]};
+  out.gripper_opening = q_[kGripper];
+  out.last_cartesian_delta = last_cartesian_delta_;
+}
+
+}  // namespace openral::sim

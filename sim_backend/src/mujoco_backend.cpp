@@ -1,0 +1,331 @@
+#include "openral_sim/mujoco_backend.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "arm_dynamics.hpp"
+#include "base_servo.hpp"
+#include "joint_pd_controller.hpp"
+#include "model_map.hpp"
+#include "mujoco_handles.hpp"
+#include "openral_hal/config_error.hpp"
+#include "openral_hal/packer.hpp"
+#include "osc_controller.hpp"
+
+namespace openral::sim
+{
+
+using detail::kArmJoints;
+using detail::kBaseJoints;
+using detail::kBodyJoints;
+
+namespace
+{
+
+constexpr std::array<int, 3> kWarningsThatReset{mjWARN_BADQPOS, mjWARN_BADQVEL, mjWARN_BADQACC};
+
+/// Substeps per tick; @throws hal::ConfigError unless period = n * timestep exactly (in ns).
+int substeps_for(const mjModel * m, std::int64_t period_ns, const std::filesystem::path & path)
+{
+  const double ts_ns_real = m->opt.timestep * 1e9;
+  const auto ts_ns = static_cast<std::int64_t>(std::llround(ts_ns_real));
+  if (ts_ns <= 0 || std::abs(ts_ns_real - static_cast<double>(ts_ns)) > 1e-6) {
+    throw hal::ConfigError(
+      "MuJoCo model '" + path.string() + "': option timestep " + std::to_string(m->opt.timestep) +
+      " s is not a whole number of nanoseconds");
+  }
+  if (period_ns <= 0 || period_ns % ts_ns != 0) {
+    throw hal::ConfigError(
+      "tick period " + std::to_string(period_ns) + " ns is not a positive integer multiple of " +
+      "the timestep " + std::to_string(ts_ns) + " ns of MuJoCo model '" + path.string() + "'");
+  }
+  return static_cast<int>(period_ns / ts_ns);
+}
+
+}  // namespace
+
+struct MujocoBackend::Impl
+{
+  std::filesystem::path path;
+  detail::ModelPtr model;
+  detail::DataPtr data;
+  hal::Packer packer;
+  detail::ModelMap map;
+  std::int64_t period_ns;
+  int substeps;
+  detail::BaseLimits base_limits;
+  double base_kp;
+  detail::JointPdGains joint_gains;
+  std::array<double, hal::kJointCount> lower{};
+  std::array<double, hal::kJointCount> upper{};
+  std::array<double, kArmJoints> posture{};
+  detail::ArmDynamics dyn;
+  detail::OscController osc;
+
+  // Commands in force (kept when an action is rejected).
+  bool arm_joint_mode{false};
+  std::array<double, kArmJoints> arm_target{};
+  bool base_pose_mode{false};
+  std::array<double, 3> base_target{};
+  std::array<double, 3> base_twist{};
+  double gripper_opening{0.08};
+  std::array<double, 6> last_delta{};
+
+  // Last good state (tick start), for rollback on divergence.
+  std::vector<double> saved_qpos;
+  std::vector<double> saved_qvel;
+  std::vector<double> saved_act;
+  std::vector<double> saved_warmstart;
+  std::array<int, 3> warnings_seen{};
+
+  std::int64_t time_ns{0};
+  std::uint64_t ticks{0};
+
+  Impl(const hal::RobotDescription & description, const std::string & layout_name,
+       std::int64_t period, const MujocoOptions & options, detail::ModelPtr loaded)
+  : path(description.model_path),
+    model(std::move(loaded)),
+    data(detail::make_data(model.get(), path)),
+    packer(description.layout(layout_name)),
+    map(detail::resolve_model(model.get(), description, options, path)),
+    period_ns(period),
+    substeps(substeps_for(model.get(), period, path)),
+    base_limits{description.max_linear_speed, description.max_angular_speed},
+    base_kp(description.gains.base_kp),
+    joint_gains{description.gains.joint_kp,
+                2.0 * description.gains.joint_damping_ratio * std::sqrt(description.gains.joint_kp)},
+    posture(home_posture(model.get(), map)),
+    osc(model.get(), map, description.gains, posture),
+    saved_qpos(static_cast<std::size_t>(model->nq)),
+    saved_qvel(static_cast<std::size_t>(model->nv)),
+    saved_act(static_cast<std::size_t>(model->na)),
+    saved_warmstart(static_cast<std::size_t>(model->nv))
+  {
+    for (std::size_t i = 0; i < hal::kJointCount; ++i) {
+      lower[i] = description.joints[i].lower;
+      upper[i] = description.joints[i].upper;
+    }
+    reset();
+  }
+
+  /// Arm posture of the home keyframe (or qpos0). Setup.
+  static std::array<double, kArmJoints> home_posture(const mjModel * m, const detail::ModelMap & map)
+  {
+    const double * q = map.home_key >= 0 ? m->key_qpos + static_cast<std::ptrdiff_t>(map.home_key) * m->nq
+                                         : m->qpos0;
+    std::array<double, kArmJoints> p{};
+    for (int k = 0; k < kArmJoints; ++k) {
+      p[static_cast<std::size_t>(k)] = q[map.qpos[static_cast<std::size_t>(kBaseJoints + k)]];
+    }
+    return p;
+  }
+
+  /// Tick-safe: resets data in place, runs one mj_forward (arena scratch only).
+  void reset() noexcept
+  {
+    mjModel * m = model.get();
+    mjData * d = data.get();
+    if (map.home_key >= 0) {
+      mj_resetDataKeyframe(m, d, map.home_key);
+    } else {
+      mj_resetData(m, d);
+    }
+    mj_forward(m, d);
+    arm_joint_mode = false;
+    base_pose_mode = false;
+    base_twist = {};
+    last_delta = {};
+    gripper_opening = d->qpos[map.finger_qpos[0]] + d->qpos[map.finger_qpos[1]];
+    for (int k = 0; k < kArmJoints; ++k) {
+      arm_target[static_cast<std::size_t>(k)] = d->qpos[map.qpos[static_cast<std::size_t>(kBaseJoints + k)]];
+    }
+    osc.set_goal(m, d, map, last_delta);
+    for (std::size_t i = 0; i < kWarningsThatReset.size(); ++i) {
+      warnings_seen[i] = d->warning[kWarningsThatReset[i]].number;
+    }
+    time_ns = 0;
+    ticks = 0;
+  }
+
+  /// Take the accepted action's commands. Tick-safe.
+  void apply(const hal::UnpackedAction & u, const hal::JointTarget & joints) noexcept
+  {
+    last_delta = u.cartesian.delta;
+    arm_joint_mode = joints.arm;
+    if (arm_joint_mode) {
+      for (std::size_t k = 0; k < kArmJoints; ++k) {
+        const std::size_t w = kBaseJoints + k;
+        arm_target[k] = std::clamp(joints.q[w], lower[w], upper[w]);
+      }
+    } else {
+      osc.set_goal(model.get(), data.get(), map, u.cartesian.delta);
+    }
+    base_pose_mode = joints.base;
+    for (std::size_t i = 0; i < 3; ++i) {
+      base_target[i] = std::clamp(joints.q[i], lower[i], upper[i]);
+    }
+    base_twist = {u.base_twist.twist[0], u.base_twist.twist[1], u.base_twist.twist[5]};
+    if (u.has_gripper) {
+      gripper_opening = std::clamp(u.gripper_opening, lower[hal::kJointCount - 1], upper[hal::kJointCount - 1]);
+    }
+  }
+
+  /// Write ctrl for the current substep (after mj_step1). Tick-safe.
+  void control() noexcept
+  {
+    const mjModel * m = model.get();
+    mjData * d = data.get();
+    dyn.update(m, d, map);
+    std::array<double, kArmJoints> tau{};
+    if (arm_joint_mode) {
+      detail::joint_pd_torques(dyn, arm_target, joint_gains, map, tau);
+    } else {
+      osc.compute(m, d, map, dyn, tau);
+    }
+    for (std::size_t k = 0; k < kArmJoints; ++k) {
+      d->ctrl[map.actuator[kBaseJoints + k]] = tau[k];
+    }
+    const std::array<double, 3> pose{d->qpos[map.qpos[0]], d->qpos[map.qpos[1]], d->qpos[map.qpos[2]]};
+    const std::array<double, 3> v = base_pose_mode
+                                      ? detail::base_pose_servo(pose, base_target, base_kp, base_limits)
+                                      : detail::base_twist_to_world(pose[2], base_twist, base_limits);
+    for (std::size_t i = 0; i < 3; ++i) {
+      d->ctrl[map.actuator[i]] = v[i];
+    }
+    for (std::size_t f = 0; f < 2; ++f) {
+      d->ctrl[map.finger_actuator[f]] =
+        std::clamp(0.5 * gripper_opening, map.finger_ctrl_lo[f], map.finger_ctrl_hi[f]);
+    }
+  }
+
+  /// Tick-safe.
+  void save_state() noexcept
+  {
+    const mjData * d = data.get();
+    std::copy_n(d->qpos, saved_qpos.size(), saved_qpos.begin());
+    std::copy_n(d->qvel, saved_qvel.size(), saved_qvel.begin());
+    std::copy_n(d->act, saved_act.size(), saved_act.begin());
+    std::copy_n(d->qacc_warmstart, saved_warmstart.size(), saved_warmstart.begin());
+  }
+
+  /// @return true if the state is finite and MuJoCo did not reset itself. Tick-safe.
+  bool healthy() noexcept
+  {
+    const mjModel * m = model.get();
+    const mjData * d = data.get();
+    bool ok = true;
+    for (std::size_t i = 0; i < kWarningsThatReset.size(); ++i) {
+      const int n = d->warning[kWarningsThatReset[i]].number;
+      ok = ok && n == warnings_seen[i];
+      warnings_seen[i] = n;
+    }
+    for (int i = 0; i < m->nq && ok; ++i) {
+      ok = std::isfinite(d->qpos[i]);
+    }
+    for (int i = 0; i < m->nv && ok; ++i) {
+      ok = std::isfinite(d->qvel[i]) && std::isfinite(d->qacc[i]);
+    }
+    return ok;
+  }
+
+  /// Tick-safe.
+  void restore_state() noexcept
+  {
+    mjData * d = data.get();
+    std::copy(saved_qpos.begin(), saved_qpos.end(), d->qpos);
+    std::copy(saved_qvel.begin(), saved_qvel.end(), d->qvel);
+    std::copy(saved_act.begin(), saved_act.end(), d->act);
+    std::copy(saved_warmstart.begin(), saved_warmstart.end(), d->qacc_warmstart);
+    mj_forward(model.get(), d);
+  }
+
+  /// Tick-safe.
+  StepResult step(const EnvAction & action) noexcept
+  {
+    StepResult result = StepResult::kOk;
+    hal::UnpackedAction u;
+    if (packer.unpack(action, u)) {
+      apply(u, action.joints);
+    } else {
+      result = StepResult::kRejectedAction;  // previous commands (and OSC goal) stay in force
+    }
+    save_state();
+    // The data always holds mj_step1's results for the current state (done at reset and at the
+    // end of every substep), so each substep is controller -> mj_step2 -> mj_step1: the same
+    // work as mj_step, and the snapshot reads kinematics consistent with qpos.
+    const mjModel * m = model.get();
+    mjData * d = data.get();
+    for (int s = 0; s < substeps; ++s) {
+      control();
+      mj_step2(m, d);
+      mj_step1(m, d);
+    }
+    if (!healthy()) {
+      restore_state();
+      result = StepResult::kDiverged;
+    }
+    ++ticks;
+    time_ns += period_ns;
+    return result;
+  }
+
+  /// Tick-safe.
+  void snapshot(Snapshot & out) const noexcept
+  {
+    const mjData * d = data.get();
+    out = Snapshot{};
+    out.sim_time_ns = time_ns;
+    out.ticks = ticks;
+    out.physics_steps = ticks;
+    for (std::size_t i = 0; i < static_cast<std::size_t>(kBodyJoints); ++i) {
+      out.position[i] = d->qpos[map.qpos[i]];
+      out.velocity[i] = d->qvel[map.dof[i]];
+      out.effort[i] = d->actuator_force[map.actuator[i]];
+    }
+    const std::size_t g = hal::kJointCount - 1;
+    out.position[g] = d->qpos[map.finger_qpos[0]] + d->qpos[map.finger_qpos[1]];
+    out.velocity[g] = d->qvel[map.finger_dof[0]] + d->qvel[map.finger_dof[1]];
+    // Force conjugate to the opening with symmetric fingers: the mean finger force.
+    out.effort[g] = 0.5 * (d->actuator_force[map.finger_actuator[0]] + d->actuator_force[map.finger_actuator[1]]);
+    out.gripper_opening = out.position[g];
+    out.base_pose = {out.position[0], out.position[1], out.position[2]};
+    const int site = map.ee_site;
+    for (int i = 0; i < 3; ++i) {
+      out.ee_position[static_cast<std::size_t>(i)] = d->site_xpos[3 * site + i];
+    }
+    mjtNum quat[4];
+    mju_mat2Quat(quat, d->site_xmat + 9 * site);
+    out.ee_orientation = {quat[1], quat[2], quat[3], quat[0]};
+    if (map.object_qpos >= 0) {
+      const double * q = d->qpos + map.object_qpos;
+      out.has_object = true;
+      out.object_position = {q[0], q[1], q[2]};
+      out.object_orientation = {q[4], q[5], q[6], q[3]};
+    }
+    out.last_cartesian_delta = last_delta;
+  }
+};
+
+MujocoBackend::MujocoBackend(
+  const hal::RobotDescription & description, const std::string & layout_name, std::int64_t period_ns,
+  const MujocoOptions & options)
+: impl_(std::make_unique<Impl>(
+    description, layout_name, period_ns, options, detail::load_model(description.model_path)))
+{
+}
+
+MujocoBackend::~MujocoBackend() = default;
+
+StepResult MujocoBackend::step(const EnvAction & action) noexcept { return impl_->step(action); }
+
+void MujocoBackend::snapshot(Snapshot & out) const noexcept { impl_->snapshot(out); }
+
+std::int64_t MujocoBackend::period_ns() const noexcept { return impl_->period_ns; }
+
+int MujocoBackend::substeps() const noexcept { return impl_->substeps; }
+
+void MujocoBackend::reset() noexcept { impl_->reset(); }
+
+}  // namespace openral::sim

@@ -1,0 +1,21 @@
+# Simulation backend tests (real MuJoCo 2.2 + the digital twin). ctest -R '^sim\.'
+set(OPENRAL_SIM_TEST_SOURCES
+  test_base_servo.cpp
+  test_digital_twin.cpp
+  test_gripper_servo.cpp
+  test_joint_position.cpp
+  test_mujoco_backend.cpp
+  test_osc_controller.cpp
+  test_scripted_pick.cpp)
+add_executable(openral_sim_tests ${OPENRAL_SIM_TEST_SOURCES})
+target_link_libraries(openral_sim_tests PRIVATE openral::sim GTest::gtest_main openral::warnings)
+target_compile_definitions(openral_sim_tests PRIVATE OPENRAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(openral_sim_tests TEST_PREFIX "sim."
+  PROPERTIES ENVIRONMENT "${OPENRAL_TEST_ENV}" DISCOVERY_TIMEOUT 30)
+
+# Allocation counting replaces the process allocator, so it gets its own binary.
+add_executable(openral_sim_alloc_tests test_step_allocations.cpp)
+target_link_libraries(openral_sim_alloc_tests PRIVATE openral::sim mujoco::mujoco GTest::gtest_main openral::warnings)
+target_compile_definitions(openral_sim_alloc_tests PRIVATE OPENRAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(openral_sim_alloc_tests TEST_PREFIX "sim."
+  PROPERTIES ENVIRONMENT "${OPENRAL_TEST_ENV}" DISCOVERY_TIMEOUT 30)

@@ -1,0 +1,67 @@
+// Base velocity servo: twist in the base frame.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "openral_sim/mujoco_backend.hpp"
+#include "sim_test_util.hpp"
+
+namespace openral::sim
+{
+namespace
+{
+
+using testing::ActionMaker;
+using testing::k20Hz;
+using testing::snap;
+
+TEST(BaseServo, forward_0_3_m_per_s_for_40_ticks_moves_0_6_m_within_10_percent)
+{
+  const auto d = testing::description();
+  const ActionMaker make(d);
+  MujocoBackend b(d, "", k20Hz);
+  ASSERT_TRUE(testing::run(b, make.twist(0.3, 0, 0), 40));
+  const Snapshot s = snap(b);
+  EXPECT_NEAR(s.base_pose[0], 0.6, 0.06);
+  EXPECT_NEAR(s.base_pose[1], 0.0, 0.01);
+  EXPECT_NEAR(s.base_pose[2], 0.0, 0.01);
+  // Uncommanded: the base stops.
+  ASSERT_TRUE(testing::run(b, make.idle(), 10));
+  EXPECT_LT(std::abs(snap(b).velocity[0]), 0.01);
+}
+
+TEST(BaseServo, yaw_twist_turns_the_base)
+{
+  const auto d = testing::description();
+  const ActionMaker make(d);
+  MujocoBackend b(d, "", k20Hz);
+  ASSERT_TRUE(testing::run(b, make.twist(0, 0, 0.5), 20));
+  const Snapshot s = snap(b);
+  EXPECT_NEAR(s.base_pose[2], 0.5, 0.05);
+  EXPECT_NEAR(s.base_pose[0], 0.0, 0.01);
+  EXPECT_NEAR(s.base_pose[1], 0.0, 0.01);
+  ASSERT_TRUE(testing::run(b, make.twist(0, 0, -0.5), 20));
+  EXPECT_NEAR(snap(b).base_pose[2], 0.0, 0.05);
+}
+
+TEST(BaseServo, forward_after_a_90_degree_turn_moves_along_the_new_heading)
+{
+  const auto d = testing::description();
+  const ActionMaker make(d);
+  MujocoBackend b(d, "", k20Hz);
+  ASSERT_TRUE(testing::run(b, make.twist(0, 0, M_PI / 4), 40));
+  ASSERT_TRUE(testing::run(b, make.idle(), 5));
+  const Snapshot s0 = snap(b);
+  ASSERT_NEAR(s0.base_pose[2], M_PI / 2, 0.08);
+  ASSERT_TRUE(testing::run(b, make.twist(0.3, 0, 0), 40));
+  const Snapshot s1 = snap(b);
+  EXPECT_NEAR(s1.base_pose[1] - s0.base_pose[1], 0.6, 0.06);
+  EXPECT_LT(std::abs(s1.base_pose[0] - s0.base_pose[0]), 0.06);
+  // Sideways (vy) in the base frame is now world -x.
+  ASSERT_TRUE(testing::run(b, make.twist(0, 0.3, 0), 20));
+  EXPECT_NEAR(snap(b).base_pose[0] - s1.base_pose[0], -0.3, 0.04);
+}
+
+}  // namespace
+}  // namespace openral::sim
