@@ -22,3 +22,5 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/node/CMakeLists.txt)
   add_subdirectory(cpp/node)
 endif()
+# Helper programs for the Python over-the-wire tests (tests/python).
+add_subdirectory(cpp/tools)

@@ -1,0 +1,4 @@
+# Small programs the Python over-the-wire tests drive (not unit tests themselves).
+add_executable(openral_wire_probe wire_probe.cpp)
+set_target_properties(openral_wire_probe PROPERTIES OUTPUT_NAME wire_probe)
+target_link_libraries(openral_wire_probe PRIVATE openral::msgs openral::warnings)
