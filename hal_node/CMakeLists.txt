@@ -17,3 +17,9 @@ target_link_libraries(openral_hal_node
   PRIVATE yaml-cpp spdlog::spdlog openral::warnings)
 add_library(openral::hal_node ALIAS openral_hal_node)
 
+add_executable(panda_mobile_hal app/main.cpp)
+target_link_libraries(panda_mobile_hal PRIVATE openral::hal_node CLI11::CLI11 spdlog::spdlog openral::warnings)
+target_compile_definitions(panda_mobile_hal PRIVATE
+  OPENRAL_DEFAULT_NODE_CONFIG="${PROJECT_SOURCE_DIR}/config/panda_mobile/node.yaml"
+  OPENRAL_LOOPBACK_CYCLONE_CONFIG="${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml")
+install(TARGETS panda_mobile_hal RUNTIME DESTINATION bin)

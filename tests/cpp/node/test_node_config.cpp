@@ -1,0 +1,92 @@
+#include "openral_hal/node/node_config.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <string>
+
+#include "openral_hal/config_error.hpp"
+
+namespace openral::hal
+{
+namespace
+{
+
+std::filesystem::path write_config(const std::string & name, const std::string & text)
+{
+  const auto path = std::filesystem::temp_directory_path() / ("openral_node_config_" + name + ".yaml");
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string error_of(const std::string & text)
+{
+  try {
+    (void)NodeConfig::load(write_config(::testing::UnitTest::GetInstance()->current_test_info()->name(), text));
+  } catch (const ConfigError & e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(NodeConfig, shipped_config_loads_with_one_tick_max_wait)
+{
+  const NodeConfig c = NodeConfig::load(OPENRAL_SOURCE_DIR "/config/panda_mobile/node.yaml");
+  EXPECT_EQ(c.backend, "mujoco");
+  EXPECT_EQ(c.period_ns(), 50000000);
+  EXPECT_TRUE(std::filesystem::exists(c.robot_description));
+  const AccumulatorConfig a = c.accumulator();
+  EXPECT_EQ(a.max_wait_ticks, 1u);
+  EXPECT_EQ(a.cmd_vel_timeout_ticks, 10u);
+  EXPECT_EQ(a.command_timeout_ticks, 20u);
+}
+
+TEST(NodeConfig, unknown_setting_is_refused_by_name)
+{
+  EXPECT_NE(error_of("robot_description: r.yaml\nrate_hzz: 20\n").find("'rate_hzz'"), std::string::npos);
+}
+
+TEST(NodeConfig, wrong_type_names_the_field)
+{
+  EXPECT_NE(error_of("robot_description: r.yaml\nrate_hz: fast\n").find("'rate_hz'"), std::string::npos);
+}
+
+TEST(NodeConfig, unknown_backend_names_the_field)
+{
+  EXPECT_NE(error_of("robot_description: r.yaml\nbackend: gazebo\n").find("'backend'"), std::string::npos);
+}
+
+TEST(NodeConfig, rate_without_whole_nanosecond_period_is_refused)
+{
+  EXPECT_NE(error_of("robot_description: r.yaml\nrate_hz: 3\n").find("'rate_hz'"), std::string::npos);
+}
+
+TEST(NodeConfig, missing_robot_description_is_refused)
+{
+  EXPECT_NE(error_of("rate_hz: 20\n").find("'robot_description'"), std::string::npos);
+}
+
+TEST(NodeConfig, broken_yaml_and_missing_file_are_refused_with_the_path)
+{
+  EXPECT_NE(error_of("rate_hz: [20\n").find("not valid YAML"), std::string::npos);
+  try {
+    (void)NodeConfig::load("/nonexistent/node.yaml");
+    FAIL();
+  } catch (const ConfigError & e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/node.yaml"), std::string::npos);
+  }
+}
+
+TEST(NodeConfig, seconds_round_up_to_whole_ticks)
+{
+  NodeConfig c;
+  c.rate_hz = 100;
+  c.max_wait_s = 0.015;
+  c.cmd_vel_timeout_s = 0.001;
+  const AccumulatorConfig a = c.accumulator();
+  EXPECT_EQ(a.max_wait_ticks, 2u);
+  EXPECT_EQ(a.cmd_vel_timeout_ticks, 1u);
+}
+
+}  // namespace
+}  // namespace openral::hal

@@ -1,0 +1,149 @@
+// The real tick function (drain → accumulator → packer → Backend::step → snapshot hand-off)
+// must not touch the heap. This binary interposes malloc & co. (which also catches operator
+// new and MuJoCo's C allocations) and counts calls while a flag is up.
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <memory>
+
+#include "openral_hal/node/tick_loop.hpp"
+#include "openral_sim/digital_twin.hpp"
+#include "openral_sim/mujoco_backend.hpp"
+#include "tick_fixtures.hpp"
+
+#if defined(__SANITIZE_ADDRESS__)
+#define OPENRAL_COUNT_ALLOCATIONS 0  // ASan owns malloc; the test is skipped there
+#else
+#define OPENRAL_COUNT_ALLOCATIONS 1
+#endif
+
+namespace
+{
+std::atomic<bool> g_counting{false};  // NOLINT: the interposed malloc can only see a global
+std::atomic<std::uint64_t> g_allocations{0};  // NOLINT
+}  // namespace
+
+#if OPENRAL_COUNT_ALLOCATIONS
+extern "C" {
+void * __libc_malloc(std::size_t);
+void * __libc_calloc(std::size_t, std::size_t);
+void * __libc_realloc(void *, std::size_t);
+void * __libc_memalign(std::size_t, std::size_t);
+
+void * malloc(std::size_t n) noexcept
+{
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations++;
+  return __libc_malloc(n);
+}
+void * calloc(std::size_t n, std::size_t s) noexcept
+{
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations++;
+  return __libc_calloc(n, s);
+}
+void * realloc(void * p, std::size_t n) noexcept
+{
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations++;
+  return __libc_realloc(p, n);
+}
+void * memalign(std::size_t a, std::size_t n) noexcept
+{
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations++;
+  return __libc_memalign(a, n);
+}
+int posix_memalign(void ** out, std::size_t a, std::size_t n) noexcept
+{
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations++;
+  *out = __libc_memalign(a, n);
+  return *out ? 0 : ENOMEM;
+}
+void * aligned_alloc(std::size_t a, std::size_t n) noexcept
+{
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations++;
+  return __libc_memalign(a, n);
+}
+}
+#endif
+
+namespace openral::hal
+{
+namespace
+{
+
+constexpr std::int64_t kPeriod = 50000000;
+
+/// Feed a full three-chunk trace every tick (plus a stale repeat and a cmd_vel now and then, so
+/// refusals and the teleop path run too) and count heap calls over `ticks` ticks.
+std::uint64_t allocations_over(sim::Backend & backend, const RobotDescription & d, int ticks)
+{
+  auto channels = std::make_unique<Channels>();
+  TickLoop loop(backend, d.layout(), AccumulatorConfig{}, *channels);
+  auto record = std::make_unique<TickRecord>();
+  DropRecord drop;
+  // Build every event before counting: the chunks themselves are the reader thread's business.
+  auto events = std::make_unique<std::array<InputEvent, 5>>();
+  CmdVel teleop;
+  teleop.twist.twist[5] = 0.2;
+  const auto run_ticks = [&](int n, std::uint64_t first_trace) {
+    for (int i = 0; i < n; ++i) {
+      const std::uint64_t trace = first_trace + static_cast<std::uint64_t>(i);
+      (*events)[0] = testing::cartesian_chunk(trace, 3, 0.2);
+      (*events)[1] = testing::twist_chunk(trace, 3, 0.1);
+      (*events)[2] = testing::gripper_chunk(trace, 3, 0.03);
+      (*events)[3] = testing::cartesian_chunk(trace > 1 ? trace - 1 : 1, 1, 0.0);  // stale
+      (*events)[4] = teleop;
+      for (std::size_t k = 0; k < (i % 10 == 0 ? 5u : 4u); ++k) {
+        (void)channels->input.try_push((*events)[k]);
+      }
+      loop.tick(0);
+      while (channels->records.try_pop(*record)) {
+      }
+      while (channels->drops.try_pop(drop)) {
+      }
+    }
+  };
+  run_ticks(50, 1);  // warm-up: first-touch of lazily sized MuJoCo / libstdc++ internals
+  g_allocations = 0;
+  g_counting = true;
+  run_ticks(ticks, 1000);
+  g_counting = false;
+  EXPECT_TRUE(loop.last_record().counters.conserved());
+  EXPECT_GT(loop.last_record().counters.applied, static_cast<std::uint64_t>(ticks));
+  return g_allocations.load();
+}
+
+class TickAllocations : public ::testing::Test
+{
+protected:
+  void SetUp() override
+  {
+    if (!OPENRAL_COUNT_ALLOCATIONS) GTEST_SKIP() << "allocation counting is off under ASan";
+  }
+  RobotDescription description_ = testing::shipped_description();
+};
+
+TEST_F(TickAllocations, counter_sees_an_allocation_when_there_is_one)
+{
+  g_allocations = 0;
+  g_counting = true;
+  void * volatile p = std::malloc(64);
+  g_counting = false;
+  std::free(p);
+  EXPECT_EQ(g_allocations.load(), 1u);
+}
+
+TEST_F(TickAllocations, twin_tick_never_allocates)
+{
+  sim::DigitalTwin twin(description_, "", kPeriod);
+  EXPECT_EQ(allocations_over(twin, description_, 3000), 0u);
+}
+
+TEST_F(TickAllocations, mujoco_tick_never_allocates)
+{
+  sim::MujocoBackend mujoco(description_, "", kPeriod);
+  EXPECT_EQ(allocations_over(mujoco, description_, 1000), 0u);
+}
+
+}  // namespace
+}  // namespace openral::hal

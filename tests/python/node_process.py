@@ -1,0 +1,49 @@
+"""Start and stop the real panda_mobile_hal process for over-the-wire tests."""
+
+from __future__ import annotations
+
+import itertools
+import os
+import signal
+import subprocess
+import sys
+from contextlib import contextmanager
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(REPO / "demo"))
+
+_next = itertools.count()
+
+
+def fresh_domain() -> int:
+    """A domain id nobody else in this run uses: no test sees another test's traffic."""
+    base = int(os.environ["OPENRAL_TEST_DOMAIN"])
+    return 1 + (base + next(_next)) % 230
+
+
+def node_executable(build_dir: Path) -> Path:
+    exe = build_dir / "hal_node" / "panda_mobile_hal"
+    if not exe.exists():
+        raise FileNotFoundError(f"{exe} is not built")
+    return exe
+
+
+@contextmanager
+def hal_node(build_dir: Path, domain: int, *args: str, env: dict | None = None):
+    from conftest import child_env
+
+    proc = subprocess.Popen(
+        [str(node_executable(build_dir)), "--domain", str(domain), *args],
+        env=env or child_env(), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+    )
+    try:
+        yield proc
+    finally:
+        if proc.poll() is None:
+            proc.send_signal(signal.SIGTERM)
+            try:
+                proc.wait(timeout=5)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                proc.wait()
