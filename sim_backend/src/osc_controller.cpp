@@ -18,10 +18,11 @@ using Mat67 = Eigen::Matrix<double, 6, 7>;
 using Mat76 = Eigen::Matrix<double, 7, 6>;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 
-/// Inverse of a symmetric positive semi-definite matrix: Cholesky when well conditioned,
-/// otherwise an eigenvalue pseudo-inverse with relative cutoff 1e-2. Tick-safe (fixed size).
+/// x = A^-1 b for a symmetric positive semi-definite A: Cholesky when well conditioned
+/// (pivot ratio >= 1e-4, i.e. condition <= 1e8), otherwise an eigenvalue pseudo-inverse that
+/// drops eigenvalues below 1e-2 of the largest (mjctrl's pinv rcond). Tick-safe (fixed size).
 template <int N>
-Eigen::Matrix<double, N, N> spd_inverse(const Eigen::Matrix<double, N, N> & a) noexcept
+Eigen::Matrix<double, N, 1> spd_solve(const Eigen::Matrix<double, N, N> & a, const Eigen::Matrix<double, N, 1> & b) noexcept
 {
   using Mat = Eigen::Matrix<double, N, N>;
   const Eigen::LLT<Mat> llt(a);
@@ -29,18 +30,18 @@ Eigen::Matrix<double, N, N> spd_inverse(const Eigen::Matrix<double, N, N> & a) n
     const auto diag = llt.matrixLLT().diagonal();
     const double lo = diag.minCoeff();
     const double hi = diag.maxCoeff();
-    if (lo > 0.0 && lo * lo >= 1e-8 * hi * hi) {
-      return llt.solve(Mat::Identity());
+    if (lo > 0.0 && lo >= 1e-4 * hi) {
+      return llt.solve(b);
     }
   }
   const Eigen::SelfAdjointEigenSolver<Mat> eig(a);
   const auto & values = eig.eigenvalues();
   const double cutoff = 1e-2 * values.cwiseAbs().maxCoeff();
-  Eigen::Matrix<double, N, 1> inv_values;
+  Eigen::Matrix<double, N, 1> y = eig.eigenvectors().transpose() * b;
   for (int i = 0; i < N; ++i) {
-    inv_values[i] = values[i] > cutoff ? 1.0 / values[i] : 0.0;
+    y[i] = values[i] > cutoff ? y[i] / values[i] : 0.0;
   }
-  return eig.eigenvectors() * inv_values.asDiagonal() * eig.eigenvectors().transpose();
+  return eig.eigenvectors() * y;
 }
 
 /// Rotation matrix of the axis-angle vector `v` (Rodrigues). Tick-safe.
@@ -118,23 +119,23 @@ void OscController::compute(
   const Eigen::Vector3d force = kp_ * e_p - kd_ * twist.head<3>();
   const Eigen::Vector3d moment = kp_ * e_o - kd_ * twist.tail<3>();
 
-  // Task-space inertias (uncoupled position / orientation) and the full one for the nullspace.
-  const Mat76 minv_jt = dyn.mass_llt.solve(jac.transpose());
-  const Mat6 lambda_inv = jac * minv_jt;
-  const Eigen::Matrix3d lambda_p = spd_inverse<3>(lambda_inv.topLeftCorner<3, 3>());
-  const Eigen::Matrix3d lambda_o = spd_inverse<3>(lambda_inv.bottomRightCorner<3, 3>());
-  const Mat6 lambda = spd_inverse<6>(lambda_inv);
-
+  // Task-space inertia inverse J M^-1 J^T = X^T X with X = L^-1 J^T (M = L L^T); the
+  // position and orientation blocks are inverted separately (robosuite's uncoupled OSC).
+  Mat76 x = jac.transpose();
+  dyn.mass_llt.matrixL().solveInPlace(x);
+  Mat6 lambda_inv;
+  lambda_inv.noalias() = x.transpose() * x;
   Vec6 wrench;
-  wrench.head<3>() = lambda_p * force;
-  wrench.tail<3>() = lambda_o * moment;
-  Vec7 out = jac.transpose() * wrench;
+  wrench.head<3>() = spd_solve<3>(lambda_inv.topLeftCorner<3, 3>(), force);
+  wrench.tail<3>() = spd_solve<3>(lambda_inv.bottomRightCorner<3, 3>(), moment);
 
-  // Nullspace posture: N^T tau_0 = tau_0 - J^T (Jbar^T tau_0), Jbar = M^-1 J^T Lambda.
-  const Vec7 posture_tau = dyn.mass * (kp_null_ * (posture_ - dyn.q) - kd_null_ * dyn.qd);
-  const Mat76 jbar = minv_jt * lambda;
-  out += posture_tau - jac.transpose() * (jbar.transpose() * posture_tau);
-
+  // Nullspace posture: tau_0 = M a_0, N^T tau_0 = tau_0 - J^T Jbar^T tau_0 and
+  // Jbar^T tau_0 = Lambda J M^-1 M a_0 = Lambda J a_0, so no extra M^-1 solve is needed.
+  const Vec7 a0 = kp_null_ * (posture_ - dyn.q) - kd_null_ * dyn.qd;
+  const Vec6 ja0 = jac * a0;
+  wrench -= spd_solve<6>(lambda_inv, ja0);
+  Vec7 out = dyn.mass * a0;
+  out.noalias() += jac.transpose() * wrench;
   out += dyn.bias;
   for (int k = 0; k < kArmJoints; ++k) {
     const auto uk = static_cast<std::size_t>(k);

@@ -12,8 +12,10 @@
 ///         + N^T M (kp_null (q_home - q) - kd_null qd),  N^T = I - J^T Jbar^T,
 ///           Jbar = M^-1 J^T Lambda,  Lambda = (J M^-1 J^T)^-1
 ///         + qfrc_bias,  clipped to the actuator torque limits.
-/// Task-space inertias are inverted by Cholesky; a near-singular one (condition > 1e8) falls
-/// back to a pseudo-inverse that drops eigenvalues below 1e-2 of the largest (as mjctrl does).
+/// Task-space inertias are applied by Cholesky solves (never formed explicitly); a near-
+/// singular one (condition > 1e8) falls back to a pseudo-inverse that drops eigenvalues below
+/// 1e-2 of the largest (as mjctrl does). The nullspace term uses M^-1 tau_0 = a_0, so the only
+/// factorizations per substep are the 7x7 arm inertia and the 3x3 / 3x3 / 6x6 task inertias.
 
 #include <mujoco/mujoco.h>
 

@@ -1,0 +1,5 @@
+# Benchmarks (built with the project; not run by ctest).
+#   cmake --build <build> --target bench_backend_step && <build>/bench/bench_backend_step
+add_executable(bench_backend_step bench_backend_step.cpp)
+target_link_libraries(bench_backend_step PRIVATE openral::sim mujoco::mujoco openral::warnings)
+target_compile_definitions(bench_backend_step PRIVATE OPENRAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
