@@ -25,6 +25,11 @@ namespace
 {
 
 constexpr std::array<int, 3> kWarningsThatReset{mjWARN_BADQPOS, mjWARN_BADQVEL, mjWARN_BADQACC};
+/// Written into every mjData warning counter before a tick. mj_warning only prints (and
+/// appends to MUJOCO_LOG.TXT) when a counter is 0, so this keeps MuJoCo silent on the tick
+/// path; and since mj_resetData zeroes the counters, "still the sentinel" is a reliable
+/// "nothing happened" signal.
+constexpr int kWarningSentinel = 1 << 20;
 
 /// Substeps per tick; @throws hal::ConfigError unless period = n * timestep exactly (in ns).
 int substeps_for(const mjModel * m, std::int64_t period_ns, const std::filesystem::path & path)
@@ -78,7 +83,8 @@ struct MujocoBackend::Impl
   std::vector<double> saved_qvel;
   std::vector<double> saved_act;
   std::vector<double> saved_warmstart;
-  std::array<int, 3> warnings_seen{};
+  std::uint64_t divergences{0};
+  std::uint64_t overflows{0};  ///< steps that hit the contact / constraint budget
 
   std::int64_t time_ns{0};
   std::uint64_t ticks{0};
@@ -142,11 +148,10 @@ struct MujocoBackend::Impl
       arm_target[static_cast<std::size_t>(k)] = d->qpos[map.qpos[static_cast<std::size_t>(kBaseJoints + k)]];
     }
     osc.set_goal(m, d, map, last_delta);
-    for (std::size_t i = 0; i < kWarningsThatReset.size(); ++i) {
-      warnings_seen[i] = d->warning[kWarningsThatReset[i]].number;
-    }
     time_ns = 0;
     ticks = 0;
+    divergences = 0;
+    overflows = 0;
   }
 
   /// Take the accepted action's commands. Tick-safe.
@@ -210,16 +215,28 @@ struct MujocoBackend::Impl
     std::copy_n(d->qacc_warmstart, saved_warmstart.size(), saved_warmstart.begin());
   }
 
-  /// @return true if the state is finite and MuJoCo did not reset itself. Tick-safe.
+  /// Set every warning counter to the sentinel (see kWarningSentinel). Tick-safe.
+  void arm_warnings() noexcept
+  {
+    mjData * d = data.get();
+    for (int w = 0; w < mjNWARNING; ++w) {
+      d->warning[w].number = kWarningSentinel;
+    }
+  }
+
+  /// @return true if the state is finite and MuJoCo did not reset itself this tick; counts
+  /// contact / constraint overflows. Tick-safe.
   bool healthy() noexcept
   {
     const mjModel * m = model.get();
     const mjData * d = data.get();
     bool ok = true;
-    for (std::size_t i = 0; i < kWarningsThatReset.size(); ++i) {
-      const int n = d->warning[kWarningsThatReset[i]].number;
-      ok = ok && n == warnings_seen[i];
-      warnings_seen[i] = n;
+    for (const int w : kWarningsThatReset) {
+      ok = ok && d->warning[w].number == kWarningSentinel;
+    }
+    for (const int w : {mjWARN_CONTACTFULL, mjWARN_CNSTRFULL}) {
+      const int n = d->warning[w].number;
+      overflows += n > kWarningSentinel ? static_cast<std::uint64_t>(n - kWarningSentinel) : 0u;
     }
     for (int i = 0; i < m->nq && ok; ++i) {
       ok = std::isfinite(d->qpos[i]);
@@ -252,6 +269,7 @@ struct MujocoBackend::Impl
       result = StepResult::kRejectedAction;  // previous commands (and OSC goal) stay in force
     }
     save_state();
+    arm_warnings();
     // The data always holds mj_step1's results for the current state (done at reset and at the
     // end of every substep), so each substep is controller -> mj_step2 -> mj_step1: the same
     // work as mj_step, and the snapshot reads kinematics consistent with qpos.
@@ -264,6 +282,7 @@ struct MujocoBackend::Impl
     }
     if (!healthy()) {
       restore_state();
+      ++divergences;
       result = StepResult::kDiverged;
     }
     ++ticks;
@@ -327,5 +346,9 @@ std::int64_t MujocoBackend::period_ns() const noexcept { return impl_->period_ns
 int MujocoBackend::substeps() const noexcept { return impl_->substeps; }
 
 void MujocoBackend::reset() noexcept { impl_->reset(); }
+
+std::uint64_t MujocoBackend::divergences() const noexcept { return impl_->divergences; }
+
+std::uint64_t MujocoBackend::budget_overflows() const noexcept { return impl_->overflows; }
 
 }  // namespace openral::sim

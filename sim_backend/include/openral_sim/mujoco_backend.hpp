@@ -61,6 +61,11 @@ public:
 
   /// Physics substeps per tick (period / timestep). @note Tick-safe.
   int substeps() const noexcept;
+  /// Ticks rolled back because the physics diverged (since construction / reset). Tick-safe.
+  std::uint64_t divergences() const noexcept;
+  /// Substeps that hit the contact / constraint budget (nconmax / njmax; MuJoCo drops the
+  /// excess contacts). Tick-safe.
+  std::uint64_t budget_overflows() const noexcept;
   /// Back to the home keyframe, time 0, commands cleared. @note Tick-safe (no allocation).
   void reset() noexcept;
 

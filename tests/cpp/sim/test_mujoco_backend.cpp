@@ -5,7 +5,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
+#include <string>
 
 #include "openral_hal/config_error.hpp"
 #include "openral_sim/mujoco_backend.hpp"
@@ -215,6 +217,47 @@ TEST(MujocoBackend, reset_returns_to_home_and_time_zero)
   for (std::size_t i = 0; i < s.position.size(); ++i) {
     EXPECT_DOUBLE_EQ(s.position[i], home.position[i]);
   }
+}
+
+}  // namespace
+}  // namespace openral::sim
+
+namespace openral::sim
+{
+namespace
+{
+
+TEST(MujocoBackend, diverging_physics_is_rolled_back_to_the_last_good_state)
+{
+  // A copy of the shipped model with an absurd explicit base velocity gain: Euler blows up.
+  const auto d0 = testing::description();
+  std::ifstream in(d0.model_path);
+  std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string from = "kv=\"1500\" forcelimited=\"true\" forcerange=\"-1500 1500\"";
+  const auto at = xml.find(from);
+  ASSERT_NE(at, std::string::npos);
+  xml.replace(at, from.size(), "kv=\"1e12\"");
+  const auto path = std::filesystem::temp_directory_path() / "openral_unstable_model.xml";
+  {
+    std::ofstream out(path);
+    out << xml;
+  }
+  auto d = d0;
+  d.model_path = path;
+  const testing::ActionMaker make(d);
+  MujocoBackend b(d, "", testing::k20Hz);
+  const Snapshot good = testing::snap(b);  // home: the last good state
+  for (int i = 1; i <= 3; ++i) {
+    EXPECT_EQ(b.step(make.twist(0.5, 0.0, 0.0)), StepResult::kDiverged);
+    const Snapshot after = testing::snap(b);
+    EXPECT_TRUE(testing::all_finite(after));
+    EXPECT_EQ(after.sim_time_ns, i * testing::k20Hz);
+    for (std::size_t k = 0; k < after.position.size(); ++k) {
+      EXPECT_DOUBLE_EQ(after.position[k], good.position[k]) << k;
+    }
+  }
+  EXPECT_EQ(b.divergences(), 3u);
+  std::filesystem::remove(path);
 }
 
 }  // namespace

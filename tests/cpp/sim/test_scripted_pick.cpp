@@ -51,6 +51,7 @@ TEST(ScriptedPick, picks_the_kettle_by_its_handle_and_holds_it_10_cm_up)
   ASSERT_EQ(script.phase(), PickPhase::kDone) << pick_phase_name(script.phase());
   EXPECT_GE(end.object_position[2] - table_z, 0.10);
   EXPECT_GE(min_lift_during_hold, 0.10);
+  EXPECT_EQ(b.budget_overflows(), 0u);  // the contact budget held throughout the grasp
   // Holding something: the fingers stop on the 2 cm handle instead of closing.
   EXPECT_GT(end.gripper_opening, 0.015);
   EXPECT_LT(end.gripper_opening, 0.03);
