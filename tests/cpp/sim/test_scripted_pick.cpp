@@ -59,3 +59,32 @@ TEST(ScriptedPick, picks_the_kettle_by_its_handle_and_holds_it_10_cm_up)
 
 }  // namespace
 }  // namespace openral::sim
+
+namespace openral::sim
+{
+namespace
+{
+
+TEST(ScriptedPick, tolerates_one_tick_of_observation_latency_as_over_dds)
+{
+  // The demo client sees the snapshot published after tick k while tick k+1 is already under
+  // way: feed the script the snapshot from one tick earlier.
+  const auto d = testing::description();
+  const testing::ActionMaker make(d);
+  MujocoBackend b(d, "", testing::k20Hz);
+  ScriptedPick script;
+  const double table_z = testing::snap(b).object_position[2];
+  Snapshot delayed = testing::snap(b);
+  int ticks = 0;
+  while (script.phase() != PickPhase::kDone && script.phase() != PickPhase::kFailed && ticks < 1500) {
+    const hal::TickCommand cmd = script.next(delayed);
+    delayed = testing::snap(b);
+    ASSERT_EQ(b.step(make(cmd)), StepResult::kOk);
+    ++ticks;
+  }
+  ASSERT_EQ(script.phase(), PickPhase::kDone) << pick_phase_name(script.phase());
+  EXPECT_GE(testing::snap(b).object_position[2] - table_z, 0.10);
+}
+
+}  // namespace
+}  // namespace openral::sim

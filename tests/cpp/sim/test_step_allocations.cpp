@@ -6,6 +6,12 @@
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
+// This file *is* the allocator: operator new is malloc and operator delete is free, which GCC's
+// inliner (notably under -fsanitize) flags as a new/free mismatch once it sees both sides.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
+
 #include <atomic>
 #include <cstdlib>
 #include <new>
