@@ -10,7 +10,7 @@ set_target_properties(openral_hal_py PROPERTIES
   OUTPUT_NAME openral_hal
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
 target_include_directories(openral_hal_py PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(openral_hal_py PRIVATE openral::hal_core openral::warnings)
+target_link_libraries(openral_hal_py PRIVATE openral::hal_core openral::sim openral::warnings)
 if(TARGET openral_msgs_py)
   add_dependencies(openral_hal_py openral_msgs_py)
 endif()

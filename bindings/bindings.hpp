@@ -28,6 +28,10 @@ void bind_description(py::module_ & m);
 void bind_packer(py::module_ & m);
 /// Refused, Refusal, Decoder.
 void bind_decoder(py::module_ & m);
+/// AccumulatorConfig, AccumulatorCounters, Accumulator.
+void bind_accumulator(py::module_ & m);
+/// StepResult, Snapshot, Backend, MujocoBackend, DigitalTwin, PickPhase, ScriptedPick.
+void bind_backends(py::module_ & m);
 
 /// A C-contiguous float64 array, converted from any sequence of numbers.
 using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;

@@ -10,10 +10,12 @@ PYBIND11_MODULE(openral_hal, m)
 {
   namespace b = openral::bindings;
   m.doc() =
-    "panda_mobile HAL core from Python: typed commands, robot description, packer and decoder "
-    "(the same C++ code the node runs).";
+    "panda_mobile HAL from Python: typed commands, robot description, packer, decoder, "
+    "accumulator and both backends (the same C++ code the node runs).";
   b::bind_commands(m);
   b::bind_description(m);
   b::bind_packer(m);
   b::bind_decoder(m);
+  b::bind_accumulator(m);
+  b::bind_backends(m);
 }
