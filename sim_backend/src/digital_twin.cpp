@@ -17,6 +17,7 @@ constexpr std::size_t kArmFirst = 3;
 constexpr std::size_t kArmCount = 7;
 constexpr std::size_t kGripper = 10;
 
+/// @return `period_ns`; @throws hal::ConfigError unless > 0. Not tick-safe (setup).
 std::int64_t checked_period(std::int64_t period_ns)
 {
   if (period_ns <= 0) {

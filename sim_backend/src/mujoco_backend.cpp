@@ -32,6 +32,7 @@ constexpr std::array<int, 3> kWarningsThatReset{mjWARN_BADQPOS, mjWARN_BADQVEL, 
 constexpr int kWarningSentinel = 1 << 20;
 
 /// Substeps per tick; @throws hal::ConfigError unless period = n * timestep exactly (in ns).
+/// Not tick-safe (setup).
 int substeps_for(const mjModel * m, std::int64_t period_ns, const std::filesystem::path & path)
 {
   const double ts_ns_real = m->opt.timestep * 1e9;

@@ -12,6 +12,7 @@
 namespace openral::sim::detail
 {
 
+/// Deleters: not tick-safe (teardown).
 struct ModelDeleter
 {
   void operator()(mjModel * m) const noexcept { mj_deleteModel(m); }

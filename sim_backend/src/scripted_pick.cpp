@@ -10,11 +10,13 @@ namespace openral::sim
 namespace
 {
 
+/// (x, y, z, w) -> Eigen quaternion. Tick-safe.
 Eigen::Quaterniond to_quat(const std::array<double, 4> & xyzw) noexcept
 {
   return Eigen::Quaterniond(xyzw[3], xyzw[0], xyzw[1], xyzw[2]);
 }
 
+/// Tick-safe.
 Eigen::Vector3d to_vec(const std::array<double, 3> & v) noexcept { return {v[0], v[1], v[2]}; }
 
 /// Handle centre in the world from the object pose. Tick-safe.

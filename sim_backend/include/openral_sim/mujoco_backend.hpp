@@ -42,6 +42,7 @@ public:
   MujocoBackend(
     const hal::RobotDescription & description, const std::string & layout_name,
     std::int64_t period_ns, const MujocoOptions & options = MujocoOptions{});
+  /// Frees the model and data. Not tick-safe.
   ~MujocoBackend() override;
   MujocoBackend(const MujocoBackend &) = delete;
   MujocoBackend & operator=(const MujocoBackend &) = delete;

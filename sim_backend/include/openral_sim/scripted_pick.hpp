@@ -69,17 +69,20 @@ struct PickScriptParams
 class ScriptedPick
 {
 public:
+  /// Starts in kDrive. Tick-safe (no allocation).
   explicit ScriptedPick(const PickScriptParams & params = PickScriptParams{}) noexcept;
 
   /// One tick of the script: read `s`, advance the phase, return the typed commands for the
   /// next step. Tick-safe (plain arithmetic).
   hal::TickCommand next(const Snapshot & s) noexcept;
 
+  /// Current phase. Tick-safe.
   PickPhase phase() const noexcept { return phase_; }
   /// Handle position captured at the start of kDescend [m]. Tick-safe.
   const std::array<double, 3> & grasp_point() const noexcept { return grasp_; }
 
 private:
+  /// Switch phase, restart the phase tick counter. Tick-safe.
   void enter(PickPhase phase) noexcept;
 
   PickScriptParams p_;
