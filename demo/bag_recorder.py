@@ -1,0 +1,51 @@
+"""Write what the node publishes as a ROS 2 bag (rosbag2, sqlite3 or MCAP storage) that any
+ROS 2 tool — or the `rosbags` library — reads back.
+
+The CDR bytes are the Cyclone DDS serialization of the received samples; rosbag2 stores
+exactly that (4-byte encapsulation header + XCDR1 body), so nothing is re-encoded by hand.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from rosbags.rosbag2 import StoragePlugin, Writer
+from rosbags.typesys import Stores, get_typestore, get_types_from_msg
+
+REPO = Path(__file__).resolve().parents[1]
+
+TOPICS = {
+    "joint_states": ("/joint_states", "sensor_msgs/msg/JointState"),
+    "status": ("/openral/hal/status", "openral_msgs/msg/HalStatus"),
+    "ee_pose": ("/openral/hal/ee_pose", "geometry_msgs/msg/PoseStamped"),
+}
+
+
+def typestore():
+    """ROS 2 Humble definitions plus our openral_msgs, from the shipped .msg files."""
+    store = get_typestore(Stores.ROS2_HUMBLE)
+    defs = {}
+    for f in sorted((REPO / "idl" / "openral_msgs" / "msg").glob("*.msg")):
+        defs.update(get_types_from_msg(f.read_text(), f"openral_msgs/msg/{f.stem}"))
+    store.register(defs)
+    return store
+
+
+class BagRecorder:
+    def __init__(self, path: Path, storage: str = "sqlite3") -> None:
+        plugin = StoragePlugin.MCAP if storage == "mcap" else StoragePlugin.SQLITE3
+        self._writer = Writer(path, version=8, storage_plugin=plugin)
+        self._writer.open()
+        store = typestore()
+        self._connections = {
+            key: self._writer.add_connection(topic, msgtype, typestore=store)
+            for key, (topic, msgtype) in TOPICS.items()
+        }
+        self.counts = {key: 0 for key in TOPICS}
+
+    def write(self, key: str, sample, stamp_ns: int) -> None:
+        self._writer.write(self._connections[key], stamp_ns, bytes(sample.serialize()))
+        self.counts[key] += 1
+
+    def close(self) -> None:
+        self._writer.close()

@@ -1,0 +1,405 @@
+"""Closed-loop pick-up demo over DDS: the policy side of the panda_mobile HAL node.
+
+Every tick this client plays the upstream slot dispatcher: one trace = three typed chunks on
+three topics (CARTESIAN_DELTA for the arm, GRIPPER_POSITION, BODY_TWIST for the base), sharing a
+trace_id — the ADR's 12-D RoboCasa split. It closes the loop on what the node publishes
+(rt/joint_states, rt/openral/hal/ee_pose, rt/openral/hal/object_pose) and runs the scripted task
+(openral_hal.ScriptedPick, the same C++ script the sim tests run in-process): drive the base to
+the table, reach the kettle's handle, close the gripper, lift, hold, then drive back a little.
+
+With --backend twin the same loop runs against the digital twin, where (ADR-0028c) cartesian
+deltas are recorded but do not move the arm: an open-loop version of the phases runs and the
+summary reports the twin semantics instead of claiming a pick-up.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import signal
+import statistics
+import subprocess
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+os.environ.setdefault("CYCLONEDDS_URI", (REPO / "config" / "cyclonedds-loopback.xml").as_uri())
+sys.path.insert(0, str(REPO / "demo"))
+
+import numpy as np  # noqa: E402
+
+import openral_hal as hal  # noqa: E402
+from hal_client import HalClient, conserved, dropped_by_reason  # noqa: E402
+
+RETURN_TICKS = 30          # drive back this long after the hold
+RETURN_SPEED = -0.15       # [m/s]
+LIFT_REQUIRED = 0.10       # [m]
+
+
+@dataclass
+class Tick:
+    t: float
+    phase: str
+    ee: list
+    gripper: float
+    base: list
+    object_z: float
+    arm: list
+    position: list = field(default_factory=list)      # 11 joints, wire order
+    object_pose: list = field(default_factory=list)   # x y z qx qy qz qw
+
+
+@dataclass
+class Run:
+    backend: str
+    ticks: list = field(default_factory=list)
+    phases: list = field(default_factory=list)  # (t, name)
+    sent_chunks: int = 0
+    sent_at: dict = field(default_factory=dict)  # trace -> monotonic ns after the last chunk
+
+
+def log(msg: str) -> None:
+    print(msg, flush=True)
+
+
+def start_node(args, out_dir: Path) -> subprocess.Popen:
+    exe = Path(args.build) / "hal_node" / "panda_mobile_hal"
+    if not exe.exists():
+        sys.exit(f"pick_demo: {exe} not built (run scripts/setup.sh)")
+    node_log = open(out_dir / f"node-{args.backend}.log", "w")
+    cmd = [str(exe), "--backend", args.backend, "--domain", str(args.domain), "--rate", str(args.rate)]
+    log(f"[setup] starting {' '.join(cmd[1:])} (log: {node_log.name})")
+    return subprocess.Popen(cmd, stdout=node_log, stderr=subprocess.STDOUT, env=dict(os.environ))
+
+
+def stamp_ns(header) -> int:
+    return header.stamp.sec * 1_000_000_000 + header.stamp.nanosec
+
+
+class Observer:
+    """Assembles one Snapshot per tick from joint_states + ee_pose (+ object_pose)."""
+
+    def __init__(self, client: HalClient, has_object: bool) -> None:
+        self.client = client
+        self.has_object = has_object
+        self.js: dict[int, object] = {}
+        self.ee: dict[int, object] = {}
+        self.obj: dict[int, object] = {}
+        self.js_arrival: dict[int, int] = {}
+        self.last_stamp = -1
+        self.recorder = None
+
+    def _drain(self) -> None:
+        c = self.client
+        now = time.monotonic_ns()
+        for m in c.joint_states.take(N=256):
+            s = stamp_ns(m.header)
+            self.js[s] = m
+            self.js_arrival.setdefault(s, now)
+            if self.recorder:
+                self.recorder.write("joint_states", m, s)
+        for m in c.ee_pose.take(N=256):
+            self.ee[stamp_ns(m.header)] = m
+            if self.recorder:
+                self.recorder.write("ee_pose", m, stamp_ns(m.header))
+        for m in c.object_pose.take(N=256):
+            self.obj[stamp_ns(m.header)] = m
+        for m in c.status.take(N=256):
+            c.received["status"].samples.append(m)
+            if self.recorder:
+                self.recorder.write("status", m, m.sim_time_ns)
+
+    def next_snapshot(self, timeout: float = 5.0):
+        """Block until the newest tick has all its parts; @return (stamp, Snapshot)."""
+        end = time.monotonic() + timeout
+        while time.monotonic() < end:
+            self._drain()
+            ready = [s for s in self.js if s > self.last_stamp and s in self.ee and (not self.has_object or s in self.obj)]
+            if ready:
+                s = max(ready)
+                self.last_stamp = s
+                return s, self._snapshot(s)
+            time.sleep(0.0005)
+        raise TimeoutError("no complete state from the node within %.1f s" % timeout)
+
+    def _snapshot(self, s: int):
+        js, ee = self.js[s], self.ee[s]
+        snap = hal.Snapshot()
+        snap.sim_time_ns = s
+        snap.position = list(js.position)
+        snap.base_pose = list(js.position[0:3])
+        snap.gripper_opening = js.position[10]
+        p, q = ee.pose.position, ee.pose.orientation
+        snap.ee_position = [p.x, p.y, p.z]
+        snap.ee_orientation = [q.x, q.y, q.z, q.w]
+        if self.has_object:
+            o = self.obj[s].pose
+            snap.has_object = True
+            snap.object_position = [o.position.x, o.position.y, o.position.z]
+            snap.object_orientation = [o.orientation.x, o.orientation.y, o.orientation.z, o.orientation.w]
+        return snap
+
+
+def ee_in_base(snap) -> np.ndarray:
+    """End-effector position in the base frame (x, y, yaw base)."""
+    x, y, yaw = snap.base_pose
+    c, s = math.cos(yaw), math.sin(yaw)
+    d = np.asarray(snap.ee_position) - np.array([x, y, 0.0])
+    return np.array([c * d[0] + s * d[1], -s * d[0] + c * d[1], d[2]])
+
+
+def carry_delta(snap, target_in_base: np.ndarray) -> list:
+    """OSC delta holding the EE where it was in the base frame while the base moves: a zero
+    delta would only hold the *current* pose each tick and let the load's sag accumulate."""
+    err = (target_in_base - ee_in_base(snap)) / 0.05  # output_max: 0.05 m per unit delta
+    return [*np.clip(err, -0.5, 0.5), 0.0, 0.0, 0.0]
+
+
+def send(client: HalClient, run: Run, trace: int, cmd) -> None:
+    gripper = cmd.gripper_opening if cmd.gripper_commanded else 0.08
+    run.sent_at[trace] = client.send_trace(
+        trace, cartesian=[list(cmd.cartesian.delta)], gripper=[gripper], body_twist=[list(cmd.base_twist.twist)])
+    run.sent_chunks += 3
+
+
+def twin_command(tick: int):
+    """Open-loop phases for the twin (it has no kinematics to close the loop on)."""
+    cmd = hal.TickCommand()
+    cmd.gripper_commanded = True
+    cmd.gripper_opening = 0.08
+    plan = [("DRIVE", 30), ("REACH", 20), ("CLOSE", 10), ("LIFT", 20), ("RETURN", 20)]
+    start = 0
+    for name, n in plan:
+        if tick < start + n:
+            if name == "DRIVE":
+                cmd.base_twist.twist = [0.3, 0, 0, 0, 0, 0]
+            elif name == "REACH":
+                cmd.cartesian.delta = [0.5, 0, -0.5, 0, 0, 0]
+            elif name in ("CLOSE", "LIFT", "RETURN"):
+                cmd.gripper_opening = 0.0
+                if name == "LIFT":
+                    cmd.cartesian.delta = [0, 0, 1.0, 0, 0, 0]
+                if name == "RETURN":
+                    cmd.base_twist.twist = [-0.2, 0, 0, 0, 0, 0]
+            return name, cmd
+        start += n
+    return "DONE", cmd
+
+
+def run_demo(args) -> int:
+    out_dir = Path(args.out)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    t_start = time.monotonic()
+    node = start_node(args, out_dir)
+    run = Run(args.backend)
+    client = HalClient(args.domain)
+    recorder = None
+    try:
+        client.wait_matched(timeout=15)
+        obs = Observer(client, has_object=args.backend == "mujoco")
+        if args.record:
+            from bag_recorder import BagRecorder
+            recorder = BagRecorder(Path(args.record), storage=args.record_storage)
+            obs.recorder = recorder
+        s0, snap = obs.next_snapshot(timeout=15)
+        log(f"[setup] node up after {time.monotonic() - t_start:.1f} s; sim time {s0 / 1e9:.2f} s")
+        z0 = snap.object_position[2] if snap.has_object else 0.0
+        arm0 = list(snap.position[3:10])
+        script = hal.ScriptedPick()
+        phase, trace, return_left, lift_max, hold_lift = None, 0, RETURN_TICKS, 0.0, None
+        deadline = time.monotonic() + args.max_seconds
+        while time.monotonic() < deadline:
+            if args.backend == "mujoco":
+                cmd = script.next(snap)
+                name = script.phase.name
+                if script.phase == hal.PickPhase.DONE:
+                    if hold_lift is None:
+                        hold_lift = snap.object_position[2] - z0
+                        carry = ee_in_base(snap)
+                    name = "RETURN"
+                    cmd.base_twist.twist = [RETURN_SPEED, 0, 0, 0, 0, 0]
+                    cmd.cartesian.delta = carry_delta(snap, carry)
+                    return_left -= 1
+                    if return_left < 0:
+                        break
+                elif script.phase == hal.PickPhase.FAILED:
+                    name = "FAILED"
+            else:
+                name, cmd = twin_command(trace)
+            if name != phase:
+                t = (snap.sim_time_ns - s0) / 1e9
+                extra = ""
+                if snap.has_object:
+                    extra = f", object z {snap.object_position[2]:.3f} m"
+                log(f"[{t:6.2f} s] phase {name:8s} ee ({snap.ee_position[0]:.3f}, {snap.ee_position[1]:.3f}, "
+                    f"{snap.ee_position[2]:.3f}) gripper {snap.gripper_opening * 1000:.1f} mm, base x "
+                    f"{snap.base_pose[0]:.3f} m{extra}")
+                run.phases.append((t, name))
+                phase = name
+            if name in ("FAILED", "DONE"):
+                break
+            trace += 1
+            send(client, run, trace, cmd)
+            run.ticks.append(Tick((snap.sim_time_ns - s0) / 1e9, name, list(snap.ee_position), snap.gripper_opening,
+                                  list(snap.base_pose), snap.object_position[2] if snap.has_object else math.nan,
+                                  list(snap.position[3:10]), list(snap.position),
+                                  list(snap.object_position) + list(snap.object_orientation)))
+            if snap.has_object:
+                lift_max = max(lift_max, snap.object_position[2] - z0)
+            _, snap = obs.next_snapshot()
+        # Let the last trace land, then stop the node (its final status is published).
+        for _ in range(3):
+            _, snap = obs.next_snapshot()
+        final_lift = snap.object_position[2] - z0 if snap.has_object else 0.0
+        node.send_signal(signal.SIGTERM)
+        node.wait(timeout=10)
+        time.sleep(0.2)
+        obs._drain()
+        statuses = client.received["status"].samples
+        last = statuses[-1]
+        lat = latencies(run, statuses, obs)
+        summary = summarize(args, run, last, statuses, lat, arm0, snap, lift_max, hold_lift, final_lift,
+                            time.monotonic() - t_start)
+        if recorder:
+            recorder.close()
+            summary["bag"] = {"path": args.record, "messages": recorder.counts}
+        if args.plot:
+            from plot_run import plot
+            plot(run, Path(args.plot))
+            summary["plot"] = args.plot
+        if args.frames and args.backend == "mujoco":
+            summary["frames"] = render_frames(args, run, out_dir)
+        print_summary(summary)
+        (out_dir / f"summary-{args.backend}.json").write_text(json.dumps(summary, indent=2))
+        return 0 if summary["success"] else 1
+    finally:
+        if node.poll() is None:
+            node.kill()
+
+
+def latencies(run: Run, statuses, obs: Observer) -> list:
+    first_tick_of = {}
+    for s in statuses:
+        if s.trace_id and s.trace_id not in first_tick_of:
+            first_tick_of[s.trace_id] = s.sim_time_ns
+    out = []
+    for trace, sent in run.sent_at.items():
+        stamp = first_tick_of.get(trace)
+        if stamp is not None and stamp in obs.js_arrival:
+            out.append((obs.js_arrival[stamp] - sent) / 1e6)
+    return out
+
+
+def summarize(args, run, last, statuses, lat, arm0, snap, lift_max, hold_lift, final_lift, wall) -> dict:
+    one_step = all(s.physics_steps == s.tick and s.sim_time_ns == s.tick * s.period_ns for s in statuses)
+    dropped = dropped_by_reason(last)
+    summary = {
+        "backend": args.backend,
+        "ticks": int(last.tick),
+        "sim_time_s": last.sim_time_ns / 1e9,
+        "ticks_times_period_s": last.tick * last.period_ns / 1e9,
+        "physics_steps": int(last.physics_steps),
+        "one_physics_step_per_tick": one_step,
+        "chunks_sent": run.sent_chunks,
+        "chunks_received": int(last.received),
+        "chunks_applied": int(last.applied),
+        "chunks_pending": int(last.pending),
+        "dropped": dropped,
+        "partial_flushes": int(last.partial_flushes),
+        "conserved": conserved(last),
+        "overruns": int(last.overruns),
+        "latency_ms": {"p50": statistics.median(lat) if lat else None,
+                       "p99": float(np.percentile(lat, 99)) if lat else None, "n": len(lat)},
+        "wall_s": round(wall, 1),
+    }
+    if args.backend == "mujoco":
+        lifted = hold_lift is not None and hold_lift >= LIFT_REQUIRED and final_lift >= LIFT_REQUIRED
+        summary["lift_m"] = {"max": lift_max, "at_hold_end": hold_lift, "after_drive_back": final_lift}
+        reason = None
+        if not lifted:
+            reason = f"kettle not lifted {LIFT_REQUIRED * 100:.0f} cm (phase {run.phases[-1][1] if run.phases else '?'})"
+        elif not one_step:
+            reason = "a tick did not make exactly one physics step"
+        elif dropped:
+            reason = f"chunks dropped: {dropped}"
+        summary["success"] = reason is None
+        summary["result"] = "picked up the kettle" if reason is None else reason
+    else:
+        arm_moved = max(abs(a - b) for t in run.ticks for a, b in zip(t.arm, arm0))
+        base_span = max(t.base[0] for t in run.ticks) - run.ticks[0].base[0]
+        closed = min(t.gripper for t in run.ticks)
+        ok = arm_moved == 0.0 and base_span > 0.3 and closed < 0.005 and one_step and not dropped
+        summary["twin"] = {
+            "arm_joint_change_max_rad": arm_moved,
+            "cartesian_deltas_sent": sum(1 for t in run.ticks if t.phase in ("REACH", "LIFT")),
+            "cartesian_deltas_recorded": sorted({tuple(x.last_cartesian_delta) for x in statuses} - {(0.0,) * 6}),
+            "base_forward_m": base_span,
+            "gripper_min_m": closed,
+        }
+        summary["success"] = ok
+        summary["result"] = ("twin semantics shown: cartesian deltas recorded, arm unchanged; gripper and base moved "
+                             "(no physics, so no pick-up is claimed)") if ok else "twin run did not show the ADR semantics"
+    return summary
+
+
+def render_frames(args, run: Run, out_dir: Path) -> dict:
+    from render import render_at_phases
+    return render_at_phases(args, run, out_dir)
+
+
+def print_summary(s: dict) -> None:
+    log("=" * 78)
+    log(f"RESULT: {'SUCCESS' if s['success'] else 'FAILURE'} - {s['result']}")
+    if "lift_m" in s:
+        l = s["lift_m"]
+        log(f"  lift height      max {l['max'] * 100:.1f} cm, end of hold "
+            f"{(l['at_hold_end'] or 0) * 100:.1f} cm, after driving back {l['after_drive_back'] * 100:.1f} cm")
+    if "twin" in s:
+        t = s["twin"]
+        log(f"  twin             arm joints changed by {t['arm_joint_change_max_rad']:.3g} rad over "
+            f"{t['cartesian_deltas_sent']} cartesian deltas (the twin recorded {t['cartesian_deltas_recorded']}); "
+            f"base moved {t['base_forward_m']:.2f} m; gripper closed to {t['gripper_min_m'] * 1000:.1f} mm")
+    log(f"  ticks            {s['ticks']}   sim time {s['sim_time_s']:.3f} s = ticks x T {s['ticks_times_period_s']:.3f} s; "
+        f"physics steps {s['physics_steps']} (one per tick: {s['one_physics_step_per_tick']})")
+    log(f"  chunks           sent {s['chunks_sent']}, received {s['chunks_received']}, applied {s['chunks_applied']}, "
+        f"pending {s['chunks_pending']}, dropped {s['dropped'] or 0}, partial flushes {s['partial_flushes']}, "
+        f"conservation {'ok' if s['conserved'] else 'BROKEN'}")
+    lat = s["latency_ms"]
+    if lat["n"]:
+        log(f"  latency          last chunk sent -> joint_states of the applying tick: p50 {lat['p50']:.2f} ms, "
+            f"p99 {lat['p99']:.2f} ms (n={lat['n']})")
+    log(f"  overruns         {s['overruns']}")
+    for key in ("plot", "bag", "frames"):
+        if key in s:
+            log(f"  {key:16s} {s[key]}")
+    log(f"  wall time        {s['wall_s']} s")
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--backend", choices=["mujoco", "twin"], default="mujoco")
+    ap.add_argument("--build", default=os.environ.get("OPENRAL_BUILD_DIR", str(REPO / "build")))
+    ap.add_argument("--domain", type=int, default=int(os.environ.get("OPENRAL_DEMO_DOMAIN", "42")))
+    ap.add_argument("--rate", type=int, default=20, help="tick rate [Hz] (the script's gains assume 20)")
+    ap.add_argument("--out", default=str(REPO / "out"))
+    ap.add_argument("--plot", default=None, help="PNG path (default: <out>/pick-<backend>.png)")
+    ap.add_argument("--no-plot", action="store_true")
+    ap.add_argument("--frames", action="store_true", default=True, help="render grasp/lift frames (MuJoCo)")
+    ap.add_argument("--no-frames", dest="frames", action="store_false")
+    ap.add_argument("--record", default=None, help="write joint_states, status, ee_pose as a ROS 2 bag here")
+    ap.add_argument("--record-storage", choices=["sqlite3", "mcap"], default="sqlite3")
+    ap.add_argument("--max-seconds", type=float, default=60.0)
+    args = ap.parse_args()
+    if args.plot is None and not args.no_plot:
+        args.plot = str(Path(args.out) / f"pick-{args.backend}.png")
+    if args.no_plot:
+        args.plot = None
+    return run_demo(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
