@@ -25,3 +25,4 @@ set(OPENRAL_SIM_MODEL_DIR ${CMAKE_CURRENT_SOURCE_DIR}/models CACHE INTERNAL "pan
 if(EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(${PROJECT_SOURCE_DIR}/bench ${CMAKE_BINARY_DIR}/bench)
 endif()
+add_subdirectory(tools)

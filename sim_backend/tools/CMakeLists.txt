@@ -1,0 +1,27 @@
+# panda_mobile_render: headless PNG frames of the MuJoCo scene from a CSV of joint states
+# (used by the pick demo for the grasp / lift frames). GLFW is linked; EGL and OSMesa are
+# opened at run time (dlopen), so only their runtime packages are needed to use them.
+find_package(glfw3 3.3 REQUIRED)
+find_package(PNG REQUIRED)
+
+add_executable(panda_mobile_render render_frames.cpp)
+target_link_libraries(panda_mobile_render PRIVATE mujoco::mujoco glfw PNG::PNG ${CMAKE_DL_LIBS}
+  openral::warnings)
+
+# Smoke test: render the two frames of testdata/smoke_states.csv under xvfb-run and let the
+# tool's --check assert that each PNG is not one flat colour. Skipped without xvfb-run.
+if(BUILD_TESTING)
+  enable_testing()
+  find_program(OPENRAL_XVFB_RUN xvfb-run)
+  set(_render_out ${CMAKE_CURRENT_BINARY_DIR}/render_smoke)
+  add_test(NAME render_frames_smoke
+    COMMAND ${CMAKE_COMMAND}
+      -DXVFB_RUN=${OPENRAL_XVFB_RUN}
+      -DTOOL=$<TARGET_FILE:panda_mobile_render>
+      -DMODEL=${OPENRAL_SIM_MODEL_DIR}/panda_mobile.xml
+      -DSTATES=${CMAKE_CURRENT_SOURCE_DIR}/testdata/smoke_states.csv
+      -DOUT=${_render_out}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/render_smoke.cmake)
+  set_tests_properties(render_frames_smoke PROPERTIES SKIP_REGULAR_EXPRESSION "SKIP: xvfb-run is not installed"
+    TIMEOUT 120)
+endif()
