@@ -29,6 +29,7 @@ REPO = Path(__file__).resolve().parents[1]
 os.environ["CYCLONEDDS_URI"] = (REPO / "config" / "cyclonedds-loopback.xml").as_uri()
 sys.path.insert(0, str(REPO / "demo"))
 
+from cyclonedds.internal import InvalidSample  # noqa: E402
 from hal_client import HalClient  # noqa: E402
 
 
@@ -67,7 +68,8 @@ class Arrivals:
     def _run(self, reader, handle) -> None:
         while not self._stop:
             for sample in reader.take_iter(timeout=100_000_000):
-                handle(sample, time.monotonic_ns())
+                if not isinstance(sample, InvalidSample):
+                    handle(sample, time.monotonic_ns())
 
     def _on_js(self, js, now) -> None:
         self.joint_states.setdefault(js.header.stamp.sec * 1_000_000_000 + js.header.stamp.nanosec, now)

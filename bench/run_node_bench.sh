@@ -4,4 +4,5 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export CYCLONEDDS_URI="file://$PWD/config/cyclonedds-loopback.xml"
+export PYTHONPATH="${OPENRAL_BUILD_DIR:-$PWD/build}/python${PYTHONPATH:+:$PYTHONPATH}"
 exec .venv/bin/python bench/node_latency.py "$@"

@@ -24,6 +24,7 @@ if not os.environ.get("CYCLONEDDS_URI"):
 
 from cyclonedds.core import Listener, Policy, Qos  # noqa: E402
 from cyclonedds.domain import DomainParticipant  # noqa: E402
+from cyclonedds.internal import InvalidSample  # noqa: E402
 from cyclonedds.pub import DataWriter  # noqa: E402
 from cyclonedds.sub import DataReader  # noqa: E402
 from cyclonedds.topic import Topic  # noqa: E402
@@ -196,7 +197,7 @@ class HalClient:
         now = time.monotonic_ns()
         for name in self.received:
             reader = getattr(self, name)
-            got = reader.take(N=4096)
+            got = valid(reader.take(N=4096))
             if got:
                 with self._lock:
                     self.received[name].samples.extend(got)
@@ -229,6 +230,11 @@ class HalClient:
 
     def close(self) -> None:
         self.participant = None
+
+
+def valid(samples: list) -> list:
+    """Drop the InvalidSample markers Cyclone delivers when a writer goes away."""
+    return [s for s in samples if not isinstance(s, InvalidSample)]
 
 
 def dropped_by_reason(status: HalStatus_) -> dict[str, int]:

@@ -60,36 +60,38 @@ void CommandReader::push(const InputEvent & event) noexcept
   }
 }
 
-template <typename Sample>
-void CommandReader::take_all(dds_entity_t reader)
+template <typename Sample, typename Handler>
+void CommandReader::take_each(dds_entity_t reader, Handler && handle)
 {
   void * samples[kTakeBatch] = {nullptr};
   dds_sample_info_t infos[kTakeBatch];
-  for (;;) {
-    const dds_return_t n = dds_take(reader, samples, infos, kTakeBatch, kTakeBatch);
-    if (n <= 0) {
-      return;
-    }
+  dds_return_t n = 0;
+  while ((n = dds_take(reader, samples, infos, kTakeBatch, kTakeBatch)) > 0) {
     for (dds_return_t i = 0; i < n; ++i) {
-      if (!infos[i].valid_data) {
-        continue;
-      }
-      const auto & sample = *static_cast<const Sample *>(samples[i]);
-      Refusal why;
-      AnyChunk & chunk = event_->template emplace<AnyChunk>();
-      if (decoder_.decode(sample, chunk, why)) {
-        push(*event_);
-      } else {
-        push(InputEvent{why});
+      if (infos[i].valid_data) {
+        handle(*static_cast<const Sample *>(samples[i]));
       }
     }
     dds_return_loan(reader, samples, n);
   }
 }
 
-void CommandReader::on_cmd_vel(const void * raw)
+template <typename Sample>
+void CommandReader::take_all(dds_entity_t reader)
 {
-  const auto & t = *static_cast<const geometry_msgs_msg_dds__Twist_ *>(raw);
+  take_each<Sample>(reader, [this](const Sample & sample) {
+    Refusal why;
+    AnyChunk & chunk = event_->template emplace<AnyChunk>();
+    if (decoder_.decode(sample, chunk, why)) {
+      push(*event_);
+    } else {
+      push(InputEvent{why});
+    }
+  });
+}
+
+void CommandReader::on_cmd_vel(const geometry_msgs_msg_dds__Twist_ & t)
+{
   const double v[6] = {t.linear.x, t.linear.y, t.linear.z, t.angular.x, t.angular.y, t.angular.z};
   Refusal why;
   why.mode = static_cast<std::uint8_t>(Mode::kBodyTwist);
@@ -143,18 +145,9 @@ void CommandReader::run()
         case CommandTopic::kLegacy:
           take_all<openral_msgs_msg_dds__ActionChunk_>(reader);
           break;
-        case CommandTopic::kCmdVel: {
-          void * samples[kTakeBatch] = {nullptr};
-          dds_sample_info_t infos[kTakeBatch];
-          dds_return_t got = 0;
-          while ((got = dds_take(reader, samples, infos, kTakeBatch, kTakeBatch)) > 0) {
-            for (dds_return_t k = 0; k < got; ++k) {
-              if (infos[k].valid_data) on_cmd_vel(samples[k]);
-            }
-            dds_return_loan(reader, samples, got);
-          }
+        case CommandTopic::kCmdVel:
+          take_each<geometry_msgs_msg_dds__Twist_>(reader, [this](const auto & twist) { on_cmd_vel(twist); });
           break;
-        }
         case CommandTopic::kCount:
           break;
       }

@@ -32,12 +32,20 @@ dds_sequence_double view(const std::array<double, N> & a)
 }
 
 char kWorld[] = "world";
+char kNoFrame[] = "";
+
+std_msgs_msg_dds__Header_ header_at(std::int64_t ns, char * frame_id)
+{
+  std_msgs_msg_dds__Header_ h{};
+  h.stamp = to_time(ns);
+  h.frame_id = frame_id;
+  return h;
+}
 
 void write_pose(dds_entity_t writer, std::int64_t stamp_ns, const std::array<double, 3> & p, const std::array<double, 4> & q)
 {
   geometry_msgs_msg_dds__PoseStamped_ m{};
-  m.header.stamp = to_time(stamp_ns);
-  m.header.frame_id = kWorld;
+  m.header = header_at(stamp_ns, kWorld);
   m.pose.position = {p[0], p[1], p[2]};
   m.pose.orientation = {q[0], q[1], q[2], q[3]};
   (void)dds_write(writer, &m);
@@ -64,12 +72,8 @@ StatePublisher::StatePublisher(
 void StatePublisher::publish(const TickRecord & rec)
 {
   const sim::Snapshot & s = rec.snapshot;
-  const auto stamp = to_time(s.sim_time_ns);
-  char empty[] = "";
-
   sensor_msgs_msg_dds__JointState_ js{};
-  js.header.stamp = stamp;
-  js.header.frame_id = empty;
+  js.header = header_at(s.sim_time_ns, kNoFrame);
   js.name._maximum = js.name._length = kJointCount;
   js.name._buffer = name_ptrs_.data();
   js.position = view(s.position);
@@ -78,7 +82,7 @@ void StatePublisher::publish(const TickRecord & rec)
   (void)dds_write(graph_.joint_states, &js);
 
   rosgraph_msgs_msg_dds__Clock_ clock{};
-  clock.clock = stamp;
+  clock.clock = js.header.stamp;
   (void)dds_write(graph_.clock, &clock);
 
   write_pose(graph_.ee_pose, s.sim_time_ns, s.ee_position, s.ee_orientation);
@@ -94,11 +98,8 @@ void StatePublisher::publish(const TickRecord & rec)
 void StatePublisher::publish_status(const TickRecord & rec)
 {
   const sim::Snapshot & s = rec.snapshot;
-  const auto stamp = to_time(s.sim_time_ns);
-  char empty[] = "";
   openral_msgs_msg_dds__HalStatus_ st{};
-  st.header.stamp = stamp;
-  st.header.frame_id = empty;
+  st.header = header_at(s.sim_time_ns, kNoFrame);
   st.backend = backend_.data();
   st.tick = rec.tick;
   st.sim_time_ns = s.sim_time_ns;
@@ -136,9 +137,7 @@ void StatePublisher::publish_drop(const DropRecord & d)
 {
   const Refusal & r = d.refusal;
   openral_msgs_msg_dds__DropEvent_ ev{};
-  ev.header.stamp = to_time(static_cast<std::int64_t>(d.tick) * period_ns_);
-  char empty[] = "";
-  ev.header.frame_id = empty;
+  ev.header = header_at(static_cast<std::int64_t>(d.tick) * period_ns_, kNoFrame);
   ev.tick = d.tick;
   ev.trace_id = r.trace_id;
   ev.mode = r.mode;

@@ -11,6 +11,7 @@
 #include <atomic>
 #include <memory>
 
+#include "geometry_msgs/msg/Twist.h"
 #include "openral_hal/decoder.hpp"
 #include "openral_hal/node/channels.hpp"
 #include "openral_hal/node/dds_graph.hpp"
@@ -33,10 +34,13 @@ public:
   void stop() noexcept;
 
 private:
+  /// Loaned takes until the reader is empty; `handle(const Sample&)` per valid sample.
+  template <typename Sample, typename Handler>
+  void take_each(dds_entity_t reader, Handler && handle);
   template <typename Sample>
   void take_all(dds_entity_t reader);
   void push(const InputEvent & event) noexcept;
-  void on_cmd_vel(const void * twist);
+  void on_cmd_vel(const geometry_msgs_msg_dds__Twist_ & twist);
 
   const DdsGraph & graph_;
   Decoder decoder_;
