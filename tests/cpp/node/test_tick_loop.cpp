@@ -6,6 +6,7 @@
 
 #include "openral_sim/digital_twin.hpp"
 #include "openral_sim/mujoco_backend.hpp"
+#include "fake_backend.hpp"
 #include "tick_fixtures.hpp"
 
 namespace openral::hal
@@ -113,6 +114,58 @@ TEST_F(TickLoopTest, mujoco_backend_also_steps_exactly_once_per_tick)
     ASSERT_EQ(s.sim_time_ns, tick * kPeriod);
     ASSERT_EQ(s.physics_steps, static_cast<std::uint64_t>(tick));
   }
+}
+
+}  // namespace
+}  // namespace openral::hal
+
+namespace openral::hal
+{
+namespace
+{
+
+TEST(TickLoopWithFake, the_backend_gets_the_merged_trace_packed_by_the_configured_layout)
+{
+  const RobotDescription d = testing::shipped_description();
+  testing::FakeBackend fake(kPeriod);
+  auto channels = std::make_unique<Channels>();
+  TickLoop loop(fake, d.layout("robosuite_panda_omron"), AccumulatorConfig{}, *channels);
+  ASSERT_TRUE(channels->input.try_push(testing::cartesian_chunk(1, 3, 0.5)));
+  ASSERT_TRUE(channels->input.try_push(testing::twist_chunk(1, 3, 0.5)));
+  ASSERT_TRUE(channels->input.try_push(testing::gripper_chunk(1, 3, 0.0)));
+  loop.tick(0);
+  ASSERT_EQ(fake.actions.size(), 1u);
+  const EnvAction & a = fake.actions[0];
+  ASSERT_EQ(a.size, 12u);
+  EXPECT_DOUBLE_EQ(a.values[0], 0.5);   // arm dx
+  EXPECT_DOUBLE_EQ(a.values[6], 0.0);   // torso
+  EXPECT_DOUBLE_EQ(a.values[7], 0.5);   // base forward
+  EXPECT_DOUBLE_EQ(a.values[10], 1.0);  // gripper 0 m -> +1 closed
+  EXPECT_DOUBLE_EQ(a.values[11], -1.0); // mode flag
+}
+
+TEST(TickLoopWithFake, refused_and_diverged_steps_are_counted_in_the_record)
+{
+  const RobotDescription d = testing::shipped_description();
+  testing::FakeBackend fake(kPeriod);
+  fake.results = {sim::StepResult::kOk, sim::StepResult::kRejectedAction, sim::StepResult::kDiverged};
+  auto channels = std::make_unique<Channels>();
+  TickLoop loop(fake, d.layout(), AccumulatorConfig{}, *channels);
+  for (int i = 0; i < 6; ++i) loop.tick(0);
+  EXPECT_EQ(loop.last_record().rejected_actions, 2u);
+  EXPECT_EQ(loop.last_record().diverged_steps, 2u);
+  EXPECT_EQ(fake.actions.size(), 6u);  // still exactly one step per tick
+}
+
+TEST(TickLoopWithFake, a_full_record_queue_is_a_counted_loss_not_a_block)
+{
+  const RobotDescription d = testing::shipped_description();
+  testing::FakeBackend fake(kPeriod);
+  auto channels = std::make_unique<Channels>();
+  TickLoop loop(fake, d.layout(), AccumulatorConfig{}, *channels);
+  const std::size_t extra = 5;
+  for (std::size_t i = 0; i < kRecordQueueCapacity + extra; ++i) loop.tick(0);
+  EXPECT_EQ(loop.last_record().records_lost, extra);
 }
 
 }  // namespace
