@@ -584,7 +584,7 @@ constexpr const char* kUsage =
     "  --azimuth DEG              free camera azimuth         (default 130)\n"
     "  --elevation DEG            free camera elevation       (default -18)\n"
     "  --object-joint NAME        free joint of the object    (default kettle_free)\n"
-    "  --check                    fail (exit 4) if an image has fewer than 2 distinct colours\n"
+    "  --check                    fail (exit 4) if an image has fewer than 16 distinct colours\n"
     "CSV columns: name,base_x,base_y,base_yaw,panda_joint1..panda_joint7,panda_gripper,\n"
     "             obj_x,obj_y,obj_z,obj_qx,obj_qy,obj_qz,obj_qw  (quaternion x,y,z,w)\n";
 
@@ -751,7 +751,10 @@ int run(int argc, char** argv) {
     std::printf("panda_mobile_render: wrote %s (%dx%d, %.1f ms)\n", path.c_str(), opt.width, opt.height, ms);
     if (opt.check) {
       const std::size_t n = distinct_colours(flipped, 64);
-      if (n < 2) throw Failure(kExitOutput, "--check: " + path + " is a single flat colour");
+      if (n < 16) {
+        throw Failure(kExitOutput, "--check: " + path + " has only " + std::to_string(n) +
+                                       " distinct colours (a blank or failed render)");
+      }
       std::printf("panda_mobile_render: check %s: >= %zu distinct colours\n", f.name.c_str(), n);
     }
   }
