@@ -51,7 +51,8 @@ def test_three_chunks_in_any_order_make_exactly_one_step_per_tick(twin):
         rng.shuffle(order)
         client.send_trace(trace, cartesian=[[0.1, 0, 0, 0, 0, 0]], gripper=[0.04],
                           body_twist=[[0.1, 0, 0, 0, 0, 0]], order=order)
-        time.sleep(0.03)
+        # One trace per tick or slower, like a policy: two in one tick would supersede.
+        client.wait_status(lambda s, t=trace: s.last_applied_trace_id == t)
     last = client.wait_status(lambda s: s.last_applied_trace_id == first + 24)
     statuses = client.received["status"].samples
     assert len(statuses) > 25
