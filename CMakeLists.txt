@@ -33,6 +33,10 @@ if(OPENRAL_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+if(BUILD_TESTING)
+  enable_testing()  # before the subdirectories, so tests they add reach ctest
+endif()
+
 add_subdirectory(idl)
 add_subdirectory(hal_node)
 add_subdirectory(sim_backend)
@@ -40,6 +44,5 @@ if(OPENRAL_BUILD_PYTHON)
   add_subdirectory(bindings)
 endif()
 if(BUILD_TESTING)
-  enable_testing()
   add_subdirectory(tests)
 endif()

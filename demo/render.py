@@ -22,9 +22,8 @@ def render_at_phases(args, run, out_dir: Path) -> dict:
     exe = Path(args.build) / "sim_backend" / "tools" / "panda_mobile_render"
     if not exe.exists():
         return {"rendered": False, "why": f"{exe} not built"}
+    # Under xvfb-run the tool uses GLFW; without it, EGL or OSMesa (no X server needed).
     xvfb = shutil.which("xvfb-run")
-    if not xvfb:
-        return {"rendered": False, "why": "xvfb-run not installed (apt-get install xvfb)"}
     frames = {"grasp": _pick(run, "CLOSE", last=True), "lift": _pick(run, "HOLD", last=False)}
     csv = out_dir / "frames.csv"
     header = ["name", *JOINTS, "obj_x", "obj_y", "obj_z", "obj_qx", "obj_qy", "obj_qz", "obj_qw"]
@@ -34,7 +33,8 @@ def render_at_phases(args, run, out_dir: Path) -> dict:
             lines.append(",".join([name, *(f"{v:.6f}" for v in tick.position + tick.object_pose)]))
     csv.write_text("\n".join(lines) + "\n")
     model = REPO / "sim_backend" / "models" / "panda_mobile.xml"
-    cmd = [xvfb, "-a", str(exe), "--model", str(model), "--states", str(csv), "--out", str(out_dir)]
+    cmd = ([xvfb, "-a"] if xvfb else []) + [str(exe), "--model", str(model), "--states", str(csv),
+                                            "--out", str(out_dir), "--check"]
     r = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
     if r.returncode != 0:
         return {"rendered": False, "why": (r.stderr or r.stdout).strip()[-400:]}

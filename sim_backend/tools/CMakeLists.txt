@@ -10,24 +10,14 @@ target_link_libraries(panda_mobile_render PRIVATE mujoco::mujoco glfw PNG::PNG $
 
 # Smoke test: render the two frames of testdata/smoke_states.csv under xvfb-run and let the
 # tool's --check assert that each PNG is not one flat colour (render_smoke.cmake also checks the
-# files). Skipped without xvfb-run. The root CMakeLists calls enable_testing() only after
-# add_subdirectory(sim_backend), so a test added here would never reach ctest; the add_test is
-# deferred to the end of the top-level directory instead (arguments evaluated now).
+# files). Skipped without xvfb-run.
 if(BUILD_TESTING)
   find_program(OPENRAL_XVFB_RUN xvfb-run)
-  function(openral_add_render_smoke_test tool model states out script xvfb)
-    add_test(NAME render_frames_smoke
-      COMMAND ${CMAKE_COMMAND} -DXVFB_RUN=${xvfb} -DTOOL=${tool} -DMODEL=${model}
-        -DSTATES=${states} -DOUT=${out} -P ${script})
-    set_tests_properties(render_frames_smoke PROPERTIES
-      SKIP_REGULAR_EXPRESSION "SKIP: xvfb-run is not installed" TIMEOUT 120)
-  endfunction()
-  cmake_language(EVAL CODE "
-    cmake_language(DEFER DIRECTORY [[${PROJECT_SOURCE_DIR}]] CALL openral_add_render_smoke_test
-      [[$<TARGET_FILE:panda_mobile_render>]]
-      [[${OPENRAL_SIM_MODEL_DIR}/panda_mobile.xml]]
-      [[${CMAKE_CURRENT_SOURCE_DIR}/testdata/smoke_states.csv]]
-      [[${CMAKE_CURRENT_BINARY_DIR}/render_smoke]]
-      [[${CMAKE_CURRENT_SOURCE_DIR}/render_smoke.cmake]]
-      [[${OPENRAL_XVFB_RUN}]])")
+  add_test(NAME render_frames_smoke
+    COMMAND ${CMAKE_COMMAND} -DXVFB_RUN=${OPENRAL_XVFB_RUN} -DTOOL=$<TARGET_FILE:panda_mobile_render>
+      -DMODEL=${OPENRAL_SIM_MODEL_DIR}/panda_mobile.xml
+      -DSTATES=${CMAKE_CURRENT_SOURCE_DIR}/testdata/smoke_states.csv
+      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/render_smoke -P ${CMAKE_CURRENT_SOURCE_DIR}/render_smoke.cmake)
+  set_tests_properties(render_frames_smoke PROPERTIES
+    SKIP_REGULAR_EXPRESSION "SKIP: xvfb-run is not installed" TIMEOUT 120)
 endif()
