@@ -19,5 +19,8 @@ if(BUILD_TESTING)
       -DSTATES=${CMAKE_CURRENT_SOURCE_DIR}/testdata/smoke_states.csv
       -DOUT=${CMAKE_CURRENT_BINARY_DIR}/render_smoke -P ${CMAKE_CURRENT_SOURCE_DIR}/render_smoke.cmake)
   set_tests_properties(render_frames_smoke PROPERTIES
-    SKIP_REGULAR_EXPRESSION "SKIP: xvfb-run is not installed" TIMEOUT 120)
+    SKIP_REGULAR_EXPRESSION "SKIP: xvfb-run is not installed" TIMEOUT 120
+    # Mesa's dlopen'ed GL driver leaks two small blocks at exit (unknown module, so no LSan
+    # suppression can name it); leak checking stays on for every other test.
+    ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()
