@@ -21,23 +21,21 @@ from hypothesis import strategies as st
 from builtin_interfaces.msg.dds_ import Time_
 from geometry_msgs.msg.dds_ import Point_, Pose_, PoseStamped_, Quaternion_, Twist_, Vector3_
 from openral_msgs.msg import dds_ as om
-from rosbags.typesys import Stores, get_typestore, get_types_from_msg
 from sensor_msgs.msg.dds_ import JointState_
 from std_msgs.msg.dds_ import Header_
 
 from conftest import REPO
+import node_process  # noqa: F401  (puts demo/ on sys.path)
 
 CDR_LE_HEADER = b"\x00\x01\x00\x00"
 
 
 @pytest.fixture(scope="module")
 def ts():
-    store = get_typestore(Stores.ROS2_HUMBLE)
-    defs = {}
-    for f in sorted((REPO / "idl" / "openral_msgs" / "msg").glob("*.msg")):
-        defs.update(get_types_from_msg(f.read_text(), f"openral_msgs/msg/{f.stem}"))
-    store.register(defs)
-    return store
+    # ROS 2 Humble's bundled definitions + our .msg files: the same store the bag recorder uses.
+    from bag_recorder import typestore
+
+    return typestore()
 
 
 def same_bytes(ts, cdds_obj, ros_obj, ros_type: str) -> bytes:
