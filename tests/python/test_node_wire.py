@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 import random
+import re
 import signal
 import subprocess
 import time
@@ -192,6 +193,9 @@ def test_sigterm_stops_the_node_cleanly_within_a_second(build_dir):
     assert code == 0, out
     assert elapsed < 1.0
     assert "stopped after" in out and "conservation ok" in out
+    final_tick = int(re.search(r"stopped after (\d+) ticks", out).group(1))
+    final = client.wait_status(lambda s: s.tick == final_tick, timeout=2)  # the final status went out
+    assert final.physics_steps == final_tick
 
 
 @dataclass
@@ -206,6 +210,7 @@ class Bad:
     Bad(["--no-such-flag"], "--no-such-flag"),
     Bad(["--config", "/nonexistent/node.yaml"], "/nonexistent/node.yaml"),
     Bad(["--rate", "3"], "rate_hz"),
+    Bad(["--require-rt", "--cpu", "100000", "--duration", "1"], "CPU 100000"),
 ], ids=lambda b: " ".join(b.args))
 def test_bad_flags_exit_nonzero_naming_the_problem(build_dir, bad):
     r = subprocess.run([str(node_executable(build_dir)), *bad.args], env=child_env(),
