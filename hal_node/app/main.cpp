@@ -7,6 +7,7 @@
 #include <pthread.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -58,6 +59,14 @@ RealtimeResult tick_thread_realtime(const RealtimeOptions & rt)
 
 int run(const Flags & flags)
 {
+  // Signals are taken synchronously by this thread only; block them before any thread (ours or
+  // Cyclone's) exists, so a SIGTERM during start-up is also a clean stop.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
   NodeConfig config = NodeConfig::load(flags.config);
   if (!flags.backend.empty()) config.backend = flags.backend;
   if (!flags.layout.empty()) config.layout = flags.layout;
@@ -92,29 +101,23 @@ int run(const Flags & flags)
   StatePublisher publisher(graph, description, *channels, backend->name(), period_ns);
   TickLoop loop(*backend, layout, config.accumulator(), *channels, config.status_every_ticks);
 
-  // Signals are taken synchronously by this thread only.
-  sigset_t signals;
-  sigemptyset(&signals);
-  sigaddset(&signals, SIGINT);
-  sigaddset(&signals, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
-
   std::atomic<bool> stop{false};
   std::atomic<bool> tick_done{false};
+  // 0 = unbounded, so any positive duration runs at least one tick.
   const std::uint64_t max_ticks = config.duration_s > 0.0
-    ? static_cast<std::uint64_t>(std::llround(config.duration_s * 1e9 / static_cast<double>(period_ns)))
+    ? std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(config.duration_s * 1e9 / static_cast<double>(period_ns))))
     : 0;
 
   std::thread input_thread([&] { reader.run(); });
   std::thread output_thread([&] { publisher.run(); });
   std::promise<RealtimeResult> rt_promise;
   std::future<RealtimeResult> rt_future = rt_promise.get_future();
-  std::atomic<bool> go{false};
+  // The tick thread may already be SCHED_FIFO when it waits for the go: block, never spin.
+  std::promise<void> go_promise;
+  std::shared_future<void> go = go_promise.get_future().share();
   std::thread tick_thread([&] {
     rt_promise.set_value(tick_thread_realtime(config.realtime));
-    while (!go.load(std::memory_order_acquire) && !stop.load(std::memory_order_acquire)) {
-      std::this_thread::yield();
-    }
+    go.wait();
     if (!stop.load()) loop.run(stop, max_ticks);
     tick_done.store(true, std::memory_order_release);
   });
@@ -135,7 +138,7 @@ int run(const Flags & flags)
   spdlog::info(
     "panda_mobile_hal: backend {}, layout {}, {} Hz, domain {}, {}", backend->name(), layout.name,
     config.rate_hz, config.domain, max_ticks ? std::to_string(max_ticks) + " ticks" : "until signalled");
-  go.store(true, std::memory_order_release);
+  go_promise.set_value();
 
   const timespec poll{0, 50000000};
   while (!tick_done.load(std::memory_order_acquire)) {

@@ -117,6 +117,12 @@ void Accumulator::offer(const AnyChunk & chunk) noexcept
   counters_.received++;
   const ChunkHeader & h = chunk_header(chunk);
   const Mode mode = chunk_mode(chunk);
+  const std::size_t horizon = std::visit([](const auto & c) { return c.horizon; }, chunk);
+  if (horizon < 1 || horizon > kMaxHorizon) {
+    // The decoder never lets one through; chunks built by hand (Python, tests) can.
+    drop(DropReason::kBadHorizon, describe(chunk));
+    return;
+  }
   if (h.trace_id <= counters_.last_applied_trace_id) {
     drop(DropReason::kStale, describe(chunk));
     return;
@@ -127,12 +133,16 @@ void Accumulator::offer(const AnyChunk & chunk) noexcept
   }
   if (slot < pending_count_) {
     Trace & t = pending_[slot];
-    if (t.chunk_count != h.chunk_count || t.stamp_ns != h.stamp_ns || t.present() >= t.chunk_count) {
+    if (t.chunk_count != h.chunk_count || t.stamp_ns != h.stamp_ns) {
       drop(DropReason::kInconsistent, describe(chunk));
       return;
     }
     if (t.modes & bit(mode)) {
       drop(DropReason::kDuplicate, describe(chunk));
+      return;
+    }
+    if (t.present() >= t.chunk_count) {  // a mode more than the trace announced
+      drop(DropReason::kInconsistent, describe(chunk));
       return;
     }
     t.chunks[mode_index(mode)] = chunk;
@@ -146,6 +156,11 @@ void Accumulator::offer(const AnyChunk & chunk) noexcept
       if (pending_[i].trace_id < pending_[oldest].trace_id) {
         oldest = i;
       }
+    }
+    if (h.trace_id < pending_[oldest].trace_id) {
+      // The newcomer is the oldest of all: it goes, or it could later beat a newer trace.
+      drop(DropReason::kOverflow, describe(chunk));
+      return;
     }
     drop_trace(oldest, DropReason::kOverflow);
   }
@@ -271,6 +286,8 @@ TickCommand Accumulator::resolve() noexcept
 
   cmd_vel_active_ = has_cmd_vel_ && tick_ - cmd_vel_tick_ < config_.cmd_vel_timeout_ticks;
   if (cmd_vel_active_) {
+    // Teleop takes the base for good: a stale pose target must not pull it back on expiry.
+    joints_.base = false;
     cmd.base_twist = cmd_vel_;
     cmd.joints.base = false;
   }
@@ -282,8 +299,11 @@ TickCommand Accumulator::resolve() noexcept
   const bool commanded = ever_commanded_ || has_cmd_vel_;
   cmd.watchdog_tripped = !commanded || tick_ - last_fresh >= config_.command_timeout_ticks;
   if (cmd.watchdog_tripped) {
+    // Base stops (no twist, and no pose target to servo to); the arm holds its pose/targets.
+    joints_.base = false;
     cmd.base_twist = BodyTwist{};
     cmd.cartesian = CartesianDelta{};
+    cmd.joints.base = false;
   }
   ++tick_;
   return cmd;

@@ -25,6 +25,15 @@ std::int64_t monotonic_now_ns() noexcept
   return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
 }
 
+void sleep_until_ns(std::int64_t t_ns) noexcept
+{
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(t_ns / 1000000000LL);
+  ts.tv_nsec = static_cast<long>(t_ns % 1000000000LL);
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+  }
+}
+
 DeadlineTimer::DeadlineTimer(std::int64_t period_ns, std::int64_t start_ns) noexcept
 : period_ns_(period_ns), deadline_ns_(start_ns + period_ns)
 {
@@ -32,11 +41,7 @@ DeadlineTimer::DeadlineTimer(std::int64_t period_ns, std::int64_t start_ns) noex
 
 std::int64_t DeadlineTimer::wait() noexcept
 {
-  timespec ts{};
-  ts.tv_sec = static_cast<time_t>(deadline_ns_ / 1000000000LL);
-  ts.tv_nsec = static_cast<long>(deadline_ns_ % 1000000000LL);
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-  }
+  sleep_until_ns(deadline_ns_);
   const std::int64_t late = monotonic_now_ns() - deadline_ns_;
   return late > 0 ? late : 0;
 }

@@ -175,6 +175,15 @@ bool Decoder::check_header(
   return true;
 }
 
+bool Decoder::check_wire_header(const openral_msgs_msg_dds__ChunkHeader_ & h, Refusal & why) const noexcept
+{
+  // A non-normalized stamp would let two different stamps alias and slip past INCONSISTENT.
+  if (h.stamp.nanosec >= 1'000'000'000U) {
+    return fail(why, DropReason::kBadHeader);
+  }
+  return check_header(h.trace_id, h.chunk_count, h.frame_id, h.ee_name, why);
+}
+
 template <typename RowAt>
 bool Decoder::check_rows(
   Mode mode, std::size_t width, std::size_t horizon, RowAt row_at, Refusal & why) const noexcept
@@ -240,8 +249,7 @@ bool Decoder::decode(
   Refusal r = make_refusal(
     in.header.trace_id, static_cast<std::uint8_t>(Mode::kJointPosition),
     one_width ? present : kJointExpectedWidth, present);
-  if (!check_header(
-        in.header.trace_id, in.header.chunk_count, in.header.frame_id, in.header.ee_name, r))
+  if (!check_wire_header(in.header, r))
   {
     return refuse(why, r, r.reason);
   }
@@ -276,8 +284,7 @@ bool Decoder::decode(
   Refusal r = make_refusal(
     in.header.trace_id, static_cast<std::uint8_t>(Mode::kCartesianDelta),
     CartesianDeltaChunk::kWidth, CartesianDeltaChunk::kWidth);
-  if (!check_header(
-        in.header.trace_id, in.header.chunk_count, in.header.frame_id, in.header.ee_name, r))
+  if (!check_wire_header(in.header, r))
   {
     return refuse(why, r, r.reason);
   }
@@ -299,8 +306,7 @@ bool Decoder::decode(
   Refusal r = make_refusal(
     in.header.trace_id, static_cast<std::uint8_t>(Mode::kGripperPosition),
     GripperPositionChunk::kWidth, GripperPositionChunk::kWidth);
-  if (!check_header(
-        in.header.trace_id, in.header.chunk_count, in.header.frame_id, in.header.ee_name, r))
+  if (!check_wire_header(in.header, r))
   {
     return refuse(why, r, r.reason);
   }
@@ -323,8 +329,7 @@ bool Decoder::decode(
   Refusal r = make_refusal(
     in.header.trace_id, static_cast<std::uint8_t>(Mode::kBodyTwist), BodyTwistChunk::kWidth,
     BodyTwistChunk::kWidth);
-  if (!check_header(
-        in.header.trace_id, in.header.chunk_count, in.header.frame_id, in.header.ee_name, r))
+  if (!check_wire_header(in.header, r))
   {
     return refuse(why, r, r.reason);
   }
@@ -344,8 +349,7 @@ bool Decoder::decode(
 {
   const std::size_t n = in.n_dof;
   Refusal r = make_refusal(in.header.trace_id, in.control_mode, 0, n);
-  if (!check_header(
-        in.header.trace_id, in.header.chunk_count, in.header.frame_id, in.header.ee_name, r))
+  if (!check_wire_header(in.header, r))
   {
     return refuse(why, r, r.reason);
   }

@@ -233,3 +233,44 @@ def test_bad_config_files_exit_nonzero_naming_the_field(build_dir, tmp_path, rob
     r = subprocess.run([str(node_executable(build_dir)), "--config", str(node_yaml)], env=child_env(),
                        capture_output=True, text=True, timeout=20)
     assert r.returncode == 2 and "/nonexistent/model.xml" in r.stdout + r.stderr
+
+
+def test_watchdog_stops_a_base_driven_by_a_10_wide_joint_target_on_mujoco(build_dir):
+    from hal_client import HalClient
+
+    domain = fresh_domain()
+    with hal_node(build_dir, domain, "--backend", "mujoco", "--rate", "20"):
+        client = HalClient(domain)
+        client.wait_matched()
+        client.wait_status(lambda s: s.tick > 0)
+        js = client.latest_joint_state()
+        target = list(js.position[:10])
+        target[0] = 5.0  # far away: the base would drive for seconds
+        trace = client.latest_status().last_applied_trace_id + 1
+        client.send_trace(trace, joints=[target])
+        taken = client.wait_status(lambda s: s.last_applied_trace_id == trace)
+        tripped = client.wait_status(lambda s: s.watchdog_tripped and s.tick > taken.tick, timeout=5)
+        time.sleep(0.6)  # let the velocity servo bring it to rest
+        x1 = joint(client.latest_joint_state(), "base_x")
+        time.sleep(0.5)
+        x2 = joint(client.latest_joint_state(), "base_x")
+    assert tripped.tick - taken.tick == 20  # command_timeout 1 s at 20 Hz
+    assert abs(x2 - x1) < 0.01, "the base kept driving after the watchdog tripped"
+    assert x2 < 2.0
+
+
+@pytest.mark.parametrize("args", [["--rate", "0.5"], ["--rate", "20"]], ids=["0.5Hz", "20Hz"])
+def test_sigterm_is_prompt_even_at_slow_rates(build_dir, args):
+    domain = fresh_domain()
+    with hal_node(build_dir, domain, "--backend", "twin", *args) as proc:
+        time.sleep(0.5)
+        start = time.monotonic()
+        proc.send_signal(signal.SIGTERM)
+        code = proc.wait(timeout=5)
+        assert code == 0 and time.monotonic() - start < 1.0
+
+
+def test_a_duration_shorter_than_a_tick_still_ends(build_dir):
+    r = subprocess.run([str(node_executable(build_dir)), "--backend", "twin", "--domain", str(fresh_domain()),
+                        "--duration", "0.01"], env=child_env(), capture_output=True, text=True, timeout=10)
+    assert r.returncode == 0 and "stopped after 1 ticks" in r.stdout + r.stderr

@@ -8,9 +8,11 @@
 /// rule is deterministic and unit-testable.
 ///
 /// Rules, in the order they are applied:
-/// - offer(): trace_id <= last applied → STALE; a (trace, mode) seen twice → DUPLICATE;
-///   chunk_count or stamp differing from the trace's first chunk → INCONSISTENT; a new trace
-///   with `pending_capacity` traces already pending evicts the oldest → OVERFLOW.
+/// - offer(): horizon outside 1..64 → BAD_HORIZON; trace_id <= last applied → STALE;
+///   chunk_count or stamp differing from the trace's first chunk → INCONSISTENT; a (trace,
+///   mode) seen twice → DUPLICATE; more modes than chunk_count → INCONSISTENT; a new trace with
+///   `pending_capacity` traces already pending evicts the oldest pending trace, or is itself
+///   dropped if it is older than all of them → OVERFLOW.
 /// - resolve(): a pending trace is ready when complete (chunk_count distinct modes), when a
 ///   newer trace has a chunk pending, or when it has waited max_wait_ticks. The newest ready
 ///   trace is taken (partial ones are counted in partial_flushes); older pending traces are
@@ -21,9 +23,10 @@
 ///   arm in OSC, JOINT_POSITION in joint servo (JOINT_POSITION wins inside one trace);
 ///   BODY_TWIST / cmd_vel put the base in velocity mode, 10/11-wide joint rows in pose servo.
 /// - cmd_vel: latest wins, overrides the policy's base surface while younger than
-///   cmd_vel_timeout_ticks.
+///   cmd_vel_timeout_ticks, and releases any base pose target for good.
 /// - Watchdog: no trace taken and no cmd_vel for command_timeout_ticks (or never any) →
-///   base stops, arm holds its targets / pose, `watchdog_tripped`.
+///   base stops (zero twist, base pose target released), arm holds its targets / pose,
+///   `watchdog_tripped`.
 /// - Conservation: received == applied + pending + Σ dropped, always.
 
 #include <array>

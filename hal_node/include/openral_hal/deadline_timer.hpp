@@ -25,6 +25,9 @@ NextDeadline next_deadline(std::int64_t deadline_ns, std::int64_t now_ns, std::i
 /// @return CLOCK_MONOTONIC now [ns]. Tick-safe.
 std::int64_t monotonic_now_ns() noexcept;
 
+/// Sleep until the absolute CLOCK_MONOTONIC time `t_ns` (retried on EINTR). Tick-safe.
+void sleep_until_ns(std::int64_t t_ns) noexcept;
+
 class DeadlineTimer
 {
 public:

@@ -76,6 +76,7 @@ private:
   /// Value rules for `horizon` rows of `width` values of `mode`: all finite, then planar
   /// (body twist), then inside the description's ranges. `row_at(k)` returns a pointer to the
   /// `width` contiguous values of row k. Defined (and only instantiated) in decoder.cpp.
+  bool check_wire_header(const openral_msgs_msg_dds__ChunkHeader_ & header, Refusal & why) const noexcept;
   template <typename RowAt>
   bool check_rows(
     Mode mode, std::size_t width, std::size_t horizon, RowAt row_at, Refusal & why) const noexcept;

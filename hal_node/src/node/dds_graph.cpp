@@ -1,5 +1,6 @@
 #include "openral_hal/node/dds_graph.hpp"
 
+#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -28,17 +29,24 @@ dds_entity_t check(dds_entity_t e, const std::string & what)
   return e;
 }
 
+struct QosDeleter
+{
+  void operator()(dds_qos_t * q) const noexcept { dds_delete_qos(q); }
+};
+using QosPtr = std::unique_ptr<dds_qos_t, QosDeleter>;
+
 /// ROS 2 default profile for outputs, deeper KEEP_LAST for commands; always XCDR1, which is
 /// what rmw_cyclonedds speaks.
-dds_qos_t * make_qos(std::int32_t depth)
+QosPtr make_qos(std::int32_t depth)
 {
-  dds_qos_t * q = dds_create_qos();
+  QosPtr owner(dds_create_qos());
+  dds_qos_t * q = owner.get();
   dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
   dds_qset_history(q, DDS_HISTORY_KEEP_LAST, depth);
   dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
   const dds_data_representation_id_t xcdr1 = DDS_DATA_REPRESENTATION_XCDR1;
   dds_qset_data_representation(q, 1, &xcdr1);
-  return q;
+  return owner;
 }
 
 }  // namespace
@@ -47,16 +55,16 @@ DdsGraph::DdsGraph(std::uint32_t domain, std::uint32_t command_depth)
 {
   participant_ = check(dds_create_participant(domain, nullptr, nullptr), "participant on domain " + std::to_string(domain));
   try {
-    dds_qos_t * in = make_qos(static_cast<std::int32_t>(command_depth));
-    dds_qos_t * out = make_qos(10);
+    const QosPtr in = make_qos(static_cast<std::int32_t>(command_depth));
+    const QosPtr out = make_qos(10);
     const auto topic = [&](const dds_topic_descriptor_t * d, const char * name) {
       return check(dds_create_topic(participant_, d, name, nullptr, nullptr), std::string("topic ") + name);
     };
     const auto reader = [&](CommandTopic t, const dds_topic_descriptor_t * d, const char * name) {
-      readers_[static_cast<int>(t)] = check(dds_create_reader(participant_, topic(d, name), in, nullptr), std::string("reader ") + name);
+      readers_[static_cast<int>(t)] = check(dds_create_reader(participant_, topic(d, name), in.get(), nullptr), std::string("reader ") + name);
     };
     const auto writer = [&](const dds_topic_descriptor_t * d, const char * name) {
-      return check(dds_create_writer(participant_, topic(d, name), out, nullptr), std::string("writer ") + name);
+      return check(dds_create_writer(participant_, topic(d, name), out.get(), nullptr), std::string("writer ") + name);
     };
     reader(CommandTopic::kJointPosition, &openral_msgs_msg_dds__JointPositionChunk__desc, topics::kJointPosition);
     reader(CommandTopic::kCartesianDelta, &openral_msgs_msg_dds__CartesianDeltaChunk__desc, topics::kCartesianDelta);
@@ -70,8 +78,6 @@ DdsGraph::DdsGraph(std::uint32_t domain, std::uint32_t command_depth)
     ee_pose = writer(&geometry_msgs_msg_dds__PoseStamped__desc, topics::kEePose);
     object_pose = writer(&geometry_msgs_msg_dds__PoseStamped__desc, topics::kObjectPose);
     clock = writer(&rosgraph_msgs_msg_dds__Clock__desc, topics::kClock);
-    dds_delete_qos(in);
-    dds_delete_qos(out);
   } catch (...) {
     dds_delete(participant_);
     throw;

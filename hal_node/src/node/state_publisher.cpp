@@ -120,7 +120,7 @@ void StatePublisher::publish_status(const TickRecord & rec)
   for (std::size_t i = 0; i < kDropReasonCount; ++i) st.dropped[i] = k.dropped[i];
   st.partial_flushes = k.partial_flushes;
   st.cmd_vel_received = k.cmd_vel_received;
-  st.publish_dropped = rec.records_lost + records_skipped_;
+  st.publish_dropped = rec.records_lost;
   st.last_applied_trace_id = k.last_applied_trace_id;
   st.trace_id = rec.trace_id;
   st.traces_taken = k.traces_taken;
@@ -178,10 +178,6 @@ void StatePublisher::run()
       publish_drop(drop);
     }
     while (channels_.records.try_pop(*record_)) {
-      if (last_tick_seen_ != 0 && record_->tick > last_tick_seen_ + 1) {
-        records_skipped_ += record_->tick - last_tick_seen_ - 1;
-      }
-      last_tick_seen_ = record_->tick;
       publish(*record_);
       ++records_published_;
       std::swap(record_, last_);

@@ -104,8 +104,16 @@ void TickLoop::tick(std::int64_t lateness_ns) noexcept
 
 void TickLoop::run(const std::atomic<bool> & stop, std::uint64_t max_ticks) noexcept
 {
+  // At slow rates the wait is sliced so a stop request is seen within kStopSlice.
+  constexpr std::int64_t kStopSlice = 100000000;  // 100 ms
   DeadlineTimer timer(backend_.period_ns(), monotonic_now_ns());
   while (!stop.load(std::memory_order_acquire) && (max_ticks == 0 || ticks_ < max_ticks)) {
+    while (timer.deadline_ns() - monotonic_now_ns() > kStopSlice && !stop.load(std::memory_order_acquire)) {
+      sleep_until_ns(monotonic_now_ns() + kStopSlice);
+    }
+    if (stop.load(std::memory_order_acquire)) {
+      break;
+    }
     const std::int64_t late = timer.wait();
     tick(late);
     if (timer.advance(monotonic_now_ns()) > 0) {

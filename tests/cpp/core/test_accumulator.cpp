@@ -175,6 +175,22 @@ TEST_F(AccumulatorTest, same_trace_and_mode_twice_is_duplicate)
   EXPECT_TRUE(acc_->counters().conserved());
 }
 
+TEST_F(AccumulatorTest, repeating_a_chunk_of_a_complete_trace_is_duplicate_not_inconsistent)
+{
+  acc_->offer(cartesian(5, 1, {0.1}));
+  acc_->offer(cartesian(5, 1, {0.1}));
+  EXPECT_EQ(acc_->counters().dropped[static_cast<std::size_t>(DropReason::kDuplicate)], 1u);
+  EXPECT_EQ(acc_->counters().dropped[static_cast<std::size_t>(DropReason::kInconsistent)], 0u);
+}
+
+TEST_F(AccumulatorTest, chunk_without_rows_is_refused_as_bad_horizon)
+{
+  acc_->offer(gripper(1, 1, {}));
+  EXPECT_EQ(acc_->counters().dropped[static_cast<std::size_t>(DropReason::kBadHorizon)], 1u);
+  EXPECT_EQ(acc_->pending_traces(), 0u);
+  for (int i = 0; i < 70; ++i) EXPECT_FALSE(acc_->resolve().gripper_commanded);
+}
+
 TEST_F(AccumulatorTest, header_disagreement_inside_a_trace_is_inconsistent)
 {
   acc_->offer(cartesian(1, 2, {0.1}));
@@ -208,6 +224,22 @@ TEST_F(AccumulatorTest, more_pending_traces_than_capacity_drops_the_oldest_as_ov
   EXPECT_EQ(events[0].trace_id, 1u);
   EXPECT_EQ(acc_->pending_traces(), 2u);
   EXPECT_TRUE(acc_->counters().conserved());
+}
+
+TEST_F(AccumulatorTest, overflow_never_lets_an_older_newcomer_beat_a_pending_newer_trace)
+{
+  AccumulatorConfig c;
+  c.pending_capacity = 2;
+  c.max_wait_ticks = 100;
+  reset(c);
+  acc_->offer(cartesian(10, 2, {0.1}));
+  acc_->offer(cartesian(11, 2, {0.1}));
+  acc_->offer(cartesian(8, 2, {0.1}));  // older than both: it is the one that overflows
+  const auto events = drops(*acc_);
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].trace_id, 8u);
+  EXPECT_EQ(events[0].reason, DropReason::kOverflow);
+  EXPECT_EQ(acc_->resolve().trace_id, 10u);  // flushed by the newer 11, never 8
 }
 
 TEST_F(AccumulatorTest, row_k_drives_the_kth_tick_and_exhausted_velocities_zero)
@@ -323,6 +355,35 @@ TEST_F(AccumulatorTest, watchdog_trips_when_commands_stop_and_clears_on_a_new_on
   EXPECT_FALSE(acc_->resolve().watchdog_tripped);
 }
 
+TEST_F(AccumulatorTest, watchdog_releases_a_base_pose_target_so_the_base_stops)
+{
+  AccumulatorConfig c;
+  c.command_timeout_ticks = 3;
+  reset(c);
+  acc_->offer(joints<JointPositionChunk10>(1, 1, 2.0));
+  EXPECT_TRUE(acc_->resolve().joints.base);
+  (void)acc_->resolve();
+  (void)acc_->resolve();
+  const TickCommand tripped = acc_->resolve();
+  ASSERT_TRUE(tripped.watchdog_tripped);
+  EXPECT_FALSE(tripped.joints.base);
+  EXPECT_TRUE(tripped.joints.arm);  // the arm holds its joint targets
+  acc_->offer(cartesian(2, 1, {0.0}));  // a new arm-only command must not revive the old target
+  EXPECT_FALSE(acc_->resolve().joints.base);
+}
+
+TEST_F(AccumulatorTest, cmd_vel_releases_a_base_pose_target_for_good)
+{
+  AccumulatorConfig c;
+  c.cmd_vel_timeout_ticks = 2;
+  c.command_timeout_ticks = 100;
+  reset(c);
+  acc_->offer(joints<JointPositionChunk10>(1, 1, 2.0));
+  EXPECT_TRUE(acc_->resolve().joints.base);
+  acc_->offer_cmd_vel(BodyTwist{});
+  for (int i = 0; i < 4; ++i) EXPECT_FALSE(acc_->resolve().joints.base);  // also after expiry
+}
+
 TEST_F(AccumulatorTest, decoder_refusals_and_queue_losses_are_counted_as_received_and_dropped)
 {
   Refusal r;
@@ -362,7 +423,8 @@ TEST_F(AccumulatorTest, conservation_holds_under_random_interleavings)
     for (int tick = 0; tick < 200; ++tick) {
       const int n = static_cast<int>(rng() % 5);
       for (int i = 0; i < n; ++i) {
-        const std::uint64_t trace = 1 + rng() % 60;
+        // Mostly increasing ids with jitter, like several producers: every rule gets exercised.
+        const std::uint64_t trace = 1 + static_cast<std::uint64_t>(tick) + rng() % 6;
         const auto count = static_cast<std::uint8_t>(1 + rng() % 4);
         switch (rng() % 4) {
           case 0: acc_->offer(cartesian(trace, count, {0.1})); break;
@@ -378,6 +440,7 @@ TEST_F(AccumulatorTest, conservation_holds_under_random_interleavings)
       ASSERT_TRUE(acc_->counters().conserved()) << "run " << run << " tick " << tick;
     }
     EXPECT_EQ(acc_->counters().received, offered);
+    EXPECT_GT(acc_->counters().traces_taken, 20u);  // the stream really flowed, not all STALE
   }
 }
 

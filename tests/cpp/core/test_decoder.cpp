@@ -417,6 +417,17 @@ TEST_F(DecoderTest, zero_trace_id_is_refused_as_bad_header)
   EXPECT_EQ(why.mode, static_cast<std::uint8_t>(Mode::kCartesianDelta));
 }
 
+TEST_F(DecoderTest, stamp_with_nanosec_of_a_second_or_more_is_refused_as_bad_header)
+{
+  CartesianWire w;
+  w.msg.header.stamp.nanosec = 1'000'000'000U;
+  expect_refused(w.msg, DropReason::kBadHeader);
+  w.msg.header.stamp.nanosec = 999'999'999U;
+  AnyChunk out;
+  Refusal why;
+  EXPECT_TRUE(decoder_.decode(w.msg, out, why));
+}
+
 TEST_F(DecoderTest, undeclared_frame_id_is_refused_as_unknown_frame)
 {
   CartesianWire w;

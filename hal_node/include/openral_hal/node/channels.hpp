@@ -9,6 +9,8 @@
 #include <semaphore.h>
 
 #include <atomic>
+#include <cerrno>
+#include <system_error>
 #include <cstdint>
 #include <variant>
 
@@ -68,7 +70,13 @@ struct DropRecord
 class Doorbell
 {
 public:
-  Doorbell() { sem_init(&sem_, 0, 0); }
+  /// @throws std::system_error if the semaphore cannot be created. Not tick-safe.
+  Doorbell()
+  {
+    if (sem_init(&sem_, 0, 0) != 0) {
+      throw std::system_error(errno, std::generic_category(), "sem_init");
+    }
+  }
   ~Doorbell() { sem_destroy(&sem_); }
   Doorbell(const Doorbell &) = delete;
   Doorbell & operator=(const Doorbell &) = delete;

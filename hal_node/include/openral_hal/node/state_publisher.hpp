@@ -51,8 +51,6 @@ private:
   std::unique_ptr<TickRecord> record_;
   std::unique_ptr<TickRecord> last_;
   std::uint64_t records_published_{0};
-  std::uint64_t last_tick_seen_{0};
-  std::uint64_t records_skipped_{0};  // gaps in tick numbers: records the queue lost
 
   struct Throttle
   {
