@@ -345,6 +345,7 @@ void MujocoBackend::snapshot(Snapshot & out) const noexcept { impl_->snapshot(ou
 std::int64_t MujocoBackend::period_ns() const noexcept { return impl_->period_ns; }
 
 int MujocoBackend::substeps() const noexcept { return impl_->substeps; }
+double MujocoBackend::mujoco_time() const noexcept { return impl_->data->time; }
 
 void MujocoBackend::reset() noexcept { impl_->reset(); }
 

@@ -62,6 +62,10 @@ public:
 
   /// Physics substeps per tick (period / timestep). @note Tick-safe.
   int substeps() const noexcept;
+  /// MuJoCo's own clock (mjData::time) [s]: advances only through mj_step2, so it tells
+  /// whether T / timestep substeps really ran (the snapshot's sim_time_ns is the tick count
+  /// times T by construction). @note Tick-safe.
+  double mujoco_time() const noexcept;
   /// Ticks rolled back because the physics diverged (since construction / reset). Tick-safe.
   std::uint64_t divergences() const noexcept;
   /// Substeps that hit the contact / constraint budget (nconmax / njmax; MuJoCo drops the

@@ -51,6 +51,9 @@ TEST(MujocoBackend, sim_time_is_exactly_ticks_times_period_whatever_was_commande
     EXPECT_EQ(s.ticks, 137u);
     EXPECT_EQ(s.physics_steps, 137u);
     EXPECT_EQ(s.sim_time_ns, 137 * period);
+    // MuJoCo's own clock agrees: exactly period / timestep substeps ran per tick, refused
+    // actions included.
+    EXPECT_NEAR(b.mujoco_time(), 137 * static_cast<double>(period) * 1e-9, 1e-9);
   }
 }
 
