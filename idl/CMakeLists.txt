@@ -20,17 +20,28 @@ set(OPENRAL_IDL_FILES ${OPENRAL_IDL_FILES} PARENT_SCOPE)
 # Python classes from the same IDL (`idlc -l py`, the cyclonedds Python package's generator),
 # into ${CMAKE_BINARY_DIR}/python next to the openral_hal module. The script checks every
 # expected module, because idlc exits 0 having produced nothing when the generator is missing.
+# A plain `cmake -S . -B build` with an interpreter that lacks the cyclonedds package builds
+# everything else and says so; scripts/setup.sh sets OPENRAL_REQUIRE_PYTHON_TYPES so that there
+# a missing generator stops the configure.
+option(OPENRAL_REQUIRE_PYTHON_TYPES "Fail the configure if the Python IDL types cannot be generated" OFF)
+set(_openral_py_types OFF)
 if(OPENRAL_BUILD_PYTHON)
   find_package(Python 3.8 REQUIRED COMPONENTS Interpreter)
   find_program(OPENRAL_IDLC idlc REQUIRED)
   execute_process(COMMAND ${Python_EXECUTABLE} -c "import cyclonedds.__idlc__"
     RESULT_VARIABLE _openral_cdds_py OUTPUT_QUIET ERROR_QUIET)
-  if(NOT _openral_cdds_py EQUAL 0)
-    message(FATAL_ERROR
-      "OPENRAL_BUILD_PYTHON: ${Python_EXECUTABLE} has no cyclonedds package (idlc -l py needs it). "
-      "Run scripts/setup.sh, or configure with -DPython_EXECUTABLE=<venv>/bin/python, or "
-      "-DOPENRAL_BUILD_PYTHON=OFF.")
+  if(_openral_cdds_py EQUAL 0)
+    set(_openral_py_types ON)
+  else()
+    set(_why "${Python_EXECUTABLE} has no cyclonedds package (idlc -l py needs it). Run "
+      "scripts/setup.sh, or configure with -DPython_EXECUTABLE=<venv>/bin/python.")
+    if(OPENRAL_REQUIRE_PYTHON_TYPES)
+      message(FATAL_ERROR "Python IDL types: " ${_why})
+    endif()
+    message(WARNING "Python IDL types not generated: " ${_why})
   endif()
+endif()
+if(_openral_py_types)
 
   set(OPENRAL_PYTHON_DIR ${CMAKE_BINARY_DIR}/python)
   set(_openral_py_outputs)

@@ -107,7 +107,7 @@ if [[ $DO_BUILD == 1 ]]; then
   log "cmake: configuring $BUILD_DIR ${CMAKE_EXTRA}"
   # shellcheck disable=SC2086  # CMAKE_EXTRA is a list of arguments on purpose
   PATH="$VENV/bin:$PATH" cmake -S "$ROOT" -B "$BUILD_DIR" -G Ninja \
-    -DPython_EXECUTABLE="$PY" $CMAKE_EXTRA
+    -DPython_EXECUTABLE="$PY" -DOPENRAL_REQUIRE_PYTHON_TYPES=ON $CMAKE_EXTRA
   log "cmake: building ($(nproc) cores)"
   PATH="$VENV/bin:$PATH" cmake --build "$BUILD_DIR" -j "$(nproc)"
 
