@@ -18,6 +18,11 @@ joints:
   - {name: panda_gripper, lower: 0.0,     upper: 0.08,   velocity: 0.2,   effort: 70}
 
 frames: [base_link, panda_link0, world]
+# The frames each surface is executed in ("" = that default). The arm mount panda_link0 only
+# translates from base_link, so an OSC delta means the same in both; "world" is refused there.
+command_frames:
+  body_twist: [base_link]
+  cartesian_delta: [panda_link0, base_link]
 end_effectors: [panda_hand]
 
 command_limits:

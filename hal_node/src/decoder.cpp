@@ -139,7 +139,9 @@ Decoder::Decoder(const RobotDescription & description)
   max_angular_speed_(description.max_angular_speed),
   max_cartesian_delta_(description.max_cartesian_delta),
   frames_(description.frames),
-  end_effectors_(description.end_effectors)
+  end_effectors_(description.end_effectors),
+  twist_frames_(description.body_twist_frames),
+  delta_frames_(description.cartesian_delta_frames)
 {
   if (description.joints.size() != kJointCount) {
     throw ConfigError(
@@ -167,6 +169,14 @@ bool Decoder::check_header(
     return fail(why, DropReason::kBadHeader);
   }
   if (!is_known(frames_, frame_id)) {
+    return fail(why, DropReason::kUnknownFrame);
+  }
+  // A declared frame the surface is not executed in is refused, never reinterpreted.
+  const std::vector<std::string> * surface_frames =
+    why.mode == static_cast<std::uint8_t>(Mode::kBodyTwist)        ? &twist_frames_
+    : why.mode == static_cast<std::uint8_t>(Mode::kCartesianDelta) ? &delta_frames_
+                                                                   : nullptr;
+  if (surface_frames != nullptr && !surface_frames->empty() && !is_known(*surface_frames, frame_id)) {
     return fail(why, DropReason::kUnknownFrame);
   }
   if (!is_known(end_effectors_, ee_name)) {

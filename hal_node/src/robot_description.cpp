@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -288,6 +289,27 @@ RobotDescription parse_checked(
   for (std::size_t i = 0; i < d.frames.size(); ++i) check_name(d.frames[i], "frames[" + std::to_string(i) + "]");
   for (std::size_t i = 0; i < d.end_effectors.size(); ++i) check_name(d.end_effectors[i], "end_effectors[" + std::to_string(i) + "]");
 
+  if (const YAML::Node cf = root["command_frames"]) {
+    if (!cf.IsMap()) {
+      ctx.fail("command_frames", "a mapping of surface (body_twist, cartesian_delta) to frame names");
+    }
+    for (const auto & kv : cf) {
+      const std::string surface = kv.first.as<std::string>();
+      const std::string f = "command_frames." + surface;
+      std::vector<std::string> * out = surface == "body_twist" ? &d.body_twist_frames
+                                      : surface == "cartesian_delta" ? &d.cartesian_delta_frames
+                                      : nullptr;
+      if (out == nullptr) {
+        ctx.fail(f, "body_twist or cartesian_delta as the surface");
+      }
+      *out = as_strings(kv.second, f, ctx);
+      for (std::size_t i = 0; i < out->size(); ++i) {
+        if (std::find(d.frames.begin(), d.frames.end(), (*out)[i]) == d.frames.end()) {
+          ctx.fail(f + "[" + std::to_string(i) + "]", "a name listed under 'frames', got '" + (*out)[i] + "'");
+        }
+      }
+    }
+  }
   if (const YAML::Node lim = root["command_limits"]) {
     if (!lim.IsMap()) {
       ctx.fail("command_limits", "a mapping");

@@ -263,6 +263,10 @@ HEADERS = st.fixed_dictionaries({
 @given(data=st.data(), hdr=HEADERS, legacy=st.booleans())
 def test_random_valid_chunks_decode_exactly_as_sent(description, decoder, data, hdr, legacy):
     mode, width, rows = data.draw(valid_chunk(description))
+    surface_frames = {hal.Mode.BODY_TWIST: description.body_twist_frames,
+                      hal.Mode.CARTESIAN_DELTA: description.cartesian_delta_frames}.get(mode)
+    if surface_frames and hdr["frame_id"] not in ("", *surface_frames):
+        hdr = {**hdr, "frame_id": data.draw(st.sampled_from(surface_frames))}
     if legacy:
         c = decoder.decode_legacy(mode, width, np.array(rows).ravel(), **hdr)
     else:

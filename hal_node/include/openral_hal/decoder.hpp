@@ -88,6 +88,8 @@ private:
   double max_cartesian_delta_{1.0};
   std::vector<std::string> frames_;  // read-only after construction
   std::vector<std::string> end_effectors_;
+  std::vector<std::string> twist_frames_;
+  std::vector<std::string> delta_frames_;
 };
 
 }  // namespace openral::hal

@@ -79,6 +79,10 @@ struct RobotDescription
   std::vector<JointSpec> joints;     ///< wire order: base_x, base_y, base_yaw, joint1..7, gripper
   std::vector<std::string> frames;   ///< accepted frame_id values ("" is always accepted)
   std::vector<std::string> end_effectors;  ///< accepted ee_name values ("" always accepted)
+  /// frame_id values a surface is actually executed in (a subset of `frames`; empty = any of
+  /// them). A twist stamped "world" must not be run as if it were in the base frame.
+  std::vector<std::string> body_twist_frames;
+  std::vector<std::string> cartesian_delta_frames;
   double max_linear_speed{1.0};   ///< |vx|, |vy| limit [m/s]
   double max_angular_speed{1.5};  ///< |wz| limit [rad/s]
   double max_cartesian_delta{1.0};  ///< normalized OSC delta bound

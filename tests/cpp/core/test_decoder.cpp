@@ -338,6 +338,7 @@ TEST_F(DecoderTest, name_of_exactly_max_length_is_copied_whole)
   RobotDescription d = shipped_description();
   const std::string long_frame(kMaxNameLength, 'f');
   d.frames.push_back(long_frame);
+  d.body_twist_frames.push_back(long_frame);
   const Decoder decoder(d);
   TwistWire w;
   w.msg.header.frame_id = const_cast<char *>(long_frame.c_str());
@@ -436,6 +437,25 @@ TEST_F(DecoderTest, undeclared_frame_id_is_refused_as_unknown_frame)
   EXPECT_EQ(why.trace_id, 42u);
 }
 
+TEST_F(DecoderTest, declared_frame_a_surface_is_not_executed_in_is_refused_as_unknown_frame)
+{
+  TwistWire twist;
+  twist.msg.header.frame_id = const_cast<char *>("world");  // declared, but the base runs twists in base_link
+  expect_refused(twist.msg, DropReason::kUnknownFrame);
+  twist.msg.header.frame_id = const_cast<char *>("base_link");
+  AnyChunk out;
+  Refusal why;
+  EXPECT_TRUE(decoder_.decode(twist.msg, out, why));
+  CartesianWire delta;
+  delta.msg.header.frame_id = const_cast<char *>("world");
+  expect_refused(delta.msg, DropReason::kUnknownFrame);
+  delta.msg.header.frame_id = const_cast<char *>("panda_link0");
+  EXPECT_TRUE(decoder_.decode(delta.msg, out, why));
+  GripperWire gripper;  // surfaces without a frame rule take any declared frame
+  gripper.msg.header.frame_id = const_cast<char *>("world");
+  EXPECT_TRUE(decoder_.decode(gripper.msg, out, why));
+}
+
 TEST_F(DecoderTest, undeclared_ee_name_is_refused_as_unknown_ee)
 {
   GripperWire w;
@@ -495,6 +515,11 @@ TEST_F(DecoderTest, names_longer_than_max_length_are_refused_as_bad_header)
 TEST_F(DecoderTest, every_declared_frame_and_end_effector_and_empty_names_are_accepted)
 {
   for (const auto & frame : shipped_description().frames) {
+    GripperWire w;  // no per-surface frame rule: every declared frame is accepted
+    w.msg.header.frame_id = const_cast<char *>(frame.c_str());
+    expect_accepted(w.msg);
+  }
+  for (const auto & frame : shipped_description().cartesian_delta_frames) {
     CartesianWire w;
     w.msg.header.frame_id = const_cast<char *>(frame.c_str());
     expect_accepted(w.msg);

@@ -198,6 +198,23 @@ TEST(RobotDescriptionParse, missing_joint_field_is_named_with_its_index)
   expect_refused(edit("{name: base_y,        lower: -10.0,", "{name: base_y,"), {"joints[1].lower"});
 }
 
+TEST(RobotDescriptionParse, command_frames_must_be_declared_frames_of_a_known_surface)
+{
+  expect_refused(
+    edit("frames: [base_link, world]", "frames: [base_link, world]\ncommand_frames: {body_twist: [odom]}"),
+    {"command_frames.body_twist[0]", "'odom'"});
+  expect_refused(
+    edit("frames: [base_link, world]", "frames: [base_link, world]\ncommand_frames: {gripper: [world]}"),
+    {"command_frames.gripper"});
+}
+
+TEST(RobotDescriptionLoad, shipped_file_names_the_frames_each_surface_runs_in)
+{
+  const RobotDescription d = RobotDescription::load(kShippedPath);
+  EXPECT_EQ(d.body_twist_frames, (std::vector<std::string>{"base_link"}));
+  EXPECT_EQ(d.cartesian_delta_frames, (std::vector<std::string>{"panda_link0", "base_link"}));
+}
+
 TEST(RobotDescriptionParse, wrong_type_is_named)
 {
   expect_refused(edit("lower: -31.4", "lower: minus_pi"), {"joints[2].lower", "number"});
