@@ -248,6 +248,12 @@ bool Decoder::check_rows(
   return true;
 }
 
+bool Decoder::check_twist(const BodyTwist & twist, Refusal & why) const noexcept
+{
+  return check_rows(
+    Mode::kBodyTwist, BodyTwistChunk::kWidth, 1, [&twist](std::size_t) { return twist.twist.data(); }, why);
+}
+
 bool Decoder::decode(
   const openral_msgs_msg_dds__JointPositionChunk_ & in, AnyChunk & out,
   Refusal & why) const noexcept

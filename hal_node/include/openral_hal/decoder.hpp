@@ -64,6 +64,10 @@ public:
   [[nodiscard]] bool decode(
     const openral_msgs_msg_dds__ActionChunk_ & in, AnyChunk & out, Refusal & why) const noexcept;
 
+  /// Check one body twist (teleop rt/cmd_vel) by the BODY_TWIST row rules: finite, planar,
+  /// inside the speed limits. Fills only `why.reason` on refusal. Tick-safe.
+  [[nodiscard]] bool check_twist(const BodyTwist & twist, Refusal & why) const noexcept;
+
   /// Check an already-typed chunk (header, horizon, finiteness, ranges, names, planarity).
   /// Used by every decode path and by chunks built in Python. Tick-safe.
   [[nodiscard]] bool validate(const AnyChunk & chunk, Refusal & why) const noexcept;

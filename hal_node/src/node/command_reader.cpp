@@ -1,6 +1,5 @@
 #include "openral_hal/node/command_reader.hpp"
 
-#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -19,8 +18,6 @@ constexpr dds_attach_t kGuardAttach = -1;
 CommandReader::CommandReader(const DdsGraph & graph, const RobotDescription & description, Channels & channels)
 : graph_(graph),
   decoder_(description),
-  max_linear_(description.max_linear_speed),
-  max_angular_(description.max_angular_speed),
   channels_(channels),
   event_(std::make_unique<InputEvent>())
 {
@@ -92,30 +89,16 @@ void CommandReader::take_all(dds_entity_t reader)
 
 void CommandReader::on_cmd_vel(const geometry_msgs_msg_dds__Twist_ & t)
 {
-  const double v[6] = {t.linear.x, t.linear.y, t.linear.z, t.angular.x, t.angular.y, t.angular.z};
+  CmdVel cmd;
+  cmd.twist.twist = {t.linear.x, t.linear.y, t.linear.z, t.angular.x, t.angular.y, t.angular.z};
   Refusal why;
   why.mode = static_cast<std::uint8_t>(Mode::kBodyTwist);
   why.expected_width = why.received_width = 6;
-  for (double x : v) {
-    if (!std::isfinite(x)) {
-      why.reason = DropReason::kNonFinite;
-      push(InputEvent{why});
-      return;
-    }
-  }
-  if (v[2] != 0.0 || v[3] != 0.0 || v[4] != 0.0) {
-    why.reason = DropReason::kNonPlanarTwist;
+  if (decoder_.check_twist(cmd.twist, why)) {
+    push(InputEvent{cmd});
+  } else {
     push(InputEvent{why});
-    return;
   }
-  if (std::abs(v[0]) > max_linear_ || std::abs(v[1]) > max_linear_ || std::abs(v[5]) > max_angular_) {
-    why.reason = DropReason::kOutOfRange;
-    push(InputEvent{why});
-    return;
-  }
-  CmdVel cmd;
-  for (int i = 0; i < 6; ++i) cmd.twist.twist[static_cast<std::size_t>(i)] = v[i];
-  push(InputEvent{cmd});
 }
 
 void CommandReader::run()

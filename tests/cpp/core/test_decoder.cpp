@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <optional>
 #include <iterator>
 #include <cstdint>
 #include <cstdio>
@@ -1068,6 +1070,30 @@ TEST(DecoderSetup, description_without_eleven_joints_is_refused_at_construction)
   RobotDescription d = shipped_description();
   d.joints.pop_back();
   EXPECT_THROW(Decoder{d}, ConfigError);
+}
+
+}  // namespace
+}  // namespace openral::hal
+
+namespace openral::hal
+{
+namespace
+{
+
+TEST(DecoderCheckTwist, teleop_twist_follows_the_body_twist_row_rules)
+{
+  const Decoder decoder(RobotDescription::load(OPENRAL_SOURCE_DIR "/config/panda_mobile/robot.yaml"));
+  const auto reason_of = [&decoder](std::array<double, 6> v) {
+    BodyTwist t;
+    t.twist = v;
+    Refusal why;
+    return decoder.check_twist(t, why) ? std::optional<DropReason>{} : std::optional<DropReason>{why.reason};
+  };
+  EXPECT_EQ(reason_of({0.5, -0.2, 0, 0, 0, 1.0}), std::nullopt);
+  EXPECT_EQ(reason_of({std::nan(""), 0, 0, 0, 0, 0}), DropReason::kNonFinite);
+  EXPECT_EQ(reason_of({0.1, 0, 0.1, 0, 0, 0}), DropReason::kNonPlanarTwist);
+  EXPECT_EQ(reason_of({1.5, 0, 0, 0, 0, 0}), DropReason::kOutOfRange);
+  EXPECT_EQ(reason_of({0, 0, 0, 0, 0, 2.0}), DropReason::kOutOfRange);
 }
 
 }  // namespace

@@ -44,8 +44,6 @@ private:
 
   const DdsGraph & graph_;
   Decoder decoder_;
-  double max_linear_;
-  double max_angular_;
   Channels & channels_;
   dds_entity_t waitset_{0};
   dds_entity_t guard_{0};
