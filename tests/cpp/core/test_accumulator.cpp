@@ -6,6 +6,7 @@
 #include <random>
 #include <vector>
 
+#include "hal_fixtures.hpp"
 #include "openral_hal/config_error.hpp"
 
 namespace openral::hal
@@ -13,51 +14,10 @@ namespace openral::hal
 namespace
 {
 
-ChunkHeader header(std::uint64_t trace, std::uint8_t count, std::int64_t stamp = 7)
-{
-  ChunkHeader h;
-  h.trace_id = trace;
-  h.chunk_count = count;
-  h.stamp_ns = stamp;
-  return h;
-}
-
-AnyChunk cartesian(std::uint64_t trace, std::uint8_t count, std::vector<double> dx_rows)
-{
-  CartesianDeltaChunk c;
-  c.header = header(trace, count);
-  c.horizon = dx_rows.size();
-  for (std::size_t k = 0; k < dx_rows.size(); ++k) c.rows[k].delta[0] = dx_rows[k];
-  return c;
-}
-
-AnyChunk twist(std::uint64_t trace, std::uint8_t count, std::vector<double> vx_rows)
-{
-  BodyTwistChunk c;
-  c.header = header(trace, count);
-  c.horizon = vx_rows.size();
-  for (std::size_t k = 0; k < vx_rows.size(); ++k) c.rows[k].twist[0] = vx_rows[k];
-  return c;
-}
-
-AnyChunk gripper(std::uint64_t trace, std::uint8_t count, std::vector<double> rows)
-{
-  GripperPositionChunk c;
-  c.header = header(trace, count);
-  c.horizon = rows.size();
-  for (std::size_t k = 0; k < rows.size(); ++k) c.rows[k].opening = rows[k];
-  return c;
-}
-
-template <typename Chunk>
-AnyChunk joints(std::uint64_t trace, std::uint8_t count, double value)
-{
-  Chunk c;
-  c.header = header(trace, count);
-  c.horizon = 1;
-  c.rows[0].q.fill(value);
-  return c;
-}
+using testing::cartesian_chunk;
+using testing::gripper_chunk;
+using testing::joint_chunk;
+using testing::twist_chunk;
 
 std::vector<Refusal> drops(Accumulator & acc)
 {
@@ -76,9 +36,9 @@ protected:
 
 TEST_F(AccumulatorTest, complete_trace_becomes_one_merged_command)
 {
-  acc_->offer(cartesian(1, 3, {0.5}));
-  acc_->offer(twist(1, 3, {0.3}));
-  acc_->offer(gripper(1, 3, {0.02}));
+  acc_->offer(cartesian_chunk(1, 3, {0.5}));
+  acc_->offer(twist_chunk(1, 3, {0.3}));
+  acc_->offer(gripper_chunk(1, 3, {0.02}));
   const TickCommand cmd = acc_->resolve();
   EXPECT_EQ(cmd.trace_id, 1u);
   EXPECT_DOUBLE_EQ(cmd.cartesian.delta[0], 0.5);
@@ -96,8 +56,8 @@ TEST_F(AccumulatorTest, incomplete_trace_waits_until_max_wait_then_flushes_parti
   AccumulatorConfig c;
   c.max_wait_ticks = 2;
   reset(c);
-  acc_->offer(cartesian(1, 3, {0.5}));
-  acc_->offer(twist(1, 3, {0.3}));
+  acc_->offer(cartesian_chunk(1, 3, {0.5}));
+  acc_->offer(twist_chunk(1, 3, {0.3}));
   EXPECT_EQ(acc_->resolve().trace_id, 0u);  // waited 0 ticks
   EXPECT_EQ(acc_->resolve().trace_id, 0u);  // waited 1 tick
   EXPECT_EQ(acc_->counters().pending, 2u);
@@ -112,9 +72,9 @@ TEST_F(AccumulatorTest, incomplete_trace_waits_until_max_wait_then_flushes_parti
 
 TEST_F(AccumulatorTest, chunks_split_across_a_tick_boundary_still_merge_within_max_wait)
 {
-  acc_->offer(cartesian(1, 2, {0.5}));
+  acc_->offer(cartesian_chunk(1, 2, {0.5}));
   EXPECT_EQ(acc_->resolve().trace_id, 0u);
-  acc_->offer(twist(1, 2, {0.3}));
+  acc_->offer(twist_chunk(1, 2, {0.3}));
   const TickCommand cmd = acc_->resolve();
   EXPECT_EQ(cmd.trace_id, 1u);
   EXPECT_EQ(acc_->counters().partial_flushes, 0u);
@@ -126,8 +86,8 @@ TEST_F(AccumulatorTest, newer_trace_chunk_flushes_the_older_partial_trace)
   AccumulatorConfig c;
   c.max_wait_ticks = 100;
   reset(c);
-  acc_->offer(cartesian(1, 2, {0.5}));
-  acc_->offer(cartesian(2, 2, {0.7}));
+  acc_->offer(cartesian_chunk(1, 2, {0.5}));
+  acc_->offer(cartesian_chunk(2, 2, {0.7}));
   const TickCommand cmd = acc_->resolve();
   EXPECT_EQ(cmd.trace_id, 1u);
   EXPECT_EQ(acc_->counters().partial_flushes, 1u);
@@ -137,9 +97,9 @@ TEST_F(AccumulatorTest, newer_trace_chunk_flushes_the_older_partial_trace)
 
 TEST_F(AccumulatorTest, newest_complete_trace_wins_and_older_ones_are_superseded)
 {
-  acc_->offer(cartesian(1, 1, {0.1}));
-  acc_->offer(cartesian(2, 1, {0.2}));
-  acc_->offer(cartesian(3, 1, {0.3}));
+  acc_->offer(cartesian_chunk(1, 1, {0.1}));
+  acc_->offer(cartesian_chunk(2, 1, {0.2}));
+  acc_->offer(cartesian_chunk(3, 1, {0.3}));
   const TickCommand cmd = acc_->resolve();
   EXPECT_EQ(cmd.trace_id, 3u);
   EXPECT_DOUBLE_EQ(cmd.cartesian.delta[0], 0.3);
@@ -152,10 +112,10 @@ TEST_F(AccumulatorTest, newest_complete_trace_wins_and_older_ones_are_superseded
 
 TEST_F(AccumulatorTest, trace_id_not_newer_than_last_applied_is_stale)
 {
-  acc_->offer(cartesian(5, 1, {0.1}));
+  acc_->offer(cartesian_chunk(5, 1, {0.1}));
   (void)acc_->resolve();
-  acc_->offer(cartesian(5, 1, {0.1}));
-  acc_->offer(cartesian(4, 1, {0.1}));
+  acc_->offer(cartesian_chunk(5, 1, {0.1}));
+  acc_->offer(cartesian_chunk(4, 1, {0.1}));
   EXPECT_EQ(acc_->counters().dropped[static_cast<std::size_t>(DropReason::kStale)], 2u);
   const auto events = drops(*acc_);
   ASSERT_EQ(events.size(), 2u);
@@ -166,10 +126,10 @@ TEST_F(AccumulatorTest, trace_id_not_newer_than_last_applied_is_stale)
 
 TEST_F(AccumulatorTest, same_trace_and_mode_twice_is_duplicate)
 {
-  acc_->offer(cartesian(1, 2, {0.1}));
-  acc_->offer(cartesian(1, 2, {0.9}));
+  acc_->offer(cartesian_chunk(1, 2, {0.1}));
+  acc_->offer(cartesian_chunk(1, 2, {0.9}));
   EXPECT_EQ(acc_->counters().dropped[static_cast<std::size_t>(DropReason::kDuplicate)], 1u);
-  acc_->offer(twist(1, 2, {0.2}));
+  acc_->offer(twist_chunk(1, 2, {0.2}));
   const TickCommand cmd = acc_->resolve();
   EXPECT_DOUBLE_EQ(cmd.cartesian.delta[0], 0.1);  // the first one stands
   EXPECT_TRUE(acc_->counters().conserved());
@@ -177,15 +137,15 @@ TEST_F(AccumulatorTest, same_trace_and_mode_twice_is_duplicate)
 
 TEST_F(AccumulatorTest, repeating_a_chunk_of_a_complete_trace_is_duplicate_not_inconsistent)
 {
-  acc_->offer(cartesian(5, 1, {0.1}));
-  acc_->offer(cartesian(5, 1, {0.1}));
+  acc_->offer(cartesian_chunk(5, 1, {0.1}));
+  acc_->offer(cartesian_chunk(5, 1, {0.1}));
   EXPECT_EQ(acc_->counters().dropped[static_cast<std::size_t>(DropReason::kDuplicate)], 1u);
   EXPECT_EQ(acc_->counters().dropped[static_cast<std::size_t>(DropReason::kInconsistent)], 0u);
 }
 
 TEST_F(AccumulatorTest, chunk_without_rows_is_refused_as_bad_horizon)
 {
-  acc_->offer(gripper(1, 1, {}));
+  acc_->offer(gripper_chunk(1, 1, {}));
   EXPECT_EQ(acc_->counters().dropped[static_cast<std::size_t>(DropReason::kBadHorizon)], 1u);
   EXPECT_EQ(acc_->pending_traces(), 0u);
   for (int i = 0; i < 70; ++i) EXPECT_FALSE(acc_->resolve().gripper_commanded);
@@ -193,9 +153,9 @@ TEST_F(AccumulatorTest, chunk_without_rows_is_refused_as_bad_horizon)
 
 TEST_F(AccumulatorTest, header_disagreement_inside_a_trace_is_inconsistent)
 {
-  acc_->offer(cartesian(1, 2, {0.1}));
-  acc_->offer(twist(1, 3, {0.2}));  // chunk_count differs
-  AnyChunk other_stamp = gripper(1, 2, {0.04});
+  acc_->offer(cartesian_chunk(1, 2, {0.1}));
+  acc_->offer(twist_chunk(1, 3, {0.2}));  // chunk_count differs
+  AnyChunk other_stamp = gripper_chunk(1, 2, {0.04});
   std::get<GripperPositionChunk>(other_stamp).header.stamp_ns = 99;
   acc_->offer(other_stamp);
   EXPECT_EQ(acc_->counters().dropped[static_cast<std::size_t>(DropReason::kInconsistent)], 2u);
@@ -204,8 +164,8 @@ TEST_F(AccumulatorTest, header_disagreement_inside_a_trace_is_inconsistent)
 
 TEST_F(AccumulatorTest, more_distinct_modes_than_chunk_count_is_inconsistent)
 {
-  acc_->offer(cartesian(1, 1, {0.1}));
-  acc_->offer(twist(1, 1, {0.2}));
+  acc_->offer(cartesian_chunk(1, 1, {0.1}));
+  acc_->offer(twist_chunk(1, 1, {0.2}));
   EXPECT_EQ(acc_->counters().dropped[static_cast<std::size_t>(DropReason::kInconsistent)], 1u);
 }
 
@@ -214,10 +174,10 @@ TEST_F(AccumulatorTest, more_pending_traces_than_capacity_drops_the_oldest_as_ov
   AccumulatorConfig c;
   c.pending_capacity = 2;
   reset(c);
-  acc_->offer(cartesian(1, 2, {0.1}));
-  acc_->offer(twist(1, 2, {0.1}));
-  acc_->offer(cartesian(2, 2, {0.2}));
-  acc_->offer(cartesian(3, 2, {0.3}));
+  acc_->offer(cartesian_chunk(1, 2, {0.1}));
+  acc_->offer(twist_chunk(1, 2, {0.1}));
+  acc_->offer(cartesian_chunk(2, 2, {0.2}));
+  acc_->offer(cartesian_chunk(3, 2, {0.3}));
   EXPECT_EQ(acc_->counters().dropped[static_cast<std::size_t>(DropReason::kOverflow)], 2u);
   const auto events = drops(*acc_);
   ASSERT_EQ(events.size(), 2u);
@@ -232,9 +192,9 @@ TEST_F(AccumulatorTest, overflow_never_lets_an_older_newcomer_beat_a_pending_new
   c.pending_capacity = 2;
   c.max_wait_ticks = 100;
   reset(c);
-  acc_->offer(cartesian(10, 2, {0.1}));
-  acc_->offer(cartesian(11, 2, {0.1}));
-  acc_->offer(cartesian(8, 2, {0.1}));  // older than both: it is the one that overflows
+  acc_->offer(cartesian_chunk(10, 2, {0.1}));
+  acc_->offer(cartesian_chunk(11, 2, {0.1}));
+  acc_->offer(cartesian_chunk(8, 2, {0.1}));  // older than both: it is the one that overflows
   const auto events = drops(*acc_);
   ASSERT_EQ(events.size(), 1u);
   EXPECT_EQ(events[0].trace_id, 8u);
@@ -244,8 +204,8 @@ TEST_F(AccumulatorTest, overflow_never_lets_an_older_newcomer_beat_a_pending_new
 
 TEST_F(AccumulatorTest, row_k_drives_the_kth_tick_and_exhausted_velocities_zero)
 {
-  acc_->offer(cartesian(1, 2, {0.1, 0.2, 0.3}));
-  acc_->offer(twist(1, 2, {0.5, 0.6}));
+  acc_->offer(cartesian_chunk(1, 2, {0.1, 0.2, 0.3}));
+  acc_->offer(twist_chunk(1, 2, {0.5, 0.6}));
   std::vector<double> dx, vx;
   for (int i = 0; i < 4; ++i) {
     const TickCommand cmd = acc_->resolve();
@@ -258,8 +218,8 @@ TEST_F(AccumulatorTest, row_k_drives_the_kth_tick_and_exhausted_velocities_zero)
 
 TEST_F(AccumulatorTest, exhausted_gripper_and_joint_rows_hold)
 {
-  acc_->offer(gripper(1, 2, {0.01, 0.02}));
-  acc_->offer(joints<JointPositionChunk7>(1, 2, 0.4));
+  acc_->offer(gripper_chunk(1, 2, {0.01, 0.02}));
+  acc_->offer(joint_chunk<JointPositionChunk7>(1, 2, 0.4));
   for (int i = 0; i < 5; ++i) (void)acc_->resolve();
   const TickCommand cmd = acc_->resolve();
   EXPECT_DOUBLE_EQ(cmd.gripper_opening, 0.02);
@@ -270,9 +230,9 @@ TEST_F(AccumulatorTest, exhausted_gripper_and_joint_rows_hold)
 
 TEST_F(AccumulatorTest, newer_trace_replaces_remaining_rows)
 {
-  acc_->offer(cartesian(1, 1, {0.1, 0.1, 0.1, 0.1}));
+  acc_->offer(cartesian_chunk(1, 1, {0.1, 0.1, 0.1, 0.1}));
   (void)acc_->resolve();
-  acc_->offer(twist(2, 1, {0.5}));
+  acc_->offer(twist_chunk(2, 1, {0.5}));
   const TickCommand cmd = acc_->resolve();
   EXPECT_EQ(cmd.trace_id, 2u);
   EXPECT_DOUBLE_EQ(cmd.cartesian.delta[0], 0.0);  // the leftover OSC rows are gone
@@ -281,10 +241,10 @@ TEST_F(AccumulatorTest, newer_trace_replaces_remaining_rows)
 
 TEST_F(AccumulatorTest, surfaces_a_trace_does_not_carry_follow_the_hold_and_zero_rules)
 {
-  acc_->offer(gripper(1, 2, {0.03}));
-  acc_->offer(joints<JointPositionChunk7>(1, 2, 0.2));
+  acc_->offer(gripper_chunk(1, 2, {0.03}));
+  acc_->offer(joint_chunk<JointPositionChunk7>(1, 2, 0.2));
   (void)acc_->resolve();
-  acc_->offer(twist(2, 1, {0.4}));
+  acc_->offer(twist_chunk(2, 1, {0.4}));
   const TickCommand cmd = acc_->resolve();
   EXPECT_DOUBLE_EQ(cmd.cartesian.delta[0], 0.0);
   EXPECT_DOUBLE_EQ(cmd.gripper_opening, 0.03);
@@ -294,26 +254,26 @@ TEST_F(AccumulatorTest, surfaces_a_trace_does_not_carry_follow_the_hold_and_zero
 
 TEST_F(AccumulatorTest, before_any_gripper_command_the_gripper_is_uncommanded)
 {
-  acc_->offer(cartesian(1, 1, {0.1}));
+  acc_->offer(cartesian_chunk(1, 1, {0.1}));
   EXPECT_FALSE(acc_->resolve().gripper_commanded);
 }
 
 TEST_F(AccumulatorTest, cartesian_delta_puts_the_arm_back_in_osc)
 {
-  acc_->offer(joints<JointPositionChunk7>(1, 1, 0.2));
+  acc_->offer(joint_chunk<JointPositionChunk7>(1, 1, 0.2));
   EXPECT_TRUE(acc_->resolve().joints.arm);
-  acc_->offer(cartesian(2, 1, {0.1}));
+  acc_->offer(cartesian_chunk(2, 1, {0.1}));
   EXPECT_FALSE(acc_->resolve().joints.arm);
 }
 
 TEST_F(AccumulatorTest, wide_joint_rows_own_the_base_until_a_twist_arrives)
 {
-  acc_->offer(joints<JointPositionChunk11>(1, 1, 0.03));
+  acc_->offer(joint_chunk<JointPositionChunk11>(1, 1, 0.03));
   const TickCommand first = acc_->resolve();
   EXPECT_TRUE(first.joints.base);
   EXPECT_TRUE(first.joints.arm);
   EXPECT_DOUBLE_EQ(first.gripper_opening, 0.03);
-  acc_->offer(twist(2, 1, {0.2}));
+  acc_->offer(twist_chunk(2, 1, {0.2}));
   EXPECT_FALSE(acc_->resolve().joints.base);
 }
 
@@ -323,7 +283,7 @@ TEST_F(AccumulatorTest, cmd_vel_overrides_the_policy_base_until_it_expires)
   c.cmd_vel_timeout_ticks = 3;
   c.command_timeout_ticks = 100;
   reset(c);
-  acc_->offer(twist(1, 1, std::vector<double>(10, 0.1)));
+  acc_->offer(twist_chunk(1, 1, std::vector<double>(10, 0.1)));
   BodyTwist teleop;
   teleop.twist[0] = 0.8;
   teleop.twist[2] = 5.0;  // not planar: ignored
@@ -344,14 +304,14 @@ TEST_F(AccumulatorTest, watchdog_trips_when_commands_stop_and_clears_on_a_new_on
   c.command_timeout_ticks = 3;
   reset(c);
   EXPECT_TRUE(acc_->resolve().watchdog_tripped);  // nothing ever commanded
-  acc_->offer(twist(1, 1, std::vector<double>(10, 0.3)));
+  acc_->offer(twist_chunk(1, 1, std::vector<double>(10, 0.3)));
   EXPECT_FALSE(acc_->resolve().watchdog_tripped);
   EXPECT_FALSE(acc_->resolve().watchdog_tripped);
   EXPECT_FALSE(acc_->resolve().watchdog_tripped);
   const TickCommand stopped = acc_->resolve();
   EXPECT_TRUE(stopped.watchdog_tripped);
   EXPECT_DOUBLE_EQ(stopped.base_twist.twist[0], 0.0);  // base stops although rows remain
-  acc_->offer(twist(2, 1, {0.3}));
+  acc_->offer(twist_chunk(2, 1, {0.3}));
   EXPECT_FALSE(acc_->resolve().watchdog_tripped);
 }
 
@@ -360,7 +320,7 @@ TEST_F(AccumulatorTest, watchdog_releases_a_base_pose_target_so_the_base_stops)
   AccumulatorConfig c;
   c.command_timeout_ticks = 3;
   reset(c);
-  acc_->offer(joints<JointPositionChunk10>(1, 1, 2.0));
+  acc_->offer(joint_chunk<JointPositionChunk10>(1, 1, 2.0));
   EXPECT_TRUE(acc_->resolve().joints.base);
   (void)acc_->resolve();
   (void)acc_->resolve();
@@ -368,7 +328,7 @@ TEST_F(AccumulatorTest, watchdog_releases_a_base_pose_target_so_the_base_stops)
   ASSERT_TRUE(tripped.watchdog_tripped);
   EXPECT_FALSE(tripped.joints.base);
   EXPECT_TRUE(tripped.joints.arm);  // the arm holds its joint targets
-  acc_->offer(cartesian(2, 1, {0.0}));  // a new arm-only command must not revive the old target
+  acc_->offer(cartesian_chunk(2, 1, {0.0}));  // a new arm-only command must not revive the old target
   EXPECT_FALSE(acc_->resolve().joints.base);
 }
 
@@ -378,7 +338,7 @@ TEST_F(AccumulatorTest, cmd_vel_releases_a_base_pose_target_for_good)
   c.cmd_vel_timeout_ticks = 2;
   c.command_timeout_ticks = 100;
   reset(c);
-  acc_->offer(joints<JointPositionChunk10>(1, 1, 2.0));
+  acc_->offer(joint_chunk<JointPositionChunk10>(1, 1, 2.0));
   EXPECT_TRUE(acc_->resolve().joints.base);
   acc_->offer_cmd_vel(BodyTwist{});
   for (int i = 0; i < 4; ++i) EXPECT_FALSE(acc_->resolve().joints.base);  // also after expiry
@@ -427,10 +387,10 @@ TEST_F(AccumulatorTest, conservation_holds_under_random_interleavings)
         const std::uint64_t trace = 1 + static_cast<std::uint64_t>(tick) + rng() % 6;
         const auto count = static_cast<std::uint8_t>(1 + rng() % 4);
         switch (rng() % 4) {
-          case 0: acc_->offer(cartesian(trace, count, {0.1})); break;
-          case 1: acc_->offer(twist(trace, count, {0.1})); break;
-          case 2: acc_->offer(gripper(trace, count, {0.01})); break;
-          default: acc_->offer(joints<JointPositionChunk10>(trace, count, 0.1)); break;
+          case 0: acc_->offer(cartesian_chunk(trace, count, {0.1})); break;
+          case 1: acc_->offer(twist_chunk(trace, count, {0.1})); break;
+          case 2: acc_->offer(gripper_chunk(trace, count, {0.01})); break;
+          default: acc_->offer(joint_chunk<JointPositionChunk10>(trace, count, 0.1)); break;
         }
         ++offered;
         ASSERT_TRUE(acc_->counters().conserved());

@@ -11,7 +11,7 @@
 #include "openral_hal/node/tick_loop.hpp"
 #include "openral_sim/digital_twin.hpp"
 #include "openral_sim/mujoco_backend.hpp"
-#include "tick_fixtures.hpp"
+#include "hal_fixtures.hpp"
 
 #if defined(__SANITIZE_ADDRESS__)
 #define OPENRAL_COUNT_ALLOCATIONS 0  // ASan owns malloc; the test is skipped there
@@ -88,10 +88,10 @@ std::uint64_t allocations_over(sim::Backend & backend, const RobotDescription & 
   const auto run_ticks = [&](int n, std::uint64_t first_trace) {
     for (int i = 0; i < n; ++i) {
       const std::uint64_t trace = first_trace + static_cast<std::uint64_t>(i);
-      (*events)[0] = testing::cartesian_chunk(trace, 3, 0.2);
-      (*events)[1] = testing::twist_chunk(trace, 3, 0.1);
-      (*events)[2] = testing::gripper_chunk(trace, 3, 0.03);
-      (*events)[3] = testing::cartesian_chunk(trace > 1 ? trace - 1 : 1, 1, 0.0);  // stale
+      (*events)[0] = testing::cartesian_chunk(trace, 3, {0.2});
+      (*events)[1] = testing::twist_chunk(trace, 3, {0.1});
+      (*events)[2] = testing::gripper_chunk(trace, 3, {0.03});
+      (*events)[3] = testing::cartesian_chunk(trace > 1 ? trace - 1 : 1, 1, {0.0});  // stale
       (*events)[4] = teleop;
       for (std::size_t k = 0; k < (i % 10 == 0 ? 5u : 4u); ++k) {
         (void)channels->input.try_push((*events)[k]);

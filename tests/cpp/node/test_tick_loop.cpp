@@ -7,7 +7,7 @@
 #include "openral_sim/digital_twin.hpp"
 #include "openral_sim/mujoco_backend.hpp"
 #include "fake_backend.hpp"
-#include "tick_fixtures.hpp"
+#include "hal_fixtures.hpp"
 
 namespace openral::hal
 {
@@ -40,9 +40,9 @@ protected:
 
 TEST_F(TickLoopTest, three_chunks_of_one_trace_make_exactly_one_step)
 {
-  push(cartesian_chunk(1, 3, 0.5));
-  push(twist_chunk(1, 3, 0.2));
-  push(gripper_chunk(1, 3, 0.04));
+  push(cartesian_chunk(1, 3, {0.5}));
+  push(twist_chunk(1, 3, {0.2}));
+  push(gripper_chunk(1, 3, {0.04}));
   loop_->tick(0);
   const sim::Snapshot s = snapshot();
   EXPECT_EQ(s.ticks, 1u);
@@ -58,7 +58,7 @@ TEST_F(TickLoopTest, sim_time_advances_one_period_per_tick_however_many_chunks_a
   std::uint64_t trace = 1;
   for (int tick = 1; tick <= 30; ++tick) {
     for (int burst = 0; burst < tick % 7; ++burst, ++trace) {
-      push(cartesian_chunk(trace, 1, 0.1));
+      push(cartesian_chunk(trace, 1, {0.1}));
     }
     loop_->tick(0);
     EXPECT_EQ(snapshot().sim_time_ns, tick * kPeriod);
@@ -81,9 +81,9 @@ TEST_F(TickLoopTest, every_tick_hands_one_record_to_the_publisher)
 
 TEST_F(TickLoopTest, refusals_reach_the_drop_queue_and_stay_conserved)
 {
-  push(cartesian_chunk(3, 1, 0.1));
+  push(cartesian_chunk(3, 1, {0.1}));
   loop_->tick(0);
-  push(cartesian_chunk(2, 1, 0.1));  // stale
+  push(cartesian_chunk(2, 1, {0.1}));  // stale
   Refusal decode_refusal;
   decode_refusal.reason = DropReason::kWrongWidth;
   decode_refusal.trace_id = 4;
@@ -106,8 +106,8 @@ TEST_F(TickLoopTest, mujoco_backend_also_steps_exactly_once_per_tick)
   auto channels = std::make_unique<Channels>();
   TickLoop loop(*mujoco, description_.layout(), AccumulatorConfig{}, *channels);
   for (int tick = 1; tick <= 10; ++tick) {
-    ASSERT_TRUE(channels->input.try_push(cartesian_chunk(static_cast<std::uint64_t>(tick), 2, 0.3)));
-    ASSERT_TRUE(channels->input.try_push(twist_chunk(static_cast<std::uint64_t>(tick), 2, 0.1)));
+    ASSERT_TRUE(channels->input.try_push(cartesian_chunk(static_cast<std::uint64_t>(tick), 2, {0.3})));
+    ASSERT_TRUE(channels->input.try_push(twist_chunk(static_cast<std::uint64_t>(tick), 2, {0.1})));
     loop.tick(0);
     sim::Snapshot s;
     mujoco->snapshot(s);
@@ -130,9 +130,9 @@ TEST(TickLoopWithFake, the_backend_gets_the_merged_trace_packed_by_the_configure
   testing::FakeBackend fake(kPeriod);
   auto channels = std::make_unique<Channels>();
   TickLoop loop(fake, d.layout("robosuite_panda_omron"), AccumulatorConfig{}, *channels);
-  ASSERT_TRUE(channels->input.try_push(testing::cartesian_chunk(1, 3, 0.5)));
-  ASSERT_TRUE(channels->input.try_push(testing::twist_chunk(1, 3, 0.5)));
-  ASSERT_TRUE(channels->input.try_push(testing::gripper_chunk(1, 3, 0.0)));
+  ASSERT_TRUE(channels->input.try_push(testing::cartesian_chunk(1, 3, {0.5})));
+  ASSERT_TRUE(channels->input.try_push(testing::twist_chunk(1, 3, {0.5})));
+  ASSERT_TRUE(channels->input.try_push(testing::gripper_chunk(1, 3, {0.0})));
   loop.tick(0);
   ASSERT_EQ(fake.actions.size(), 1u);
   const EnvAction & a = fake.actions[0];
