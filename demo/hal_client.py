@@ -192,16 +192,20 @@ class HalClient:
         self.cmd_vel.write(Twist_(linear=Vector3_(x=vx, y=vy, z=0.0), angular=Vector3_(x=0.0, y=0.0, z=wz)))
 
     # --- outputs ---------------------------------------------------------------------------
-    def poll(self) -> None:
-        """Move everything the readers hold into `received` (with arrival times)."""
+    def poll(self) -> dict[str, list]:
+        """Move everything the readers hold into `received` (with arrival times).
+
+        @return the samples this call took, by topic key."""
         now = time.monotonic_ns()
+        new = {}
         for name in self.received:
             reader = getattr(self, name)
-            got = valid(reader.take(N=4096))
+            new[name] = got = valid(reader.take(N=4096))
             if got:
                 with self._lock:
                     self.received[name].samples.extend(got)
                     self.received[name].arrivals.extend([now] * len(got))
+        return new
 
     def latest_status(self) -> Optional[HalStatus_]:
         self.poll()

@@ -33,7 +33,7 @@ sys.path.insert(0, str(REPO / "demo"))
 import numpy as np  # noqa: E402
 
 import openral_hal as hal  # noqa: E402
-from hal_client import HalClient, conserved, dropped_by_reason, valid  # noqa: E402
+from hal_client import HalClient, conserved, dropped_by_reason  # noqa: E402
 
 RETURN_TICKS = 30          # drive back this long after the hold
 RETURN_SPEED = -0.15       # [m/s]
@@ -94,22 +94,21 @@ class Observer:
         self.recorder = None
 
     def _drain(self) -> None:
-        c = self.client
         now = time.monotonic_ns()
-        for m in valid(c.joint_states.take(N=256)):
+        new = self.client.poll()
+        for m in new["joint_states"]:
             s = stamp_ns(m.header)
             self.js[s] = m
             self.js_arrival.setdefault(s, now)
             if self.recorder:
                 self.recorder.write("joint_states", m, s)
-        for m in valid(c.ee_pose.take(N=256)):
+        for m in new["ee_pose"]:
             self.ee[stamp_ns(m.header)] = m
             if self.recorder:
                 self.recorder.write("ee_pose", m, stamp_ns(m.header))
-        for m in valid(c.object_pose.take(N=256)):
+        for m in new["object_pose"]:
             self.obj[stamp_ns(m.header)] = m
-        for m in valid(c.status.take(N=256)):
-            c.received["status"].samples.append(m)
+        for m in new["status"]:
             if self.recorder:
                 self.recorder.write("status", m, m.sim_time_ns)
 
