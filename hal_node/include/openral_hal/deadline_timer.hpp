@@ -34,6 +34,9 @@ public:
   /// First deadline one period after `start_ns`. Not tick-safe only in that it is setup.
   DeadlineTimer(std::int64_t period_ns, std::int64_t start_ns) noexcept;
 
+  /// Start over: first deadline one period after `start_ns`, counters kept. Tick-safe.
+  void restart(std::int64_t start_ns) noexcept { deadline_ns_ = start_ns + period_ns_; }
+
   /// Sleep until the current deadline (clock_nanosleep, TIMER_ABSTIME, retried on EINTR).
   /// @return lateness of the wake-up [ns] (>= 0). Tick-safe.
   std::int64_t wait() noexcept;

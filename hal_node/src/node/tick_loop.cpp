@@ -1,7 +1,5 @@
 #include "openral_hal/node/tick_loop.hpp"
 
-#include "openral_hal/deadline_timer.hpp"
-
 namespace openral::hal
 {
 namespace
@@ -28,7 +26,8 @@ TickLoop::TickLoop(
   channels_(channels),
   status_every_(status_every_ticks == 0 ? 1 : status_every_ticks),
   accumulator_(std::make_unique<Accumulator>(config)),
-  event_(std::make_unique<InputEvent>())
+  event_(std::make_unique<InputEvent>()),
+  timer_(backend.period_ns(), 0)
 {
   backend_.snapshot(record_.snapshot);
 }
@@ -85,8 +84,8 @@ void TickLoop::tick(std::int64_t lateness_ns) noexcept
   work_.add(work);
   rec.timing.lateness_ns = lateness_ns;
   rec.timing.work_ns = work;
-  rec.timing.overruns = overruns_;
-  rec.timing.missed_ticks = missed_;
+  rec.timing.overruns = timer_.overruns();
+  rec.timing.missed_ticks = timer_.missed();
   rec.publish_status = ticks_ % status_every_ == 0;
   if (rec.publish_status) {
     rec.timing.lateness_p50_ns = lateness_.quantile(0.5);
@@ -106,20 +105,17 @@ void TickLoop::run(const std::atomic<bool> & stop, std::uint64_t max_ticks) noex
 {
   // At slow rates the wait is sliced so a stop request is seen within kStopSlice.
   constexpr std::int64_t kStopSlice = 100000000;  // 100 ms
-  DeadlineTimer timer(backend_.period_ns(), monotonic_now_ns());
+  timer_.restart(monotonic_now_ns());
   while (!stop.load(std::memory_order_acquire) && (max_ticks == 0 || ticks_ < max_ticks)) {
-    while (timer.deadline_ns() - monotonic_now_ns() > kStopSlice && !stop.load(std::memory_order_acquire)) {
+    while (timer_.deadline_ns() - monotonic_now_ns() > kStopSlice && !stop.load(std::memory_order_acquire)) {
       sleep_until_ns(monotonic_now_ns() + kStopSlice);
     }
     if (stop.load(std::memory_order_acquire)) {
       break;
     }
-    const std::int64_t late = timer.wait();
+    const std::int64_t late = timer_.wait();
     tick(late);
-    if (timer.advance(monotonic_now_ns()) > 0) {
-      overruns_ = timer.overruns();
-      missed_ = timer.missed();
-    }
+    (void)timer_.advance(monotonic_now_ns());
   }
 }
 

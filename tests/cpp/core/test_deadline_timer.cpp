@@ -58,3 +58,21 @@ TEST(DeadlineTimer, real_clock_sleeps_until_the_absolute_deadline)
 
 }  // namespace
 }  // namespace openral::hal
+
+namespace openral::hal
+{
+namespace
+{
+
+TEST(DeadlineTimer, restart_moves_the_grid_and_keeps_the_counts)
+{
+  DeadlineTimer t(kPeriod, 0);
+  (void)t.advance(3500);
+  t.restart(10000);
+  EXPECT_EQ(t.deadline_ns(), 11000);
+  EXPECT_EQ(t.overruns(), 1u);
+  EXPECT_EQ(t.missed(), 2u);
+}
+
+}  // namespace
+}  // namespace openral::hal

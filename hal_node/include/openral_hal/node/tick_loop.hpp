@@ -12,6 +12,7 @@
 #include <memory>
 
 #include "openral_hal/accumulator.hpp"
+#include "openral_hal/deadline_timer.hpp"
 #include "openral_hal/node/channels.hpp"
 #include "openral_hal/packer.hpp"
 #include "openral_hal/timing_histogram.hpp"
@@ -52,8 +53,7 @@ private:
   TimingHistogram work_;
   std::uint64_t ticks_{0};
   std::uint64_t input_lost_seen_{0};
-  std::uint64_t overruns_{0};
-  std::uint64_t missed_{0};
+  DeadlineTimer timer_;  // owned here so every tick record carries its overrun counts
 };
 
 }  // namespace openral::hal
