@@ -30,7 +30,7 @@ os.environ["CYCLONEDDS_URI"] = (REPO / "config" / "cyclonedds-loopback.xml").as_
 sys.path.insert(0, str(REPO / "demo"))
 
 from cyclonedds.internal import InvalidSample  # noqa: E402
-from hal_client import HalClient  # noqa: E402
+from hal_client import HalClient, trace_latencies_ms  # noqa: E402
 
 
 def percentile(values, q):
@@ -100,12 +100,7 @@ def end_to_end(exe: Path, domain: int, rate: int, traces: int) -> list[float]:
             time.sleep(period * (2 + rng.random()))  # a fresh trace every 2-3 ticks, random phase
         time.sleep(0.5)
         arrivals.stop()
-        lat_ms = []
-        for trace, t_send in sent.items():
-            stamp = arrivals.status_by_trace.get(trace)
-            if stamp is not None and stamp in arrivals.joint_states:
-                lat_ms.append((arrivals.joint_states[stamp] - t_send) / 1e6)
-        return lat_ms
+        return trace_latencies_ms(sent, arrivals.status_by_trace, arrivals.joint_states)
     finally:
         stop_node(proc)
 

@@ -33,7 +33,8 @@ sys.path.insert(0, str(REPO / "demo"))
 import numpy as np  # noqa: E402
 
 import openral_hal as hal  # noqa: E402
-from hal_client import HalClient, conserved, dropped_by_reason  # noqa: E402
+from hal_client import (  # noqa: E402
+    HalClient, conserved, dropped_by_reason, first_tick_stamps, trace_latencies_ms)
 
 RETURN_TICKS = 30          # drive back this long after the hold
 RETURN_SPEED = -0.15       # [m/s]
@@ -260,7 +261,7 @@ def run_demo(args) -> int:
         obs._drain()
         statuses = client.received["status"].samples
         last = statuses[-1]
-        lat = latencies(run, statuses, obs)
+        lat = trace_latencies_ms(run.sent_at, first_tick_stamps(statuses), obs.js_arrival)
         summary = summarize(args, run, last, statuses, lat, arm0, snap, lift_max, hold_lift, final_lift,
                             time.monotonic() - t_start)
         if recorder:
@@ -278,19 +279,6 @@ def run_demo(args) -> int:
     finally:
         if node.poll() is None:
             node.kill()
-
-
-def latencies(run: Run, statuses, obs: Observer) -> list:
-    first_tick_of = {}
-    for s in statuses:
-        if s.trace_id and s.trace_id not in first_tick_of:
-            first_tick_of[s.trace_id] = s.sim_time_ns
-    out = []
-    for trace, sent in run.sent_at.items():
-        stamp = first_tick_of.get(trace)
-        if stamp is not None and stamp in obs.js_arrival:
-            out.append((obs.js_arrival[stamp] - sent) / 1e6)
-    return out
 
 
 def summarize(args, run, last, statuses, lat, arm0, snap, lift_max, hold_lift, final_lift, wall) -> dict:
