@@ -254,7 +254,12 @@ void bind_commands(py::module_ & m)
     .value("INCONSISTENT", hal::DropReason::kInconsistent)
     .value("OVERFLOW", hal::DropReason::kOverflow)
     .value("SUPERSEDED", hal::DropReason::kSuperseded)
-    .value("QUEUE_FULL", hal::DropReason::kQueueFull);
+    .value("QUEUE_FULL", hal::DropReason::kQueueFull)
+    .value("WRONG_TYPE", hal::DropReason::kWrongType)
+    .value("TOO_OLD", hal::DropReason::kTooOld)
+    .value("FROM_FUTURE", hal::DropReason::kFromFuture)
+    .value("SOURCE_CONFLICT", hal::DropReason::kSourceConflict)
+    .value("LOST_IN_TRANSIT", hal::DropReason::kLostInTransit);
   m.def("drop_reason_name", &hal::drop_reason_name, py::arg("reason"));
 
   m.attr("MODE_COUNT") = hal::kModeCount;

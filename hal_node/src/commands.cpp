@@ -67,6 +67,16 @@ const char * drop_reason_name(DropReason reason) noexcept
       return "SUPERSEDED";
     case DropReason::kQueueFull:
       return "QUEUE_FULL";
+    case DropReason::kWrongType:
+      return "WRONG_TYPE";
+    case DropReason::kTooOld:
+      return "TOO_OLD";
+    case DropReason::kFromFuture:
+      return "FROM_FUTURE";
+    case DropReason::kSourceConflict:
+      return "SOURCE_CONFLICT";
+    case DropReason::kLostInTransit:
+      return "LOST_IN_TRANSIT";
   }
   return "UNKNOWN";
 }

@@ -164,7 +164,7 @@ def status_values():
         backend="mujoco", tick=123456, sim_time_ns=2_469_120_000, physics_steps=3_086_400,
         overruns=2, missed_ticks=1, lateness_p50_ns=15_000, lateness_p99_ns=-80_000,
         lateness_max_ns=250_000, work_p50_ns=90_000, work_p99_ns=180_000, work_max_ns=400_000,
-        received=1000, applied=990, pending=3, dropped=list(range(16)), partial_flushes=4,
+        received=1000, applied=990, pending=3, dropped=list(range(24)), partial_flushes=4,
         cmd_vel_received=17, publish_dropped=0, last_applied_trace_id=2**63 + 5,
         watchdog_tripped=True, cmd_vel_active=False,
         last_cartesian_delta=[0.1, 0.0, -0.1, 0.0, 0.0, 0.05])

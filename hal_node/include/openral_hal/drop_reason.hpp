@@ -31,8 +31,14 @@ enum class DropReason : std::uint8_t
   kOverflow = 12,       ///< more pending traces than capacity; the oldest goes
   kSuperseded = 13,     ///< a newer trace was taken in the same tick
   kQueueFull = 14,      ///< the DDS→tick queue was full
+  // Reserved for the issues in flight, so their branches agree on the wire numbering:
+  kWrongType = 15,       ///< writer's announced RIHS01 type hash differs from ours (or is absent)
+  kTooOld = 16,          ///< stamp older than max_command_age
+  kFromFuture = 17,      ///< stamp further ahead than max_clock_skew
+  kSourceConflict = 18,  ///< a second source while another one commands
+  kLostInTransit = 19,   ///< a writer's sequence gap: sent but never taken by the node
 };
-inline constexpr std::size_t kDropReasonCount = 16;  ///< wire array size (room for two more)
+inline constexpr std::size_t kDropReasonCount = 24;  ///< wire array size (room for four more)
 
 /// @return stable upper-case name such as "WRONG_WIDTH". Tick-safe.
 const char * drop_reason_name(DropReason reason) noexcept;

@@ -16,7 +16,7 @@ int64 work_max_ns
 uint64 received                 # chunks received (incl. refused and lost to a full queue)
 uint64 applied                  # chunks of traces taken by the accumulator
 uint64 pending                  # chunks waiting in incomplete traces
-uint64[16] dropped              # per DropReason (see DropEvent.reason)
+uint64[24] dropped              # per DropReason (see DropEvent.reason)
 uint64 partial_flushes          # traces taken incomplete
 uint64 cmd_vel_received
 uint64 publish_dropped          # tick records the publisher missed
