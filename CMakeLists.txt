@@ -22,6 +22,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)  # SROS2 keystore checks
 
 # Warnings for our own targets only (generated IDL code is compiled without them).
 add_library(openral_warnings INTERFACE)

@@ -7,8 +7,11 @@
   Floor: `ddsperf ping pong` round trip on the same loopback config (one-way ≈ half of it).
   Tick lateness: the node's own histogram (p50/p99/max of wake-up lateness) over a 60 s run
   at 500 Hz and at 1 kHz, read from its final rt/openral/hal/status.
+  --secure: instead, the cost of DDS Security (SROS2 keystore from scripts/keystore.sh, the
+  node as /panda_mobile_hal, the client as /policy, governance: encrypt everything): the same
+  end-to-end runs with security off and on, and the CPU time node and client spent on them.
 
-Reproduce: bash bench/run_node_bench.sh   (or: .venv/bin/python bench/node_latency.py --help)
+Reproduce: bash bench/run_node_bench.sh [--secure]   (or: .venv/bin/python bench/node_latency.py --help)
 """
 
 from __future__ import annotations
@@ -21,6 +24,7 @@ import signal
 import statistics
 import subprocess
 import sys
+import tempfile
 import threading
 import time
 from pathlib import Path
@@ -39,9 +43,17 @@ def percentile(values, q):
 
 
 def start_node(exe: Path, domain: int, rate: int, *extra: str) -> subprocess.Popen:
+    # The node runs as its own enclave; ROS_SECURITY_ENCLAVE_OVERRIDE would make it the client's.
+    env = {k: v for k, v in os.environ.items() if k != "ROS_SECURITY_ENCLAVE_OVERRIDE"}
     return subprocess.Popen(
         [str(exe), "--backend", "twin", "--rate", str(rate), "--domain", str(domain), *extra],
-        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=dict(os.environ))
+        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
+
+
+def cpu_seconds(pid: int) -> float:
+    """utime + stime of a process so far [s] (/proc/PID/stat fields 14 and 15)."""
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
 def stop_node(proc: subprocess.Popen) -> str:
@@ -84,7 +96,8 @@ class Arrivals:
             t.join(timeout=1)
 
 
-def end_to_end(exe: Path, domain: int, rate: int, traces: int) -> list[float]:
+def end_to_end(exe: Path, domain: int, rate: int, traces: int, cpu: dict | None = None) -> list[float]:
+    """Latencies [ms]; `cpu` gets the node's and this process's CPU use [%] while traces flowed."""
     proc = start_node(exe, domain, rate)
     try:
         client = HalClient(domain)
@@ -94,15 +107,38 @@ def end_to_end(exe: Path, domain: int, rate: int, traces: int) -> list[float]:
         sent: dict[int, int] = {}
         rng = random.Random(1)
         time.sleep(0.5)
+        t0, node0, own0 = time.monotonic(), cpu_seconds(proc.pid), time.process_time()
         for trace in range(1, traces + 1):
             sent[trace] = client.send_trace(
                 trace, cartesian=[[0.1, 0, 0, 0, 0, 0]], gripper=[0.04], body_twist=[[0.05, 0, 0, 0, 0, 0]])
             time.sleep(period * (2 + rng.random()))  # a fresh trace every 2-3 ticks, random phase
+        wall = time.monotonic() - t0
+        if cpu is not None:
+            cpu["node"] = 100 * (cpu_seconds(proc.pid) - node0) / wall
+            cpu["client"] = 100 * (time.process_time() - own0) / wall
         time.sleep(0.5)
         arrivals.stop()
         return trace_latencies_ms(sent, arrivals.status_by_trace, arrivals.joint_states)
     finally:
         stop_node(proc)
+
+
+def security_cost(exe: Path, domain: int, traces: int) -> None:
+    """End-to-end latency and CPU with DDS Security off, then on, at 100 and 500 Hz."""
+    with tempfile.TemporaryDirectory(prefix="openral-bench-keystore-") as tmp:
+        subprocess.run(["bash", str(REPO / "scripts" / "keystore.sh"), tmp], check=True, stdout=subprocess.DEVNULL)
+        for rate in (100, 500):
+            for n, secure in enumerate((False, True)):
+                for k in [k for k in os.environ if k.startswith("ROS_SECURITY_")]:
+                    del os.environ[k]
+                if secure:  # node: its default enclave /panda_mobile_hal; client: HalClient's /policy
+                    os.environ.update(ROS_SECURITY_ENABLE="true", ROS_SECURITY_STRATEGY="Enforce", ROS_SECURITY_KEYSTORE=tmp)
+                cpu: dict = {}
+                # A fresh domain per run: Cyclone keeps one security set-up per domain and process.
+                lat = end_to_end(exe, domain + 10 + 2 * rate // 100 + n, rate, traces, cpu)
+                print(f"e2e    {rate:4d} Hz security {'ON ' if secure else 'off'}: median {statistics.median(lat):.2f} ms, "
+                      f"p99 {percentile(lat, 0.99):.2f} ms (n={len(lat)}/{traces}); CPU node {cpu['node']:.1f} %, "
+                      f"client {cpu['client']:.1f} %", flush=True)
 
 
 def ddsperf_floor(seconds: int, domain: int) -> tuple[float, float]:
@@ -146,8 +182,14 @@ def main() -> None:
     ap.add_argument("--traces", type=int, default=400)
     ap.add_argument("--lateness-seconds", type=int, default=60)
     ap.add_argument("--rt", action="store_true", help="run the lateness runs with --rt-priority 80 --lock-memory")
+    ap.add_argument("--secure", action="store_true", help="only the cost of DDS Security: e2e and CPU, off vs on")
     args = ap.parse_args()
     exe = Path(args.build) / "hal_node" / "panda_mobile_hal"
+    if args.secure:
+        print("# DDS Security cost (twin backend, loopback DDS, SROS2 keystore, governance: encrypt all)")
+        security_cost(exe, args.domain, args.traces)
+        print("reproduce: bash bench/run_node_bench.sh --secure")
+        return
 
     print("# HAL node latency benchmark (twin backend, loopback DDS)")
     rt_med, rt_p99 = ddsperf_floor(10, args.domain)

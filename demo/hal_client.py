@@ -22,7 +22,7 @@ if not os.environ.get("CYCLONEDDS_URI"):
         "(Cyclone's default config multicasts on the external interface)"
     )
 
-from cyclonedds.core import Listener, Policy, Qos  # noqa: E402
+from cyclonedds.core import DDSException, Listener, Policy, Qos  # noqa: E402
 from cyclonedds.domain import DomainParticipant  # noqa: E402
 from cyclonedds.internal import InvalidSample  # noqa: E402
 from cyclonedds.pub import DataWriter  # noqa: E402
@@ -48,6 +48,8 @@ from openral_msgs.msg.dds_ import (  # noqa: E402
     JointRow11_,
 )
 from sensor_msgs.msg.dds_ import JointState_  # noqa: E402
+
+import sros2  # noqa: E402
 
 MODES = {"JOINT_POSITION": 1, "CARTESIAN_DELTA": 2, "GRIPPER_POSITION": 3, "BODY_TWIST": 4}
 DROP_REASONS = [
@@ -86,18 +88,30 @@ class Received:
 
 
 class HalClient:
-    """Writers for every command topic, readers for every output topic of the node."""
+    """Writers for every command topic, readers for every output topic of the node.
 
-    def __init__(self, domain: int, depth: int = 16, history: int = 4000) -> None:
-        self.participant = DomainParticipant(domain)
+    Honours ROS 2's ROS_SECURITY_* variables (demo/sros2.py) as enclave `enclave` (the override
+    variable wins). A writer the enclave's permissions refuse is None, its reason in `refused`."""
+
+    def __init__(self, domain: int, depth: int = 16, history: int = 4000, enclave: str = "/policy") -> None:
+        qos = sros2.participant_qos(enclave)
+        self.participant = DomainParticipant(domain) if qos is None else DomainParticipant(domain, qos=qos)
         dp = self.participant
         cmd = _qos(depth)
         self._listeners: list[_Matches] = []
+        self.refused: dict[str, str] = {}
 
         def writer(name: str, kind):
             listener = _Matches()
+            try:
+                w = DataWriter(dp, Topic(dp, name, kind), qos=cmd, listener=listener)
+            except DDSException as e:
+                if e.code != DDSException.DDS_RETCODE_NOT_ALLOWED_BY_SECURITY:
+                    raise
+                self.refused[name] = str(e)
+                return None
             self._listeners.append(listener)
-            return DataWriter(dp, Topic(dp, name, kind), qos=cmd, listener=listener)
+            return w
 
         self.joint_position = writer("rt/openral/safe_action/joint_position", JointPositionChunk_)
         self.cartesian_delta = writer("rt/openral/safe_action/cartesian_delta", CartesianDeltaChunk_)
@@ -124,7 +138,7 @@ class HalClient:
 
     # --- discovery -------------------------------------------------------------------------
     def wait_matched(self, timeout: float = 10.0) -> None:
-        """Block until every command writer has matched the node's reader."""
+        """Block until every command writer (that security allowed) has matched the node's reader."""
         end = time.monotonic() + timeout
         while time.monotonic() < end:
             if all(m.count > 0 for m in self._listeners):

@@ -22,6 +22,7 @@ import signal
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -380,12 +381,22 @@ def main() -> int:
     ap.add_argument("--record", default=None, help="write joint_states, status, ee_pose as a ROS 2 bag here")
     ap.add_argument("--record-storage", choices=["sqlite3", "mcap"], default="sqlite3")
     ap.add_argument("--max-seconds", type=float, default=60.0)
+    ap.add_argument("--secure", action="store_true",
+                    help="DDS Security (SROS2, Enforce) with a keystore made on the fly by scripts/keystore.sh")
     args = ap.parse_args()
     if args.plot is None and not args.no_plot:
         args.plot = str(Path(args.out) / f"pick-{args.backend}.png")
     if args.no_plot:
         args.plot = None
-    return run_demo(args)
+    if not args.secure:
+        return run_demo(args)
+    with tempfile.TemporaryDirectory(prefix="openral-keystore-") as keystore:
+        subprocess.run(["bash", str(REPO / "scripts" / "keystore.sh"), keystore], check=True)
+        # The node runs as its default enclave /panda_mobile_hal, HalClient as /policy.
+        os.environ.update(ROS_SECURITY_ENABLE="true", ROS_SECURITY_STRATEGY="Enforce", ROS_SECURITY_KEYSTORE=keystore)
+        os.environ.pop("ROS_SECURITY_ENCLAVE_OVERRIDE", None)
+        log(f"[setup] DDS Security on (Enforce): node /panda_mobile_hal, client /policy, keystore {keystore}")
+        return run_demo(args)
 
 
 if __name__ == "__main__":

@@ -6,15 +6,16 @@ target_include_directories(openral_hal_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(openral_hal_core
   PUBLIC openral::msgs
-  PRIVATE yaml-cpp openral::warnings)
+  PRIVATE yaml-cpp OpenSSL::Crypto openral::warnings)
 add_library(openral::hal_core ALIAS openral_hal_core)
 
 # The node: DDS graph, command reader, tick loop, state publisher, real-time helpers.
 file(GLOB OPENRAL_NODE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/node/*.cpp)
 add_library(openral_hal_node ${OPENRAL_NODE_SOURCES})
+# CMAKE_DL_LIBS: dladdr finds libddsc's directory, where its DDS Security plugins are.
 target_link_libraries(openral_hal_node
   PUBLIC openral::hal_core openral::sim Threads::Threads
-  PRIVATE yaml-cpp spdlog::spdlog openral::warnings)
+  PRIVATE yaml-cpp spdlog::spdlog ${CMAKE_DL_LIBS} openral::warnings)
 add_library(openral::hal_node ALIAS openral_hal_node)
 
 add_executable(panda_mobile_hal app/main.cpp)

@@ -39,6 +39,7 @@ APT_PACKAGES=(
   build-essential g++ cmake ninja-build git pkg-config
   cyclonedds-dev cyclonedds-tools
   libmujoco-dev libqhull-dev libeigen3-dev
+  libssl-dev openssl libddsc0debian
   pybind11-dev libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev libgtest-dev
   python3 python3-dev python3-venv python3-pip
   xvfb xauth libosmesa6-dev libglfw3-dev libgl1-mesa-dri libegl1 libegl-mesa0 libpng-dev

@@ -22,6 +22,7 @@
 #include "openral_hal/node/command_reader.hpp"
 #include "openral_hal/node/dds_graph.hpp"
 #include "openral_hal/node/node_config.hpp"
+#include "openral_hal/node/participant_security.hpp"
 #include "openral_hal/node/realtime.hpp"
 #include "openral_hal/node/state_publisher.hpp"
 #include "openral_hal/node/tick_loop.hpp"
@@ -41,6 +42,7 @@ struct Flags
   double duration_s{0.0};
   RealtimeOptions realtime;
   std::string log_level{"info"};
+  std::string enclave;
 };
 
 /// Apply the real-time options that belong to the tick thread itself.
@@ -75,6 +77,7 @@ int run(const Flags & flags)
   config.duration_s = flags.duration_s;
   config.realtime = flags.realtime;
   config.validate();
+  const ParticipantQos participant_qos = participant_qos_from_environment(flags.enclave);
 
   const RobotDescription description = RobotDescription::load(config.robot_description);
   const std::int64_t period_ns = config.period_ns();
@@ -96,7 +99,7 @@ int run(const Flags & flags)
   }
 
   auto channels = std::make_unique<Channels>();
-  DdsGraph graph(config.domain, config.command_qos_depth);
+  DdsGraph graph(config.domain, config.command_qos_depth, participant_qos.get());
   CommandReader reader(graph, description, *channels);
   StatePublisher publisher(graph, description, *channels, backend->name(), period_ns);
   TickLoop loop(*backend, layout, config.accumulator(), *channels, config.status_every_ticks);
@@ -182,6 +185,7 @@ int main(int argc, char ** argv)
   app.add_flag("--lock-memory", flags.realtime.lock_memory, "mlockall the process");
   app.add_option("--cpu", flags.realtime.cpu, "pin the tick thread to this CPU")->check(CLI::NonNegativeNumber);
   app.add_flag("--require-rt", flags.realtime.require, "fail instead of warning when a real-time option cannot be applied");
+  app.add_option("--enclave", flags.enclave, "SROS2 enclave (default /panda_mobile_hal; ROS_SECURITY_ENCLAVE_OVERRIDE wins)");
   app.add_option("--log-level", flags.log_level, "trace|debug|info|warn|error")->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
   CLI11_PARSE(app, argc, argv);
   spdlog::set_level(spdlog::level::from_str(flags.log_level));

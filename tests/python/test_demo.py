@@ -70,3 +70,12 @@ def test_twin_demo_completes_and_cartesian_deltas_leave_the_arm_unchanged(build_
     assert t["cartesian_deltas_sent"] > 0 and t["cartesian_deltas_recorded"]
     assert t["base_forward_m"] > 0.3 and t["gripper_min_m"] < 0.005
     assert "no pick-up is claimed" in out
+
+
+def test_pick_demo_runs_secured_with_a_keystore_made_on_the_fly(build_dir, tmp_path):
+    code, out, s = run_demo(build_dir, tmp_path, "--secure", "--no-plot")
+    assert code == 0, out
+    assert "DDS Security on (Enforce)" in out and "RESULT: SUCCESS" in out
+    node_log = (tmp_path / "node-mujoco.log").read_text()
+    assert "DDS Security on, enclave /panda_mobile_hal" in node_log, node_log
+    assert s["dropped"] == {} and s["conserved"] and s["chunks_sent"] == s["chunks_applied"]

@@ -51,9 +51,9 @@ QosPtr make_qos(std::int32_t depth)
 
 }  // namespace
 
-DdsGraph::DdsGraph(std::uint32_t domain, std::uint32_t command_depth)
+DdsGraph::DdsGraph(std::uint32_t domain, std::uint32_t command_depth, const dds_qos_t * participant_qos)
 {
-  participant_ = check(dds_create_participant(domain, nullptr, nullptr), "participant on domain " + std::to_string(domain));
+  participant_ = check(dds_create_participant(domain, participant_qos, nullptr), "participant on domain " + std::to_string(domain));
   try {
     const QosPtr in = make_qos(static_cast<std::int32_t>(command_depth));
     const QosPtr out = make_qos(10);

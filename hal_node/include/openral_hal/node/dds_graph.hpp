@@ -44,8 +44,9 @@ enum class CommandTopic : int
 class DdsGraph
 {
 public:
-  /// Create everything on `domain`. @throws std::runtime_error. Not tick-safe.
-  DdsGraph(std::uint32_t domain, std::uint32_t command_depth);
+  /// Create everything on `domain`; `participant_qos` (may be null) carries e.g. the DDS Security
+  /// properties (participant_security.hpp). @throws std::runtime_error. Not tick-safe.
+  DdsGraph(std::uint32_t domain, std::uint32_t command_depth, const dds_qos_t * participant_qos = nullptr);
   ~DdsGraph();
   DdsGraph(const DdsGraph &) = delete;
   DdsGraph & operator=(const DdsGraph &) = delete;

@@ -1,0 +1,191 @@
+"""DDS Security with SROS2's conventions, over the wire: the real node and real client processes
+(tests/python/secure_peer.py runs the demo's HalClient), a keystore from scripts/keystore.sh.
+
+Under ROS_SECURITY_STRATEGY=Enforce: an unauthenticated participant neither discovers nor
+commands the node, /observer's writers are refused, /teleop moves the base but cannot send
+chunks, and a missing, expired, tampered or wrongly signed file stops the node at start with a
+message naming the file and the reason. Permissive without a keystore runs unsecured and warns.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+import sys
+from contextlib import contextmanager
+from pathlib import Path
+
+import pytest
+
+from conftest import REPO, child_env
+from node_process import fresh_domain, hal_node
+
+KEYSTORE_SH = REPO / "scripts" / "keystore.sh"
+PEER = Path(__file__).with_name("secure_peer.py")
+NODE_ENCLAVE = "enclaves/panda_mobile_hal"
+COMMAND_TOPICS = sorted([
+    "rt/openral/safe_action/joint_position", "rt/openral/safe_action/cartesian_delta",
+    "rt/openral/safe_action/gripper_position", "rt/openral/safe_action/body_twist",
+    "rt/openral/safe_action", "rt/cmd_vel"])
+
+
+def make_keystore(path: Path, **env: str) -> Path:
+    subprocess.run(["bash", str(KEYSTORE_SH), str(path)], check=True, capture_output=True, env=child_env(**env))
+    return path
+
+
+@pytest.fixture(scope="session")
+def keystore(tmp_path_factory) -> Path:
+    """One keystore per session: key generation is the expensive part."""
+    return make_keystore(tmp_path_factory.mktemp("sros2") / "keystore")
+
+
+@pytest.fixture(scope="session")
+def foreign_keystore(tmp_path_factory) -> Path:
+    """Same layout and names, another CA: its files are 'wrongly signed' for `keystore`."""
+    return make_keystore(tmp_path_factory.mktemp("sros2_foreign") / "keystore")
+
+
+def secure_env(keystore: Path | None, strategy: str = "Enforce", **extra: str) -> dict:
+    env = {k: v for k, v in child_env().items() if not k.startswith("ROS_SECURITY_")}
+    if keystore is not None:
+        env.update(ROS_SECURITY_ENABLE="true", ROS_SECURITY_STRATEGY=strategy, ROS_SECURITY_KEYSTORE=str(keystore))
+    env.update(extra)
+    return env
+
+
+@contextmanager
+def secure_node(build_dir, domain, keystore, strategy="Enforce"):
+    with hal_node(build_dir, domain, "--backend", "twin", "--rate", "50",
+                  env=secure_env(keystore, strategy)) as proc:
+        yield proc
+
+
+def peer(domain: int, env: dict, *args: str, timeout: float = 60) -> dict:
+    """Run one client process to completion; its JSON report."""
+    done = subprocess.run([sys.executable, str(PEER), "--domain", str(domain), *args], env=env,
+                          capture_output=True, text=True, timeout=timeout)
+    assert done.returncode == 0, done.stdout + done.stderr
+    return json.loads(done.stdout.strip().splitlines()[-1])
+
+
+def start_peer(domain: int, env: dict, *args: str) -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, str(PEER), "--domain", str(domain), *args], env=env,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def report(proc: subprocess.Popen) -> dict:
+    out, err = proc.communicate(timeout=60)
+    assert proc.returncode == 0, out + err
+    return json.loads(out.strip().splitlines()[-1])
+
+
+def test_policy_enclave_commands_the_secured_node(build_dir, keystore):
+    domain = fresh_domain()
+    with secure_node(build_dir, domain, keystore) as node:
+        r = peer(domain, secure_env(keystore), "--enclave", "/policy", "--traces", "0.3", "--seconds", "2")
+        assert node.poll() is None
+    assert r["refused"] == [] and r["matched"], r
+    assert r["status"]["applied"] > 0
+    assert r["base_x_last"] - r["base_x_first"] > 0.2, r  # 0.3 m/s for ~2 s
+
+
+def test_unauthenticated_participant_neither_discovers_nor_commands(build_dir, keystore):
+    domain = fresh_domain()
+    with secure_node(build_dir, domain, keystore):
+        # An observer with credentials watches the node while a plain participant tries its best.
+        watcher = start_peer(domain, secure_env(keystore), "--enclave", "/observer", "--match-timeout", "0",
+                             "--seconds", "9")
+        intruder = peer(domain, secure_env(None), "--match-timeout", "3", "--cmd-vel", "0.5",
+                        "--traces", "0.5", "--seconds", "3")
+        watched = report(watcher)
+    assert not intruder["matched"], intruder
+    assert intruder["joint_states"] == 0 and intruder["status"] is None, intruder
+    assert intruder["traces_sent"] > 0
+    assert watched["joint_states"] > 100, watched  # the node was up and publishing meanwhile
+    assert watched["base_x_max_abs"] < 1e-9, watched
+    assert watched["status"]["received"] == 0 and watched["status"]["cmd_vel_received"] == 0, watched
+
+
+def test_observer_writers_are_refused(build_dir, keystore):
+    domain = fresh_domain()
+    with secure_node(build_dir, domain, keystore):
+        r = peer(domain, secure_env(keystore, ROS_SECURITY_ENCLAVE_OVERRIDE="/observer"),
+                 "--cmd-vel", "0.5", "--traces", "0.5", "--seconds", "2")
+    assert r["refused"] == COMMAND_TOPICS, r
+    assert r["joint_states"] > 0 and r["base_x_max_abs"] < 1e-9, r  # reads, but nothing moved
+    assert r["status"]["received"] == 0 and r["status"]["cmd_vel_received"] == 0
+
+
+def test_teleop_moves_the_base_but_cannot_send_chunks(build_dir, keystore):
+    domain = fresh_domain()
+    with secure_node(build_dir, domain, keystore):
+        r = peer(domain, secure_env(keystore, ROS_SECURITY_ENCLAVE_OVERRIDE="/teleop"),
+                 "--cmd-vel", "0.3", "--traces", "0.5", "--seconds", "2")
+    assert r["refused"] == [t for t in COMMAND_TOPICS if t != "rt/cmd_vel"], r
+    assert r["matched"], r
+    assert r["base_x_last"] - r["base_x_first"] > 0.2, r
+    assert r["status"]["cmd_vel_received"] > 0 and r["status"]["received"] == 0, r
+
+
+def _missing(ks: Path, foreign: Path) -> str:
+    (ks / NODE_ENCLAVE / "permissions.p7s").unlink()
+    return "permissions.p7s: missing"
+
+
+def _expired(ks: Path, foreign: Path) -> str:
+    shutil.rmtree(ks / NODE_ENCLAVE)  # re-made by keystore.sh, same CA, a certificate already expired
+    make_keystore(ks, KEYSTORE_CERT_DAYS="-1")
+    return "cert.pem: expired on"
+
+
+def _tampered(ks: Path, foreign: Path) -> str:
+    gov = ks / NODE_ENCLAVE / "governance.p7s"
+    text = gov.read_text().replace("<allow_unauthenticated_participants>false", "<allow_unauthenticated_participants>true")
+    gov.unlink()  # a symlink to the shared document: replace it, leave the others intact
+    gov.write_text(text)
+    return "governance.p7s: signature does not match the content"
+
+
+def _wrong_ca_certificate(ks: Path, foreign: Path) -> str:
+    for name in ("cert.pem", "key.pem"):  # a matching pair from another CA
+        shutil.copy(foreign / NODE_ENCLAVE / name, ks / NODE_ENCLAVE / name)
+    return "cert.pem: not signed by the identity CA"
+
+
+def _wrong_ca_permissions(ks: Path, foreign: Path) -> str:
+    shutil.copy(foreign / NODE_ENCLAVE / "permissions.p7s", ks / NODE_ENCLAVE / "permissions.p7s")
+    return "permissions.p7s: not signed by the permissions CA"
+
+
+@pytest.mark.parametrize("breakage", [_missing, _expired, _tampered, _wrong_ca_certificate, _wrong_ca_permissions],
+                         ids=lambda f: f.__name__.strip("_"))
+def test_a_broken_security_file_stops_the_node_naming_file_and_reason(build_dir, keystore, foreign_keystore,
+                                                                      tmp_path, breakage):
+    ks = tmp_path / "keystore"
+    shutil.copytree(keystore, ks, symlinks=True)
+    expected = breakage(ks, foreign_keystore)
+    with secure_node(build_dir, fresh_domain(), ks) as proc:
+        code = proc.wait(timeout=20)
+        out = proc.stdout.read()
+    assert code != 0, out
+    assert expected in out, out
+    assert str(ks / NODE_ENCLAVE) in out, out  # the full path of the file
+
+
+def test_permissive_without_keystore_runs_unsecured_and_warns(build_dir, tmp_path):
+    domain = fresh_domain()
+    with secure_node(build_dir, domain, tmp_path / "no-keystore", strategy="Permissive") as node:
+        r = peer(domain, secure_env(None), "--cmd-vel", "0.3", "--seconds", "2")
+        node.terminate()
+        out = node.communicate(timeout=10)[0]
+    assert "running WITHOUT DDS Security" in out and "warn" in out, out
+    assert r["matched"] and r["base_x_last"] - r["base_x_first"] > 0.2, r
+
+
+def test_enforce_without_keystore_refuses_to_start(build_dir, tmp_path):
+    with secure_node(build_dir, fresh_domain(), tmp_path / "no-keystore") as proc:
+        code = proc.wait(timeout=20)
+        out = proc.stdout.read()
+    assert code != 0 and "keystore directory missing" in out, out
