@@ -49,7 +49,7 @@ from openral_msgs.msg.dds_ import (  # noqa: E402
 )
 from sensor_msgs.msg.dds_ import JointState_  # noqa: E402
 
-import sros2  # noqa: E402
+import sros2_qos  # noqa: E402
 
 MODES = {"JOINT_POSITION": 1, "CARTESIAN_DELTA": 2, "GRIPPER_POSITION": 3, "BODY_TWIST": 4}
 DROP_REASONS = [
@@ -90,11 +90,11 @@ class Received:
 class HalClient:
     """Writers for every command topic, readers for every output topic of the node.
 
-    Honours ROS 2's ROS_SECURITY_* variables (demo/sros2.py) as enclave `enclave` (the override
+    Honours ROS 2's ROS_SECURITY_* variables (demo/sros2_qos.py) as enclave `enclave` (the override
     variable wins). A writer the enclave's permissions refuse is None, its reason in `refused`."""
 
     def __init__(self, domain: int, depth: int = 16, history: int = 4000, enclave: str = "/policy") -> None:
-        qos = sros2.participant_qos(enclave)
+        qos = sros2_qos.participant_qos(enclave)
         self.participant = DomainParticipant(domain) if qos is None else DomainParticipant(domain, qos=qos)
         dp = self.participant
         cmd = _qos(depth)
