@@ -75,6 +75,13 @@ def start_peer(domain: int, env: dict, *args: str) -> subprocess.Popen:
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
 
+def graph_probe(build_dir: Path, domain: int, seconds: float = 4) -> subprocess.Popen:
+    """What a plain participant discovers: remote participants and endpoint topics (JSON)."""
+    return subprocess.Popen([str(build_dir / "tests" / "cpp" / "tools" / "graph_probe"), "--domain", str(domain),
+                             "--seconds", str(seconds)], env=secure_env(None), stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+
+
 def report(proc: subprocess.Popen) -> dict:
     out, err = proc.communicate(timeout=60)
     assert proc.returncode == 0, out + err
@@ -96,10 +103,14 @@ def test_unauthenticated_participant_neither_discovers_nor_commands(build_dir, k
     with secure_node(build_dir, domain, keystore):
         # An observer with credentials watches the node while a plain participant tries its best.
         watcher = start_peer(domain, secure_env(keystore), "--enclave", "/observer", "--match-timeout", "0",
-                             "--seconds", "9")
+                             "--seconds", "11")
+        seen = report(graph_probe(build_dir, domain, seconds=3))  # alone: the intruder's own endpoints are public
         intruder = peer(domain, secure_env(None), "--match-timeout", "3", "--cmd-vel", "0.5",
                         "--traces", "0.5", "--seconds", "3")
         watched = report(watcher)
+    # The node's participant announcement (SPDP) stays visible, as DDS Security needs it to start
+    # a handshake; none of its readers or writers is (SEDP is protected).
+    assert seen["writers"] == [] and seen["readers"] == [], seen
     assert not intruder["matched"], intruder
     assert intruder["joint_states"] == 0 and intruder["status"] is None, intruder
     assert intruder["traces_sent"] > 0
@@ -177,11 +188,14 @@ def test_a_broken_security_file_stops_the_node_naming_file_and_reason(build_dir,
 def test_permissive_without_keystore_runs_unsecured_and_warns(build_dir, tmp_path):
     domain = fresh_domain()
     with secure_node(build_dir, domain, tmp_path / "no-keystore", strategy="Permissive") as node:
+        probe = graph_probe(build_dir, domain, seconds=2)
         r = peer(domain, secure_env(None), "--cmd-vel", "0.3", "--seconds", "2")
+        seen = report(probe)
         node.terminate()
         out = node.communicate(timeout=10)[0]
     assert "running WITHOUT DDS Security" in out and "warn" in out, out
     assert r["matched"] and r["base_x_last"] - r["base_x_first"] > 0.2, r
+    assert "rt/joint_states" in seen["writers"] and "rt/cmd_vel" in seen["readers"], seen  # the probe works
 
 
 def test_enforce_without_keystore_refuses_to_start(build_dir, tmp_path):

@@ -2,3 +2,6 @@
 add_executable(openral_wire_probe wire_probe.cpp)
 set_target_properties(openral_wire_probe PROPERTIES OUTPUT_NAME wire_probe)
 target_link_libraries(openral_wire_probe PRIVATE openral::msgs openral::warnings)
+add_executable(openral_graph_probe graph_probe.cpp)
+set_target_properties(openral_graph_probe PROPERTIES OUTPUT_NAME graph_probe)
+target_link_libraries(openral_graph_probe PRIVATE CycloneDDS::ddsc openral::warnings)
