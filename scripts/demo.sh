@@ -4,6 +4,7 @@
 # policy-side client in demo/ over DDS. Extra arguments go to demo/pick_demo.py, e.g.
 #   bash scripts/demo.sh --backend twin
 #   bash scripts/demo.sh --record out/pick.bag
+#   bash scripts/demo.sh --secure      # DDS Security (SROS2), keystore made on the fly
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD_DIR="${OPENRAL_BUILD_DIR:-$ROOT/build}"

@@ -27,6 +27,7 @@
 set -euo pipefail
 
 usage() { sed -n '2,26p' "$0"; exit "${1:-0}"; }
+[[ "${1:-}" == -h || "${1:-}" == --help ]] && usage 0
 [[ $# -ge 1 && "$1" != -* ]] || usage 2
 KS="$1"; shift
 NS=""
