@@ -203,3 +203,26 @@ def test_enforce_without_keystore_refuses_to_start(build_dir, tmp_path):
         code = proc.wait(timeout=20)
         out = proc.stdout.read()
     assert code != 0 and "keystore directory missing" in out, out
+
+
+def test_client_resolves_the_same_variables(monkeypatch, keystore, tmp_path, capsys):
+    import sros2_qos
+
+    monkeypatch.setenv("ROS_SECURITY_ENABLE", "true")
+    monkeypatch.setenv("ROS_SECURITY_STRATEGY", "Enforce")
+    monkeypatch.setenv("ROS_SECURITY_KEYSTORE", str(keystore))
+    monkeypatch.setenv("ROS_SECURITY_ENCLAVE_OVERRIDE", "/teleop")
+    props = {p.key: p.value for p in sros2_qos.participant_qos("/policy")}  # the override wins
+    assert props["dds.sec.auth.identity_certificate"] == f"file:{keystore.resolve()}/enclaves/teleop/cert.pem"
+    for key in ("dds.sec.auth.library.path", "dds.sec.access.library.path", "dds.sec.crypto.library.path"):
+        assert Path(props[key]).is_file(), props[key]
+
+    monkeypatch.setenv("ROS_SECURITY_KEYSTORE", str(tmp_path))
+    with pytest.raises(sros2_qos.SecurityConfigError, match="enclaves/teleop/identity_ca.cert.pem: missing"):
+        sros2_qos.participant_qos("/policy")
+    monkeypatch.setenv("ROS_SECURITY_STRATEGY", "Permissive")
+    assert sros2_qos.participant_qos("/policy") is None
+    assert "running WITHOUT DDS Security" in capsys.readouterr().err
+    monkeypatch.setenv("ROS_SECURITY_ENABLE", "True")  # not "true": refused, not read as off
+    with pytest.raises(sros2_qos.SecurityConfigError, match="ROS_SECURITY_ENABLE"):
+        sros2_qos.participant_qos("/policy")
