@@ -18,7 +18,13 @@ TOPICS = {
     "joint_states": ("/joint_states", "sensor_msgs/msg/JointState"),
     "status": ("/openral/hal/status", "openral_msgs/msg/HalStatus"),
     "ee_pose": ("/openral/hal/ee_pose", "geometry_msgs/msg/PoseStamped"),
+    # What the policy sent (the typed chunks), so demo/replay_bag.py can send it again.
+    "joint_position": ("/openral/safe_action/joint_position", "openral_msgs/msg/JointPositionChunk"),
+    "cartesian_delta": ("/openral/safe_action/cartesian_delta", "openral_msgs/msg/CartesianDeltaChunk"),
+    "gripper_position": ("/openral/safe_action/gripper_position", "openral_msgs/msg/GripperPositionChunk"),
+    "body_twist": ("/openral/safe_action/body_twist", "openral_msgs/msg/BodyTwistChunk"),
 }
+CHUNK_KEYS = {f"rt{TOPICS[k][0]}": k for k in ("joint_position", "cartesian_delta", "gripper_position", "body_twist")}
 
 
 def typestore():
@@ -46,6 +52,10 @@ class BagRecorder:
     def write(self, key: str, sample, stamp_ns: int) -> None:
         self._writer.write(self._connections[key], stamp_ns, bytes(sample.serialize()))
         self.counts[key] += 1
+
+    def write_chunk(self, dds_topic: str, sample, stamp_ns: int) -> None:
+        """A chunk the policy wrote on `dds_topic` (rt/openral/safe_action/...)."""
+        self.write(CHUNK_KEYS[dds_topic], sample, stamp_ns)
 
     def close(self) -> None:
         self._writer.close()

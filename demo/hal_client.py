@@ -154,25 +154,31 @@ class HalClient:
         order: Optional[Iterable[str]] = None,
         chunk_count: Optional[int] = None,
         stamp_ns: Optional[int] = None,
+        on_write=None,
     ) -> int:
-        """Publish one trace as typed chunks (rows per surface). @return monotonic ns after the last write."""
+        """Publish one trace as typed chunks (rows per surface); `on_write(topic, sample)` sees each
+        written chunk (the bag recorder). @return monotonic ns after the last write."""
         parts = {}
         if cartesian is not None:
-            parts["cartesian"] = lambda h: self.cartesian_delta.write(CartesianDeltaChunk_(
+            parts["cartesian"] = (self.cartesian_delta, lambda h: CartesianDeltaChunk_(
                 header=h, rows=[CartesianDeltaRow_(delta=list(map(float, r))) for r in cartesian]))
         if gripper is not None:
-            parts["gripper"] = lambda h: self.gripper_position.write(GripperPositionChunk_(
+            parts["gripper"] = (self.gripper_position, lambda h: GripperPositionChunk_(
                 header=h, opening=[float(g) for g in gripper]))
         if body_twist is not None:
-            parts["body_twist"] = lambda h: self.body_twist.write(BodyTwistChunk_(
+            parts["body_twist"] = (self.body_twist, lambda h: BodyTwistChunk_(
                 header=h, rows=[BodyTwistRow_(twist=list(map(float, r))) for r in body_twist]))
         if joints is not None:
-            parts["joints"] = lambda h: self.joint_position.write(self.joint_chunk(h, joints))
+            parts["joints"] = (self.joint_position, lambda h: self.joint_chunk(h, joints))
         count = len(parts) if chunk_count is None else chunk_count
         stamp_ns = time.time_ns() if stamp_ns is None else stamp_ns
         h = self.header(trace_id, count, stamp_ns, frame_id="base_link", ee_name="panda_hand")
         for name in (order or parts.keys()):
-            parts[name](h)
+            writer, build = parts[name]
+            sample = build(h)
+            writer.write(sample)
+            if on_write:
+                on_write(writer.topic.name, sample)
         return time.monotonic_ns()
 
     @staticmethod

@@ -31,10 +31,12 @@ os.environ.setdefault("CYCLONEDDS_URI", (REPO / "config" / "cyclonedds-loopback.
 sys.path.insert(0, str(REPO / "demo"))
 
 import numpy as np  # noqa: E402
+from cyclonedds.util import duration  # noqa: E402
 
 import openral_hal as hal  # noqa: E402
 from hal_client import (  # noqa: E402
     HalClient, conserved, dropped_by_reason, first_tick_stamps, trace_latencies_ms)
+from trajectory_digest import trajectory_digest  # noqa: E402
 
 RETURN_TICKS = 30          # drive back this long after the hold
 RETURN_SPEED = -0.15       # [m/s]
@@ -73,6 +75,10 @@ def start_node(args, out_dir: Path) -> subprocess.Popen:
         sys.exit(f"pick_demo: {exe} not built (run scripts/setup.sh)")
     node_log = open(out_dir / f"node-{args.backend}.log", "w")
     cmd = [str(exe), "--backend", args.backend, "--domain", str(args.domain), "--rate", str(args.rate)]
+    if args.lockstep:
+        # The wall-time wait for a trace's missing chunks: generous, so a busy host that
+        # delays this process between two writes cannot turn a trace into a partial one.
+        cmd += ["--lockstep", "--lockstep-wait", "1.0"]
     log(f"[setup] starting {' '.join(cmd[1:])} (log: {node_log.name})")
     return subprocess.Popen(cmd, stdout=node_log, stderr=subprocess.STDOUT, env=dict(os.environ))
 
@@ -93,25 +99,34 @@ class Observer:
         self.js_arrival: dict[int, int] = {}
         self.last_stamp = -1
         self.recorder = None
+        self.status_ticks: set[int] = set()
+        # Woken by the node's status, the last thing it publishes per tick: no sleep-polling,
+        # which costs a lockstep loop most of its speed on a busy host.
+        from cyclonedds.core import InstanceState, ReadCondition, SampleState, ViewState, WaitSet
+        self._waitset = WaitSet(client.participant)
+        self._waitset.attach(ReadCondition(client.status, SampleState.Any | ViewState.Any | InstanceState.Any))
 
     def _drain(self) -> None:
         now = time.monotonic_ns()
         new = self.client.poll()
+        # A lockstep node re-sends its tick-0 state until the first trace: record each tick once.
         for m in new["joint_states"]:
             s = stamp_ns(m.header)
+            if self.recorder and s not in self.js:
+                self.recorder.write("joint_states", m, s)
             self.js[s] = m
             self.js_arrival.setdefault(s, now)
-            if self.recorder:
-                self.recorder.write("joint_states", m, s)
         for m in new["ee_pose"]:
-            self.ee[stamp_ns(m.header)] = m
-            if self.recorder:
-                self.recorder.write("ee_pose", m, stamp_ns(m.header))
+            s = stamp_ns(m.header)
+            if self.recorder and s not in self.ee:
+                self.recorder.write("ee_pose", m, s)
+            self.ee[s] = m
         for m in new["object_pose"]:
             self.obj[stamp_ns(m.header)] = m
         for m in new["status"]:
-            if self.recorder:
+            if self.recorder and m.tick not in self.status_ticks:
                 self.recorder.write("status", m, m.sim_time_ns)
+            self.status_ticks.add(m.tick)
 
     def next_snapshot(self, timeout: float = 5.0):
         """Block until the newest tick has all its parts; @return (stamp, Snapshot)."""
@@ -123,7 +138,7 @@ class Observer:
                 s = max(ready)
                 self.last_stamp = s
                 return s, self._snapshot(s)
-            time.sleep(0.0005)
+            self._waitset.wait(duration(milliseconds=2))
         raise TimeoutError("no complete state from the node within %.1f s" % timeout)
 
     def _snapshot(self, s: int):
@@ -159,10 +174,14 @@ def carry_delta(snap, target_in_base: np.ndarray) -> list:
     return [*np.clip(err, -0.5, 0.5), 0.0, 0.0, 0.0]
 
 
-def send(client: HalClient, run: Run, trace: int, cmd) -> None:
+def send(client: HalClient, run: Run, trace: int, cmd, recorder=None, seen_ns: int = 0) -> None:
+    """One trace; with a recorder, its chunks go into the bag stamped with the sim time of the
+    state the policy computed them from."""
     gripper = cmd.gripper_opening if cmd.gripper_commanded else 0.08
+    record = (lambda topic, sample: recorder.write_chunk(topic, sample, seen_ns)) if recorder else None
     run.sent_at[trace] = client.send_trace(
-        trace, cartesian=[list(cmd.cartesian.delta)], gripper=[gripper], body_twist=[list(cmd.base_twist.twist)])
+        trace, cartesian=[list(cmd.cartesian.delta)], gripper=[gripper], body_twist=[list(cmd.base_twist.twist)],
+        on_write=record)
     run.sent_chunks += 3
 
 
@@ -212,6 +231,7 @@ def run_demo(args) -> int:
         script = hal.ScriptedPick()
         phase, trace, return_left, lift_max, hold_lift = None, 0, RETURN_TICKS, 0.0, None
         deadline = time.monotonic() + args.max_seconds
+        loop_start = time.monotonic()
         while time.monotonic() < deadline:
             if args.backend == "mujoco":
                 cmd = script.next(snap)
@@ -243,7 +263,7 @@ def run_demo(args) -> int:
             if name in ("FAILED", "DONE"):
                 break
             trace += 1
-            send(client, run, trace, cmd)
+            send(client, run, trace, cmd, recorder, snap.sim_time_ns)
             run.ticks.append(Tick((snap.sim_time_ns - s0) / 1e9, name, list(snap.ee_position), snap.gripper_opening,
                                   list(snap.base_pose), snap.object_position[2] if snap.has_object else math.nan,
                                   list(snap.position[3:10]), list(snap.position),
@@ -251,9 +271,12 @@ def run_demo(args) -> int:
             if snap.has_object:
                 lift_max = max(lift_max, snap.object_position[2] - z0)
             _, snap = obs.next_snapshot()
-        # Let the last trace land, then stop the node (its final status is published).
-        for _ in range(3):
+        # Let the last trace land, then stop the node (its final status is published). A
+        # lockstep node has already run the last trace's tick and runs no more until told to.
+        for _ in range(0 if args.lockstep else 3):
             _, snap = obs.next_snapshot()
+        loop_wall = time.monotonic() - loop_start
+        digest, digest_ticks = trajectory_digest(obs.js.values(), until_ns=snap.sim_time_ns)
         final_lift = snap.object_position[2] - z0 if snap.has_object else 0.0
         node.send_signal(signal.SIGTERM)
         node.wait(timeout=10)
@@ -264,6 +287,11 @@ def run_demo(args) -> int:
         lat = trace_latencies_ms(run.sent_at, first_tick_stamps(statuses), obs.js_arrival)
         summary = summarize(args, run, last, statuses, lat, arm0, snap, lift_max, hold_lift, final_lift,
                             time.monotonic() - t_start)
+        summary["lockstep"] = args.lockstep
+        summary["episode"] = {"sim_s": (snap.sim_time_ns - s0) / 1e9, "wall_s": loop_wall,
+                              "speed_x_real_time": (snap.sim_time_ns - s0) / 1e9 / loop_wall,
+                              "ticks_per_s": len(run.ticks) / loop_wall}
+        summary["joint_states_sha256"] = {"digest": digest, "ticks": digest_ticks}
         if recorder:
             recorder.close()
             summary["bag"] = {"path": args.record, "messages": recorder.counts}
@@ -360,6 +388,11 @@ def print_summary(s: dict) -> None:
         log(f"  latency          last chunk sent -> joint_states of the applying tick: p50 {lat['p50']:.2f} ms, "
             f"p99 {lat['p99']:.2f} ms (n={lat['n']})")
     log(f"  overruns         {s['overruns']}")
+    e = s["episode"]
+    log(f"  speed            {e['sim_s']:.2f} s sim in {e['wall_s']:.2f} s wall = {e['speed_x_real_time']:.1f}x real time "
+        f"({e['ticks_per_s']:.0f} ticks/s{', lockstep' if s['lockstep'] else ', wall clock'})")
+    d = s["joint_states_sha256"]
+    log(f"  joint_states     sha256 {d['digest']} over {d['ticks']} ticks")
     for key in ("plot", "bag", "frames"):
         if key in s:
             log(f"  {key:16s} {s[key]}")
@@ -377,7 +410,10 @@ def main() -> int:
     ap.add_argument("--no-plot", action="store_true")
     ap.add_argument("--frames", action="store_true", default=True, help="render grasp/lift frames (MuJoCo)")
     ap.add_argument("--no-frames", dest="frames", action="store_false")
-    ap.add_argument("--record", default=None, help="write joint_states, status, ee_pose as a ROS 2 bag here")
+    ap.add_argument("--record", default=None,
+                    help="write the chunks sent and joint_states, status, ee_pose received as a ROS 2 bag here")
+    ap.add_argument("--lockstep", action="store_true",
+                    help="run the node in lockstep: a tick per trace, as fast as the loop goes")
     ap.add_argument("--record-storage", choices=["sqlite3", "mcap"], default="sqlite3")
     ap.add_argument("--max-seconds", type=float, default=60.0)
     args = ap.parse_args()

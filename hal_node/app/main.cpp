@@ -41,7 +41,18 @@ struct Flags
   double duration_s{0.0};
   RealtimeOptions realtime;
   std::string log_level{"info"};
+  bool lockstep{false};
+  double lockstep_wait_s{-1.0};  ///< < 0: max_wait
 };
+
+/// Lockstep waits in wall time: for a partial trace's missing chunks `wait_s` (default max_wait,
+/// itself one period by default), for any trace command_timeout. The accumulator still counts
+/// max_wait in ticks, so a replay ticks exactly as the recorded run whatever the wall waits.
+LockstepConfig lockstep_config(const NodeConfig & config, double wait_s)
+{
+  const double max_wait_s = config.max_wait_s < 0.0 ? 1.0 / config.rate_hz : config.max_wait_s;
+  return {std::llround((wait_s < 0.0 ? max_wait_s : wait_s) * 1e9), std::llround(config.command_timeout_s * 1e9)};
+}
 
 /// Apply the real-time options that belong to the tick thread itself.
 RealtimeResult tick_thread_realtime(const RealtimeOptions & rt)
@@ -75,6 +86,9 @@ int run(const Flags & flags)
   config.duration_s = flags.duration_s;
   config.realtime = flags.realtime;
   config.validate();
+  if (flags.lockstep && config.backend != "mujoco" && config.backend != "twin") {
+    throw ConfigError("--lockstep: expected a sim backend (mujoco or twin), got '" + config.backend + "'");
+  }
 
   const RobotDescription description = RobotDescription::load(config.robot_description);
   const std::int64_t period_ns = config.period_ns();
@@ -118,7 +132,8 @@ int run(const Flags & flags)
   std::thread tick_thread([&] {
     rt_promise.set_value(tick_thread_realtime(config.realtime));
     go.wait();
-    if (!stop.load()) loop.run(stop, max_ticks);
+    if (!stop.load() && flags.lockstep) loop.run_lockstep(stop, max_ticks, lockstep_config(config, flags.lockstep_wait_s));
+    if (!stop.load() && !flags.lockstep) loop.run(stop, max_ticks);
     tick_done.store(true, std::memory_order_release);
   });
 
@@ -136,8 +151,8 @@ int run(const Flags & flags)
     }
   }
   spdlog::info(
-    "panda_mobile_hal: backend {}, layout {}, {} Hz, domain {}, {}", backend->name(), layout.name,
-    config.rate_hz, config.domain, max_ticks ? std::to_string(max_ticks) + " ticks" : "until signalled");
+    "panda_mobile_hal: backend {}, layout {}, {} Hz{}, domain {}, {}", backend->name(), layout.name,
+    config.rate_hz, flags.lockstep ? " lockstep (ticks when a trace is ready; sim time only)" : "", config.domain, max_ticks ? std::to_string(max_ticks) + " ticks" : "until signalled");
   go_promise.set_value();
 
   const timespec poll{0, 50000000};
@@ -182,6 +197,8 @@ int main(int argc, char ** argv)
   app.add_flag("--lock-memory", flags.realtime.lock_memory, "mlockall the process");
   app.add_option("--cpu", flags.realtime.cpu, "pin the tick thread to this CPU")->check(CLI::NonNegativeNumber);
   app.add_flag("--require-rt", flags.realtime.require, "fail instead of warning when a real-time option cannot be applied");
+  app.add_flag("--lockstep", flags.lockstep, "sim backends: tick when the next trace is ready instead of on the wall clock");
+  app.add_option("--lockstep-wait", flags.lockstep_wait_s, "lockstep: wall time [s] a partial trace waits for its missing chunks (default max_wait)")->check(CLI::NonNegativeNumber);
   app.add_option("--log-level", flags.log_level, "trace|debug|info|warn|error")->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
   CLI11_PARSE(app, argc, argv);
   spdlog::set_level(spdlog::level::from_str(flags.log_level));

@@ -297,7 +297,9 @@ TickCommand Accumulator::resolve() noexcept
     last_fresh = std::max(last_fresh, cmd_vel_tick_);
   }
   const bool commanded = ever_commanded_ || has_cmd_vel_;
-  cmd.watchdog_tripped = !commanded || tick_ - last_fresh >= config_.command_timeout_ticks;
+  cmd.watchdog_tripped = !commanded || tick_ - last_fresh >= config_.command_timeout_ticks ||
+                         (watchdog_forced_ && last_command_tick_ != tick_);
+  watchdog_forced_ = false;
   if (cmd.watchdog_tripped) {
     // Base stops (no twist, and no pose target to servo to); the arm holds its pose/targets.
     joints_.base = false;

@@ -55,6 +55,7 @@ void CommandReader::push(const InputEvent & event) noexcept
   if (!channels_.input.try_push(event)) {
     channels_.input_lost.fetch_add(1, std::memory_order_acq_rel);
   }
+  channels_.input_doorbell.ring();  // a lost event must wake a lockstep loop too: it is counted
 }
 
 template <typename Sample, typename Handler>

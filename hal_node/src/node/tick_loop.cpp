@@ -35,22 +35,35 @@ TickLoop::TickLoop(
 void TickLoop::tick(std::int64_t lateness_ns) noexcept
 {
   const std::int64_t start = monotonic_now_ns();
-  Accumulator & acc = *accumulator_;
+  drain_input(nullptr);
+  finish_tick(start, lateness_ns);
+}
 
+void TickLoop::drain_input(LockstepGate * gate) noexcept
+{
+  Accumulator & acc = *accumulator_;
   const std::uint64_t lost = channels_.input_lost.load(std::memory_order_acquire);
   if (lost != input_lost_seen_) {
     acc.lost_to_full_queue(lost - input_lost_seen_);
     input_lost_seen_ = lost;
   }
+  const std::int64_t now = gate ? monotonic_now_ns() : 0;
   for (std::size_t n = 0; n < kMaxEventsPerTick && channels_.input.try_pop(*event_); ++n) {
     std::visit(
       Overloaded{
-        [&acc](const AnyChunk & c) { acc.offer(c); },
+        [&](const AnyChunk & c) {
+          if (gate) gate->observe(c, now);
+          acc.offer(c);
+        },
         [&acc](const Refusal & r) { acc.refuse(r); },
         [&acc](const CmdVel & v) { acc.offer_cmd_vel(v.twist); }},
       *event_);
   }
+}
 
+void TickLoop::finish_tick(std::int64_t start, std::int64_t lateness_ns) noexcept
+{
+  Accumulator & acc = *accumulator_;
   const TickCommand cmd = acc.resolve();
   packer_.pack(cmd, action_);
   switch (backend_.step(action_)) {

@@ -66,7 +66,7 @@ struct DropRecord
   Refusal refusal;
 };
 
-/// Wakes the publisher thread. ring() is sem_post: async-signal-safe, never blocks.
+/// Wakes a waiting thread. ring() is sem_post: async-signal-safe, never blocks.
 class Doorbell
 {
 public:
@@ -100,7 +100,8 @@ struct Channels
   std::atomic<std::uint64_t> input_lost{0};  ///< samples the reader could not queue
   SpscQueue<TickRecord, kRecordQueueCapacity> records;
   SpscQueue<DropRecord, kDropQueueCapacity> drops;
-  Doorbell doorbell;
+  Doorbell doorbell;        ///< tick → publisher: a record or drop is queued
+  Doorbell input_doorbell;  ///< reader → a lockstep tick loop: an input event is queued
 };
 
 }  // namespace openral::hal

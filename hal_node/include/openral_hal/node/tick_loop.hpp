@@ -13,6 +13,7 @@
 
 #include "openral_hal/accumulator.hpp"
 #include "openral_hal/deadline_timer.hpp"
+#include "openral_hal/lockstep_gate.hpp"
 #include "openral_hal/node/channels.hpp"
 #include "openral_hal/packer.hpp"
 #include "openral_hal/timing_histogram.hpp"
@@ -36,11 +37,21 @@ public:
   /// Tick-safe once started (the loop itself only sleeps and ticks).
   void run(const std::atomic<bool> & stop, std::uint64_t max_ticks) noexcept;
 
+  /// Lockstep loop (sim backends only, hal_node/src/node/lockstep_loop.cpp): ticks when
+  /// LockstepGate says so, never on the wall clock. NOT real-time: it blocks on the input
+  /// doorbell (sem_clockwait, 100 ms slices) and logs once per watchdog silence.
+  void run_lockstep(const std::atomic<bool> & stop, std::uint64_t max_ticks, const LockstepConfig & config) noexcept;
+
   const Accumulator & accumulator() const noexcept { return *accumulator_; }
   const TickRecord & last_record() const noexcept { return record_; }
   std::uint64_t ticks() const noexcept { return ticks_; }
 
 private:
+  /// Queue → accumulator, showing each chunk to `gate` if there is one. Tick-safe.
+  void drain_input(LockstepGate * gate) noexcept;
+  /// accumulator → packer → one step → snapshot → hand-off; `start` = when the tick began.
+  void finish_tick(std::int64_t start, std::int64_t lateness_ns) noexcept;
+
   sim::Backend & backend_;
   Packer packer_;
   Channels & channels_;

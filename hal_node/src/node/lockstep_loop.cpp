@@ -1,0 +1,53 @@
+// TickLoop::run_lockstep: the tick thread of a lockstep node (DESIGN §10). Each tick is the
+// normal one (TickLoop::finish_tick); only what starts it differs from TickLoop::run.
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+
+#include "openral_hal/node/tick_loop.hpp"
+
+namespace openral::hal
+{
+
+void TickLoop::run_lockstep(
+  const std::atomic<bool> & stop, std::uint64_t max_ticks, const LockstepConfig & config) noexcept
+{
+  // Bounds how long a stop request waits, and how often the tick-0 state is re-sent.
+  constexpr std::int64_t kSlice = 100000000;  // 100 ms
+  LockstepGate gate(config);
+  bool silent = false;  // in a watchdog episode (logged once)
+  std::int64_t last_initial_ns = 0;
+  while (!stop.load(std::memory_order_acquire) && (max_ticks == 0 || ticks_ < max_ticks)) {
+    drain_input(&gate);
+    const std::int64_t now = monotonic_now_ns();
+    const LockstepWake wake = gate.decide(now);
+    if (wake == LockstepWake::kWait) {
+      if (ticks_ == 0 && now - last_initial_ns >= kSlice) {
+        // Nothing moves before the first trace, but a policy needs the initial state to
+        // compute it: re-send tick 0's record (the same stamp) until then.
+        if (channels_.records.try_push(record_)) channels_.doorbell.ring();
+        last_initial_ns = now;
+      }
+      const std::int64_t until = std::min(gate.next_expiry_ns(), now + kSlice);
+      (void)channels_.input_doorbell.wait_for(std::max<std::int64_t>(until - now, 0));
+      continue;
+    }
+    if (wake == LockstepWake::kWatchdog) {
+      accumulator_->trip_watchdog();
+      if (!silent) {
+        spdlog::warn(
+          "lockstep: no trace for {:.3f} s of wall time: stepping with the watchdog command "
+          "(base stops, arm holds) every {:.3f} s until a trace arrives",
+          static_cast<double>(config.command_timeout_ns) * 1e-9, static_cast<double>(config.command_timeout_ns) * 1e-9);
+      }
+      silent = true;
+    } else if (silent) {
+      spdlog::info("lockstep: traces again after the watchdog, at tick {}", ticks_);
+      silent = false;
+    }
+    finish_tick(now, 0);
+    gate.ticked(accumulator_->counters().last_applied_trace_id, monotonic_now_ns());
+  }
+}
+
+}  // namespace openral::hal
