@@ -3,3 +3,11 @@
 add_executable(bench_backend_step bench_backend_step.cpp)
 target_link_libraries(bench_backend_step PRIVATE openral::sim mujoco::mujoco openral::warnings)
 target_compile_definitions(bench_backend_step PRIVATE OPENRAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# C++ policy-side client for the end-to-end latency figure (bench/run_all.sh).
+add_executable(e2e_client e2e_client.cpp)
+target_link_libraries(e2e_client PRIVATE openral::msgs openral::warnings)
+
+# LD_PRELOAD heap-call counter (allocations per tick of the whole node process).
+add_library(openral_alloc_counter MODULE alloc_counter.c)
+set_target_properties(openral_alloc_counter PROPERTIES PREFIX "" OUTPUT_NAME alloc_counter)

@@ -1,0 +1,205 @@
+/// @file
+/// e2e_client: end-to-end latency of the HAL node from a C++ policy on the Cyclone C API.
+/// Writes one trace (CARTESIAN_DELTA + GRIPPER_POSITION + BODY_TWIST) every 2-3 ticks at a
+/// random phase; the clock stops when the rt/joint_states of the first tick that applied it
+/// arrives (the tick is found through rt/openral/hal/status: trace_id, same sim-time stamp).
+/// Prints one JSON line: {"n", "sent", "p50_ms", "p99_ms", "max_ms"}.
+/// With --flood S it instead writes traces as fast as it can for S seconds and prints
+/// {"written", "written_per_s"} (chunks); the node's status tells what it took in.
+///
+/// Usage: e2e_client --domain N --rate HZ [--traces K | --flood S]   (CYCLONEDDS_URI must be set)
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "dds/dds.h"
+#include "openral_msgs/msg/BodyTwistChunk.h"
+#include "openral_msgs/msg/CartesianDeltaChunk.h"
+#include "openral_msgs/msg/GripperPositionChunk.h"
+#include "openral_msgs/msg/HalStatus.h"
+#include "sensor_msgs/msg/JointState.h"
+
+namespace
+{
+
+std::int64_t now_ns()
+{
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+    .count();
+}
+
+dds_entity_t must(dds_entity_t e, const char * what)
+{
+  if (e < 0) {
+    std::fprintf(stderr, "e2e_client: %s: %s\n", what, dds_strretcode(e));
+    std::exit(1);
+  }
+  return e;
+}
+
+/// The node's profile: RELIABLE, KEEP_LAST depth, VOLATILE, XCDR1.
+dds_qos_t * qos(std::int32_t depth)
+{
+  dds_qos_t * q = dds_create_qos();
+  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, depth);
+  dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
+  const dds_data_representation_id_t xcdr1 = DDS_DATA_REPRESENTATION_XCDR1;
+  dds_qset_data_representation(q, 1, &xcdr1);
+  return q;
+}
+
+std::int64_t stamp_ns(const builtin_interfaces_msg_dds__Time_ & t)
+{
+  return static_cast<std::int64_t>(t.sec) * 1000000000LL + t.nanosec;
+}
+
+}  // namespace
+
+int main(int argc, char ** argv)
+{
+  long domain = -1;
+  double rate = 0.0;
+  int traces = 400;
+  double flood_s = 0.0;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string a = argv[i];
+    if (a == "--domain") domain = std::strtol(argv[i + 1], nullptr, 10);
+    else if (a == "--rate") rate = std::strtod(argv[i + 1], nullptr);
+    else if (a == "--traces") traces = std::atoi(argv[i + 1]);
+    else if (a == "--flood") flood_s = std::strtod(argv[i + 1], nullptr);
+  }
+  if (domain < 0 || !(rate > 0.0) || traces < 1 || std::getenv("CYCLONEDDS_URI") == nullptr) {
+    std::fprintf(stderr, "usage: e2e_client --domain N --rate HZ [--traces K] (with CYCLONEDDS_URI set)\n");
+    return 1;
+  }
+  const dds_entity_t dp = must(dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr), "participant");
+  dds_qos_t * cmd_qos = qos(16);
+  dds_qos_t * out_qos = qos(256);
+  const auto writer = [&](const dds_topic_descriptor_t * d, const char * name) {
+    return must(dds_create_writer(dp, must(dds_create_topic(dp, d, name, nullptr, nullptr), name), cmd_qos, nullptr), name);
+  };
+  const auto reader = [&](const dds_topic_descriptor_t * d, const char * name) {
+    return must(dds_create_reader(dp, must(dds_create_topic(dp, d, name, nullptr, nullptr), name), out_qos, nullptr), name);
+  };
+  const dds_entity_t w_cart = writer(&openral_msgs_msg_dds__CartesianDeltaChunk__desc, "rt/openral/safe_action/cartesian_delta");
+  const dds_entity_t w_grip = writer(&openral_msgs_msg_dds__GripperPositionChunk__desc, "rt/openral/safe_action/gripper_position");
+  const dds_entity_t w_twist = writer(&openral_msgs_msg_dds__BodyTwistChunk__desc, "rt/openral/safe_action/body_twist");
+  const dds_entity_t r_js = reader(&sensor_msgs_msg_dds__JointState__desc, "rt/joint_states");
+  const dds_entity_t r_st = reader(&openral_msgs_msg_dds__HalStatus__desc, "rt/openral/hal/status");
+  const dds_entity_t ws = must(dds_create_waitset(dp), "waitset");
+  dds_waitset_attach(ws, dds_create_readcondition(r_js, DDS_ANY_STATE), 1);
+  dds_waitset_attach(ws, dds_create_readcondition(r_st, DDS_ANY_STATE), 2);
+
+  // Wait for the node: every writer matched and its status flowing.
+  for (const dds_entity_t w : {w_cart, w_grip, w_twist}) {
+    dds_publication_matched_status_t m{};
+    for (int i = 0; i < 1500 && (dds_get_publication_matched_status(w, &m), m.current_count == 0); ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+
+  std::map<std::int64_t, std::int64_t> js_arrival;  // sim stamp -> arrival [ns]
+  std::map<std::uint64_t, std::int64_t> first_tick;  // trace -> sim stamp of the tick applying it
+  std::map<std::uint64_t, std::int64_t> sent_at;
+  const auto take_all = [&] {
+    void * buf[64] = {nullptr};
+    dds_sample_info_t info[64];
+    dds_return_t n = dds_take(r_js, buf, info, 64, 64);
+    const std::int64_t t = now_ns();
+    for (dds_return_t i = 0; i < n; ++i) {
+      if (info[i].valid_data) {
+        js_arrival.emplace(stamp_ns(static_cast<sensor_msgs_msg_dds__JointState_ *>(buf[i])->header.stamp), t);
+      }
+    }
+    if (n > 0) dds_return_loan(r_js, buf, n);
+    buf[0] = nullptr;
+    n = dds_take(r_st, buf, info, 64, 64);
+    for (dds_return_t i = 0; i < n; ++i) {
+      const auto * s = static_cast<openral_msgs_msg_dds__HalStatus_ *>(buf[i]);
+      if (info[i].valid_data && s->trace_id != 0) first_tick.emplace(s->trace_id, s->sim_time_ns);
+    }
+    if (n > 0) dds_return_loan(r_st, buf, n);
+  };
+
+  openral_msgs_msg_dds__CartesianDeltaRow_ cart_row{{0.1, 0, 0, 0, 0, 0}};
+  openral_msgs_msg_dds__BodyTwistRow_ twist_row{{0.05, 0, 0, 0, 0, 0}};
+  double opening = 0.04;
+  char frame[] = "base_link";
+  char ee[] = "panda_hand";
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> phase(2.0, 3.0);
+  const double period_ns = 1e9 / rate;
+  // Trace ids above any earlier client's, so a node that already ran stays non-STALE.
+  const std::uint64_t base = static_cast<std::uint64_t>(now_ns() / 1000);
+  const auto header = [&](std::uint64_t trace) {
+    openral_msgs_msg_dds__ChunkHeader_ h{};
+    h.trace_id = trace;
+    h.chunk_count = 3;
+    const std::int64_t wall = std::chrono::duration_cast<std::chrono::nanoseconds>(
+      std::chrono::system_clock::now().time_since_epoch()).count();
+    h.stamp.sec = static_cast<std::int32_t>(wall / 1000000000LL);
+    h.stamp.nanosec = static_cast<std::uint32_t>(wall % 1000000000LL);
+    h.frame_id = frame;
+    h.ee_name = ee;
+    return h;
+  };
+  const auto write_trace = [&](std::uint64_t trace) {
+    const openral_msgs_msg_dds__ChunkHeader_ h = header(trace);
+    openral_msgs_msg_dds__CartesianDeltaChunk_ c{h, {1, 1, &cart_row, false}};
+    openral_msgs_msg_dds__GripperPositionChunk_ g{h, {1, 1, &opening, false}};
+    openral_msgs_msg_dds__BodyTwistChunk_ b{h, {1, 1, &twist_row, false}};
+    dds_write(w_cart, &c);
+    dds_write(w_grip, &g);
+    dds_write(w_twist, &b);
+  };
+  if (flood_s > 0.0) {
+    const std::int64_t t0 = now_ns();
+    const std::int64_t stop = t0 + static_cast<std::int64_t>(flood_s * 1e9);
+    std::uint64_t k = 0;
+    while (now_ns() < stop) write_trace(base + ++k);
+    const double s = static_cast<double>(now_ns() - t0) * 1e-9;
+    std::printf("{\"written\": %llu, \"written_per_s\": %.1f}\n", static_cast<unsigned long long>(3 * k),
+                static_cast<double>(3 * k) / s);
+    dds_delete(dp);
+    return 0;
+  }
+  for (int k = 1; k <= traces; ++k) {
+    const std::uint64_t trace = base + static_cast<std::uint64_t>(k);
+    write_trace(trace);
+    sent_at[trace] = now_ns();
+    const std::int64_t next = now_ns() + static_cast<std::int64_t>(period_ns * phase(rng));
+    while (now_ns() < next) {
+      dds_waitset_wait(ws, nullptr, 0, next - now_ns());
+      take_all();
+    }
+  }
+  const std::int64_t end = now_ns() + 500000000;
+  while (now_ns() < end) {
+    dds_waitset_wait(ws, nullptr, 0, end - now_ns());
+    take_all();
+  }
+  std::vector<double> ms;
+  for (const auto & [trace, sent] : sent_at) {
+    const auto tick = first_tick.find(trace);
+    if (tick == first_tick.end()) continue;
+    const auto js = js_arrival.find(tick->second);
+    if (js != js_arrival.end()) ms.push_back(static_cast<double>(js->second - sent) / 1e6);
+  }
+  std::sort(ms.begin(), ms.end());
+  const auto q = [&](double p) { return ms.empty() ? -1.0 : ms[std::min(ms.size() - 1, static_cast<std::size_t>(p * ms.size()))]; };
+  std::printf("{\"n\": %zu, \"sent\": %d, \"p50_ms\": %.4f, \"p99_ms\": %.4f, \"max_ms\": %.4f}\n", ms.size(), traces,
+              q(0.5), q(0.99), ms.empty() ? -1.0 : ms.back());
+  dds_delete_qos(cmd_qos);
+  dds_delete_qos(out_qos);
+  dds_delete(dp);
+  return ms.empty() ? 2 : 0;
+}

@@ -1,0 +1,252 @@
+"""Every benchmark figure in one run, peers side by side: one table on stdout, one JSON file.
+
+  bash bench/run_all.sh [--quick] [--json out/bench.json]
+
+Figures (bench/README.md explains each): backend step vs bare mj_step; robosuite 1.5.2
+PandaOmron env.step; closed-loop episode throughput (lockstep node over DDS vs a plain
+robosuite loop); end-to-end latency from C++ and Python vs the ddsperf round trip; tick
+lateness at 500 Hz and 1 kHz, idle and under stress-ng; flood throughput; RSS and heap calls
+per tick of the node process.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import re
+import shutil
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+os.environ["CYCLONEDDS_URI"] = (REPO / "config" / "cyclonedds-loopback.xml").as_uri()
+sys.path.insert(0, str(REPO / "bench"))
+sys.path.insert(0, str(REPO / "demo"))
+
+import node_latency  # noqa: E402
+from hal_client import HalClient  # noqa: E402
+
+ROWS: list[tuple[str, str, str, str]] = []  # figure, ours, peer / floor, verdict
+
+
+def row(figure: str, ours: str, peer: str = "", verdict: str = "") -> None:
+    ROWS.append((figure, ours, peer, verdict))
+    print(f"  {figure:44s} {ours:34s} {peer:34s} {verdict}", flush=True)
+
+
+def machine() -> dict:
+    cpu = next((l.split(":", 1)[1].strip() for l in Path("/proc/cpuinfo").read_text().splitlines()
+                if l.startswith("model name")), platform.processor())
+    git = subprocess.run(["git", "-C", str(REPO), "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
+    return {"cpu": cpu, "cores": os.cpu_count(), "kernel": platform.release(),
+            "preempt_rt": "PREEMPT_RT" in platform.version(), "python": platform.python_version(),
+            "load_avg_at_start": os.getloadavg(), "git": git, "date_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
+
+
+def backend_step(build: Path) -> dict:
+    out = subprocess.run([str(build / "bench" / "bench_backend_step"), "20"], capture_output=True, text=True,
+                         check=True).stdout
+    res = {}
+    for line in out.splitlines():
+        m = re.match(r"(\d+ ?Hz)\s+(\d+)\s+(\d+)\s+\|\s+([\d.]+)\s+([\d.]+)\s+\|\s+([\d.]+)\s+([\d.]+)\s+(-?[\d.]+)%\s+\|"
+                     r"\s+([\d.]+)\s+([\d.]+)\s+(-?[\d.]+)%", line.strip())
+        if m:
+            res[m.group(1).replace(" ", "")] = {
+                "substeps": int(m.group(2)), "step_med_us": float(m.group(4)), "step_p99_us": float(m.group(5)),
+                "floor_med_us": float(m.group(6)), "floor_p99_us": float(m.group(7)), "overhead_pct": float(m.group(8)),
+                "held_med_us": float(m.group(9)), "held_p99_us": float(m.group(10)), "overhead_held_pct": float(m.group(11))}
+    if not res:
+        raise RuntimeError("bench_backend_step printed no table:\n" + out)
+    return res
+
+
+def robosuite(mode: str, steps: int) -> dict | None:
+    py = Path(os.environ.get("OPENRAL_ROBOSUITE_VENV", REPO / ".venv-robosuite")) / "bin" / "python"
+    if not py.exists():
+        return None
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    env["MUJOCO_GL"] = "disable"
+    r = subprocess.run([str(py), str(REPO / "bench" / "robosuite_peer.py"), mode, "--steps", str(steps)],
+                       capture_output=True, text=True, env=env, timeout=900)
+    if r.returncode != 0:
+        raise RuntimeError(f"robosuite_peer {mode} failed:\n{r.stderr[-3000:]}")
+    return json.loads(r.stdout.strip().splitlines()[-1])
+
+
+def lockstep_episode(build: Path, domain: int, out: Path) -> dict:
+    r = subprocess.run([sys.executable, str(REPO / "demo" / "pick_demo.py"), "--lockstep", "--build", str(build),
+                        "--domain", str(domain), "--out", str(out), "--no-plot", "--no-frames"],
+                       capture_output=True, text=True, timeout=600)
+    if r.returncode != 0:
+        raise RuntimeError("lockstep demo failed:\n" + r.stdout[-3000:] + r.stderr[-2000:])
+    return json.loads((out / "summary-mujoco.json").read_text())
+
+
+def node_memory(build: Path, domain: int, out: Path, ticks: int) -> dict:
+    """RSS of a lockstep MuJoCo node and its heap calls per tick (all threads, LD_PRELOAD counter)."""
+    count_file = out / "node-allocs.bin"
+    count_file.unlink(missing_ok=True)
+    env = dict(os.environ, LD_PRELOAD=str(build / "bench" / "alloc_counter.so"), OPENRAL_ALLOC_COUNT_FILE=str(count_file))
+    proc = subprocess.Popen([str(build / "hal_node" / "panda_mobile_hal"), "--lockstep", "--backend", "mujoco",
+                             "--domain", str(domain)], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
+    try:
+        client = HalClient(domain)
+        client.wait_matched(timeout=15)
+        client.wait_status(lambda s: s.tick == 0)
+
+        def run(first: int, n: int) -> None:
+            for t in range(first, first + n):
+                client.send_trace(t, cartesian=[[0.0, 0, 0.05 * ((t // 20) % 2 * 2 - 1), 0, 0, 0]], gripper=[0.04],
+                                  body_twist=[[0.0, 0, 0, 0, 0, 0]])
+                client.wait_status(lambda s, t=t: s.last_applied_trace_id == t, poll_s=0.0002)
+                client.received["status"].samples.clear()
+                client.received["joint_states"].samples.clear()
+
+        run(1, 50)  # warm-up: DDS buffers and caches reach their steady size
+        c0 = int.from_bytes(count_file.read_bytes()[:8], "little")
+        run(51, ticks)
+        c1 = int.from_bytes(count_file.read_bytes()[:8], "little")
+        status = Path(f"/proc/{proc.pid}/status").read_text()
+        kib = {k: int(re.search(rf"{k}:\s+(\d+)", status).group(1)) for k in ("VmRSS", "VmHWM")}
+        return {"ticks": ticks, "allocs_per_tick": (c1 - c0) / ticks, "rss_kib": kib["VmRSS"], "hwm_kib": kib["VmHWM"]}
+    finally:
+        node_latency.stop_node(proc)
+
+
+def e2e_cpp(build: Path, domain: int, rate: int, traces: int) -> dict:
+    proc = node_latency.start_node(build / "hal_node" / "panda_mobile_hal", domain, rate)
+    try:
+        r = subprocess.run([str(build / "bench" / "e2e_client"), "--domain", str(domain), "--rate", str(rate),
+                            "--traces", str(traces)], capture_output=True, text=True, timeout=300)
+        return json.loads(r.stdout.strip().splitlines()[-1])
+    finally:
+        node_latency.stop_node(proc)
+
+
+def flood(build: Path, domain: int, seconds: float) -> dict:
+    """A C++ writer sends traces as fast as it can to a 500 Hz node; what did the node take in?"""
+    proc = node_latency.start_node(build / "hal_node" / "panda_mobile_hal", domain, 500)
+    try:
+        r = subprocess.run([str(build / "bench" / "e2e_client"), "--domain", str(domain), "--rate", "500",
+                            "--flood", str(seconds)], capture_output=True, text=True, timeout=120)
+        res = json.loads(r.stdout.strip().splitlines()[-1])
+        client = HalClient(domain)
+        time.sleep(1.0)
+        s = client.latest_status()
+        end = time.monotonic() + 5
+        while (s is None or s.tick == 0) and time.monotonic() < end:
+            time.sleep(0.1)
+            s = client.latest_status()
+        from hal_client import conserved, dropped_by_reason
+        res.update({"node_received": int(s.received), "node_applied": int(s.applied), "dropped": dropped_by_reason(s),
+                    "conserved": conserved(s), "received_per_s": s.received / seconds})
+        return res
+    finally:
+        node_latency.stop_node(proc)
+
+
+def lateness(build: Path, domain: int, rate: int, seconds: int, load: bool) -> dict:
+    stress = None
+    if load:
+        stress = subprocess.Popen(["stress-ng", "--cpu", str(os.cpu_count()), "--timeout", f"{seconds + 10}s", "--quiet"],
+                                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        time.sleep(1)
+    try:
+        return node_latency.lateness(build / "hal_node" / "panda_mobile_hal", domain, rate, seconds, [])
+    finally:
+        if stress:
+            stress.terminate()
+            stress.wait(timeout=15)
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--build", default=os.environ.get("OPENRAL_BUILD_DIR", str(REPO / "build")))
+    ap.add_argument("--domain", type=int, default=180)
+    ap.add_argument("--json", default=str(REPO / "out" / "bench.json"))
+    ap.add_argument("--quick", action="store_true", help="short runs (lateness 5 s, 100 traces): a smoke test")
+    a = ap.parse_args()
+    build, out = Path(a.build), Path(a.json).parent
+    out.mkdir(parents=True, exist_ok=True)
+    late_s, traces, rs_steps = (5, 100, 100) if a.quick else (30, 400, 400)
+    res: dict = {"machine": machine(), "command": "bash bench/run_all.sh" + (" --quick" if a.quick else "")}
+    print(f"# openral HAL benchmark - {res['machine']['cpu']}, {res['machine']['cores']} cores, "
+          f"kernel {res['machine']['kernel']}, load {res['machine']['load_avg_at_start'][0]:.1f}")
+    print(f"  {'figure':44s} {'ours':34s} {'peer / floor':34s} verdict")
+
+    b = res["backend_step"] = backend_step(build)
+    for rate, x in b.items():
+        row(f"backend step {rate} ({x['substeps']} substeps) med/p99", f"{x['step_med_us']:.0f} / {x['step_p99_us']:.0f} us",
+            f"mj_step {x['floor_med_us']:.0f} / {x['floor_p99_us']:.0f} us (held {x['held_med_us']:.0f})",
+            f"+{x['overhead_pct']:.1f} % vs floor, +{x['overhead_held_pct']:.1f} % vs held")
+
+    rs = res["robosuite_step"] = robosuite("step", rs_steps)
+    ours20 = b["20Hz"]["step_med_us"]
+    if rs:
+        row("20 Hz control step med/p99 (OSC, 25 substeps)", f"{ours20:.0f} / {b['20Hz']['step_p99_us']:.0f} us",
+            f"robosuite {rs['robosuite']} env.step {rs['median_us']:.0f} / {rs['p99_us']:.0f} us",
+            f"ours {rs['median_us'] / ours20:.1f}x faster")
+    else:
+        row("20 Hz control step (robosuite peer)", f"{ours20:.0f} us", "no .venv-robosuite: bash bench/setup_peers.sh", "SKIPPED")
+
+    ep = res["lockstep_episode"] = lockstep_episode(build, a.domain, out / "lockstep")
+    e = ep["episode"]
+    rse = res["robosuite_episode"] = robosuite("episode", 400)
+    row("closed-loop pick episode (policy over DDS)",
+        f"{e['ticks_per_s']:.0f} ticks/s = {e['speed_x_real_time']:.1f}x RT",
+        f"robosuite loop {rse['ticks_per_s']:.0f} ticks/s = {rse['speed_x_real_time']:.1f}x RT" if rse else "SKIPPED",
+        f"{'>= 10x RT: met' if e['speed_x_real_time'] >= 10 else '< 10x RT: NOT met'}; {ep['result']}"
+        + (f"; robosuite lift {rse['lift_m'] * 100:.0f} cm" if rse else ""))
+    row("lockstep joint_states digest", ep["joint_states_sha256"]["digest"][:16] + "...", f"{ep['joint_states_sha256']['ticks']} ticks",
+        "see test_lockstep_replay.py for run-to-run + replay")
+    mem = res["node_memory"] = node_memory(build, a.domain + 6, out, 100 if a.quick else 500)
+    row("node RSS (lockstep MuJoCo episode)", f"{mem['rss_kib'] / 1024:.1f} MiB (peak {mem['hwm_kib'] / 1024:.1f})")
+    row("heap calls per tick, whole node process", f"{mem['allocs_per_tick']:.1f}", "tick thread itself: 0 (openral_tick_alloc_test)",
+        "DDS de/serialization in the I/O threads")
+
+    rtt_med, rtt_p99 = node_latency.ddsperf_floor(10, a.domain + 1)
+    res["ddsperf_rtt_us"] = {"p50": rtt_med, "p99": rtt_p99}
+    row("ddsperf round trip p50/p99", "", f"{rtt_med:.0f} / {rtt_p99:.0f} us")
+    res["e2e"] = {}
+    for rate in (100, 500):
+        t_ms = 1000 / rate
+        goal50, goal99 = t_ms / 2 + 2 * rtt_med / 1e3, t_ms + 4 * rtt_p99 / 1e3
+        cpp = e2e_cpp(build, a.domain + 2, rate, traces)
+        py = node_latency.end_to_end(build / "hal_node" / "panda_mobile_hal", a.domain + 3, rate, traces)
+        py_r = {"n": len(py), "p50_ms": statistics.median(py), "p99_ms": node_latency.percentile(py, 0.99)}
+        res["e2e"][rate] = {"cpp": cpp, "python": py_r, "goal_p50_ms": goal50, "goal_p99_ms": goal99}
+        for who, r in (("C++", cpp), ("Python", py_r)):
+            met = r["p50_ms"] <= goal50 and r["p99_ms"] <= goal99
+            row(f"e2e {rate} Hz, {who} client p50/p99", f"{r['p50_ms']:.2f} / {r['p99_ms']:.2f} ms (n={r['n']})",
+                f"goal {goal50:.2f} / {goal99:.2f} ms", "met" if met else "NOT met")
+
+    res["lateness"] = {}
+    have_stress = shutil.which("stress-ng") is not None
+    for rate in (500, 1000):
+        for load in (False, True):
+            if load and not have_stress:
+                row(f"tick lateness {rate} Hz, loaded", "no stress-ng: bash bench/setup_peers.sh", "", "SKIPPED")
+                continue
+            r = lateness(build, a.domain + 4, rate, late_s, load)
+            res["lateness"][f"{rate}{'_loaded' if load else ''}"] = r
+            row(f"tick lateness {rate} Hz x {late_s} s, {'stress-ng all CPUs' if load else 'idle'}",
+                f"p50 {r['p50_us']:.0f} p99 {r['p99_us']:.0f} max {r['max_us']:.0f} us",
+                f"overruns {r['overruns']}, missed {r['missed']}", f"work p99 {r['work_p99_us']:.0f} us")
+
+    fl = res["flood"] = flood(build, a.domain + 5, 3.0 if a.quick else 10.0)
+    row("flood: C++ writer flat out -> 500 Hz node", f"{fl['received_per_s']:.0f} chunks/s received",
+        f"writer {fl['written_per_s']:.0f} chunks/s", f"conservation {'ok' if fl['conserved'] else 'BROKEN'}; drops {fl['dropped']}")
+
+    res["table"] = [dict(zip(("figure", "ours", "peer_or_floor", "verdict"), r)) for r in ROWS]
+    Path(a.json).write_text(json.dumps(res, indent=2, default=str))
+    print(f"wrote {a.json}; reproduce: {res['command']}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
