@@ -32,6 +32,8 @@ def bench_step(steps: int) -> dict:
     env.reset()
     action = np.zeros(env.action_dim)
     action[-1] = -1.0  # mode flag: arm (robosuite's default)
+    for _ in range(10):  # warm-up: numba compiles robosuite's controller math on the first steps
+        env.step(action)
     times = []
     for _ in range(steps):
         t = time.perf_counter_ns()
@@ -47,6 +49,8 @@ def bench_step(steps: int) -> dict:
 def bench_episode(max_steps: int) -> dict:
     env = make_env()
     obs = env.reset()
+    for _ in range(10):  # warm-up (numba), as in bench_step; the object settles
+        obs, _, _, _ = env.step(np.r_[np.zeros(env.action_dim - 1), -1.0])
     z0 = obs["cube_pos"][2]
     arm = env.robots[0].arms[0]
     lo, hi = env.robots[0]._action_split_indexes[arm] if hasattr(env.robots[0], "_action_split_indexes") else (0, 6)

@@ -239,8 +239,9 @@ def main() -> int:
                 f"overruns {r['overruns']}, missed {r['missed']}", f"work p99 {r['work_p99_us']:.0f} us")
 
     fl = res["flood"] = flood(build, a.domain + 5, 3.0 if a.quick else 10.0)
-    row("flood: C++ writer flat out -> 500 Hz node", f"{fl['received_per_s']:.0f} chunks/s received",
-        f"writer {fl['written_per_s']:.0f} chunks/s", f"conservation {'ok' if fl['conserved'] else 'BROKEN'}; drops {fl['dropped']}")
+    row("flood: C++ writer flat out -> 500 Hz node", f"{fl['received_per_s']:.0f} chunks/s received, {fl['node_applied']} applied",
+        f"writer {fl['written_per_s']:.0f} chunks/s ({fl['written'] - fl['node_received']} never delivered)",
+        f"conservation {'ok' if fl['conserved'] else 'BROKEN'}; drops {fl['dropped']}")
 
     res["table"] = [dict(zip(("figure", "ours", "peer_or_floor", "verdict"), r)) for r in ROWS]
     Path(a.json).write_text(json.dumps(res, indent=2, default=str))
