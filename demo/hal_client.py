@@ -68,6 +68,13 @@ def _qos(depth: int) -> Qos:
     )
 
 
+def dds_topic(namespace: str, relative: str) -> str:
+    """DDS topic of a node-relative ROS topic under a ROS 2 namespace (rmw_cyclonedds naming):
+    ("/robot1", "joint_states") -> "rt/robot1/joint_states"; the root namespace is "/"."""
+    ns = "/" + namespace.strip("/") if namespace.strip("/") else ""
+    return f"rt{ns}/{relative}"
+
+
 class _Matches(Listener):
     def __init__(self) -> None:
         super().__init__()
@@ -88,8 +95,17 @@ class Received:
 class HalClient:
     """Writers for every command topic, readers for every output topic of the node."""
 
-    def __init__(self, domain: int, depth: int = 16, history: int = 4000) -> None:
+    # The cyclonedds binding builds each type's XTypes object on first use, and two threads doing
+    # that at once corrupt it ("local sertype with invalid top-level type"): one at a time.
+    _setup_lock = threading.Lock()
+
+    def __init__(self, domain: int, depth: int = 16, history: int = 4000, namespace: str = "/") -> None:
+        with HalClient._setup_lock:
+            self._setup(domain, depth, history, namespace)
+
+    def _setup(self, domain: int, depth: int, history: int, namespace: str) -> None:
         self.participant = DomainParticipant(domain)
+        self.namespace = namespace
         dp = self.participant
         cmd = _qos(depth)
         self._listeners: list[_Matches] = []
@@ -97,25 +113,25 @@ class HalClient:
         def writer(name: str, kind):
             listener = _Matches()
             self._listeners.append(listener)
-            return DataWriter(dp, Topic(dp, name, kind), qos=cmd, listener=listener)
+            return DataWriter(dp, Topic(dp, dds_topic(namespace, name), kind), qos=cmd, listener=listener)
 
-        self.joint_position = writer("rt/openral/safe_action/joint_position", JointPositionChunk_)
-        self.cartesian_delta = writer("rt/openral/safe_action/cartesian_delta", CartesianDeltaChunk_)
-        self.gripper_position = writer("rt/openral/safe_action/gripper_position", GripperPositionChunk_)
-        self.body_twist = writer("rt/openral/safe_action/body_twist", BodyTwistChunk_)
-        self.legacy = writer("rt/openral/safe_action", ActionChunk_)
-        self.cmd_vel = writer("rt/cmd_vel", Twist_)
+        self.joint_position = writer("openral/safe_action/joint_position", JointPositionChunk_)
+        self.cartesian_delta = writer("openral/safe_action/cartesian_delta", CartesianDeltaChunk_)
+        self.gripper_position = writer("openral/safe_action/gripper_position", GripperPositionChunk_)
+        self.body_twist = writer("openral/safe_action/body_twist", BodyTwistChunk_)
+        self.legacy = writer("openral/safe_action", ActionChunk_)
+        self.cmd_vel = writer("cmd_vel", Twist_)
 
         out = _qos(history)
 
         def reader(name: str, kind):
-            return DataReader(dp, Topic(dp, name, kind), qos=out)
+            return DataReader(dp, Topic(dp, dds_topic(namespace, name), kind), qos=out)
 
-        self.joint_states = reader("rt/joint_states", JointState_)
-        self.status = reader("rt/openral/hal/status", HalStatus_)
-        self.drops = reader("rt/openral/hal/drops", DropEvent_)
-        self.ee_pose = reader("rt/openral/hal/ee_pose", PoseStamped_)
-        self.object_pose = reader("rt/openral/hal/object_pose", PoseStamped_)
+        self.joint_states = reader("joint_states", JointState_)
+        self.status = reader("openral/hal/status", HalStatus_)
+        self.drops = reader("openral/hal/drops", DropEvent_)
+        self.ee_pose = reader("openral/hal/ee_pose", PoseStamped_)
+        self.object_pose = reader("openral/hal/object_pose", PoseStamped_)
         self.received = {
             "joint_states": Received(), "status": Received(), "drops": Received(),
             "ee_pose": Received(), "object_pose": Received(),

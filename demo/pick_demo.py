@@ -22,6 +22,7 @@ import signal
 import statistics
 import subprocess
 import sys
+import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -63,16 +64,27 @@ class Run:
     sent_at: dict = field(default_factory=dict)  # trace -> monotonic ns after the last chunk
 
 
+_log_prefix = threading.local()
+
+
 def log(msg: str) -> None:
-    print(msg, flush=True)
+    """Print a line; with --robots N each robot's thread prefixes its namespace."""
+    print(getattr(_log_prefix, "value", "") + msg, flush=True)
+
+
+def tag(args) -> str:
+    """File-name suffix of this run: the backend, plus the namespace when there is one."""
+    ns = args.namespace.strip("/").replace("/", "_")
+    return f"{args.backend}-{ns}" if ns else args.backend
 
 
 def start_node(args, out_dir: Path) -> subprocess.Popen:
     exe = Path(args.build) / "hal_node" / "panda_mobile_hal"
     if not exe.exists():
         sys.exit(f"pick_demo: {exe} not built (run scripts/setup.sh)")
-    node_log = open(out_dir / f"node-{args.backend}.log", "w")
-    cmd = [str(exe), "--backend", args.backend, "--domain", str(args.domain), "--rate", str(args.rate)]
+    node_log = open(out_dir / f"node-{tag(args)}.log", "w")
+    cmd = [str(exe), "--backend", args.backend, "--domain", str(args.domain), "--rate", str(args.rate),
+           "--namespace", args.namespace]
     log(f"[setup] starting {' '.join(cmd[1:])} (log: {node_log.name})")
     return subprocess.Popen(cmd, stdout=node_log, stderr=subprocess.STDOUT, env=dict(os.environ))
 
@@ -194,9 +206,9 @@ def run_demo(args) -> int:
     out_dir = Path(args.out)
     out_dir.mkdir(parents=True, exist_ok=True)
     t_start = time.monotonic()
-    node = start_node(args, out_dir)
+    node = None if args.no_node else start_node(args, out_dir)
     run = Run(args.backend)
-    client = HalClient(args.domain)
+    client = HalClient(args.domain, namespace=args.namespace)
     recorder = None
     try:
         client.wait_matched(timeout=15)
@@ -255,8 +267,9 @@ def run_demo(args) -> int:
         for _ in range(3):
             _, snap = obs.next_snapshot()
         final_lift = snap.object_position[2] - z0 if snap.has_object else 0.0
-        node.send_signal(signal.SIGTERM)
-        node.wait(timeout=10)
+        if node is not None:
+            node.send_signal(signal.SIGTERM)
+            node.wait(timeout=10)
         time.sleep(0.2)
         obs._drain()
         statuses = client.received["status"].samples
@@ -274,10 +287,10 @@ def run_demo(args) -> int:
         if args.frames and args.backend == "mujoco":
             summary["frames"] = render_frames(args, run, out_dir)
         print_summary(summary)
-        (out_dir / f"summary-{args.backend}.json").write_text(json.dumps(summary, indent=2))
+        (out_dir / f"summary-{tag(args)}.json").write_text(json.dumps(summary, indent=2))
         return 0 if summary["success"] else 1
     finally:
-        if node.poll() is None:
+        if node is not None and node.poll() is None:
             node.kill()
 
 
@@ -286,6 +299,7 @@ def summarize(args, run, last, statuses, lat, arm0, snap, lift_max, hold_lift, f
     dropped = dropped_by_reason(last)
     summary = {
         "backend": args.backend,
+        "namespace": args.namespace,
         "ticks": int(last.tick),
         "sim_time_s": last.sim_time_ns / 1e9,
         "ticks_times_period_s": last.tick * last.period_ns / 1e9,
@@ -380,9 +394,17 @@ def main() -> int:
     ap.add_argument("--record", default=None, help="write joint_states, status, ee_pose as a ROS 2 bag here")
     ap.add_argument("--record-storage", choices=["sqlite3", "mcap"], default="sqlite3")
     ap.add_argument("--max-seconds", type=float, default=60.0)
+    ap.add_argument("--namespace", default="/", help="ROS 2 namespace of the node's topics, e.g. /robot1")
+    ap.add_argument("--robots", type=int, default=1,
+                    help="run N namespaced robots (/robot1../robotN) on one domain, each picking its kettle")
+    ap.add_argument("--no-node", action="store_true",
+                    help="do not start a node: drive one already running (e.g. on another host)")
     args = ap.parse_args()
+    if args.robots > 1:
+        from fleet_demo import run_fleet
+        return run_fleet(args, run_demo)
     if args.plot is None and not args.no_plot:
-        args.plot = str(Path(args.out) / f"pick-{args.backend}.png")
+        args.plot = str(Path(args.out) / f"pick-{tag(args)}.png")
     if args.no_plot:
         args.plot = None
     return run_demo(args)

@@ -9,3 +9,4 @@ command_timeout: 1.0            # watchdog: no command this long -> base stops, 
 pending_traces: 8               # accumulator capacity (1..16)
 command_qos_depth: 16           # KEEP_LAST depth of the command readers (>= burst per tick)
 status_every_ticks: 1           # publish rt/openral/hal/status every N ticks
+namespace: /                    # ROS 2 namespace: /robot1 puts every topic under rt/robot1/...

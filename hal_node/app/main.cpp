@@ -14,6 +14,7 @@
 #include <future>
 #include <memory>
 #include <numeric>
+#include <optional>
 #include <thread>
 
 #include "openral_hal/config_error.hpp"
@@ -38,6 +39,7 @@ struct Flags
   std::string layout;
   double rate_hz{0.0};
   int domain{-1};
+  std::optional<std::string> ros_namespace;
   double duration_s{0.0};
   RealtimeOptions realtime;
   std::string log_level{"info"};
@@ -72,6 +74,7 @@ int run(const Flags & flags)
   if (!flags.layout.empty()) config.layout = flags.layout;
   if (flags.rate_hz > 0.0) config.rate_hz = flags.rate_hz;
   if (flags.domain >= 0) config.domain = static_cast<std::uint32_t>(flags.domain);
+  if (flags.ros_namespace) config.ros_namespace = *flags.ros_namespace;
   config.duration_s = flags.duration_s;
   config.realtime = flags.realtime;
   config.validate();
@@ -96,7 +99,7 @@ int run(const Flags & flags)
   }
 
   auto channels = std::make_unique<Channels>();
-  DdsGraph graph(config.domain, config.command_qos_depth);
+  DdsGraph graph(config.domain, config.command_qos_depth, config.ros_namespace);
   CommandReader reader(graph, description, *channels);
   StatePublisher publisher(graph, description, *channels, backend->name(), period_ns);
   TickLoop loop(*backend, layout, config.accumulator(), *channels, config.status_every_ticks);
@@ -136,8 +139,8 @@ int run(const Flags & flags)
     }
   }
   spdlog::info(
-    "panda_mobile_hal: backend {}, layout {}, {} Hz, domain {}, {}", backend->name(), layout.name,
-    config.rate_hz, config.domain, max_ticks ? std::to_string(max_ticks) + " ticks" : "until signalled");
+    "panda_mobile_hal: backend {}, layout {}, {} Hz, domain {}, namespace {}, {}", backend->name(), layout.name,
+    config.rate_hz, config.domain, config.ros_namespace, max_ticks ? std::to_string(max_ticks) + " ticks" : "until signalled");
   go_promise.set_value();
 
   const timespec poll{0, 50000000};
@@ -177,6 +180,7 @@ int main(int argc, char ** argv)
   app.add_option("--layout", flags.layout, "env action layout name (overrides the config)");
   app.add_option("--rate", flags.rate_hz, "tick rate [Hz] (overrides the config)")->check(CLI::Range(0.1, 10000.0));
   app.add_option("--domain", flags.domain, "DDS domain id (overrides the config)")->check(CLI::Range(0, 230));
+  app.add_option("--namespace", flags.ros_namespace, "ROS 2 namespace of every topic, e.g. /robot1 (overrides the config)");
   app.add_option("--duration", flags.duration_s, "stop after this many seconds of ticks (0 = until signalled)")->check(CLI::NonNegativeNumber);
   app.add_option("--rt-priority", flags.realtime.priority, "SCHED_FIFO priority for the tick thread (1..99)")->check(CLI::Range(1, 99));
   app.add_flag("--lock-memory", flags.realtime.lock_memory, "mlockall the process");

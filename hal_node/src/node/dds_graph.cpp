@@ -5,6 +5,7 @@
 #include <string>
 
 #include "geometry_msgs/msg/PoseStamped.h"
+#include "openral_hal/ros_names.hpp"
 #include "geometry_msgs/msg/Twist.h"
 #include "openral_msgs/msg/ActionChunk.h"
 #include "openral_msgs/msg/BodyTwistChunk.h"
@@ -51,14 +52,15 @@ QosPtr make_qos(std::int32_t depth)
 
 }  // namespace
 
-DdsGraph::DdsGraph(std::uint32_t domain, std::uint32_t command_depth)
+DdsGraph::DdsGraph(std::uint32_t domain, std::uint32_t command_depth, const std::string & ns)
 {
   participant_ = check(dds_create_participant(domain, nullptr, nullptr), "participant on domain " + std::to_string(domain));
   try {
     const QosPtr in = make_qos(static_cast<std::int32_t>(command_depth));
     const QosPtr out = make_qos(10);
-    const auto topic = [&](const dds_topic_descriptor_t * d, const char * name) {
-      return check(dds_create_topic(participant_, d, name, nullptr, nullptr), std::string("topic ") + name);
+    const auto topic = [&](const dds_topic_descriptor_t * d, const char * relative) {
+      const std::string name = dds_topic_name(ns, relative);
+      return check(dds_create_topic(participant_, d, name.c_str(), nullptr, nullptr), "topic " + name);
     };
     const auto reader = [&](CommandTopic t, const dds_topic_descriptor_t * d, const char * name) {
       readers_[static_cast<int>(t)] = check(dds_create_reader(participant_, topic(d, name), in.get(), nullptr), std::string("reader ") + name);

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "openral_hal/config_error.hpp"
+#include "openral_hal/ros_names.hpp"
 
 namespace openral::hal
 {
@@ -14,7 +15,8 @@ namespace
 
 const std::set<std::string> kKnownKeys = {
   "robot_description", "backend", "layout", "rate_hz", "max_wait", "cmd_vel_timeout",
-  "command_timeout", "pending_traces", "command_qos_depth", "status_every_ticks", "domain"};
+  "command_timeout", "pending_traces", "command_qos_depth", "status_every_ticks", "domain",
+  "namespace"};
 
 template <typename T>
 void read(const YAML::Node & root, const char * key, T & out, const std::string & file, const char * expected)
@@ -75,11 +77,12 @@ NodeConfig NodeConfig::load(const std::filesystem::path & path)
   read(root, "command_qos_depth", c.command_qos_depth, file, "an integer");
   read(root, "status_every_ticks", c.status_every_ticks, file, "an integer");
   read(root, "domain", c.domain, file, "an integer 0..230");
+  read(root, "namespace", c.ros_namespace, file, "a ROS 2 namespace such as /robot1");
   c.validate();
   return c;
 }
 
-void NodeConfig::validate() const
+void NodeConfig::validate()
 {
   const auto fail = [](const std::string & field, const std::string & expected) {
     throw ConfigError("node config: field '" + field + "': expected " + expected);
@@ -96,6 +99,7 @@ void NodeConfig::validate() const
   if (domain > 230) fail("domain", "0..230");
   if (duration_s < 0.0) fail("duration", "a non-negative number of seconds");
   if (realtime.priority < 0 || realtime.priority > 99) fail("rt-priority", "0..99");
+  ros_namespace = normalize_namespace(ros_namespace);
 }
 
 std::int64_t NodeConfig::period_ns() const

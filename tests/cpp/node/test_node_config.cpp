@@ -46,6 +46,14 @@ TEST(NodeConfig, unknown_setting_is_refused_by_name)
   EXPECT_NE(error_of("robot_description: r.yaml\nrate_hzz: 20\n").find("'rate_hzz'"), std::string::npos);
 }
 
+TEST(NodeConfig, namespace_is_normalized_and_an_invalid_one_names_the_field)
+{
+  const auto path = write_config("namespace_ok", "robot_description: r.yaml\nnamespace: robot1\n");
+  EXPECT_EQ(NodeConfig::load(path).ros_namespace, "/robot1");
+  EXPECT_NE(error_of("robot_description: r.yaml\nnamespace: /robot-1\n").find("'namespace'"), std::string::npos);
+  EXPECT_NE(error_of("robot_description: r.yaml\nnamespace: /r1/\n").find("'namespace'"), std::string::npos);
+}
+
 TEST(NodeConfig, wrong_type_names_the_field)
 {
   EXPECT_NE(error_of("robot_description: r.yaml\nrate_hz: fast\n").find("'rate_hz'"), std::string::npos);

@@ -3,30 +3,33 @@
 
 /// @file
 /// The node's DDS entities (one participant, its topics, readers and writers) with the QoS of
-/// DESIGN §3. Topic names follow rmw_cyclonedds (`rt/` prefix). Setup code: throws
+/// DESIGN §3. Topic names follow rmw_cyclonedds: the node-relative ROS names below, under the
+/// node's namespace, with the `rt` prefix (`rt/<ns>/joint_states`). Setup code: throws
 /// std::runtime_error with Cyclone's message when an entity cannot be created.
 
 #include <dds/dds.h>
 
 #include <cstdint>
+#include <string>
 
 namespace openral::hal
 {
 
+/// Node-relative ROS topic names; dds_topic_name() places them under the namespace.
 namespace topics
 {
-inline constexpr const char * kJointPosition = "rt/openral/safe_action/joint_position";
-inline constexpr const char * kCartesianDelta = "rt/openral/safe_action/cartesian_delta";
-inline constexpr const char * kGripperPosition = "rt/openral/safe_action/gripper_position";
-inline constexpr const char * kBodyTwist = "rt/openral/safe_action/body_twist";
-inline constexpr const char * kLegacy = "rt/openral/safe_action";
-inline constexpr const char * kCmdVel = "rt/cmd_vel";
-inline constexpr const char * kJointStates = "rt/joint_states";
-inline constexpr const char * kStatus = "rt/openral/hal/status";
-inline constexpr const char * kDrops = "rt/openral/hal/drops";
-inline constexpr const char * kEePose = "rt/openral/hal/ee_pose";
-inline constexpr const char * kObjectPose = "rt/openral/hal/object_pose";
-inline constexpr const char * kClock = "rt/clock";
+inline constexpr const char * kJointPosition = "openral/safe_action/joint_position";
+inline constexpr const char * kCartesianDelta = "openral/safe_action/cartesian_delta";
+inline constexpr const char * kGripperPosition = "openral/safe_action/gripper_position";
+inline constexpr const char * kBodyTwist = "openral/safe_action/body_twist";
+inline constexpr const char * kLegacy = "openral/safe_action";
+inline constexpr const char * kCmdVel = "cmd_vel";
+inline constexpr const char * kJointStates = "joint_states";
+inline constexpr const char * kStatus = "openral/hal/status";
+inline constexpr const char * kDrops = "openral/hal/drops";
+inline constexpr const char * kEePose = "openral/hal/ee_pose";
+inline constexpr const char * kObjectPose = "openral/hal/object_pose";
+inline constexpr const char * kClock = "clock";
 }  // namespace topics
 
 /// Index of each command reader, also its waitset attach value.
@@ -44,8 +47,9 @@ enum class CommandTopic : int
 class DdsGraph
 {
 public:
-  /// Create everything on `domain`. @throws std::runtime_error. Not tick-safe.
-  DdsGraph(std::uint32_t domain, std::uint32_t command_depth);
+  /// Create everything on `domain`, every topic under the normalized ROS namespace `ns`.
+  /// @throws std::runtime_error. Not tick-safe.
+  DdsGraph(std::uint32_t domain, std::uint32_t command_depth, const std::string & ns = "/");
   ~DdsGraph();
   DdsGraph(const DdsGraph &) = delete;
   DdsGraph & operator=(const DdsGraph &) = delete;

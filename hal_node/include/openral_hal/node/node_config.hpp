@@ -35,13 +35,15 @@ struct NodeConfig
   std::uint32_t command_qos_depth{16};
   std::uint32_t status_every_ticks{1};
   std::uint32_t domain{0};
+  std::string ros_namespace{"/"};  ///< ROS 2 namespace of every topic; normalized by validate()
   double duration_s{0.0};  ///< 0 = run until SIGINT/SIGTERM
   RealtimeOptions realtime;
 
   /// Load a node.yaml. @throws ConfigError naming the file and field.
   static NodeConfig load(const std::filesystem::path & path);
-  /// Check ranges after CLI overrides. @throws ConfigError naming the field.
-  void validate() const;
+  /// Check ranges after CLI overrides and normalize the namespace. @throws ConfigError
+  /// naming the field.
+  void validate();
   /// Tick period [ns]. @throws ConfigError if 1e9 / rate_hz is not a whole number of ns.
   std::int64_t period_ns() const;
   /// Seconds → ticks (rounded up, at least one) into the accumulator's config.

@@ -1,0 +1,129 @@
+"""Fleet benchmark: N namespaced HAL nodes (/robot1../robotN) at 50 Hz on one DDS domain, each
+driven by its own policy client (one trace of three typed chunks per tick), on this machine.
+
+For each N it reports
+  - discovery: node processes started -> every client matched every command writer and has a
+    status from its own node (both directions discovered), slowest robot;
+  - CPU per node: utime + stime of each node process over the measurement window, % of one core
+    (mean over the nodes, and the busiest);
+  - tick lateness p99: the node's own histogram from its final rt/<ns>/openral/hal/status
+    (the worst node);
+  - exact accounting per robot: chunks sent by its client == received == applied by its node.
+
+Reproduce: bash bench/run_fleet_bench.sh [--counts 1,2,4,8] [--seconds 10] [--backend mujoco|twin]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import signal
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+os.environ["CYCLONEDDS_URI"] = (REPO / "config" / "cyclonedds-loopback.xml").as_uri()
+sys.path.insert(0, str(REPO / "demo"))
+
+from hal_client import HalClient, conserved  # noqa: E402
+
+RATE_HZ = 50
+CLK_TCK = os.sysconf("SC_CLK_TCK")
+
+
+def cpu_seconds(pid: int) -> float:
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / CLK_TCK  # utime, stime
+
+
+def run_fleet(exe: Path, n: int, domain: int, seconds: float, backend: str) -> dict:
+    t0 = time.monotonic()
+    nodes = [subprocess.Popen([str(exe), "--backend", backend, "--rate", str(RATE_HZ), "--domain", str(domain),
+                               "--namespace", f"/robot{i}"], stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT)
+             for i in range(1, n + 1)]
+    clients = [HalClient(domain, namespace=f"/robot{i}") for i in range(1, n + 1)]
+    try:
+        for c in clients:
+            c.wait_matched(timeout=60)
+            c.wait_status(lambda s: s.tick > 0, timeout=60)
+        discovery_s = time.monotonic() - t0
+
+        sent = [0] * n
+        stop = threading.Event()
+        first_trace = [c.latest_status().last_applied_trace_id + 1 for c in clients]
+
+        def policy(k: int) -> None:
+            c, trace, next_t = clients[k], first_trace[k], time.monotonic()
+            while not stop.is_set():
+                c.send_trace(trace, cartesian=[[0.0] * 6], gripper=[0.04], body_twist=[[0.0] * 6])
+                sent[k] += 3
+                trace += 1
+                next_t += 1.0 / RATE_HZ
+                time.sleep(max(0.0, next_t - time.monotonic()))
+
+        cpu0 = [cpu_seconds(p.pid) for p in nodes]
+        w0 = time.monotonic()
+        threads = [threading.Thread(target=policy, args=(k,)) for k in range(n)]
+        for t in threads:
+            t.start()
+        time.sleep(seconds)
+        stop.set()
+        for t in threads:
+            t.join()
+        window = time.monotonic() - w0
+        cpu = [100.0 * (cpu_seconds(p.pid) - c0) / window for p, c0 in zip(nodes, cpu0)]
+        time.sleep(0.5)  # let the last traces land
+        finals = [c.latest_status() for c in clients]
+        exact = all(f.received == s and f.applied == s and conserved(f) for f, s in zip(finals, sent))
+        return {
+            "robots": n, "discovery_s": round(discovery_s, 2),
+            "cpu_per_node_pct_mean": round(sum(cpu) / n, 2), "cpu_per_node_pct_max": round(max(cpu), 2),
+            "lateness_p99_us_max": round(max(f.lateness_p99_ns for f in finals) / 1e3, 1),
+            "overruns": int(sum(f.overruns for f in finals)),
+            "chunks_sent": sum(sent), "exact_accounting": exact,
+        }
+    finally:
+        for p in nodes:
+            p.send_signal(signal.SIGTERM)
+        for p in nodes:
+            try:
+                p.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                p.kill()
+        for c in clients:
+            c.close()
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--build", default=os.environ.get("OPENRAL_BUILD_DIR", str(REPO / "build")))
+    ap.add_argument("--counts", default="1,2,4,8")
+    ap.add_argument("--seconds", type=float, default=10.0)
+    ap.add_argument("--backend", choices=["mujoco", "twin"], default="mujoco")
+    ap.add_argument("--domain", type=int, default=int(os.environ.get("OPENRAL_BENCH_DOMAIN", "77")))
+    ap.add_argument("--json", default=None, help="also write the rows here")
+    args = ap.parse_args()
+    exe = Path(args.build) / "hal_node" / "panda_mobile_hal"
+    rows = [run_fleet(exe, int(n), args.domain, args.seconds, args.backend) for n in args.counts.split(",")]
+    print(f"fleet benchmark: {args.backend} backend, {RATE_HZ} Hz, {args.seconds:.0f} s per N, "
+          f"{os.cpu_count()} cores ({platform.processor() or platform.machine()})")
+    print("| robots | discovery | CPU per node (mean / max) | lateness p99 (worst node) | overruns | chunks | exact |")
+    print("|---|---|---|---|---|---|---|")
+    for r in rows:
+        print(f"| {r['robots']} | {r['discovery_s']:.2f} s | {r['cpu_per_node_pct_mean']:.1f} / "
+              f"{r['cpu_per_node_pct_max']:.1f} % | {r['lateness_p99_us_max']:.0f} µs | {r['overruns']} | "
+              f"{r['chunks_sent']} | {'yes' if r['exact_accounting'] else 'NO'} |")
+    print(f"reproduce: bash bench/run_fleet_bench.sh --counts {args.counts} --seconds {args.seconds:g} "
+          f"--backend {args.backend}")
+    if args.json:
+        Path(args.json).write_text(json.dumps(rows, indent=2))
+    return 0 if all(r["exact_accounting"] for r in rows) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,29 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- Two hosts (node on the robot PC, policy on a GPU box), unicast only: each side names its own
+     interface and the other side's address. Cyclone expands the variables from the environment:
+       OPENRAL_DDS_INTERFACE  this host's interface towards the other (e.g. eth1)
+       OPENRAL_DDS_PEER       the other host's address (e.g. 10.0.0.2)
+     Discovery and data are UDP unicast to the peer; no multicast ever. Firewall: see the README
+     ("Policy and node on two hosts"). -->
+<CycloneDDS xmlns="https://cdds.io/config">
+  <Domain Id="any">
+    <General>
+      <Interfaces>
+        <NetworkInterface name="${OPENRAL_DDS_INTERFACE}" priority="default" multicast="false"/>
+      </Interfaces>
+      <AllowMulticast>false</AllowMulticast>
+      <MaxMessageSize>65500B</MaxMessageSize>
+    </General>
+    <Discovery>
+      <ParticipantIndex>auto</ParticipantIndex>
+      <MaxAutoParticipantIndex>20</MaxAutoParticipantIndex>
+      <Peers>
+        <Peer address="${OPENRAL_DDS_PEER}"/>
+      </Peers>
+    </Discovery>
+    <Tracing>
+      <Verbosity>warning</Verbosity>
+      <OutputFile>stderr</OutputFile>
+    </Tracing>
+  </Domain>
+</CycloneDDS>
