@@ -52,12 +52,11 @@ def bench_episode(max_steps: int) -> dict:
     for _ in range(10):  # warm-up (numba), as in bench_step; the object settles
         obs, _, _, _ = env.step(np.r_[np.zeros(env.action_dim - 1), -1.0])
     z0 = obs["cube_pos"][2]
-    arm = env.robots[0].arms[0]
-    lo, hi = env.robots[0]._action_split_indexes[arm] if hasattr(env.robots[0], "_action_split_indexes") else (0, 6)
+    lo = env.robots[0]._action_split_indexes["right"][0]  # arm OSC slots 0-5 of the 12
     phase, close_left, lifted, steps = "ALIGN", 12, 0.0, 0
     t0 = time.perf_counter()
     for steps in range(1, max_steps + 1):
-        eef, cube = obs[f"robot0_{arm}_eef_pos"] if f"robot0_{arm}_eef_pos" in obs else obs["robot0_eef_pos"], obs["cube_pos"]
+        eef, cube = obs["robot0_eef_pos"], obs["cube_pos"]
         target = cube + {"ALIGN": [0, 0, 0.10], "DESCEND": [0, 0, 0.0], "CLOSE": [0, 0, 0.0], "LIFT": [0, 0, 0.15],
                          "HOLD": [0, 0, 0.15]}[phase]
         if phase in ("LIFT", "HOLD"):
