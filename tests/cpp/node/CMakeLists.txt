@@ -2,6 +2,7 @@
 add_executable(openral_node_tests
   test_node_config.cpp
   test_tick_loop.cpp
+  test_lockstep_loop.cpp
   test_realtime.cpp)
 target_link_libraries(openral_node_tests PRIVATE openral::hal_node GTest::gtest_main openral::warnings)
 target_compile_definitions(openral_node_tests PRIVATE OPENRAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

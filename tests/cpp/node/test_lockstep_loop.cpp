@@ -1,0 +1,84 @@
+// TickLoop::run_lockstep on the real twin backend: ticks come from traces, not the clock.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <memory>
+#include <thread>
+
+#include "hal_fixtures.hpp"
+#include "openral_hal/node/tick_loop.hpp"
+#include "openral_sim/digital_twin.hpp"
+
+namespace openral::hal
+{
+namespace
+{
+
+using testing::gripper_chunk;
+using testing::twist_chunk;
+
+constexpr std::int64_t kPeriod = 50000000;  // 20 Hz
+constexpr std::int64_t kMs = 1000000;
+
+class LockstepLoopTest : public ::testing::Test
+{
+protected:
+  RobotDescription description_ = testing::shipped_description();
+  std::unique_ptr<Channels> channels_ = std::make_unique<Channels>();
+  std::unique_ptr<sim::Backend> backend_ = std::make_unique<sim::DigitalTwin>(description_, "", kPeriod);
+  std::unique_ptr<TickLoop> loop_ = std::make_unique<TickLoop>(
+    *backend_, description_.layout(), AccumulatorConfig{}, *channels_);
+  std::atomic<bool> stop_{false};
+
+  void push(const InputEvent & e)
+  {
+    ASSERT_TRUE(channels_->input.try_push(e));
+    channels_->input_doorbell.ring();
+  }
+  /// Wait (wall time, generous for a loaded host) until the loop has run `ticks` ticks.
+  bool wait_ticks(std::uint64_t ticks)
+  {
+    for (int i = 0; i < 5000 && loop_->ticks() < ticks; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    return loop_->ticks() >= ticks;
+  }
+};
+
+TEST_F(LockstepLoopTest, one_tick_per_complete_trace_none_while_waiting_and_a_watchdog_tick_after_silence)
+{
+  std::thread runner([this] { loop_->run_lockstep(stop_, 0, LockstepConfig{20 * kMs, 300 * kMs}); });
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));  // three wall-clock periods
+  EXPECT_EQ(loop_->ticks(), 0u);
+
+  push(twist_chunk(1, 2, {0.2}));
+  std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  EXPECT_EQ(loop_->ticks(), 0u);  // half a trace, max_wait (20 ms) not yet over
+  push(gripper_chunk(1, 2, {0.04}));
+  ASSERT_TRUE(wait_ticks(1));
+  EXPECT_EQ(loop_->last_record().trace_id, 1u);
+  EXPECT_FALSE(loop_->last_record().watchdog_tripped);
+
+  ASSERT_TRUE(wait_ticks(2));  // silence: the watchdog tick, after 300 ms
+  EXPECT_TRUE(loop_->last_record().watchdog_tripped);
+  EXPECT_EQ(loop_->last_record().snapshot.sim_time_ns, 2 * kPeriod);
+
+  stop_.store(true);
+  runner.join();
+  EXPECT_EQ(loop_->ticks(), 2u);
+  EXPECT_TRUE(loop_->accumulator().counters().conserved());
+}
+
+TEST_F(LockstepLoopTest, max_ticks_ends_the_loop)
+{
+  std::thread runner([this] { loop_->run_lockstep(stop_, 2, LockstepConfig{20 * kMs, 1000 * kMs}); });
+  push(twist_chunk(1, 1, {0.2}));
+  ASSERT_TRUE(wait_ticks(1));
+  push(twist_chunk(2, 1, {0.2}));
+  runner.join();  // returns by itself after the second tick
+  EXPECT_EQ(loop_->ticks(), 2u);
+}
+
+}  // namespace
+}  // namespace openral::hal
