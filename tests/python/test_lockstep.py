@@ -19,7 +19,8 @@ def lockstep(build_dir):
     from hal_client import HalClient
 
     domain = fresh_domain()
-    with hal_node(build_dir, domain, "--lockstep", "--backend", "twin", "--rate", "20") as proc:
+    # 0.5 s for a trace's missing chunks: a loaded CI host must not split a trace into a partial one.
+    with hal_node(build_dir, domain, "--lockstep", "--lockstep-wait", "0.5", "--backend", "twin", "--rate", "20") as proc:
         client = HalClient(domain)
         client.wait_matched()
         client.wait_status(lambda s: s.tick == 0)  # the initial state, re-sent until a trace
@@ -51,12 +52,14 @@ def test_no_tick_without_a_trace_then_exactly_one_per_trace(lockstep):
     assert stamps == {k * PERIOD_NS for k in range(0, 41)}
 
 
-def test_partial_trace_flushes_after_max_wait_of_wall_time(lockstep):
+def test_partial_trace_flushes_after_the_lockstep_wait_of_wall_time(lockstep):
     client, _ = lockstep
     client.send_trace(1, gripper=[0.04], body_twist=[[0.1, 0, 0, 0, 0, 0]])
     client.wait_status(lambda s: s.last_applied_trace_id == 1)
+    t0 = time.monotonic()
     client.send_trace(2, cartesian=[[0.2, 0, 0, 0, 0, 0]], gripper=[0.03], chunk_count=3)  # one chunk missing
     s = client.wait_status(lambda s: s.last_applied_trace_id == 2, timeout=5)
+    assert time.monotonic() - t0 >= 0.45
     assert s.partial_flushes == 1 and s.applied == 4 and s.pending == 0
     # Like the real-time node with max_wait one tick: the partial trace waits one tick, then goes.
     assert s.tick == 3

@@ -48,13 +48,13 @@ protected:
 
 TEST_F(LockstepLoopTest, one_tick_per_complete_trace_none_while_waiting_and_a_watchdog_tick_after_silence)
 {
-  std::thread runner([this] { loop_->run_lockstep(stop_, 0, LockstepConfig{20 * kMs, 300 * kMs}); });
+  std::thread runner([this] { loop_->run_lockstep(stop_, 0, LockstepConfig{500 * kMs, 300 * kMs}); });
   std::this_thread::sleep_for(std::chrono::milliseconds(150));  // three wall-clock periods
   EXPECT_EQ(loop_->ticks(), 0u);
 
   push(twist_chunk(1, 2, {0.2}));
   std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  EXPECT_EQ(loop_->ticks(), 0u);  // half a trace, max_wait (20 ms) not yet over
+  EXPECT_EQ(loop_->ticks(), 0u);  // half a trace, the wait (500 ms) not yet over
   push(gripper_chunk(1, 2, {0.04}));
   ASSERT_TRUE(wait_ticks(1));
   EXPECT_EQ(loop_->last_record().trace_id, 1u);
