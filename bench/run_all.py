@@ -183,7 +183,7 @@ def main() -> int:
     for rate, x in b.items():
         row(f"backend step {rate} ({x['substeps']} substeps) med/p99", f"{x['step_med_us']:.0f} / {x['step_p99_us']:.0f} us",
             f"mj_step {x['floor_med_us']:.0f} / {x['floor_p99_us']:.0f} us (held {x['held_med_us']:.0f})",
-            f"+{x['overhead_pct']:.1f} % vs floor, +{x['overhead_held_pct']:.1f} % vs held")
+            f"{x['overhead_pct']:+.1f} % vs floor, {x['overhead_held_pct']:+.1f} % vs held")
 
     rs = res["robosuite_step"] = robosuite("step", rs_steps)
     ours20 = b["20Hz"]["step_med_us"]
@@ -195,6 +195,7 @@ def main() -> int:
         row("20 Hz control step (robosuite peer)", f"{ours20:.0f} us", "no .venv-robosuite: bash bench/setup_peers.sh", "SKIPPED")
 
     ep = res["lockstep_episode"] = lockstep_episode(build, a.domain, out / "lockstep")
+    again = res["lockstep_episode_again"] = lockstep_episode(build, a.domain, out / "lockstep-again")
     e = ep["episode"]
     rse = res["robosuite_episode"] = robosuite("episode", 400)
     row("closed-loop pick episode (policy over DDS)",
@@ -202,8 +203,10 @@ def main() -> int:
         f"robosuite loop {rse['ticks_per_s']:.0f} ticks/s = {rse['speed_x_real_time']:.1f}x RT" if rse else "SKIPPED",
         f"{'>= 10x RT: met' if e['speed_x_real_time'] >= 10 else '< 10x RT: NOT met'}; {ep['result']}"
         + (f"; robosuite lift {rse['lift_m'] * 100:.0f} cm" if rse else ""))
-    row("lockstep joint_states digest", ep["joint_states_sha256"]["digest"][:16] + "...", f"{ep['joint_states_sha256']['ticks']} ticks",
-        "see test_lockstep_replay.py for run-to-run + replay")
+    same = ep["joint_states_sha256"] == again["joint_states_sha256"]
+    row("lockstep joint_states sha256, two runs", ep["joint_states_sha256"]["digest"][:16] + "...",
+        f"{again['joint_states_sha256']['digest'][:16]}... ({ep['joint_states_sha256']['ticks']} ticks)",
+        "identical" if same else "DIFFERENT")
     mem = res["node_memory"] = node_memory(build, a.domain + 6, out, 100 if a.quick else 500)
     row("node RSS (lockstep MuJoCo episode)", f"{mem['rss_kib'] / 1024:.1f} MiB (peak {mem['hwm_kib'] / 1024:.1f})")
     row("heap calls per tick, whole node process", f"{mem['allocs_per_tick']:.1f}", "tick thread itself: 0 (openral_tick_alloc_test)",
