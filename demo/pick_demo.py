@@ -100,6 +100,9 @@ class Observer:
         self.last_stamp = -1
         self.recorder = None
         self.status_ticks: set[int] = set()
+        self.applied: dict[int, int] = {}  # sim stamp -> last trace the node had applied by then
+        self.record_from = None  # first stamp the bag holds
+        self._unrecorded: list = []  # (topic key, sample, stamp) not yet in the bag
         # Woken by the node's status, the last thing it publishes per tick: no sleep-polling,
         # which costs a lockstep loop most of its speed on a busy host.
         from cyclonedds.core import InstanceState, ReadCondition, SampleState, ViewState, WaitSet
@@ -112,31 +115,49 @@ class Observer:
         # A lockstep node re-sends its tick-0 state until the first trace: record each tick once.
         for m in new["joint_states"]:
             s = stamp_ns(m.header)
-            if self.recorder and s not in self.js:
-                self.recorder.write("joint_states", m, s)
+            if s not in self.js:
+                self._unrecorded.append(("joint_states", m, s))
             self.js[s] = m
             self.js_arrival.setdefault(s, now)
         for m in new["ee_pose"]:
             s = stamp_ns(m.header)
-            if self.recorder and s not in self.ee:
-                self.recorder.write("ee_pose", m, s)
+            if s not in self.ee:
+                self._unrecorded.append(("ee_pose", m, s))
             self.ee[s] = m
         for m in new["object_pose"]:
             self.obj[stamp_ns(m.header)] = m
         for m in new["status"]:
-            if self.recorder and m.tick not in self.status_ticks:
-                self.recorder.write("status", m, m.sim_time_ns)
+            if m.tick not in self.status_ticks:
+                self._unrecorded.append(("status", m, m.sim_time_ns))
             self.status_ticks.add(m.tick)
+            self.applied[m.sim_time_ns] = m.last_applied_trace_id
+        self._record()
 
-    def next_snapshot(self, timeout: float = 5.0):
-        """Block until the newest tick has all its parts; @return (stamp, Snapshot)."""
+    def _record(self) -> None:
+        """The bag starts at the first complete tick: before it, the output readers may have
+        matched the node at different ticks (a joint_states without its status)."""
+        if self.recorder and self.record_from is not None:
+            for key, m, s in self._unrecorded:
+                if s >= self.record_from:
+                    self.recorder.write(key, m, s)
+        if self.record_from is not None:
+            self._unrecorded.clear()
+
+    def next_snapshot(self, timeout: float = 5.0, applied: int = 0):
+        """Block until the newest tick has all its parts and the node has applied trace `applied`
+        (so a trace sent just after a tick cannot be followed by a second one in the same tick,
+        which would supersede it); @return (stamp, Snapshot)."""
         end = time.monotonic() + timeout
         while time.monotonic() < end:
             self._drain()
-            ready = [s for s in self.js if s > self.last_stamp and s in self.ee and (not self.has_object or s in self.obj)]
+            ready = [s for s in self.js if s > self.last_stamp and s in self.ee and (not self.has_object or s in self.obj)
+                     and self.applied.get(s, -1) >= applied]
             if ready:
                 s = max(ready)
                 self.last_stamp = s
+                if self.record_from is None:
+                    self.record_from = s
+                    self._record()
                 return s, self._snapshot(s)
             self._waitset.wait(duration(milliseconds=2))
         raise TimeoutError("no complete state from the node within %.1f s" % timeout)
@@ -270,7 +291,7 @@ def run_demo(args) -> int:
                                   list(snap.object_position) + list(snap.object_orientation)))
             if snap.has_object:
                 lift_max = max(lift_max, snap.object_position[2] - z0)
-            _, snap = obs.next_snapshot()
+            _, snap = obs.next_snapshot(applied=trace)
         # Let the last trace land, then stop the node (its final status is published). A
         # lockstep node has already run the last trace's tick and runs no more until told to.
         for _ in range(0 if args.lockstep else 3):
