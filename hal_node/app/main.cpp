@@ -132,8 +132,11 @@ int run(const Flags & flags)
   std::thread tick_thread([&] {
     rt_promise.set_value(tick_thread_realtime(config.realtime));
     go.wait();
-    if (!stop.load() && flags.lockstep) loop.run_lockstep(stop, max_ticks, lockstep_config(config, flags.lockstep_wait_s));
-    if (!stop.load() && !flags.lockstep) loop.run(stop, max_ticks);
+    if (!stop.load() && flags.lockstep) {
+      loop.run_lockstep(stop, max_ticks, lockstep_config(config, flags.lockstep_wait_s));
+    } else if (!stop.load()) {
+      loop.run(stop, max_ticks);
+    }
     tick_done.store(true, std::memory_order_release);
   });
 
@@ -152,7 +155,8 @@ int run(const Flags & flags)
   }
   spdlog::info(
     "panda_mobile_hal: backend {}, layout {}, {} Hz{}, domain {}, {}", backend->name(), layout.name,
-    config.rate_hz, flags.lockstep ? " lockstep (ticks when a trace is ready; sim time only)" : "", config.domain, max_ticks ? std::to_string(max_ticks) + " ticks" : "until signalled");
+    config.rate_hz, flags.lockstep ? " lockstep (ticks when a trace is ready; sim time only)" : "", config.domain,
+    max_ticks ? std::to_string(max_ticks) + " ticks" : "until signalled");
   go_promise.set_value();
 
   const timespec poll{0, 50000000};

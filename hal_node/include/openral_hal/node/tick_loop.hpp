@@ -50,6 +50,7 @@ private:
   /// Queue → accumulator, showing each chunk to `gate` if there is one. Tick-safe.
   void drain_input(LockstepGate * gate) noexcept;
   /// accumulator → packer → one step → snapshot → hand-off; `start` = when the tick began.
+  /// Tick-safe.
   void finish_tick(std::int64_t start, std::int64_t lateness_ns) noexcept;
 
   sim::Backend & backend_;
