@@ -120,6 +120,20 @@ TEST_F(Sros2Security, CertificatesOutsideTheirValidityAreRefused)
   EXPECT_NE(early.find("identity_ca.cert.pem: not valid before"), std::string::npos) << early;
 }
 
+TEST_F(Sros2Security, AnExpiredGrantIsRefusedEvenWhenProperlySigned)
+{
+  const fs::path ks = root_ / "expired-grant";
+  fs::copy(root_ / "ks", ks, fs::copy_options::recursive | fs::copy_options::copy_symlinks);
+  const fs::path dir = ks / "enclaves/observer";
+  const std::string cmd = "sed -i 's|<not_after>[^<]*</not_after>|<not_after>2020-01-01T00:00:00</not_after>|' " +
+    (dir / "permissions.xml").string() + " && openssl smime -sign -text -in " + (dir / "permissions.xml").string() +
+    " -out " + (dir / "permissions.p7s").string() + " -signer " + (ks / "public/permissions_ca.cert.pem").string() +
+    " -inkey " + (ks / "private/permissions_ca.key.pem").string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const std::string why = refusal(enforced(ks, "/observer"));
+  EXPECT_NE(why.find("observer/permissions.p7s: grant expired on 2020-01-01T00:00:00"), std::string::npos) << why;
+}
+
 TEST_F(Sros2Security, TamperedAndForeignFilesAreNamedWithTheReason)
 {
   const fs::path ks = root_ / "broken";
