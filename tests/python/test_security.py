@@ -70,11 +70,6 @@ def peer(domain: int, env: dict, *args: str, timeout: float = 60) -> dict:
     return json.loads(done.stdout.strip().splitlines()[-1])
 
 
-def start_peer(domain: int, env: dict, *args: str) -> subprocess.Popen:
-    return subprocess.Popen([sys.executable, str(PEER), "--domain", str(domain), *args], env=env,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-
-
 def graph_probe(build_dir: Path, domain: int, seconds: float = 4) -> subprocess.Popen:
     """What a plain participant discovers: remote participants and endpoint topics (JSON)."""
     return subprocess.Popen([str(build_dir / "tests" / "cpp" / "tools" / "graph_probe"), "--domain", str(domain),
@@ -101,22 +96,20 @@ def test_policy_enclave_commands_the_secured_node(build_dir, keystore):
 def test_unauthenticated_participant_neither_discovers_nor_commands(build_dir, keystore):
     domain = fresh_domain()
     with secure_node(build_dir, domain, keystore):
-        # An observer with credentials watches the node while a plain participant tries its best.
-        watcher = start_peer(domain, secure_env(keystore), "--enclave", "/observer", "--match-timeout", "0",
-                             "--seconds", "11")
         seen = report(graph_probe(build_dir, domain, seconds=3))  # alone: the intruder's own endpoints are public
         intruder = peer(domain, secure_env(None), "--match-timeout", "3", "--cmd-vel", "0.5",
                         "--traces", "0.5", "--seconds", "3")
-        watched = report(watcher)
+        # Afterwards an enclave with credentials reads the node's state: alive, never commanded.
+        after = peer(domain, secure_env(keystore), "--enclave", "/observer", "--match-timeout", "0", "--seconds", "1.5")
     # The node's participant announcement (SPDP) stays visible, as DDS Security needs it to start
     # a handshake; none of its readers or writers is (SEDP is protected).
     assert seen["writers"] == [] and seen["readers"] == [], seen
     assert not intruder["matched"], intruder
     assert intruder["joint_states"] == 0 and intruder["status"] is None, intruder
     assert intruder["traces_sent"] > 0
-    assert watched["joint_states"] > 100, watched  # the node was up and publishing meanwhile
-    assert watched["base_x_max_abs"] < 1e-9, watched
-    assert watched["status"]["received"] == 0 and watched["status"]["cmd_vel_received"] == 0, watched
+    assert after["joint_states"] > 20, after
+    assert after["base_x_max_abs"] < 1e-9, after
+    assert after["status"]["received"] == 0 and after["status"]["cmd_vel_received"] == 0, after
 
 
 def test_observer_writers_are_refused(build_dir, keystore):
