@@ -160,15 +160,9 @@ int run(const Flags & flags)
     }
   }
   spdlog::info(
-<<<<<<< HEAD
     "panda_mobile_hal: backend {}, layout {}, {} Hz{}, domain {}, namespace {}, {}", backend->name(), layout.name,
     config.rate_hz, flags.lockstep ? " lockstep (ticks when a trace is ready; sim time only)" : "", config.domain,
     config.ros_namespace, max_ticks ? std::to_string(max_ticks) + " ticks" : "until signalled");
-=======
-    "panda_mobile_hal: backend {}, layout {}, {} Hz{}, domain {}, {}", backend->name(), layout.name,
-    config.rate_hz, flags.lockstep ? " lockstep (ticks when a trace is ready; sim time only)" : "", config.domain,
-    max_ticks ? std::to_string(max_ticks) + " ticks" : "until signalled");
->>>>>>> issue-12
   go_promise.set_value();
 
   const timespec poll{0, 50000000};
