@@ -53,6 +53,7 @@ void bind_packer(py::module_ & m)
   py::class_<JointTarget>(m, "JointTarget", "Joint-space targets in wire order (11).")
     .def(py::init<>())
     .def_readwrite("arm", &JointTarget::arm, "q[3..9] drive the arm in joint space")
+    .def_readwrite("hold_arm", &JointTarget::hold_arm, "watchdog hold: the arm holds its measured position")
     .def_readwrite("base", &JointTarget::base, "q[0..2] drive the base to a pose")
     .def_property(
       "q",

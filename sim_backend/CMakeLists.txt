@@ -4,6 +4,8 @@ add_library(openral_sim
   src/arm_dynamics.cpp
   src/base_servo.cpp
   src/digital_twin.cpp
+  src/joint_envelope.cpp
+  src/joint_limiter.cpp
   src/joint_pd_controller.cpp
   src/model_map.cpp
   src/mujoco_backend.cpp

@@ -122,14 +122,14 @@
                         <body name="panda_leftfinger" pos="0 0 0.0584">
                           <inertial pos="0 0.01 0.03" mass="0.05" diaginertia="1e-5 1e-5 1e-5"/>
                           <joint name="panda_finger_joint1" type="slide" axis="0 1 0"
-                                 limited="true" range="0 0.04" damping="20" armature="0.05"/>
+                                 limited="true" range="0 0.04" damping="60" armature="0.05"/>
                           <geom name="left_pad" class="gripper_collision" type="box"
                                 size="0.01 0.008 0.027" pos="0 0.008 0.027"/>
                         </body>
                         <body name="panda_rightfinger" pos="0 0 0.0584">
                           <inertial pos="0 -0.01 0.03" mass="0.05" diaginertia="1e-5 1e-5 1e-5"/>
                           <joint name="panda_finger_joint2" type="slide" axis="0 -1 0"
-                                 limited="true" range="0 0.04" damping="20" armature="0.05"/>
+                                 limited="true" range="0 0.04" damping="60" armature="0.05"/>
                           <geom name="right_pad" class="gripper_collision" type="box"
                                 size="0.01 0.008 0.027" pos="0 -0.008 0.027"/>
                         </body>

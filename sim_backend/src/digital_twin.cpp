@@ -1,5 +1,6 @@
 #include "openral_sim/digital_twin.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -34,6 +35,7 @@ DigitalTwin::DigitalTwin(
 : packer_(description.layout(layout_name)),
   period_ns_(checked_period(period_ns)),
   period_s_(static_cast<double>(period_ns) * 1e-9),
+  limiter_(description),
   q_(initial)
 {
 }
@@ -47,26 +49,35 @@ StepResult DigitalTwin::step(const EnvAction & action) noexcept
   if (accepted) {
     last_cartesian_delta_ = u.cartesian.delta;  // observed, never actuated
     twist_ = {u.base_twist.twist[0], u.base_twist.twist[1], u.base_twist.twist[5]};
-    if (action.joints.arm) {
-      for (std::size_t i = 0; i < kArmCount; ++i) {
-        q_[kArmFirst + i] = action.joints.q[kArmFirst + i];
+    if (u.has_gripper) {
+      gripper_target_ = u.gripper_opening;
+    }
+    if (action.joints.arm && !action.joints.hold_arm) {  // a hold leaves the arm where it is
+      for (std::size_t i = kArmFirst; i < kArmFirst + kArmCount; ++i) {
+        q_[i] = limiter_.step_toward(i, q_[i], action.joints.q[i], period_s_);
       }
     }
     if (action.joints.base) {
-      q_[kBaseX] = action.joints.q[kBaseX];
-      q_[kBaseY] = action.joints.q[kBaseY];
-      q_[kBaseYaw] = action.joints.q[kBaseYaw];
+      for (std::size_t i = kBaseX; i <= kBaseYaw; ++i) {
+        q_[i] = limiter_.step_toward(i, q_[i], action.joints.q[i], period_s_);
+      }
       base_set = true;
     }
-    if (u.has_gripper) {
-      q_[kGripper] = u.gripper_opening;
-    }
   }
+  // The gripper travels toward its held target at its velocity limit, like the fingers.
+  q_[kGripper] = limiter_.step_toward(kGripper, q_[kGripper], gripper_target_, period_s_);
   if (!base_set) {
     // Constant base-frame twist over T: exact planar motion (arc), then rotate into the world.
-    const double vx = twist_[0];
-    const double vy = twist_[1];
-    const double wz = twist_[2];
+    // Rotated into the world, a twist inside the command limits can exceed a slide's own
+    // velocity limit (vx = vy = 1 at 45°): scale the linear part down together.
+    const double cy = std::cos(q_[kBaseYaw]);
+    const double sy = std::sin(q_[kBaseYaw]);
+    const double over = std::max(
+      {1.0, std::abs(cy * twist_[0] - sy * twist_[1]) / limiter_.velocity_cap(kBaseX),
+       std::abs(sy * twist_[0] + cy * twist_[1]) / limiter_.velocity_cap(kBaseY)});
+    const double vx = twist_[0] / over;
+    const double vy = twist_[1] / over;
+    const double wz = std::clamp(twist_[2], -limiter_.velocity_cap(kBaseYaw), limiter_.velocity_cap(kBaseYaw));
     const double theta = wz * period_s_;
     double dx = vx * period_s_;
     double dy = vy * period_s_;

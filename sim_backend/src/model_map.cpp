@@ -56,6 +56,12 @@ ModelMap resolve_model(
     if (type != mjJNT_SLIDE && type != mjJNT_HINGE) {
       fail(path, "joint '" + spec.name + "' must be a slide or hinge joint");
     }
+    if (m->jnt_limited[jid] &&
+        (spec.lower < m->jnt_range[2 * jid] || spec.upper > m->jnt_range[2 * jid + 1])) {
+      fail(path, "robot description field 'joints[" + std::to_string(i) + "]': expected lower/upper inside the " +
+                   "MJCF range [" + std::to_string(m->jnt_range[2 * jid]) + ", " +
+                   std::to_string(m->jnt_range[2 * jid + 1]) + "] of joint '" + spec.name + "'");
+    }
     map.qpos[static_cast<std::size_t>(i)] = m->jnt_qposadr[jid];
     map.dof[static_cast<std::size_t>(i)] = m->jnt_dofadr[jid];
     map.actuator[static_cast<std::size_t>(i)] = actuator_on_joint(m, jid, spec.name, path);
@@ -87,6 +93,8 @@ ModelMap resolve_model(
   if (tid < 0 || m->tendon_num[tid] != 2) {
     fail(path, "no fixed tendon '" + gripper + "' over exactly two finger joints (robot description joints[10])");
   }
+  double finger_lo = 0.0;
+  double finger_hi = 0.0;
   for (int k = 0; k < 2; ++k) {
     const int w = m->tendon_adr[tid] + k;
     if (m->wrap_type[w] != mjWRAP_JOINT) {
@@ -98,6 +106,8 @@ ModelMap resolve_model(
     if (m->jnt_type[jid] != mjJNT_SLIDE) {
       fail(path, "finger joint '" + finger + "' must be a slide joint");
     }
+    finger_lo += m->jnt_limited[jid] ? m->jnt_range[2 * jid] : -1e300;
+    finger_hi += m->jnt_limited[jid] ? m->jnt_range[2 * jid + 1] : 1e300;
     const auto kk = static_cast<std::size_t>(k);
     map.finger_qpos[kk] = m->jnt_qposadr[jid];
     map.finger_dof[kk] = m->jnt_dofadr[jid];
@@ -105,6 +115,12 @@ ModelMap resolve_model(
     map.finger_actuator[kk] = a;
     map.finger_ctrl_lo[kk] = m->actuator_ctrllimited[a] ? m->actuator_ctrlrange[2 * a] : -1e300;
     map.finger_ctrl_hi[kk] = m->actuator_ctrllimited[a] ? m->actuator_ctrlrange[2 * a + 1] : 1e300;
+  }
+
+  const hal::JointSpec & g = description.joints[hal::kJointCount - 1];
+  if (g.lower < finger_lo || g.upper > finger_hi) {
+    fail(path, "robot description field 'joints[10]': expected lower/upper inside the fingers' summed MJCF range [" +
+                 std::to_string(finger_lo) + ", " + std::to_string(finger_hi) + "]");
   }
 
   map.ee_site = mj_name2id(m, mjOBJ_SITE, options.ee_site.c_str());

@@ -7,11 +7,13 @@
 
 #include "arm_dynamics.hpp"
 #include "base_servo.hpp"
+#include "joint_envelope.hpp"
 #include "joint_pd_controller.hpp"
 #include "model_map.hpp"
 #include "mujoco_handles.hpp"
 #include "openral_hal/config_error.hpp"
 #include "openral_hal/packer.hpp"
+#include "openral_sim/joint_limiter.hpp"
 #include "osc_controller.hpp"
 
 namespace openral::sim
@@ -30,6 +32,7 @@ constexpr std::array<int, 3> kWarningsThatReset{mjWARN_BADQPOS, mjWARN_BADQVEL, 
 /// path; and since mj_resetData zeroes the counters, "still the sentinel" is a reliable
 /// "nothing happened" signal.
 constexpr int kWarningSentinel = 1 << 20;
+constexpr double kFingerStopMargin = 0.0005;  ///< [m], see control()
 
 /// Substeps per tick; @throws hal::ConfigError unless period = n * timestep exactly (in ns).
 /// Not tick-safe (setup).
@@ -64,8 +67,8 @@ struct MujocoBackend::Impl
   detail::BaseLimits base_limits;
   double base_kp;
   detail::JointPdGains joint_gains;
-  std::array<double, hal::kJointCount> lower{};
-  std::array<double, hal::kJointCount> upper{};
+  JointLimiter limiter;
+  double substep_s;
   std::array<double, kArmJoints> posture{};
   detail::ArmDynamics dyn;
   detail::OscController osc;
@@ -73,6 +76,14 @@ struct MujocoBackend::Impl
   // Commands in force (kept when an action is rejected).
   bool arm_joint_mode{false};
   std::array<double, kArmJoints> arm_target{};
+  /// The rate-limited target the joint PD servos to: steps toward arm_target by at most
+  /// velocity * timestep per substep. Restarted from the measured position on entering joint
+  /// mode or a watchdog hold.
+  std::array<double, kArmJoints> arm_reference{};
+  bool reference_live{false};
+  bool holding{false};  ///< in a watchdog hold, arm_target latched at its start
+  double gripper_reference{0.08};  ///< rate-limited opening target [m]
+  std::array<double, 3> base_ctrl{};  ///< ramped world velocity commands [m/s, m/s, rad/s]
   bool base_pose_mode{false};
   std::array<double, 3> base_target{};
   std::array<double, 3> base_twist{};
@@ -103,6 +114,8 @@ struct MujocoBackend::Impl
     base_kp(description.gains.base_kp),
     joint_gains{description.gains.joint_kp,
                 2.0 * description.gains.joint_damping_ratio * std::sqrt(description.gains.joint_kp)},
+    limiter(description),
+    substep_s(model->opt.timestep),
     posture(home_posture(model.get(), map)),
     osc(model.get(), map, description.gains, posture),
     saved_qpos(static_cast<std::size_t>(model->nq)),
@@ -110,10 +123,6 @@ struct MujocoBackend::Impl
     saved_act(static_cast<std::size_t>(model->na)),
     saved_warmstart(static_cast<std::size_t>(model->nv))
   {
-    for (std::size_t i = 0; i < hal::kJointCount; ++i) {
-      lower[i] = description.joints[i].lower;
-      upper[i] = description.joints[i].upper;
-    }
     reset();
   }
 
@@ -141,10 +150,14 @@ struct MujocoBackend::Impl
     }
     mj_forward(m, d);
     arm_joint_mode = false;
+    reference_live = false;
+    holding = false;
     base_pose_mode = false;
     base_twist = {};
+    base_ctrl = {};
     last_delta = {};
     gripper_opening = d->qpos[map.finger_qpos[0]] + d->qpos[map.finger_qpos[1]];
+    gripper_reference = gripper_opening;
     for (int k = 0; k < kArmJoints; ++k) {
       arm_target[static_cast<std::size_t>(k)] = d->qpos[map.qpos[static_cast<std::size_t>(kBaseJoints + k)]];
     }
@@ -159,22 +172,36 @@ struct MujocoBackend::Impl
   void apply(const hal::UnpackedAction & u, const hal::JointTarget & joints) noexcept
   {
     last_delta = u.cartesian.delta;
-    arm_joint_mode = joints.arm;
-    if (arm_joint_mode) {
-      for (std::size_t k = 0; k < kArmJoints; ++k) {
-        const std::size_t w = kBaseJoints + k;
-        arm_target[k] = std::clamp(joints.q[w], lower[w], upper[w]);
+    if (joints.hold_arm) {
+      if (!holding) {  // latch where the arm IS, not where a trajectory had sent it
+        for (std::size_t k = 0; k < kArmJoints; ++k) {
+          const std::size_t w = kBaseJoints + k;
+          arm_target[k] = limiter.clamp(w, data->qpos[map.qpos[w]]);
+        }
+        holding = true;
+        reference_live = false;
       }
+      arm_joint_mode = true;
     } else {
-      osc.set_goal(model.get(), data.get(), map, u.cartesian.delta);
+      holding = false;
+      arm_joint_mode = joints.arm;
+      if (arm_joint_mode) {
+        for (std::size_t k = 0; k < kArmJoints; ++k) {
+          const std::size_t w = kBaseJoints + k;
+          arm_target[k] = limiter.clamp(w, joints.q[w]);
+        }
+      } else {
+        osc.set_goal(model.get(), data.get(), map, u.cartesian.delta);
+        reference_live = false;
+      }
     }
     base_pose_mode = joints.base;
     for (std::size_t i = 0; i < 3; ++i) {
-      base_target[i] = std::clamp(joints.q[i], lower[i], upper[i]);
+      base_target[i] = limiter.clamp(i, joints.q[i]);
     }
     base_twist = {u.base_twist.twist[0], u.base_twist.twist[1], u.base_twist.twist[5]};
     if (u.has_gripper) {
-      gripper_opening = std::clamp(u.gripper_opening, lower[hal::kJointCount - 1], upper[hal::kJointCount - 1]);
+      gripper_opening = limiter.clamp(hal::kJointCount - 1, u.gripper_opening);
     }
   }
 
@@ -186,23 +213,38 @@ struct MujocoBackend::Impl
     dyn.update(m, d, map);
     std::array<double, kArmJoints> tau{};
     if (arm_joint_mode) {
-      detail::joint_pd_torques(dyn, arm_target, joint_gains, map, tau);
+      for (std::size_t k = 0; k < kArmJoints; ++k) {
+        const std::size_t w = kBaseJoints + k;
+        const double q = dyn.q[static_cast<int>(k)];
+        arm_reference[k] = limiter.step_toward(w, reference_live ? arm_reference[k] : q, arm_target[k], substep_s);
+      }
+      reference_live = true;
+      detail::joint_pd_torques(dyn, arm_reference, joint_gains, map, tau);
     } else {
       osc.compute(m, d, map, dyn, tau);
     }
+    (void)detail::saturate_in_joint_space(dyn, limiter, substep_s, map, tau, arm_joint_mode);
     for (std::size_t k = 0; k < kArmJoints; ++k) {
       d->ctrl[map.actuator[kBaseJoints + k]] = tau[k];
     }
     const std::array<double, 3> pose{d->qpos[map.qpos[0]], d->qpos[map.qpos[1]], d->qpos[map.qpos[2]]};
-    const std::array<double, 3> v = base_pose_mode
-                                      ? detail::base_pose_servo(pose, base_target, base_kp, base_limits)
-                                      : detail::base_twist_to_world(pose[2], base_twist, base_limits);
+    std::array<double, 3> v = base_pose_mode ? detail::base_pose_servo(pose, base_target, base_kp, base_limits)
+                                             : detail::base_twist_to_world(pose[2], base_twist, base_limits);
+    // A base-frame twist inside the command limits can still exceed a slide's own velocity
+    // limit once rotated (vx = vy = 1 at 45°): scale the linear part down together.
+    const double over = std::max({1.0, std::abs(v[0]) / limiter.velocity_cap(0), std::abs(v[1]) / limiter.velocity_cap(1)});
+    v = {v[0] / over, v[1] / over, std::clamp(v[2], -limiter.velocity_cap(2), limiter.velocity_cap(2))};
     for (std::size_t i = 0; i < 3; ++i) {
-      d->ctrl[map.actuator[i]] = v[i];
+      base_ctrl[i] = limiter.ramp_base(base_ctrl[i], v[i], substep_s);
+      d->ctrl[map.actuator[i]] = base_ctrl[i];
     }
+    const std::size_t g = hal::kJointCount - 1;
+    gripper_reference = limiter.step_toward(g, gripper_reference, gripper_opening, substep_s);
     for (std::size_t f = 0; f < 2; ++f) {
-      d->ctrl[map.finger_actuator[f]] =
-        std::clamp(0.5 * gripper_opening, map.finger_ctrl_lo[f], map.finger_ctrl_hi[f]);
+      // A position servo aimed exactly at a finger's joint stop settles ~0.2 mm into the soft
+      // stop: aim kFingerStopMargin short of it (an object still stops the fingers first).
+      d->ctrl[map.finger_actuator[f]] = std::clamp(
+        0.5 * gripper_reference, map.finger_ctrl_lo[f] + kFingerStopMargin, map.finger_ctrl_hi[f] - kFingerStopMargin);
     }
   }
 

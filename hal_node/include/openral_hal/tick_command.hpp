@@ -21,6 +21,10 @@ struct JointTarget
 {
   bool arm{false};   ///< q[3..9] valid [rad]: the arm servos in joint space instead of OSC
   bool base{false};  ///< q[0..2] valid [m, m, rad]: the base servos to a pose instead of a twist
+  /// Watchdog hold: the arm holds where it is. The backend latches the MEASURED arm position
+  /// on the first tick of a hold and servos to it (not to the last target, which a trajectory
+  /// may have left far ahead of the arm); overrides `arm` and the OSC slots.
+  bool hold_arm{false};
   std::array<double, kJointCount> q{};
 };
 

@@ -3,8 +3,12 @@
 
 /// @file
 /// Digital twin (ADR-0028c `PandaMobileHAL` semantics), no physics:
-/// - joint targets write qpos: `joints.arm` -> q[3..9], `joints.base` -> q[0..2];
-/// - the gripper slot writes q[10] (no clamping beyond what the decoder validated);
+/// - joint targets move qpos toward them: `joints.arm` -> q[3..9], `joints.base` -> q[0..2],
+///   each joint at most its velocity limit (× JointLimiter's velocity_scale) per tick and kept
+///   inside its range (arm joints with the limiter's margin): the twin holds the same joint
+///   envelope as the physics (issue 9), so a jump of a target is a ramp, not a teleport;
+/// - `joints.hold_arm` (watchdog) leaves the arm where it is;
+/// - the gripper slot sets the opening target q[10] travels to, at its velocity limit;
 /// - a cartesian delta is recorded as `last_cartesian_delta` and does not move the arm
 ///   (the twin carries no kinematic chain);
 /// - a body twist (base frame) integrates the base pose over one period (exact SE(2) motion
@@ -17,6 +21,7 @@
 
 #include "openral_hal/packer.hpp"
 #include "openral_sim/backend.hpp"
+#include "openral_sim/joint_limiter.hpp"
 
 namespace openral::sim
 {
@@ -53,7 +58,9 @@ private:
   hal::Packer packer_;
   std::int64_t period_ns_;
   double period_s_;
+  JointLimiter limiter_;
   std::array<double, kJointCount> q_{};
+  double gripper_target_{q_[kJointCount - 1]};
   std::array<double, kJointCount> qd_{};
   std::array<double, 6> last_cartesian_delta_{};
   std::array<double, 3> twist_{};  ///< vx, vy, wz held from the last accepted action

@@ -42,14 +42,14 @@ TEST_F(TickLoopTest, three_chunks_of_one_trace_make_exactly_one_step)
 {
   push(cartesian_chunk(1, 3, {0.5}));
   push(twist_chunk(1, 3, {0.2}));
-  push(gripper_chunk(1, 3, {0.04}));
+  push(gripper_chunk(1, 3, {0.075}));  // inside one tick of gripper travel from open (0.08)
   loop_->tick(0);
   const sim::Snapshot s = snapshot();
   EXPECT_EQ(s.ticks, 1u);
   EXPECT_EQ(s.physics_steps, 1u);
   EXPECT_EQ(s.sim_time_ns, kPeriod);
   EXPECT_DOUBLE_EQ(s.last_cartesian_delta[0], 0.5);
-  EXPECT_DOUBLE_EQ(s.gripper_opening, 0.04);
+  EXPECT_DOUBLE_EQ(s.gripper_opening, 0.075);
   EXPECT_EQ(loop_->accumulator().counters().applied, 3u);
 }
 

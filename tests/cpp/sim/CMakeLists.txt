@@ -3,6 +3,7 @@ set(OPENRAL_SIM_TEST_SOURCES
   test_base_servo.cpp
   test_digital_twin.cpp
   test_gripper_servo.cpp
+  test_joint_envelope.cpp
   test_joint_position.cpp
   test_mujoco_backend.cpp
   test_osc_controller.cpp
@@ -10,6 +11,7 @@ set(OPENRAL_SIM_TEST_SOURCES
 add_executable(openral_sim_tests ${OPENRAL_SIM_TEST_SOURCES})
 target_link_libraries(openral_sim_tests PRIVATE openral::sim GTest::gtest_main openral::warnings)
 target_compile_definitions(openral_sim_tests PRIVATE OPENRAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(openral_sim_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench)  # random_commands.hpp
 gtest_discover_tests(openral_sim_tests TEST_PREFIX "sim."
   PROPERTIES ENVIRONMENT "${OPENRAL_TEST_ENV}" DISCOVERY_TIMEOUT 30)
 

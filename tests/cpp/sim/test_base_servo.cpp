@@ -42,7 +42,9 @@ TEST(BaseServo, yaw_twist_turns_the_base)
   EXPECT_NEAR(s.base_pose[0], 0.0, 0.01);
   EXPECT_NEAR(s.base_pose[1], 0.0, 0.01);
   ASSERT_TRUE(testing::run(b, make.twist(0, 0, -0.5), 20));
-  EXPECT_NEAR(snap(b).base_pose[2], 0.0, 0.05);
+  // The base velocity ramps at 5 rad/s² (JointLimiterParams::base_acceleration): starting at
+  // 0.5 rad/s costs 0.5²/10 = 0.025 rad, reversing by 1 rad/s costs 1²/10 = 0.1 rad.
+  EXPECT_NEAR(snap(b).base_pose[2], 0.5 - 0.025 - (0.5 - 0.1), 0.03);
 }
 
 TEST(BaseServo, forward_after_a_90_degree_turn_moves_along_the_new_heading)

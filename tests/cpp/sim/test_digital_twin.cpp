@@ -18,6 +18,10 @@ using testing::ActionMaker;
 using testing::k20Hz;
 using testing::snap;
 
+/// Ticks for some_q() to be reached from home at the joints' velocity limits (the furthest,
+/// base_yaw 0.75 rad at 0.9 x 1.5 rad/s, takes 12 ticks at 20 Hz).
+constexpr int kArrive = 40;
+
 std::array<double, 11> some_q()
 {
   return {0.5, -0.25, 0.75, 0.1, -0.5, 0.2, -2.0, 0.3, 1.8, 0.6, 0.05};
@@ -31,7 +35,7 @@ TEST(DigitalTwin, seven_wide_joint_targets_write_the_arm_qpos_only)
   hal::TickCommand c;
   c.joints.arm = true;
   c.joints.q = some_q();
-  ASSERT_EQ(t.step(make(c)), StepResult::kOk);
+  ASSERT_TRUE(testing::run(t, make(c), kArrive));
   const Snapshot s = snap(t);
   for (std::size_t i = 3; i < 10; ++i) {
     EXPECT_DOUBLE_EQ(s.position[i], c.joints.q[i]);
@@ -52,7 +56,7 @@ TEST(DigitalTwin, ten_wide_joint_targets_write_base_and_arm_qpos)
   c.joints.base = true;
   c.joints.q = some_q();
   c.base_twist.twist = {0.3, 0, 0, 0, 0, 0.2};  // overridden: the pose is set this tick
-  ASSERT_EQ(t.step(make(c)), StepResult::kOk);
+  ASSERT_TRUE(testing::run(t, make(c), kArrive));
   const Snapshot s = snap(t);
   for (std::size_t i = 0; i < 10; ++i) {
     EXPECT_DOUBLE_EQ(s.position[i], c.joints.q[i]) << i;
@@ -71,26 +75,28 @@ TEST(DigitalTwin, eleven_wide_joint_targets_write_all_qpos_with_the_gripper_thro
   c.joints.q = some_q();
   c.gripper_commanded = true;
   c.gripper_opening = c.joints.q[10];
-  ASSERT_EQ(t.step(make(c)), StepResult::kOk);
+  ASSERT_TRUE(testing::run(t, make(c), kArrive));
   const Snapshot s = snap(t);
   for (std::size_t i = 0; i < 11; ++i) {
     EXPECT_DOUBLE_EQ(s.position[i], c.joints.q[i]) << i;
   }
 }
 
-TEST(DigitalTwin, gripper_writes_the_trailing_qpos_slot_without_clamping)
+TEST(DigitalTwin, gripper_travels_to_its_target_at_its_velocity_limit_inside_its_range)
 {
   const auto d = testing::description();
   const ActionMaker make(d);
   DigitalTwin t(d, "", k20Hz);
   ASSERT_EQ(t.step(make.gripper(0.0314)), StepResult::kOk);
+  EXPECT_NEAR(snap(t).position[10], 0.08 - 0.9 * 0.2 * 0.05, 1e-12);  // one tick at 0.9 x 0.2 m/s
+  ASSERT_TRUE(testing::run(t, make.gripper(0.0314), 10));
   EXPECT_DOUBLE_EQ(snap(t).position[10], 0.0314);
   EXPECT_DOUBLE_EQ(snap(t).gripper_opening, 0.0314);
-  // Validation is the decoder's job; the twin writes what it is given.
-  ASSERT_EQ(t.step(make.gripper(0.09)), StepResult::kOk);
-  EXPECT_DOUBLE_EQ(snap(t).position[10], 0.09);
-  ASSERT_EQ(t.step(make.gripper(-0.01)), StepResult::kOk);
-  EXPECT_DOUBLE_EQ(snap(t).position[10], -0.01);
+  // The issue-9 envelope: even an opening the decoder would refuse stays inside [0, 0.08].
+  ASSERT_TRUE(testing::run(t, make.gripper(0.09), 20));
+  EXPECT_DOUBLE_EQ(snap(t).position[10], 0.08);
+  ASSERT_TRUE(testing::run(t, make.gripper(-0.01), 20));
+  EXPECT_DOUBLE_EQ(snap(t).position[10], 0.0);
 }
 
 TEST(DigitalTwin, cartesian_delta_is_recorded_and_does_not_move_the_arm)
@@ -138,8 +144,8 @@ TEST(DigitalTwin, body_twist_integrates_the_base_pose_in_the_base_frame)
   EXPECT_NEAR(snap(t).base_pose[0], 0.6 - 0.01, 1e-9);
   // A constant twist with yaw rate follows the arc: a full circle returns to the start.
   DigitalTwin c(d, "", k20Hz);
-  for (int i = 0; i < 40; ++i) {
-    ASSERT_EQ(c.step(make.twist(0.5, 0.0, M_PI)), StepResult::kOk);  // 2 s at pi rad/s
+  for (int i = 0; i < 100; ++i) {
+    ASSERT_EQ(c.step(make.twist(0.5, 0.0, M_PI / 2.5)), StepResult::kOk);  // 5 s at 2 pi / 5 rad/s
   }
   EXPECT_NEAR(snap(c).base_pose[0], 0.0, 1e-9);
   EXPECT_NEAR(snap(c).base_pose[1], 0.0, 1e-9);
@@ -188,10 +194,10 @@ TEST(DigitalTwin, robosuite_layout_is_read_back_through_its_linear_maps)
   const auto d = testing::description();
   const ActionMaker make(d, "robosuite_panda_omron");
   DigitalTwin t(d, "robosuite_panda_omron", k20Hz);
-  ASSERT_EQ(t.step(make.gripper(0.02)), StepResult::kOk);
+  ASSERT_TRUE(testing::run(t, make.gripper(0.02), 10));
   EXPECT_NEAR(snap(t).position[10], 0.02, 1e-12);
-  ASSERT_EQ(t.step(make.twist(0.0, 0.0, 1.5)), StepResult::kOk);
-  EXPECT_NEAR(snap(t).base_pose[2], 1.5 * 0.05, 1e-12);
+  ASSERT_EQ(t.step(make.twist(0.0, 0.0, 1.0)), StepResult::kOk);  // 1 rad/s: under the 0.9 x 1.5 rad/s cap
+  EXPECT_NEAR(snap(t).base_pose[2], 1.0 * 0.05, 1e-12);
 }
 
 }  // namespace
