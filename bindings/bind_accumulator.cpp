@@ -50,7 +50,11 @@ void bind_accumulator(py::module_ & m)
       py::arg("reason"))
     .def_readonly("partial_flushes", &AccumulatorCounters::partial_flushes)
     .def_readonly("traces_taken", &AccumulatorCounters::traces_taken)
-    .def_readonly("cmd_vel_received", &AccumulatorCounters::cmd_vel_received)
+    .def_property_readonly("cmd_vel_received", [](const AccumulatorCounters & c) { return c.cmd_vel.received; })
+    .def_property_readonly("cmd_vel_applied", [](const AccumulatorCounters & c) { return c.cmd_vel.applied; })
+    .def_property_readonly(
+      "cmd_vel_dropped",
+      [](const AccumulatorCounters & c) { return std::vector<std::uint64_t>(c.cmd_vel.dropped.begin(), c.cmd_vel.dropped.end()); })
     .def_readonly("drop_events_lost", &AccumulatorCounters::drop_events_lost)
     .def_readonly("last_applied_trace_id", &AccumulatorCounters::last_applied_trace_id)
     .def("conserved", &AccumulatorCounters::conserved);
@@ -82,6 +86,7 @@ void bind_accumulator(py::module_ & m)
     .def_property_readonly("counters", &Accumulator::counters)
     .def_property_readonly("tick", &Accumulator::tick)
     .def_property_readonly("cmd_vel_active", &Accumulator::cmd_vel_active)
+    .def_property_readonly("watchdog_expired", &Accumulator::watchdog_expired)
     .def_property_readonly("pending_traces", &Accumulator::pending_traces);
 }
 

@@ -16,16 +16,6 @@ constexpr std::uint8_t bit(Mode mode) noexcept
   return static_cast<std::uint8_t>(1U << mode_index(mode));
 }
 
-Refusal describe(const AnyChunk & chunk) noexcept
-{
-  Refusal r;
-  r.trace_id = chunk_header(chunk).trace_id;
-  r.mode = static_cast<std::uint8_t>(chunk_mode(chunk));
-  r.expected_width = static_cast<std::uint32_t>(chunk_width(chunk));
-  r.received_width = r.expected_width;
-  return r;
-}
-
 }  // namespace
 
 void AccumulatorConfig::validate() const
@@ -44,6 +34,11 @@ bool AccumulatorCounters::conserved() const noexcept
 {
   const std::uint64_t dropped_total = std::accumulate(dropped.begin(), dropped.end(), std::uint64_t{0});
   return received == applied + pending + dropped_total;
+}
+
+bool CmdVelCounters::conserved() const noexcept
+{
+  return received == applied + std::accumulate(dropped.begin(), dropped.end(), std::uint64_t{0});
 }
 
 std::size_t Accumulator::Trace::present() const noexcept
@@ -78,7 +73,7 @@ void Accumulator::drop_trace(std::size_t slot, DropReason reason) noexcept
   for (std::size_t m = 0; m < kModeCount; ++m) {
     if ((t.modes >> m) & 1U) {
       counters_.pending--;
-      drop(reason, describe(t.chunks[m]));
+      drop(reason, refusal_of(t.chunks[m], reason));
     }
   }
   // Slots are unordered: move the last one into the hole.
@@ -101,9 +96,22 @@ void Accumulator::lost_to_full_queue(std::uint64_t count) noexcept
   }
 }
 
+void Accumulator::refuse_cmd_vel(DropReason reason) noexcept
+{
+  counters_.cmd_vel.received++;
+  counters_.cmd_vel.dropped[static_cast<std::size_t>(reason)]++;
+}
+
+void Accumulator::cmd_vel_lost_to_full_queue(std::uint64_t count) noexcept
+{
+  counters_.cmd_vel.received += count;
+  counters_.cmd_vel.dropped[static_cast<std::size_t>(DropReason::kQueueFull)] += count;
+}
+
 void Accumulator::offer_cmd_vel(const BodyTwist & twist) noexcept
 {
-  counters_.cmd_vel_received++;
+  counters_.cmd_vel.received++;
+  counters_.cmd_vel.applied++;
   cmd_vel_ = BodyTwist{};
   cmd_vel_.twist[0] = twist.twist[0];
   cmd_vel_.twist[1] = twist.twist[1];
@@ -120,11 +128,11 @@ void Accumulator::offer(const AnyChunk & chunk) noexcept
   const std::size_t horizon = std::visit([](const auto & c) { return c.horizon; }, chunk);
   if (horizon < 1 || horizon > kMaxHorizon) {
     // The decoder never lets one through; chunks built by hand (Python, tests) can.
-    drop(DropReason::kBadHorizon, describe(chunk));
+    drop(DropReason::kBadHorizon, refusal_of(chunk, DropReason::kBadHorizon));
     return;
   }
   if (h.trace_id <= counters_.last_applied_trace_id) {
-    drop(DropReason::kStale, describe(chunk));
+    drop(DropReason::kStale, refusal_of(chunk, DropReason::kStale));
     return;
   }
   std::size_t slot = 0;
@@ -134,15 +142,15 @@ void Accumulator::offer(const AnyChunk & chunk) noexcept
   if (slot < pending_count_) {
     Trace & t = pending_[slot];
     if (t.chunk_count != h.chunk_count || t.stamp_ns != h.stamp_ns) {
-      drop(DropReason::kInconsistent, describe(chunk));
+      drop(DropReason::kInconsistent, refusal_of(chunk, DropReason::kInconsistent));
       return;
     }
     if (t.modes & bit(mode)) {
-      drop(DropReason::kDuplicate, describe(chunk));
+      drop(DropReason::kDuplicate, refusal_of(chunk, DropReason::kDuplicate));
       return;
     }
     if (t.present() >= t.chunk_count) {  // a mode more than the trace announced
-      drop(DropReason::kInconsistent, describe(chunk));
+      drop(DropReason::kInconsistent, refusal_of(chunk, DropReason::kInconsistent));
       return;
     }
     t.chunks[mode_index(mode)] = chunk;
@@ -159,7 +167,7 @@ void Accumulator::offer(const AnyChunk & chunk) noexcept
     }
     if (h.trace_id < pending_[oldest].trace_id) {
       // The newcomer is the oldest of all: it goes, or it could later beat a newer trace.
-      drop(DropReason::kOverflow, describe(chunk));
+      drop(DropReason::kOverflow, refusal_of(chunk, DropReason::kOverflow));
       return;
     }
     drop_trace(oldest, DropReason::kOverflow);
@@ -196,6 +204,9 @@ void Accumulator::take(std::size_t slot) noexcept
     }
   } else if (has(Mode::kCartesianDelta)) {
     joints_.arm = false;
+  }
+  if (joint_width > 0 || has(Mode::kCartesianDelta)) {
+    joints_.hold_arm = false;  // an arm surface ends a watchdog hold
   }
   if (has(Mode::kBodyTwist) && joint_width < 10) {
     joints_.base = false;
@@ -275,6 +286,10 @@ TickCommand Accumulator::resolve() noexcept
     take(slot);
   }
 
+  if (watchdog_expired()) {
+    retire_for_watchdog();
+  }
+
   TickCommand cmd;
   if (has_active_) {
     apply_rows(cmd);
@@ -282,31 +297,31 @@ TickCommand Accumulator::resolve() noexcept
   }
   cmd.gripper_commanded = gripper_commanded_;
   cmd.gripper_opening = gripper_opening_;
-  cmd.joints = joints_;
+  cmd.watchdog_tripped = watchdog_expired();
 
   cmd_vel_active_ = has_cmd_vel_ && tick_ - cmd_vel_tick_ < config_.cmd_vel_timeout_ticks;
   if (cmd_vel_active_) {
     // Teleop takes the base for good: a stale pose target must not pull it back on expiry.
     joints_.base = false;
     cmd.base_twist = cmd_vel_;
-    cmd.joints.base = false;
   }
-
-  std::uint64_t last_fresh = last_command_tick_;
-  if (has_cmd_vel_) {
-    last_fresh = std::max(last_fresh, cmd_vel_tick_);
-  }
-  const bool commanded = ever_commanded_ || has_cmd_vel_;
-  cmd.watchdog_tripped = !commanded || tick_ - last_fresh >= config_.command_timeout_ticks;
-  if (cmd.watchdog_tripped) {
-    // Base stops (no twist, and no pose target to servo to); the arm holds its pose/targets.
-    joints_.base = false;
-    cmd.base_twist = BodyTwist{};
-    cmd.cartesian = CartesianDelta{};
-    cmd.joints.base = false;
-  }
+  cmd.joints = joints_;
   ++tick_;
   return cmd;
+}
+
+bool Accumulator::watchdog_expired() const noexcept
+{
+  return !ever_commanded_ || tick_ - last_command_tick_ >= config_.command_timeout_ticks;
+}
+
+void Accumulator::retire_for_watchdog() noexcept
+{
+  // No rows of the old trace ever again (a later cmd_vel or gripper trace must not resume
+  // them); the arm holds where it is, the base stops. The gripper target is kept on purpose.
+  has_active_ = false;
+  joints_.hold_arm = true;
+  joints_.base = false;
 }
 
 }  // namespace openral::hal

@@ -165,7 +165,8 @@ def status_values():
         overruns=2, missed_ticks=1, lateness_p50_ns=15_000, lateness_p99_ns=-80_000,
         lateness_max_ns=250_000, work_p50_ns=90_000, work_p99_ns=180_000, work_max_ns=400_000,
         received=1000, applied=990, pending=3, dropped=list(range(24)), partial_flushes=4,
-        cmd_vel_received=17, publish_dropped=0, last_applied_trace_id=2**63 + 5,
+        cmd_vel_received=17, cmd_vel_applied=12, cmd_vel_dropped=list(range(100, 124)),
+        publish_dropped=0, last_applied_trace_id=2**63 + 5,
         watchdog_tripped=True, cmd_vel_active=False,
         last_cartesian_delta=[0.1, 0.0, -0.1, 0.0, 0.0, 0.05])
 
@@ -179,6 +180,7 @@ def test_hal_status(ts):
     c = om.HalStatus_(header=c_header(7, 8, ""), **v)
     rv = dict(v)
     rv["dropped"] = np.array(v["dropped"], dtype=np.uint64)
+    rv["cmd_vel_dropped"] = np.array(v["cmd_vel_dropped"], dtype=np.uint64)
     rv["last_cartesian_delta"] = np.array(v["last_cartesian_delta"])
     r = ts.types["openral_msgs/msg/HalStatus"](header=r_header(ts, 7, 8, ""), **rv)
     same_bytes(ts, c, r, "openral_msgs/msg/HalStatus")

@@ -23,11 +23,18 @@
 ///   arm in OSC, JOINT_POSITION in joint servo (JOINT_POSITION wins inside one trace);
 ///   BODY_TWIST / cmd_vel put the base in velocity mode, 10/11-wide joint rows in pose servo.
 /// - cmd_vel: latest wins, overrides the policy's base surface while younger than
-///   cmd_vel_timeout_ticks, and releases any base pose target for good.
-/// - Watchdog: no trace taken and no cmd_vel for command_timeout_ticks (or never any) →
-///   base stops (zero twist, base pose target released), arm holds its targets / pose,
-///   `watchdog_tripped`.
-/// - Conservation: received == applied + pending + Σ dropped, always.
+///   cmd_vel_timeout_ticks, and releases any base pose target for good. It is a teleop input
+///   beside the chunks: its own counters (CmdVelCounters), outside the chunk identity.
+/// - Watchdog (watchdog_expired(), the one place that decides it): no policy trace taken for
+///   command_timeout_ticks, or none ever. Then the active trace is RETIRED — no further rows
+///   of it, ever — the arm holds where it is (JointTarget::hold_arm: the measured position),
+///   the gripper holds its last target (so a grasp keeps squeezing), the base stops (zero
+///   twist, pose target released). Only a new policy trace clears it; the arm leaves the hold
+///   when a trace commands an arm surface. cmd_vel never clears it and never revives rows: it
+///   drives the base alone, while fresh, tripped or not. So a long-horizon policy must send a
+///   new trace at least every command_timeout; rows beyond that are cut.
+/// - Conservation: received == applied + pending + Σ dropped, always; and for cmd_vel
+///   cmd_vel.received == cmd_vel.applied + Σ cmd_vel.dropped.
 
 #include <array>
 #include <cstddef>
@@ -54,6 +61,17 @@ struct AccumulatorConfig
   void validate() const;
 };
 
+/// rt/cmd_vel accounting, separate from the chunks: applied = accepted as the latest twist.
+struct CmdVelCounters
+{
+  std::uint64_t received{0};  ///< taken from DDS (accepted, refused, or lost to a full queue)
+  std::uint64_t applied{0};
+  DropCounters dropped{};     ///< NON_FINITE, OUT_OF_RANGE, NON_PLANAR_TWIST, QUEUE_FULL
+
+  /// @return true when received == applied + Σ dropped. Tick-safe.
+  bool conserved() const noexcept;
+};
+
 struct AccumulatorCounters
 {
   std::uint64_t received{0};  ///< chunks offered, refused at decode, or lost to a full queue
@@ -62,7 +80,7 @@ struct AccumulatorCounters
   DropCounters dropped{};
   std::uint64_t partial_flushes{0};
   std::uint64_t traces_taken{0};
-  std::uint64_t cmd_vel_received{0};
+  CmdVelCounters cmd_vel;
   std::uint64_t drop_events_lost{0};  ///< refusals counted but beyond the per-tick event buffer
   std::uint64_t last_applied_trace_id{0};
 
@@ -85,6 +103,10 @@ public:
   void lost_to_full_queue(std::uint64_t count) noexcept;
   /// Latest-wins teleop base twist (only vx, vy, wz are used). Tick-safe.
   void offer_cmd_vel(const BodyTwist & twist) noexcept;
+  /// Account a cmd_vel refused by the decoder (its own counters, no drop event). Tick-safe.
+  void refuse_cmd_vel(DropReason reason) noexcept;
+  /// Account `count` cmd_vel lost to a full teleop queue. Tick-safe.
+  void cmd_vel_lost_to_full_queue(std::uint64_t count) noexcept;
 
   /// Resolve this tick's command and advance to the next tick. Tick-safe.
   [[nodiscard]] TickCommand resolve() noexcept;
@@ -103,6 +125,9 @@ public:
   const AccumulatorCounters & counters() const noexcept { return counters_; }
   std::uint64_t tick() const noexcept { return tick_; }
   bool cmd_vel_active() const noexcept { return cmd_vel_active_; }
+  /// The watchdog rule: no policy trace taken for command_timeout_ticks (or none ever).
+  /// Evaluated for the tick resolve() is about to run. Tick-safe.
+  bool watchdog_expired() const noexcept;
   std::size_t pending_traces() const noexcept { return pending_count_; }
 
 private:
@@ -121,6 +146,7 @@ private:
   void drop_trace(std::size_t slot, DropReason reason) noexcept;
   void take(std::size_t slot) noexcept;
   void apply_rows(TickCommand & cmd) noexcept;
+  void retire_for_watchdog() noexcept;
 
   AccumulatorConfig config_;
   AccumulatorCounters counters_;

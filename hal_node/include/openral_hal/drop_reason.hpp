@@ -55,6 +55,9 @@ struct Refusal
 
 using DropCounters = std::array<std::uint64_t, kDropReasonCount>;
 
+/// The refusal of a whole decoded chunk (its trace, mode and width) for `reason`. Tick-safe.
+Refusal refusal_of(const AnyChunk & chunk, DropReason reason) noexcept;
+
 }  // namespace openral::hal
 
 #endif  // OPENRAL_HAL__DROP_REASON_HPP_

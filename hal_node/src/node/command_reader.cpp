@@ -1,5 +1,6 @@
 #include "openral_hal/node/command_reader.hpp"
 
+#include <ctime>
 #include <stdexcept>
 #include <string>
 
@@ -13,11 +14,21 @@ namespace
 constexpr int kTakeBatch = 32;
 constexpr dds_attach_t kGuardAttach = -1;
 
+/// ROS time: the clock policy stamps are made with (see stamp_check.hpp).
+std::int64_t wall_now_ns() noexcept
+{
+  timespec t{};
+  clock_gettime(CLOCK_REALTIME, &t);
+  return static_cast<std::int64_t>(t.tv_sec) * 1000000000LL + t.tv_nsec;
+}
+
 }  // namespace
 
-CommandReader::CommandReader(const DdsGraph & graph, const RobotDescription & description, Channels & channels)
+CommandReader::CommandReader(
+  const DdsGraph & graph, const RobotDescription & description, Channels & channels, const StampLimits & stamps)
 : graph_(graph),
   decoder_(description),
+  stamps_(stamps),
   channels_(channels),
   event_(std::make_unique<InputEvent>())
 {
@@ -79,10 +90,12 @@ void CommandReader::take_all(dds_entity_t reader)
   take_each<Sample>(reader, [this](const Sample & sample) {
     Refusal why;
     AnyChunk & chunk = event_->template emplace<AnyChunk>();
-    if (decoder_.decode(sample, chunk, why)) {
-      push(*event_);
-    } else {
+    if (!decoder_.decode(sample, chunk, why)) {
       push(InputEvent{why});
+    } else if (const auto late = check_stamp(chunk_header(chunk).stamp_ns, wall_now_ns(), stamps_)) {
+      push(InputEvent{refusal_of(chunk, *late)});
+    } else {
+      push(*event_);
     }
   });
 }
@@ -92,12 +105,10 @@ void CommandReader::on_cmd_vel(const geometry_msgs_msg_dds__Twist_ & t)
   CmdVel cmd;
   cmd.twist.twist = {t.linear.x, t.linear.y, t.linear.z, t.angular.x, t.angular.y, t.angular.z};
   Refusal why;
-  why.mode = static_cast<std::uint8_t>(Mode::kBodyTwist);
-  why.expected_width = why.received_width = 6;
-  if (decoder_.check_twist(cmd.twist, why)) {
-    push(InputEvent{cmd});
-  } else {
-    push(InputEvent{why});
+  cmd.accepted = decoder_.check_twist(cmd.twist, why);
+  cmd.reason = why.reason;
+  if (!channels_.cmd_vel.try_push(cmd)) {
+    channels_.cmd_vel_lost.fetch_add(1, std::memory_order_acq_rel);
   }
 }
 

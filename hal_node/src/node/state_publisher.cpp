@@ -119,7 +119,9 @@ void StatePublisher::publish_status(const TickRecord & rec)
   st.pending = k.pending;
   for (std::size_t i = 0; i < kDropReasonCount; ++i) st.dropped[i] = k.dropped[i];
   st.partial_flushes = k.partial_flushes;
-  st.cmd_vel_received = k.cmd_vel_received;
+  st.cmd_vel_received = k.cmd_vel.received;
+  st.cmd_vel_applied = k.cmd_vel.applied;
+  for (std::size_t i = 0; i < kDropReasonCount; ++i) st.cmd_vel_dropped[i] = k.cmd_vel.dropped[i];
   st.publish_dropped = rec.records_lost;
   st.last_applied_trace_id = k.last_applied_trace_id;
   st.trace_id = rec.trace_id;

@@ -44,11 +44,19 @@ void TickLoop::tick(std::int64_t lateness_ns) noexcept
   }
   for (std::size_t n = 0; n < kMaxEventsPerTick && channels_.input.try_pop(*event_); ++n) {
     std::visit(
-      Overloaded{
-        [&acc](const AnyChunk & c) { acc.offer(c); },
-        [&acc](const Refusal & r) { acc.refuse(r); },
-        [&acc](const CmdVel & v) { acc.offer_cmd_vel(v.twist); }},
+      Overloaded{[&acc](const AnyChunk & c) { acc.offer(c); }, [&acc](const Refusal & r) { acc.refuse(r); }},
       *event_);
+  }
+  const std::uint64_t cmd_vel_lost = channels_.cmd_vel_lost.load(std::memory_order_acquire);
+  acc.cmd_vel_lost_to_full_queue(cmd_vel_lost - cmd_vel_lost_seen_);
+  cmd_vel_lost_seen_ = cmd_vel_lost;
+  CmdVel teleop;
+  for (std::size_t n = 0; n < kCmdVelQueueCapacity && channels_.cmd_vel.try_pop(teleop); ++n) {
+    if (teleop.accepted) {
+      acc.offer_cmd_vel(teleop.twist);
+    } else {
+      acc.refuse_cmd_vel(teleop.reason);
+    }
   }
 
   const TickCommand cmd = acc.resolve();

@@ -1,4 +1,5 @@
 # Published every status_every_ticks ticks. Conservation: received == applied + pending + sum(dropped).
+# cmd_vel is counted apart from the chunks: cmd_vel_received == cmd_vel_applied + sum(cmd_vel_dropped).
 std_msgs/Header header          # stamp = sim time
 string backend                  # mujoco | twin
 uint64 tick                     # ticks run so far
@@ -18,7 +19,7 @@ uint64 applied                  # chunks of traces taken by the accumulator
 uint64 pending                  # chunks waiting in incomplete traces
 uint64[24] dropped              # per DropReason (see DropEvent.reason)
 uint64 partial_flushes          # traces taken incomplete
-uint64 cmd_vel_received
+uint64 cmd_vel_received         # rt/cmd_vel samples taken (accepted, refused or lost to a full queue)
 uint64 publish_dropped          # tick records the publisher missed
 uint64 last_applied_trace_id
 uint64 trace_id                 # trace whose rows drove this tick (0 = none)
@@ -29,3 +30,5 @@ uint64 drop_events_lost         # drop events counted but not published
 bool watchdog_tripped
 bool cmd_vel_active
 float64[6] last_cartesian_delta
+uint64 cmd_vel_applied          # accepted as the latest teleop twist
+uint64[24] cmd_vel_dropped      # per DropReason, cmd_vel only (not in received/dropped above)

@@ -295,7 +295,8 @@ TEST_F(AccumulatorTest, cmd_vel_overrides_the_policy_base_until_it_expires)
     EXPECT_DOUBLE_EQ(cmd.base_twist.twist[2], 0.0);
   }
   EXPECT_EQ(vx, (std::vector<double>{0.8, 0.8, 0.8, 0.1, 0.1}));
-  EXPECT_EQ(acc_->counters().cmd_vel_received, 1u);
+  EXPECT_EQ(acc_->counters().cmd_vel.received, 1u);
+  EXPECT_EQ(acc_->counters().cmd_vel.applied, 1u);
 }
 
 TEST_F(AccumulatorTest, watchdog_trips_when_commands_stop_and_clears_on_a_new_one)
@@ -313,6 +314,113 @@ TEST_F(AccumulatorTest, watchdog_trips_when_commands_stop_and_clears_on_a_new_on
   EXPECT_DOUBLE_EQ(stopped.base_twist.twist[0], 0.0);  // base stops although rows remain
   acc_->offer(twist_chunk(2, 1, {0.3}));
   EXPECT_FALSE(acc_->resolve().watchdog_tripped);
+}
+
+/// A 7-wide joint trajectory: row k moves joint1 to 0.04 k [rad] (issue 9's 1.6 rad over 40 rows).
+AnyChunk joint_trajectory(std::uint64_t trace, std::uint8_t count, std::size_t rows)
+{
+  JointPositionChunk7 c;
+  c.header = testing::trace_header(trace, count);
+  for (; c.horizon < rows; ++c.horizon) {
+    c.rows[c.horizon].q[0] = 0.04 * static_cast<double>(c.horizon);
+  }
+  return c;
+}
+
+TEST_F(AccumulatorTest, watchdog_retires_a_running_joint_trajectory_and_the_arm_holds)
+{
+  AccumulatorConfig c;
+  c.command_timeout_ticks = 20;
+  reset(c);
+  acc_->offer(joint_trajectory(1, 2, 40));
+  std::vector<double> openings(40);
+  for (std::size_t k = 0; k < 40; ++k) openings[k] = 0.002 * static_cast<double>(k);
+  acc_->offer(gripper_chunk(1, 2, openings));
+  for (int k = 0; k < 20; ++k) {
+    const TickCommand cmd = acc_->resolve();
+    ASSERT_FALSE(cmd.watchdog_tripped) << k;
+    EXPECT_DOUBLE_EQ(cmd.joints.q[3], 0.04 * k);
+    EXPECT_FALSE(cmd.joints.hold_arm);
+  }
+  for (int k = 20; k < 40; ++k) {  // the trip: no row of the trace is ever applied again
+    const TickCommand cmd = acc_->resolve();
+    ASSERT_TRUE(cmd.watchdog_tripped) << k;
+    EXPECT_EQ(cmd.trace_id, 0u);
+    EXPECT_TRUE(cmd.joints.hold_arm);             // the backend holds the MEASURED position
+    EXPECT_DOUBLE_EQ(cmd.joints.q[3], 0.04 * 19);  // the target does not move on either
+    EXPECT_DOUBLE_EQ(cmd.gripper_opening, 0.002 * 19);  // the gripper holds
+    EXPECT_DOUBLE_EQ(cmd.base_twist.twist[0], 0.0);
+  }
+}
+
+TEST_F(AccumulatorTest, zero_cmd_vel_after_a_trip_revives_nothing_and_drives_only_the_base)
+{
+  AccumulatorConfig c;
+  c.command_timeout_ticks = 20;
+  c.cmd_vel_timeout_ticks = 5;
+  reset(c);
+  CartesianDeltaChunk up;
+  up.header = testing::trace_header(1, 1);
+  for (; up.horizon < 60; ++up.horizon) up.rows[up.horizon].delta[2] = 1.0;
+  acc_->offer(up);
+  for (int k = 0; k < 20; ++k) ASSERT_FALSE(acc_->resolve().watchdog_tripped);
+  ASSERT_TRUE(acc_->resolve().watchdog_tripped);
+  for (int k = 0; k < 10; ++k) {  // 0.5 s of zero cmd_vel at 20 Hz, as in the issue
+    acc_->offer_cmd_vel(BodyTwist{});
+    const TickCommand cmd = acc_->resolve();
+    EXPECT_TRUE(cmd.watchdog_tripped);
+    EXPECT_EQ(cmd.trace_id, 0u);
+    EXPECT_DOUBLE_EQ(cmd.cartesian.delta[2], 0.0);
+    EXPECT_TRUE(cmd.joints.hold_arm);
+  }
+  BodyTwist drive;
+  drive.twist[0] = 0.4;
+  acc_->offer_cmd_vel(drive);
+  const TickCommand teleop = acc_->resolve();
+  EXPECT_TRUE(teleop.watchdog_tripped);  // teleop drives the base, the arm stays held
+  EXPECT_DOUBLE_EQ(teleop.base_twist.twist[0], 0.4);
+  EXPECT_DOUBLE_EQ(teleop.cartesian.delta[2], 0.0);
+  EXPECT_TRUE(teleop.joints.hold_arm);
+}
+
+TEST_F(AccumulatorTest, only_a_new_policy_trace_clears_the_watchdog_and_only_an_arm_surface_ends_the_hold)
+{
+  AccumulatorConfig c;
+  c.command_timeout_ticks = 3;
+  reset(c);
+  acc_->offer(joint_trajectory(1, 1, 10));
+  for (int k = 0; k < 4; ++k) (void)acc_->resolve();
+  ASSERT_TRUE(acc_->watchdog_expired());
+  acc_->offer(gripper_chunk(2, 1, {0.01}));
+  const TickCommand gripper_only = acc_->resolve();
+  EXPECT_FALSE(gripper_only.watchdog_tripped);
+  EXPECT_TRUE(gripper_only.joints.hold_arm);  // no arm surface: the old joint target stays dead
+  acc_->offer(cartesian_chunk(3, 1, {0.2}));
+  const TickCommand osc = acc_->resolve();
+  EXPECT_FALSE(osc.joints.hold_arm);
+  EXPECT_FALSE(osc.joints.arm);
+  EXPECT_DOUBLE_EQ(osc.cartesian.delta[0], 0.2);
+}
+
+TEST_F(AccumulatorTest, cmd_vel_has_its_own_counters_outside_the_chunk_identity)
+{
+  acc_->offer(cartesian_chunk(1, 1, {0.1}));
+  (void)acc_->resolve();
+  const AccumulatorCounters before = acc_->counters();
+  acc_->offer_cmd_vel(BodyTwist{});
+  acc_->refuse_cmd_vel(DropReason::kNonPlanarTwist);
+  acc_->cmd_vel_lost_to_full_queue(5);
+  (void)acc_->resolve();
+  const AccumulatorCounters & k = acc_->counters();
+  EXPECT_EQ(k.received, before.received);
+  EXPECT_EQ(k.dropped, before.dropped);
+  EXPECT_TRUE(drops(*acc_).empty());
+  EXPECT_EQ(k.cmd_vel.received, 7u);
+  EXPECT_EQ(k.cmd_vel.applied, 1u);
+  EXPECT_EQ(k.cmd_vel.dropped[static_cast<std::size_t>(DropReason::kNonPlanarTwist)], 1u);
+  EXPECT_EQ(k.cmd_vel.dropped[static_cast<std::size_t>(DropReason::kQueueFull)], 5u);
+  EXPECT_TRUE(k.cmd_vel.conserved());
+  EXPECT_TRUE(k.conserved());
 }
 
 TEST_F(AccumulatorTest, watchdog_releases_a_base_pose_target_so_the_base_stops)

@@ -82,7 +82,7 @@ std::uint64_t allocations_over(sim::Backend & backend, const RobotDescription & 
   auto record = std::make_unique<TickRecord>();
   DropRecord drop;
   // Build every event before counting: the chunks themselves are the reader thread's business.
-  auto events = std::make_unique<std::array<InputEvent, 5>>();
+  auto events = std::make_unique<std::array<InputEvent, 4>>();
   CmdVel teleop;
   teleop.twist.twist[5] = 0.2;
   const auto run_ticks = [&](int n, std::uint64_t first_trace) {
@@ -92,9 +92,11 @@ std::uint64_t allocations_over(sim::Backend & backend, const RobotDescription & 
       (*events)[1] = testing::twist_chunk(trace, 3, {0.1});
       (*events)[2] = testing::gripper_chunk(trace, 3, {0.03});
       (*events)[3] = testing::cartesian_chunk(trace > 1 ? trace - 1 : 1, 1, {0.0});  // stale
-      (*events)[4] = teleop;
-      for (std::size_t k = 0; k < (i % 10 == 0 ? 5u : 4u); ++k) {
-        (void)channels->input.try_push((*events)[k]);
+      for (const InputEvent & e : *events) {
+        (void)channels->input.try_push(e);
+      }
+      if (i % 10 == 0) {
+        (void)channels->cmd_vel.try_push(teleop);
       }
       loop.tick(0);
       while (channels->records.try_pop(*record)) {

@@ -23,14 +23,17 @@
 namespace openral::hal
 {
 
-/// A teleop twist from rt/cmd_vel, already checked (finite, planar, in limits).
+/// A teleop twist from rt/cmd_vel: accepted (finite, planar, in limits) or refused for `reason`.
+/// It travels in its own queue, so a teleop flood never costs policy chunks their slots.
 struct CmdVel
 {
   BodyTwist twist;
+  bool accepted{true};
+  DropReason reason{DropReason::kNonFinite};
 };
 
-/// One received sample, decoded: a typed chunk, a refusal, or a teleop twist.
-using InputEvent = std::variant<AnyChunk, Refusal, CmdVel>;
+/// One received chunk sample, decoded: a typed chunk or its refusal.
+using InputEvent = std::variant<AnyChunk, Refusal>;
 
 /// Timing figures of the tick loop [ns]; quantiles refreshed at status rate.
 struct TickTiming
@@ -90,6 +93,7 @@ private:
 };
 
 inline constexpr std::size_t kInputQueueCapacity = 64;
+inline constexpr std::size_t kCmdVelQueueCapacity = 32;  ///< latest wins: depth only smooths bursts
 inline constexpr std::size_t kRecordQueueCapacity = 256;
 inline constexpr std::size_t kDropQueueCapacity = 512;
 
@@ -98,6 +102,8 @@ struct Channels
 {
   SpscQueue<InputEvent, kInputQueueCapacity> input;
   std::atomic<std::uint64_t> input_lost{0};  ///< samples the reader could not queue
+  SpscQueue<CmdVel, kCmdVelQueueCapacity> cmd_vel;
+  std::atomic<std::uint64_t> cmd_vel_lost{0};  ///< cmd_vel samples the reader could not queue
   SpscQueue<TickRecord, kRecordQueueCapacity> records;
   SpscQueue<DropRecord, kDropQueueCapacity> drops;
   Doorbell doorbell;

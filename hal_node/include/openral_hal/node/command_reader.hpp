@@ -15,6 +15,7 @@
 #include "openral_hal/decoder.hpp"
 #include "openral_hal/node/channels.hpp"
 #include "openral_hal/node/dds_graph.hpp"
+#include "openral_hal/stamp_check.hpp"
 
 namespace openral::hal
 {
@@ -22,8 +23,12 @@ namespace openral::hal
 class CommandReader
 {
 public:
-  /// Setup: waitset and guard condition. @throws std::runtime_error. Not tick-safe.
-  CommandReader(const DdsGraph & graph, const RobotDescription & description, Channels & channels);
+  /// Setup: waitset and guard condition. Chunks whose stamp fails `stamps` (against this
+  /// host's CLOCK_REALTIME at take time) are refused TOO_OLD / FROM_FUTURE.
+  /// @throws std::runtime_error. Not tick-safe.
+  CommandReader(
+    const DdsGraph & graph, const RobotDescription & description, Channels & channels,
+    const StampLimits & stamps = StampLimits{});
   ~CommandReader();
   CommandReader(const CommandReader &) = delete;
   CommandReader & operator=(const CommandReader &) = delete;
@@ -44,6 +49,7 @@ private:
 
   const DdsGraph & graph_;
   Decoder decoder_;
+  StampLimits stamps_;
   Channels & channels_;
   dds_entity_t waitset_{0};
   dds_entity_t guard_{0};

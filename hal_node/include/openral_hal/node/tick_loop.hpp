@@ -53,6 +53,7 @@ private:
   TimingHistogram work_;
   std::uint64_t ticks_{0};
   std::uint64_t input_lost_seen_{0};
+  std::uint64_t cmd_vel_lost_seen_{0};
   DeadlineTimer timer_;  // owned here so every tick record carries its overrun counts
 };
 
