@@ -5,7 +5,9 @@ layout: ""                      # "" = the description's default_layout
 rate_hz: 20                     # tick rate; 1e9 / rate_hz must be a whole number of ns
 max_wait: 0.05                  # a partial trace waits at most this long (default one tick)
 cmd_vel_timeout: 0.5            # teleop twist expires after this
-command_timeout: 1.0            # watchdog: no command this long -> base stops, arm holds
+command_timeout: 1.0            # watchdog: no policy trace this long -> trace retired, arm holds, base stops
+max_command_age: 0.5            # chunk stamp older than this -> TOO_OLD (0 = off, e.g. sim time / lockstep)
+max_clock_skew: 0.05            # chunk stamp further ahead than this -> FROM_FUTURE (0 = off)
 pending_traces: 8               # accumulator capacity (1..16)
 command_qos_depth: 16           # KEEP_LAST depth of the command readers (>= burst per tick)
 status_every_ticks: 1           # publish rt/openral/hal/status every N ticks

@@ -4,10 +4,13 @@ name: panda_mobile
 model: ../../sim_backend/models/panda_mobile.xml   # relative to this file
 
 # Wire order of JointState and of the 11-wide JOINT_POSITION row. Units: m, rad, m/s, rad/s, N·m, N.
+# Every key is required; velocity and effort > 0 (base efforts = the MJCF's actuator forceranges).
+# Both backends hold these: targets are rate-limited to `velocity` and kept inside [lower, upper]
+# (arm joints with a 0.02 rad margin); with MuJoCo, [lower, upper] must lie inside the MJCF range.
 joints:
-  - {name: base_x,        lower: -10.0,   upper: 10.0,   velocity: 1.0,   effort: 0}
-  - {name: base_y,        lower: -10.0,   upper: 10.0,   velocity: 1.0,   effort: 0}
-  - {name: base_yaw,      lower: -31.4,   upper: 31.4,   velocity: 1.5,   effort: 0}
+  - {name: base_x,        lower: -10.0,   upper: 10.0,   velocity: 1.0,   effort: 1500}
+  - {name: base_y,        lower: -10.0,   upper: 10.0,   velocity: 1.0,   effort: 1500}
+  - {name: base_yaw,      lower: -31.4,   upper: 31.4,   velocity: 1.5,   effort: 500}
   - {name: panda_joint1,  lower: -2.8973, upper: 2.8973, velocity: 2.175, effort: 87}
   - {name: panda_joint2,  lower: -1.7628, upper: 1.7628, velocity: 2.175, effort: 87}
   - {name: panda_joint3,  lower: -2.8973, upper: 2.8973, velocity: 2.175, effort: 87}
@@ -17,7 +20,7 @@ joints:
   - {name: panda_joint7,  lower: -2.8973, upper: 2.8973, velocity: 2.61,  effort: 12}
   - {name: panda_gripper, lower: 0.0,     upper: 0.08,   velocity: 0.2,   effort: 70}
 
-frames: [base_link, panda_link0, world]
+frames: [base_link, panda_link0, world]   # [] = only the default frame "" is accepted
 # The frames each surface is executed in ("" = that default). The arm mount panda_link0 only
 # translates from base_link, so an OSC delta means the same in both; "world" is refused there.
 command_frames:

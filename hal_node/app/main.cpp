@@ -14,6 +14,7 @@
 #include <future>
 #include <memory>
 #include <numeric>
+#include <stdexcept>
 #include <thread>
 
 #include "openral_hal/config_error.hpp"
@@ -30,6 +31,13 @@ namespace
 {
 
 using namespace openral::hal;
+
+/// A real-time option that --require-rt demanded and the system refused: exit 3.
+class RealtimeError : public std::runtime_error
+{
+public:
+  using std::runtime_error::runtime_error;
+};
 
 struct Flags
 {
@@ -81,14 +89,20 @@ int run(const Flags & flags)
   const ActionLayout & layout = description.layout(config.layout);
   std::unique_ptr<openral::sim::Backend> backend = make_backend(config.backend, description, config.layout, period_ns);
 
+  if (const auto warning = config.horizon_warning()) {
+    spdlog::warn("{}", *warning);
+  }
   if (std::getenv("CYCLONEDDS_URI") == nullptr) {
     // Never let Cyclone fall back to its default (multicast on the external interface).
     setenv("CYCLONEDDS_URI", "file://" OPENRAL_LOOPBACK_CYCLONE_CONFIG, 1);
     spdlog::info("CYCLONEDDS_URI unset: using the loopback-only config {}", OPENRAL_LOOPBACK_CYCLONE_CONFIG);
   }
+
+  // Real-time options are applied and verified before any DDS entity exists: a --require-rt
+  // failure exits 3 without ever joining the domain or printing the banner.
   if (config.realtime.lock_memory) {
     const RealtimeResult r = lock_memory();
-    if (!r.ok && config.realtime.require) throw ConfigError("--require-rt: " + r.message);
+    if (!r.ok && config.realtime.require) throw RealtimeError("--require-rt: " + r.message);
     if (!r.ok) spdlog::warn("{} (continuing without)", r.message);
   }
   if (config.realtime.require && !kernel_is_preempt_rt()) {
@@ -96,9 +110,6 @@ int run(const Flags & flags)
   }
 
   auto channels = std::make_unique<Channels>();
-  DdsGraph graph(config.domain, config.command_qos_depth);
-  CommandReader reader(graph, description, *channels);
-  StatePublisher publisher(graph, description, *channels, backend->name(), period_ns);
   TickLoop loop(*backend, layout, config.accumulator(), *channels, config.status_every_ticks);
 
   std::atomic<bool> stop{false};
@@ -108,8 +119,6 @@ int run(const Flags & flags)
     ? std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(config.duration_s * 1e9 / static_cast<double>(period_ns))))
     : 0;
 
-  std::thread input_thread([&] { reader.run(); });
-  std::thread output_thread([&] { publisher.run(); });
   std::promise<RealtimeResult> rt_promise;
   std::future<RealtimeResult> rt_future = rt_promise.get_future();
   // The tick thread may already be SCHED_FIFO when it waits for the go: block, never spin.
@@ -121,20 +130,40 @@ int run(const Flags & flags)
     if (!stop.load()) loop.run(stop, max_ticks);
     tick_done.store(true, std::memory_order_release);
   });
+  const auto release_tick_thread = [&] {
+    stop.store(true);
+    go_promise.set_value();
+    tick_thread.join();
+  };
 
-  int exit_code = 0;
   const RealtimeResult rt = rt_future.get();
   if (!rt.message.empty()) {
     if (rt.ok) {
       spdlog::info("real-time: {}", rt.message);
     } else if (config.realtime.require) {
-      spdlog::error("--require-rt: {}", rt.message);
-      exit_code = 3;
-      stop.store(true);
+      release_tick_thread();
+      throw RealtimeError("--require-rt: " + rt.message);
     } else {
       spdlog::warn("real-time: {} (continuing without)", rt.message);
     }
   }
+
+  std::unique_ptr<DdsGraph> graph;
+  std::unique_ptr<CommandReader> reader_ptr;
+  std::unique_ptr<StatePublisher> publisher_ptr;
+  try {
+    graph = std::make_unique<DdsGraph>(config.domain, config.command_qos_depth);
+    reader_ptr = std::make_unique<CommandReader>(*graph, description, *channels, config.stamp_limits());
+    publisher_ptr = std::make_unique<StatePublisher>(*graph, description, *channels, backend->name(), period_ns);
+  } catch (...) {
+    release_tick_thread();
+    throw;
+  }
+  CommandReader & reader = *reader_ptr;
+  StatePublisher & publisher = *publisher_ptr;
+  std::thread input_thread([&] { reader.run(); });
+  std::thread output_thread([&] { publisher.run(); });
+
   spdlog::info(
     "panda_mobile_hal: backend {}, layout {}, {} Hz, domain {}, {}", backend->name(), layout.name,
     config.rate_hz, config.domain, max_ticks ? std::to_string(max_ticks) + " ticks" : "until signalled");
@@ -163,7 +192,7 @@ int run(const Flags & flags)
     "pending {} dropped {}, overruns {}, conservation {}",
     last.tick, static_cast<double>(last.snapshot.sim_time_ns) * 1e-9, last.snapshot.physics_steps,
     k.received, k.applied, k.pending, dropped, last.timing.overruns, k.conserved() ? "ok" : "BROKEN");
-  return exit_code;
+  return 0;
 }
 
 }  // namespace
@@ -190,6 +219,9 @@ int main(int argc, char ** argv)
   } catch (const ConfigError & e) {
     spdlog::error("configuration error: {}", e.what());
     return 2;
+  } catch (const RealtimeError & e) {
+    spdlog::error("{}", e.what());
+    return 3;
   } catch (const std::exception & e) {
     spdlog::error("{}", e.what());
     return 1;

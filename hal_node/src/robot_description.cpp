@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <initializer_list>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -23,6 +24,23 @@ struct Ctx
     throw ConfigError(source + ": field '" + field + "': expected " + expected);
   }
 };
+
+/// Refuse any key of the mapping `node` (at `path`) not in `known`: a misspelt key must not
+/// silently leave a limit at its default or drop a whole section.
+void only_keys(const YAML::Node & node, std::initializer_list<const char *> known, const std::string & path, const Ctx & ctx)
+{
+  if (!node.IsMap()) {
+    return;  // the caller's own check names the expected shape
+  }
+  for (const auto & kv : node) {
+    const std::string key = kv.first.IsScalar() ? kv.first.as<std::string>() : std::string("<non-scalar key>");
+    if (std::find_if(known.begin(), known.end(), [&key](const char * k) { return key == k; }) == known.end()) {
+      std::string all;
+      for (const char * k : known) all += (all.empty() ? "" : ", ") + std::string(k);
+      ctx.fail(path.empty() ? key : path + "." + key, "a known key (" + all + "); unknown key");
+    }
+  }
+}
 
 const YAML::Node require(const YAML::Node & parent, const std::string & key, const std::string & path, const Ctx & ctx)
 {
@@ -109,6 +127,7 @@ std::vector<JointSpec> parse_joints(const YAML::Node & node, const Ctx & ctx)
   std::vector<JointSpec> joints;
   for (std::size_t i = 0; i < node.size(); ++i) {
     const std::string f = "joints[" + std::to_string(i) + "]";
+    only_keys(node[i], {"name", "lower", "upper", "velocity", "effort"}, f, ctx);
     JointSpec j;
     j.name = as_string(require(node[i], "name", f, ctx), f + ".name", ctx);
     if (j.name != kWireJoints[i]) {
@@ -120,8 +139,12 @@ std::vector<JointSpec> parse_joints(const YAML::Node & node, const Ctx & ctx)
       ctx.fail(f + ".upper", "a value greater than lower");
     }
     j.velocity = as_double(require(node[i], "velocity", f, ctx), f + ".velocity", ctx);
-    if (node[i]["effort"]) {
-      j.effort = as_double(node[i]["effort"], f + ".effort", ctx);
+    if (!(j.velocity > 0.0)) {
+      ctx.fail(f + ".velocity", "a positive velocity limit");
+    }
+    j.effort = as_double(require(node[i], "effort", f, ctx), f + ".effort", ctx);
+    if (!(j.effort > 0.0)) {
+      ctx.fail(f + ".effort", "a positive effort limit");
     }
     joints.push_back(j);
   }
@@ -154,6 +177,7 @@ std::vector<std::string> field_names(SliceSource source)
 
 LayoutSlice parse_slice(const YAML::Node & node, const std::string & f, const Ctx & ctx)
 {
+  only_keys(node, {"name", "source", "start", "fields", "scale", "offset", "default"}, f, ctx);
   LayoutSlice s;
   s.name = as_string(require(node, "name", f, ctx), f + ".name", ctx);
   s.source = parse_source(as_string(require(node, "source", f, ctx), f + ".source", ctx), f + ".source", ctx);
@@ -203,6 +227,7 @@ LayoutSlice parse_slice(const YAML::Node & node, const std::string & f, const Ct
 ActionLayout parse_layout(const std::string & name, const YAML::Node & node, const Ctx & ctx)
 {
   const std::string f = "layouts." + name;
+  only_keys(node, {"size", "slices"}, f, ctx);
   ActionLayout layout;
   layout.name = name;
   layout.size = as_size(require(node, "size", f, ctx), f + ".size", ctx);
@@ -276,6 +301,10 @@ RobotDescription parse_checked(
   if (!root.IsMap()) {
     ctx.fail("<root>", "a mapping");
   }
+  only_keys(
+    root, {"name", "model", "joints", "frames", "command_frames", "end_effectors", "command_limits", "controller",
+           "default_layout", "layouts"},
+    "", ctx);
   RobotDescription d;
   d.name = as_string(require(root, "name", "", ctx), "name", ctx);
   const std::filesystem::path model = as_string(require(root, "model", "", ctx), "model", ctx);
@@ -303,6 +332,10 @@ RobotDescription parse_checked(
         ctx.fail(f, "body_twist or cartesian_delta as the surface");
       }
       *out = as_strings(kv.second, f, ctx);
+      if (out->empty()) {
+        // An empty list would read as "any frame": omit the key for that, never weaken by [].
+        ctx.fail(f, "at least one frame name (omit the key to accept every frame under 'frames')");
+      }
       for (std::size_t i = 0; i < out->size(); ++i) {
         if (std::find(d.frames.begin(), d.frames.end(), (*out)[i]) == d.frames.end()) {
           ctx.fail(f + "[" + std::to_string(i) + "]", "a name listed under 'frames', got '" + (*out)[i] + "'");
@@ -314,6 +347,7 @@ RobotDescription parse_checked(
     if (!lim.IsMap()) {
       ctx.fail("command_limits", "a mapping");
     }
+    only_keys(lim, {"max_linear_speed", "max_angular_speed", "max_cartesian_delta"}, "command_limits", ctx);
     const auto positive = [&](const char * key, double & out) {
       if (lim[key]) {
         out = as_double(lim[key], std::string("command_limits.") + key, ctx);
@@ -328,6 +362,9 @@ RobotDescription parse_checked(
     if (!c.IsMap()) {
       ctx.fail("controller", "a mapping");
     }
+    only_keys(
+      c, {"kp", "damping_ratio", "kp_null", "output_max", "joint_kp", "joint_damping_ratio", "base_kp"}, "controller",
+      ctx);
     const auto read = [&](const char * key, double & out) {
       if (c[key]) {
         out = as_double(c[key], std::string("controller.") + key, ctx);

@@ -23,7 +23,7 @@ struct JointSpec
   double lower{0.0};     ///< [rad] or [m]
   double upper{0.0};     ///< [rad] or [m]
   double velocity{0.0};  ///< [rad/s] or [m/s]
-  double effort{0.0};    ///< [N·m] or [N]; 0 = not torque-limited here
+  double effort{0.0};    ///< [N·m] or [N], > 0 (the arm torques are clipped to it)
 };
 
 /// Where a layout slice takes its values from.

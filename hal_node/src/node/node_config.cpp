@@ -3,7 +3,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <limits>
 #include <set>
+#include <sstream>
 
 #include "openral_hal/config_error.hpp"
 
@@ -14,26 +16,93 @@ namespace
 
 const std::set<std::string> kKnownKeys = {
   "robot_description", "backend", "layout", "rate_hz", "max_wait", "cmd_vel_timeout",
-  "command_timeout", "pending_traces", "command_qos_depth", "status_every_ticks", "domain"};
+  "command_timeout", "pending_traces", "command_qos_depth", "status_every_ticks", "domain",
+  "max_command_age", "max_clock_skew"};
 
+/// A numeric setting's accepted range. Checked on the double the file or flag gave, before any
+/// conversion: a huge value must be refused, never wrapped through an integer cast.
+struct Field
+{
+  const char * key;
+  double lo;
+  double hi;
+  bool lo_open;  ///< lo itself is refused
+  bool integer;
+  const char * unit;
+};
+
+// Upper bounds keep every seconds -> ticks conversion far inside uint32 at the highest rate.
+constexpr Field kRate{"rate_hz", 0.0, 10000.0, true, false, "Hz"};
+constexpr Field kMaxWait{"max_wait", -1.0, 10.0, false, false, "s (-1 = one tick)"};
+constexpr Field kCmdVelTimeout{"cmd_vel_timeout", 0.0, 60.0, true, false, "s"};
+constexpr Field kCommandTimeout{"command_timeout", 0.0, 60.0, true, false, "s"};
+constexpr Field kMaxCommandAge{"max_command_age", 0.0, 3600.0, false, false, "s (0 = off)"};
+constexpr Field kMaxClockSkew{"max_clock_skew", 0.0, 3600.0, false, false, "s (0 = off)"};
+constexpr Field kPendingTraces{"pending_traces", 1.0, static_cast<double>(kMaxPendingTraces), false, true, "traces"};
+constexpr Field kQosDepth{"command_qos_depth", 4.0, 1024.0, false, true, "samples"};
+constexpr Field kStatusEvery{"status_every_ticks", 1.0, 1e6, false, true, "ticks"};
+constexpr Field kDomain{"domain", 0.0, 230.0, false, true, "(DDS domain id)"};
+constexpr Field kDuration{"duration", 0.0, 1e7, false, false, "s (0 = until signalled)"};
+
+std::string format(double v)
+{
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
+/// @throws ConfigError naming `where` and the field unless `v` is inside `f`'s range.
+void check(const Field & f, double v, const std::string & where)
+{
+  const bool ok = std::isfinite(v) && (f.lo_open ? v > f.lo : v >= f.lo) && v <= f.hi &&
+                  (!f.integer || v == std::floor(v));
+  if (!ok) {
+    throw ConfigError(
+      where + ": field '" + f.key + "': expected " + (f.integer ? "an integer " : "a number ") +
+      (f.lo_open ? "> " : "") + format(f.lo) + (f.lo_open ? " and <= " : "..") + format(f.hi) + " " + f.unit +
+      ", got " + format(v));
+  }
+}
+
+/// Read `f.key` if present: as a double, range-checked, then converted to T.
 template <typename T>
-void read(const YAML::Node & root, const char * key, T & out, const std::string & file, const char * expected)
+void read_number(const YAML::Node & root, const Field & f, T & out, const std::string & file)
+{
+  if (!root[f.key]) {
+    return;
+  }
+  double v = 0.0;
+  try {
+    v = root[f.key].as<double>();
+  } catch (const YAML::Exception &) {
+    throw ConfigError(file + ": field '" + f.key + "': expected a number [" + f.unit + "]");
+  }
+  check(f, v, file);
+  out = static_cast<T>(v);
+}
+
+void read_string(const YAML::Node & root, const char * key, std::string & out, const std::string & file)
 {
   if (!root[key]) {
     return;
   }
-  try {
-    out = root[key].as<T>();
-  } catch (const YAML::Exception &) {
-    throw ConfigError(file + ": field '" + key + "': expected " + expected);
+  if (!root[key].IsScalar()) {
+    throw ConfigError(file + ": field '" + key + "': expected a string");
   }
+  out = root[key].as<std::string>();
 }
 
 std::uint32_t seconds_to_ticks(double s, std::int64_t period_ns)
 {
-  const double ticks = std::ceil(s * 1e9 / static_cast<double>(period_ns) - 1e-9);
-  return static_cast<std::uint32_t>(std::max(1.0, ticks));
+  // The ranges above bound s * rate by 6e5; the check only guards a future range change.
+  const double ticks = std::max(1.0, std::ceil(s * 1e9 / static_cast<double>(period_ns) - 1e-9));
+  if (!(ticks <= static_cast<double>(std::numeric_limits<std::uint32_t>::max()))) {
+    throw ConfigError("node config: a timeout of " + format(s) + " s is more ticks than uint32 holds");
+  }
+  return static_cast<std::uint32_t>(ticks);
 }
+
+std::int64_t seconds_to_ns(double s) { return static_cast<std::int64_t>(std::llround(s * 1e9)); }
 
 }  // namespace
 
@@ -59,22 +128,24 @@ NodeConfig NodeConfig::load(const std::filesystem::path & path)
   }
   NodeConfig c;
   std::string description;
-  read(root, "robot_description", description, file, "a path");
+  read_string(root, "robot_description", description, file);
   if (description.empty()) {
     throw ConfigError(file + ": field 'robot_description': expected a path to robot.yaml");
   }
   const std::filesystem::path d(description);
   c.robot_description = d.is_absolute() ? d : (path.parent_path() / d).lexically_normal();
-  read(root, "backend", c.backend, file, "mujoco or twin");
-  read(root, "layout", c.layout, file, "a layout name");
-  read(root, "rate_hz", c.rate_hz, file, "a number [Hz]");
-  read(root, "max_wait", c.max_wait_s, file, "a number [s]");
-  read(root, "cmd_vel_timeout", c.cmd_vel_timeout_s, file, "a number [s]");
-  read(root, "command_timeout", c.command_timeout_s, file, "a number [s]");
-  read(root, "pending_traces", c.pending_traces, file, "an integer");
-  read(root, "command_qos_depth", c.command_qos_depth, file, "an integer");
-  read(root, "status_every_ticks", c.status_every_ticks, file, "an integer");
-  read(root, "domain", c.domain, file, "an integer 0..230");
+  read_string(root, "backend", c.backend, file);
+  read_string(root, "layout", c.layout, file);
+  read_number(root, kRate, c.rate_hz, file);
+  read_number(root, kMaxWait, c.max_wait_s, file);
+  read_number(root, kCmdVelTimeout, c.cmd_vel_timeout_s, file);
+  read_number(root, kCommandTimeout, c.command_timeout_s, file);
+  read_number(root, kMaxCommandAge, c.max_command_age_s, file);
+  read_number(root, kMaxClockSkew, c.max_clock_skew_s, file);
+  read_number(root, kPendingTraces, c.pending_traces, file);
+  read_number(root, kQosDepth, c.command_qos_depth, file);
+  read_number(root, kStatusEvery, c.status_every_ticks, file);
+  read_number(root, kDomain, c.domain, file);
   c.validate();
   return c;
 }
@@ -85,16 +156,19 @@ void NodeConfig::validate() const
     throw ConfigError("node config: field '" + field + "': expected " + expected);
   };
   if (backend != "mujoco" && backend != "twin") fail("backend", "mujoco or twin, got '" + backend + "'");
-  if (!(rate_hz > 0.0 && rate_hz <= 10000.0)) fail("rate_hz", "0 < rate_hz <= 10000");
+  const std::string where = "node config";
+  check(kRate, rate_hz, where);
   (void)period_ns();
-  if (!(cmd_vel_timeout_s > 0.0)) fail("cmd_vel_timeout", "a positive number of seconds");
-  if (!(command_timeout_s > 0.0)) fail("command_timeout", "a positive number of seconds");
-  if (!std::isfinite(max_wait_s)) fail("max_wait", "a number of seconds");
-  if (pending_traces < 1 || pending_traces > kMaxPendingTraces) fail("pending_traces", "1..16");
-  if (command_qos_depth < 4 || command_qos_depth > 1024) fail("command_qos_depth", "4..1024");
-  if (status_every_ticks < 1) fail("status_every_ticks", "at least 1");
-  if (domain > 230) fail("domain", "0..230");
-  if (duration_s < 0.0) fail("duration", "a non-negative number of seconds");
+  check(kMaxWait, max_wait_s, where);
+  check(kCmdVelTimeout, cmd_vel_timeout_s, where);
+  check(kCommandTimeout, command_timeout_s, where);
+  check(kMaxCommandAge, max_command_age_s, where);
+  check(kMaxClockSkew, max_clock_skew_s, where);
+  check(kPendingTraces, static_cast<double>(pending_traces), where);
+  check(kQosDepth, command_qos_depth, where);
+  check(kStatusEvery, status_every_ticks, where);
+  check(kDomain, domain, where);
+  check(kDuration, duration_s, where);
   if (realtime.priority < 0 || realtime.priority > 99) fail("rt-priority", "0..99");
 }
 
@@ -126,6 +200,26 @@ AccumulatorConfig NodeConfig::accumulator() const
   a.pending_capacity = pending_traces;
   a.validate();
   return a;
+}
+
+StampLimits NodeConfig::stamp_limits() const
+{
+  return {seconds_to_ns(max_command_age_s), seconds_to_ns(max_clock_skew_s)};
+}
+
+std::optional<std::string> NodeConfig::horizon_warning() const
+{
+  const double longest_s = static_cast<double>(kMaxHorizon) / rate_hz;
+  if (longest_s <= command_timeout_s) {
+    return std::nullopt;
+  }
+  std::ostringstream out;
+  out << "a " << kMaxHorizon << "-row chunk lasts " << longest_s << " s at " << rate_hz
+      << " Hz, longer than command_timeout " << command_timeout_s
+      << " s: the watchdog retires a trace after command_timeout, so a long-horizon policy must "
+         "send a new trace at least every "
+      << command_timeout_s << " s";
+  return out.str();
 }
 
 }  // namespace openral::hal

@@ -22,9 +22,9 @@ const char * const kValid = R"(
 name: test_robot
 model: models/robot.xml
 joints:
-  - {name: base_x,        lower: -10.0,   upper: 10.0,   velocity: 1.0}
-  - {name: base_y,        lower: -10.0,   upper: 10.0,   velocity: 1.0}
-  - {name: base_yaw,      lower: -31.4,   upper: 31.4,   velocity: 1.5}
+  - {name: base_x,        lower: -10.0,   upper: 10.0,   velocity: 1.0, effort: 1500}
+  - {name: base_y,        lower: -10.0,   upper: 10.0,   velocity: 1.0, effort: 1500}
+  - {name: base_yaw,      lower: -31.4,   upper: 31.4,   velocity: 1.5, effort: 500}
   - {name: panda_joint1,  lower: -2.8973, upper: 2.8973, velocity: 2.175, effort: 87}
   - {name: panda_joint2,  lower: -1.7628, upper: 1.7628, velocity: 2.175, effort: 87}
   - {name: panda_joint3,  lower: -2.8973, upper: 2.8973, velocity: 2.175, effort: 87}
@@ -175,7 +175,7 @@ TEST(RobotDescriptionParse, the_valid_test_description_parses_with_defaults_fill
   EXPECT_EQ(d.model_path, std::filesystem::path("/base/models/robot.xml"));
   EXPECT_DOUBLE_EQ(d.max_linear_speed, 0.5);
   EXPECT_DOUBLE_EQ(d.max_angular_speed, 1.5);  // not given: default
-  EXPECT_DOUBLE_EQ(d.joints[0].effort, 0.0);   // optional
+  EXPECT_DOUBLE_EQ(d.joints[0].effort, 1500.0);
   const ActionLayout & l = d.layout();
   EXPECT_EQ(l.defaults.size(), 10u);
   EXPECT_EQ(l.defaults[9], 0.08);
@@ -183,6 +183,48 @@ TEST(RobotDescriptionParse, the_valid_test_description_parses_with_defaults_fill
 }
 
 // ---------------------------------------------------------------- malformed files
+
+// Issue 9: config that would weaken the safety envelope is refused, one case each.
+TEST(RobotDescriptionParse, misspelt_key_is_refused_not_ignored)
+{
+  expect_refused(edit("  max_linear_speed: 0.5", "  max_linear_sped: 0.2"),
+                 {"command_limits.max_linear_sped", "unknown key"});
+}
+
+TEST(RobotDescriptionParse, misspelt_section_is_refused_not_dropped)
+{
+  expect_refused(edit("command_limits:", "command_limit:"), {"'command_limit'", "unknown key"});
+}
+
+TEST(RobotDescriptionParse, misspelt_joint_key_is_refused)
+{
+  expect_refused(edit("velocity: 2.175, effort: 87}", "velocity: 2.175, efort: 87}"), {"joints[3].efort"});
+}
+
+TEST(RobotDescriptionParse, misspelt_slice_key_is_refused)
+{
+  expect_refused(edit("default: [0.08]}", "defaults: [0.08]}"), {"slices[2].defaults", "unknown key"});
+}
+
+TEST(RobotDescriptionParse, empty_command_frame_list_is_refused)
+{
+  expect_refused(edit("end_effectors:", "command_frames: {body_twist: []}\nend_effectors:"),
+                 {"command_frames.body_twist", "at least one frame"});
+}
+
+TEST(RobotDescriptionParse, non_positive_velocity_and_effort_are_refused)
+{
+  expect_refused(edit("velocity: 2.175, effort: 87}", "velocity: -2.175, effort: 87}"), {"joints[3].velocity", "positive"});
+  expect_refused(edit("velocity: 2.61,  effort: 12}", "velocity: 2.61,  effort: -12}"), {"joints[7].effort", "positive"});
+  expect_refused(edit("velocity: 1.0, effort: 1500}", "velocity: 1.0, effort: 0}"), {"joints[0].effort", "positive"});
+  expect_refused(edit("velocity: 1.0, effort: 1500}", "velocity: 0, effort: 1500}"), {"joints[0].velocity", "positive"});
+}
+
+TEST(RobotDescriptionParse, empty_frame_list_means_the_default_frame_only)
+{
+  const RobotDescription d = RobotDescription::parse(edit("frames: [base_link, world]", "frames: []"), "/base", "t.yaml");
+  EXPECT_TRUE(d.frames.empty());  // the decoder then accepts frame_id "" alone
+}
 
 TEST(RobotDescriptionParse, missing_top_level_field_is_named)
 {
@@ -320,7 +362,7 @@ TEST(RobotDescriptionParse, optional_sections_that_are_not_mappings_are_named)
 
 TEST(RobotDescriptionParse, entries_that_are_not_mappings_are_named)
 {
-  expect_refused(edit("  - {name: base_y,        lower: -10.0,   upper: 10.0,   velocity: 1.0}",
+  expect_refused(edit("  - {name: base_y,        lower: -10.0,   upper: 10.0,   velocity: 1.0, effort: 1500}",
                       "  - base_y"),
                  {"joints[1]", "mapping"});
   expect_refused(edit("      - {name: base,    source: body_twist,      start: 0, fields: [vx, vy, wz]}",

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <string>
 
@@ -21,8 +22,10 @@ std::filesystem::path write_config(const std::string & name, const std::string &
 
 std::string error_of(const std::string & text)
 {
+  std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  std::replace(name.begin(), name.end(), '/', '_');  // parameterized tests: "case/3"
   try {
-    (void)NodeConfig::load(write_config(::testing::UnitTest::GetInstance()->current_test_info()->name(), text));
+    (void)NodeConfig::load(write_config(name, text));
   } catch (const ConfigError & e) {
     return e.what();
   }
@@ -75,6 +78,55 @@ TEST(NodeConfig, broken_yaml_and_missing_file_are_refused_with_the_path)
   } catch (const ConfigError & e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/node.yaml"), std::string::npos);
   }
+}
+
+// Issue 9: numbers are range-checked as numbers, before any integer conversion can wrap them.
+struct BadNumber
+{
+  const char * line;
+  const char * field;
+};
+
+class NodeConfigRange : public ::testing::TestWithParam<BadNumber>
+{
+};
+
+TEST_P(NodeConfigRange, out_of_range_value_is_refused_naming_the_field)
+{
+  const BadNumber b = GetParam();
+  const std::string msg = error_of(std::string("robot_description: r.yaml\n") + b.line + "\n");
+  EXPECT_NE(msg.find(std::string("'") + b.field + "'"), std::string::npos) << b.line << " -> " << msg;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+  Issue9, NodeConfigRange,
+  ::testing::Values(
+    BadNumber{"command_timeout: 214748364.85", "command_timeout"},  // wrapped to ~0 ticks before
+    BadNumber{"cmd_vel_timeout: 1e12", "cmd_vel_timeout"},          // cmd_vel never active before
+    BadNumber{"max_wait: 1e20", "max_wait"},                        // flushed every partial before
+    BadNumber{"command_timeout: .inf", "command_timeout"}, BadNumber{"rate_hz: .nan", "rate_hz"},
+    BadNumber{"pending_traces: 2.5", "pending_traces"}, BadNumber{"pending_traces: 99", "pending_traces"},
+    BadNumber{"command_qos_depth: -1", "command_qos_depth"}, BadNumber{"command_qos_depth: 4294967300", "command_qos_depth"},
+    BadNumber{"domain: -3", "domain"}, BadNumber{"status_every_ticks: 0", "status_every_ticks"},
+    BadNumber{"max_command_age: -1", "max_command_age"}, BadNumber{"max_clock_skew: 1e9", "max_clock_skew"}));
+
+TEST(NodeConfig, stamp_limits_are_in_nanoseconds_and_zero_is_off)
+{
+  const NodeConfig c = NodeConfig::load(OPENRAL_SOURCE_DIR "/config/panda_mobile/node.yaml");
+  EXPECT_EQ(c.stamp_limits().max_age_ns, 500'000'000);
+  EXPECT_EQ(c.stamp_limits().max_skew_ns, 50'000'000);
+  EXPECT_EQ(NodeConfig{}.stamp_limits().max_age_ns, 0);
+}
+
+TEST(NodeConfig, warns_when_a_full_horizon_outlasts_the_command_timeout)
+{
+  NodeConfig c;
+  c.rate_hz = 20;  // 64 rows = 3.2 s
+  c.command_timeout_s = 1.0;
+  ASSERT_TRUE(c.horizon_warning());
+  EXPECT_NE(c.horizon_warning()->find("command_timeout"), std::string::npos);
+  c.command_timeout_s = 3.2;
+  EXPECT_FALSE(c.horizon_warning());
 }
 
 TEST(NodeConfig, seconds_round_up_to_whole_ticks)

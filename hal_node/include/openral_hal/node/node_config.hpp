@@ -7,9 +7,11 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "openral_hal/accumulator.hpp"
+#include "openral_hal/stamp_check.hpp"
 
 namespace openral::hal
 {
@@ -31,6 +33,8 @@ struct NodeConfig
   double max_wait_s{-1.0};        ///< < 0: one tick
   double cmd_vel_timeout_s{0.5};
   double command_timeout_s{1.0};
+  double max_command_age_s{0.0};  ///< chunk stamp older than this → TOO_OLD; 0 = off
+  double max_clock_skew_s{0.0};   ///< chunk stamp further ahead than this → FROM_FUTURE; 0 = off
   std::size_t pending_traces{8};
   std::uint32_t command_qos_depth{16};
   std::uint32_t status_every_ticks{1};
@@ -38,7 +42,8 @@ struct NodeConfig
   double duration_s{0.0};  ///< 0 = run until SIGINT/SIGTERM
   RealtimeOptions realtime;
 
-  /// Load a node.yaml. @throws ConfigError naming the file and field.
+  /// Load a node.yaml: unknown keys refused, every number range-checked before it is converted.
+  /// @throws ConfigError naming the file and field.
   static NodeConfig load(const std::filesystem::path & path);
   /// Check ranges after CLI overrides. @throws ConfigError naming the field.
   void validate() const;
@@ -46,6 +51,11 @@ struct NodeConfig
   std::int64_t period_ns() const;
   /// Seconds → ticks (rounded up, at least one) into the accumulator's config.
   AccumulatorConfig accumulator() const;
+  /// The command reader's stamp limits [ns].
+  StampLimits stamp_limits() const;
+  /// The start-up warning when a full-horizon chunk (kMaxHorizon rows) outlasts
+  /// command_timeout, or nothing.
+  std::optional<std::string> horizon_warning() const;
 };
 
 }  // namespace openral::hal
