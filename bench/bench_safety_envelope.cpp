@@ -2,7 +2,7 @@
 // API only, so the same file measures any version of the backend ("before" and "after").
 //
 // Reproduce:
-//   cmake --build build -j2 --target bench_safety_envelope && ./build/bench/bench_safety_envelope [ticks]
+//   cmake --build build -j2 --target bench_safety_envelope && ./build/bench/bench_safety_envelope [ticks] [seeds]
 //
 // Velocities are the per-tick snapshot's, as joint_states publishes them; "ratio" = |qd| / the
 // robot description's velocity limit, "past" = how far a joint went outside its declared range.
@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <utility>
 
 #include "openral_hal/packer.hpp"
 #include "openral_hal/robot_description.hpp"
@@ -169,16 +170,19 @@ void pick(const RobotDescription & d)
               e.gripper_opening);
 }
 
-Envelope random_commands(const RobotDescription & d, int ticks)
+/// Worst over the body joints (base + arm) and, apart, the gripper opening.
+std::pair<Envelope, Envelope> random_commands(const RobotDescription & d, int ticks, std::uint64_t seed)
 {
   Rig r(d);
-  openral::bench::RandomCommands gen(d, 42);
-  Envelope e;
+  openral::bench::RandomCommands gen(d, seed);
+  Envelope body;
+  Envelope gripper;
   for (int t = 0; t < ticks; ++t) {
     r.step(gen.next(r.snap()));
-    e.add(d, r.snap());
+    body.add(d, r.snap(), 0, 9);
+    gripper.add(d, r.snap(), 10, 10);
   }
-  return e;
+  return {body, gripper};
 }
 
 void print(const RobotDescription & d, const char * what, const Envelope & e)
@@ -192,6 +196,7 @@ void print(const RobotDescription & d, const char * what, const Envelope & e)
 int main(int argc, char ** argv)
 {
   const int ticks = argc > 1 ? std::max(1, std::atoi(argv[1])) : 10000;
+  const int seeds = argc > 2 ? std::max(1, std::atoi(argv[2])) : 1;
   const auto d = RobotDescription::load(std::string(OPENRAL_SOURCE_DIR) + "/config/panda_mobile/robot.yaml");
   print(d, "joint1 step +1.0 rad (JOINT_POSITION)", joint_step(d, 3, 1.0));
   print(d, "joint1 step +2.5 rad", joint_step(d, 3, 2.5));
@@ -205,10 +210,14 @@ int main(int argc, char ** argv)
     if (e.past > osc.past) osc.past = e.past, osc.past_joint = e.past_joint;
   }
   print(d, "OSC delta held 10 s (+x, +z, -z, +y, +az)", osc);
-  print(d, ("random surfaces, " + std::to_string(ticks) + " ticks").c_str(), random_commands(d, ticks));
+  for (int seed = 1; seed <= seeds; ++seed) {
+    const auto [body, gripper] = random_commands(d, ticks, static_cast<std::uint64_t>(seed));
+    print(d, ("random surfaces, seed " + std::to_string(seed) + ", base + arm").c_str(), body);
+    print(d, "                        gripper opening", gripper);
+  }
   osc_step_response(d);
   pick(d);
   std::printf("reproduce: cmake --build build -j2 --target bench_safety_envelope && "
-              "./build/bench/bench_safety_envelope %d\n", ticks);
+              "./build/bench/bench_safety_envelope %d %d\n", ticks, seeds);
   return 0;
 }

@@ -54,13 +54,14 @@ def test_stale_duplicate_inconsistent_and_overflow_drops_carry_their_reason():
     assert acc.counters.conserved()
 
 
-def test_cmd_vel_overrides_and_watchdog_stops_the_base():
+def test_cmd_vel_drives_the_base_alone_and_never_clears_the_watchdog():
     acc = h.Accumulator(h.AccumulatorConfig(cmd_vel_timeout_ticks=2, command_timeout_ticks=4))
     acc.offer_cmd_vel(vx=0.7)
-    vx = [acc.resolve().base_twist.twist[0] for _ in range(3)]
-    assert vx == [0.7, 0.7, 0.0]
-    tripped = [acc.resolve().watchdog_tripped for _ in range(3)]
-    assert tripped == [False, True, True]
+    cmds = [acc.resolve() for _ in range(3)]
+    assert [c.base_twist.twist[0] for c in cmds] == [0.7, 0.7, 0.0]  # expires after 2 ticks
+    assert all(c.watchdog_tripped and c.joints.hold_arm for c in cmds)  # no policy trace yet
+    assert acc.counters.cmd_vel_received == acc.counters.cmd_vel_applied == 1
+    assert acc.counters.received == 0  # teleop is not a chunk
 
 
 chunk_strategy = st.tuples(

@@ -88,7 +88,7 @@ def edited(old: str, new: str) -> str:
 # (edit of the shipped file, substrings the message must contain)
 MALFORMED = {
     "missing name": (edited("name: panda_mobile\n", ""), ["field 'name'", "present"]),
-    "missing model": (edited("model: ../../sim_backend", "modelx: ../../sim_backend"),
+    "missing model": (edited("model: ../../sim_backend", "# model: ../../sim_backend"),
                       ["field 'model'"]),
     "joint lower not a number": (edited("lower: -31.4", "lower: minus_pi"),
                                  ["joints[2].lower", "number"]),

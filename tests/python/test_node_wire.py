@@ -112,7 +112,7 @@ def test_stale_duplicate_and_wrong_width_chunks_are_typed_drops_that_never_move_
     # The pending partial trace (+1) flushes with its first gripper row (0.02): the refused
     # ones (0.01 stale / duplicate, zeros of the wrong widths) never reach the robot.
     s = client.wait_status(lambda s: s.last_applied_trace_id == trace + 1)
-    time.sleep(0.1)
+    time.sleep(0.3)  # the twin's gripper travels 0.03 m at 0.9 x 0.2 m/s
     after = client.latest_joint_state()
     assert joint(after, "panda_gripper") == pytest.approx(0.02)
     for name in ["base_x", "base_y", "panda_joint1", "panda_joint4"]:
