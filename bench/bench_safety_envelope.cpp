@@ -72,6 +72,15 @@ struct Rig
   }
 };
 
+/// `ticks` steps of `c`, the arm joints' worst into `e`.
+void hold(Rig & r, const TickCommand & c, int ticks, Envelope & e)
+{
+  for (int t = 0; t < ticks; ++t) {
+    r.step(c);
+    e.add(r.d, r.snap(), 3, 9);
+  }
+}
+
 Envelope joint_step(const RobotDescription & d, std::size_t joint, double offset)
 {
   Rig r(d);
@@ -80,10 +89,7 @@ Envelope joint_step(const RobotDescription & d, std::size_t joint, double offset
   c.joints.q = r.snap().position;
   c.joints.q[joint] += offset;
   Envelope e;
-  for (int t = 0; t < 60; ++t) {
-    r.step(c);
-    e.add(d, r.snap(), 3, 9);
-  }
+  hold(r, c, 60, e);
   return e;
 }
 
@@ -95,10 +101,7 @@ Envelope to_limits(const RobotDescription & d)
   Envelope e;
   for (const bool upper : {true, false}) {
     for (std::size_t i = 3; i < 10; ++i) c.joints.q[i] = upper ? d.joints[i].upper : d.joints[i].lower;
-    for (int t = 0; t < 80; ++t) {
-      r.step(c);
-      e.add(d, r.snap(), 3, 9);
-    }
+    hold(r, c, 80, e);
   }
   return e;
 }
@@ -109,10 +112,7 @@ Envelope osc_held(const RobotDescription & d, const std::array<double, 6> & delt
   TickCommand c;
   c.cartesian.delta = delta;
   Envelope e;
-  for (int t = 0; t < 200; ++t) {
-    r.step(c);
-    e.add(d, r.snap(), 3, 9);
-  }
+  hold(r, c, 200, e);
   return e;
 }
 

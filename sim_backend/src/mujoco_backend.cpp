@@ -380,6 +380,12 @@ MujocoBackend::MujocoBackend(
 
 MujocoBackend::~MujocoBackend() = default;
 
+void check_description_against_model(const hal::RobotDescription & description, const MujocoOptions & options)
+{
+  const detail::ModelPtr model = detail::load_model(description.model_path);
+  (void)detail::resolve_model(model.get(), description, options, description.model_path);
+}
+
 StepResult MujocoBackend::step(const EnvAction & action) noexcept { return impl_->step(action); }
 
 void MujocoBackend::snapshot(Snapshot & out) const noexcept { impl_->snapshot(out); }

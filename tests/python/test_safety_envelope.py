@@ -167,15 +167,16 @@ ROBOT_YAML_CASES = {
 }
 
 
+@pytest.mark.parametrize("backend", ["mujoco", "twin"])
 @pytest.mark.parametrize("old,new,needle", ROBOT_YAML_CASES.values(), ids=ROBOT_YAML_CASES.keys())
-def test_bad_robot_description_exits_2_naming_the_field(build_dir, tmp_path, robot_yaml, old, new, needle):
+def test_bad_robot_description_exits_2_naming_the_field(build_dir, tmp_path, robot_yaml, old, new, needle, backend):
     text = robot_yaml.read_text()
     assert old in text, f"test bug: {old!r} not in robot.yaml"
     robot = tmp_path / "robot.yaml"
     robot.write_text(text.replace(old, new, 1).replace("../../sim_backend", str(robot_yaml.parents[2] / "sim_backend")))
     node_yaml = tmp_path / "node.yaml"
     node_yaml.write_text(f"robot_description: {robot}\n")
-    r = run_node(build_dir, "--config", str(node_yaml), "--backend", "mujoco")
+    r = run_node(build_dir, "--config", str(node_yaml), "--backend", backend)
     assert r.returncode == 2, r.stdout + r.stderr
     assert needle in r.stdout + r.stderr
 

@@ -15,6 +15,7 @@ std::unique_ptr<sim::Backend> make_backend(
     return std::make_unique<sim::MujocoBackend>(description, layout, period_ns);
   }
   if (name == "twin") {
+    sim::check_description_against_model(description);  // the same limits as the physics
     return std::make_unique<sim::DigitalTwin>(description, layout, period_ns);
   }
   throw ConfigError("field 'backend': expected mujoco or twin, got '" + name + "'");

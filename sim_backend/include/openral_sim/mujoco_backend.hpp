@@ -79,6 +79,12 @@ private:
   std::unique_ptr<Impl> impl_;
 };
 
+/// Load the description's MJCF and check the description against it (joints, actuators, and
+/// robot.yaml's [lower, upper] inside the MJCF joint ranges) without building a backend: the
+/// digital twin holds the same limits as the physics, so it is held to the same model.
+/// @throws hal::ConfigError naming the field. Not tick-safe (setup).
+void check_description_against_model(const hal::RobotDescription & description, const MujocoOptions & options = {});
+
 }  // namespace openral::sim
 
 #endif  // OPENRAL_SIM__MUJOCO_BACKEND_HPP_
