@@ -134,9 +134,13 @@ def test_old_and_future_stamps_are_refused(build_dir):
     assert s.traces_taken == 1 and conserved(s)
 
 
-def run_node(build_dir, *args):
-    return subprocess.run([str(node_executable(build_dir)), "--domain", str(fresh_domain()), "--duration", "1", *args],
+def run_node_on(build_dir, domain, *args):
+    return subprocess.run([str(node_executable(build_dir)), "--domain", str(domain), "--duration", "1", *args],
                           env=child_env(), capture_output=True, text=True, timeout=30)
+
+
+def run_node(build_dir, *args):
+    return run_node_on(build_dir, fresh_domain(), *args)
 
 
 NODE_YAML_CASES = {
@@ -181,11 +185,42 @@ def test_bad_robot_description_exits_2_naming_the_field(build_dir, tmp_path, rob
     assert needle in r.stdout + r.stderr
 
 
+def node_readers_matched_while(domain, run):
+    """How many rt/cmd_vel readers ever matched our writer on `domain` while run() ran: the
+    node creates its command readers right after its participant."""
+    from cyclonedds.core import Listener
+    from cyclonedds.domain import DomainParticipant
+    from cyclonedds.pub import DataWriter
+    from cyclonedds.topic import Topic
+    from geometry_msgs.msg.dds_ import Twist_
+    from hal_client import _qos
+
+    matched = []
+    dp = DomainParticipant(domain)
+    listener = Listener(on_publication_matched=lambda _w, st: matched.append(st.total_count))
+    writer = DataWriter(dp, Topic(dp, "rt/cmd_vel", Twist_), qos=_qos(16), listener=listener)
+    result = run()
+    time.sleep(0.3)  # discovery on loopback takes milliseconds
+    del writer
+    return result, max(matched, default=0)
+
+
 def test_require_rt_failure_exits_3_before_dds_and_the_banner(build_dir):
-    r = run_node(build_dir, "--backend", "twin", "--require-rt", "--cpu", "100000")
+    domain = fresh_domain()
+    r, matched = node_readers_matched_while(domain, lambda: subprocess.run(
+        [str(node_executable(build_dir)), "--domain", str(domain), "--duration", "1", "--backend", "twin",
+         "--require-rt", "--cpu", "100000"], env=child_env(), capture_output=True, text=True, timeout=30))
     out = r.stdout + r.stderr
     assert r.returncode == 3, out
+    assert matched == 0, "the node created DDS entities before failing"
     assert "CPU 100000" in out
     assert "panda_mobile_hal: backend" not in out  # the "running" banner never printed
     assert "stopped after" not in out  # and no tick ran
     assert "64-row chunk lasts 3.2 s" in out  # the start-up horizon warning (20 Hz, 1 s timeout)
+
+
+def test_the_observer_does_see_a_node_that_joins(build_dir):
+    """The participant check above can fail: a node that starts is seen."""
+    domain = fresh_domain()
+    r, matched = node_readers_matched_while(domain, lambda: run_node_on(build_dir, domain, "--backend", "twin"))
+    assert r.returncode == 0 and matched == 1
