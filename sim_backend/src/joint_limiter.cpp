@@ -61,8 +61,7 @@ std::pair<double, double> JointLimiter::acceleration_bounds(std::size_t i, doubl
   const double v_hi = ceiling(i, upper_[i] - q);
   const double v_lo = -ceiling(i, q - lower_[i]);
   // Both bounds cross only if the range were narrower than the margins (refused at setup).
-  const double t = std::max(dt, p_.approach_time);
-  return {(std::min(v_lo, v_hi) - qd) / t, (std::max(v_lo, v_hi) - qd) / t};
+  return {(std::min(v_lo, v_hi) - qd) / dt, (std::max(v_lo, v_hi) - qd) / dt};
 }
 
 }  // namespace openral::sim

@@ -33,12 +33,9 @@ struct JointLimiterParams
   double velocity_scale{0.9};   ///< commanded velocity ceiling as a fraction of the limit
   double brake_acceleration{5.0};  ///< [rad/s²] deceleration the barrier plans with
   double barrier_gain{20.0};     ///< [1/s] k: velocity ceiling = k d close to the limit
-  /// [s] the velocity approaches its ceiling exponentially with this time constant (never a
-  /// dead-beat stop in one substep: the torque that needs saturates and, through M, shakes
-  /// every other joint). Far below the ceiling this still allows v_cap / approach_time.
-  double approach_time{0.0};
-  /// [rad/s²] |a| bound on the joints the barrier leaves free (libfranka's
-  /// kMaxJointAcceleration is 7.5..20 for the real arm), see joint_envelope.hpp.
+  /// [rad/s²] |a| bound on the joints the barrier leaves free once one is at a bound, and on
+  /// every joint under the joint PD (libfranka's kMaxJointAcceleration is 7.5..20 for the real
+  /// arm), see joint_envelope.hpp.
   double max_acceleration{15.0};
   /// [m/s², rad/s²] ramp of the base velocity commands: a stiff velocity servo stepping to a
   /// new twist would shake the arm through the base-arm inertia the arm controllers ignore.
@@ -60,9 +57,9 @@ public:
   /// most velocity * velocity_scale * dt away from `last`. Tick-safe.
   double step_toward(std::size_t i, double last, double desired, double dt) const noexcept;
 
-  /// [lo, hi] accelerations [rad/s²] for joint `i` at position `q`, velocity `qd`: toward the
-  /// velocity ceiling over max(dt, approach_time) (Euler: qd' = qd + a dt). lo <= hi always.
-  /// Tick-safe.
+  /// [lo, hi] accelerations [rad/s²] for joint `i` at position `q`, velocity `qd` that keep
+  /// the velocity after the next integration step `dt` (Euler: qd' = qd + a dt) under its
+  /// ceiling. lo <= hi always. Tick-safe.
   std::pair<double, double> acceleration_bounds(std::size_t i, double q, double qd, double dt) const noexcept;
 
   /// Velocity limit of joint `i` [rad/s] or [m/s]. Tick-safe.
