@@ -11,3 +11,8 @@ target_link_libraries(e2e_client PRIVATE openral::msgs openral::warnings)
 # LD_PRELOAD heap-call counter (allocations per tick of the whole node process).
 add_library(openral_alloc_counter MODULE alloc_counter.c)
 set_target_properties(openral_alloc_counter PROPERTIES PREFIX "" OUTPUT_NAME alloc_counter)
+# Joint envelope (issue 9): velocity / position excursions, OSC step response, scripted pick.
+#   cmake --build <build> --target bench_safety_envelope && <build>/bench/bench_safety_envelope
+add_executable(bench_safety_envelope bench_safety_envelope.cpp)
+target_link_libraries(bench_safety_envelope PRIVATE openral::sim openral::warnings)
+target_compile_definitions(bench_safety_envelope PRIVATE OPENRAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
