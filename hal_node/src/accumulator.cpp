@@ -217,6 +217,7 @@ void Accumulator::take(std::size_t slot) noexcept
   active_since_ = tick_;
   ever_commanded_ = true;
   last_command_tick_ = tick_;
+  watchdog_forced_ = false;
 
   pending_[slot] = pending_[pending_count_ - 1];
   --pending_count_;
@@ -306,16 +307,14 @@ TickCommand Accumulator::resolve() noexcept
     cmd.base_twist = cmd_vel_;
   }
   cmd.joints = joints_;
-  watchdog_forced_ = false;
   ++tick_;
   return cmd;
 }
 
 bool Accumulator::watchdog_expired() const noexcept
 {
-  // trip_watchdog() (lockstep's wall-clock silence) counts unless a trace was taken this tick.
-  return !ever_commanded_ || tick_ - last_command_tick_ >= config_.command_timeout_ticks ||
-         (watchdog_forced_ && last_command_tick_ != tick_);
+  // trip_watchdog() (lockstep's wall-clock silence) holds until the next trace is taken.
+  return !ever_commanded_ || watchdog_forced_ || tick_ - last_command_tick_ >= config_.command_timeout_ticks;
 }
 
 void Accumulator::retire_for_watchdog() noexcept

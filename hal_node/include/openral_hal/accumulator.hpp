@@ -111,9 +111,10 @@ public:
   /// Resolve this tick's command and advance to the next tick. Tick-safe.
   [[nodiscard]] TickCommand resolve() noexcept;
 
-  /// Lockstep's wall-clock watchdog: the next resolve() answers with the watchdog command (base
-  /// stops, arm holds, `watchdog_tripped`) as if command_timeout had passed; one-shot. A trace
-  /// that resolve() takes still wins. Tick-safe.
+  /// Lockstep's wall-clock watchdog: from the next resolve() on, the watchdog has tripped as if
+  /// command_timeout had passed (the active trace is retired, base stops, arm holds,
+  /// `watchdog_tripped`) until a new trace is taken; a trace taken by that very resolve() wins.
+  /// Tick-safe.
   void trip_watchdog() noexcept { watchdog_forced_ = true; }
 
   /// Hand each drop event of this tick to `sink(const Refusal&)`, then forget them.
@@ -175,7 +176,7 @@ private:
   std::uint64_t cmd_vel_tick_{0};
   bool ever_commanded_{false};
   std::uint64_t last_command_tick_{0};
-  bool watchdog_forced_{false};  ///< trip_watchdog(), consumed by the next resolve()
+  bool watchdog_forced_{false};  ///< trip_watchdog(), cleared by the next trace taken
 
   std::array<Refusal, kMaxDropEventsPerTick> drops_{};
   std::size_t drop_count_{0};

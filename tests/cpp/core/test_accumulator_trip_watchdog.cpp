@@ -15,7 +15,7 @@ namespace
 using testing::cartesian_chunk;
 using testing::twist_chunk;
 
-TEST(AccumulatorTripWatchdog, the_next_tick_stops_the_base_and_zeroes_the_arm_delta_once)
+TEST(AccumulatorTripWatchdog, retires_the_trace_until_a_new_one_is_taken)
 {
   auto acc = std::make_unique<Accumulator>(AccumulatorConfig{});  // command_timeout 20 ticks
   acc->offer(twist_chunk(1, 2, std::vector<double>(10, 0.3)));
@@ -26,9 +26,13 @@ TEST(AccumulatorTripWatchdog, the_next_tick_stops_the_base_and_zeroes_the_arm_de
   EXPECT_TRUE(tripped.watchdog_tripped);  // long before 20 ticks
   EXPECT_DOUBLE_EQ(tripped.base_twist.twist[0], 0.0);
   EXPECT_DOUBLE_EQ(tripped.cartesian.delta[0], 0.0);
-  const TickCommand after = acc->resolve();  // one-shot: the trace's rows run on
-  EXPECT_FALSE(after.watchdog_tripped);
-  EXPECT_DOUBLE_EQ(after.base_twist.twist[0], 0.3);
+  const TickCommand after = acc->resolve();  // the retired trace's rows never come back
+  EXPECT_TRUE(after.watchdog_tripped);
+  EXPECT_DOUBLE_EQ(after.base_twist.twist[0], 0.0);
+  acc->offer(twist_chunk(2, 1, {0.2}));
+  const TickCommand fresh = acc->resolve();
+  EXPECT_FALSE(fresh.watchdog_tripped);
+  EXPECT_DOUBLE_EQ(fresh.base_twist.twist[0], 0.2);
 }
 
 TEST(AccumulatorTripWatchdog, a_trace_taken_on_the_same_tick_wins)
