@@ -2,17 +2,39 @@
 file(GLOB_RECURSE OPENRAL_IDL_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/msg/*.idl)
 list(SORT OPENRAL_IDL_FILES)
 
+# NO_TYPE_INFO: registered without XTypes type information, as rmw_cyclonedds registers its
+# types. Cyclone 0.10 cannot resolve Fast DDS 3's type objects, and a reader left unresolved
+# never matches (DESIGN §8); type identity is proven by the RIHS01 hash below instead.
 idlc_generate(TARGET openral_msgs_idl
   FILES ${OPENRAL_IDL_FILES}
   BASE_DIR ${CMAKE_CURRENT_SOURCE_DIR}
   INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}
-  WARNINGS no-implicit-extensibility)
+  WARNINGS no-implicit-extensibility
+  NO_TYPE_INFO)
+
+# REP-2011 type hashes of every wire type, computed at build time from the .msg definitions
+# (openral_msgs' own and the standard types') into a C++ header and a Python module.
+find_package(Python 3.8 REQUIRED COMPONENTS Interpreter)
+file(GLOB_RECURSE OPENRAL_MSG_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/msg/*.msg)
+list(SORT OPENRAL_MSG_FILES)
+set(OPENRAL_TYPE_HASH_HPP ${CMAKE_CURRENT_BINARY_DIR}/openral_msgs/type_hashes.hpp)
+set(OPENRAL_TYPE_HASH_PY ${CMAKE_BINARY_DIR}/python/openral_type_hashes.py)
+add_custom_command(
+  OUTPUT ${OPENRAL_TYPE_HASH_HPP} ${OPENRAL_TYPE_HASH_PY}
+  COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/rihs01.py
+    --root ${CMAKE_CURRENT_SOURCE_DIR} --cpp ${OPENRAL_TYPE_HASH_HPP} --py ${OPENRAL_TYPE_HASH_PY}
+    ${OPENRAL_MSG_FILES}
+  DEPENDS ${OPENRAL_MSG_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/rihs01.py
+  COMMENT "Computing RIHS01 type hashes from the .msg files"
+  VERBATIM)
+add_custom_target(openral_type_hashes DEPENDS ${OPENRAL_TYPE_HASH_HPP} ${OPENRAL_TYPE_HASH_PY})
 
 # Compiled once into one static library (idlc_generate's target would recompile them in every
 # consumer).
 add_library(openral_msgs STATIC)
 target_link_libraries(openral_msgs PRIVATE openral_msgs_idl PUBLIC CycloneDDS::ddsc)
 target_include_directories(openral_msgs PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>)
+add_dependencies(openral_msgs openral_type_hashes)
 add_library(openral::msgs ALIAS openral_msgs)
 
 set(OPENRAL_IDL_FILES ${OPENRAL_IDL_FILES} PARENT_SCOPE)
