@@ -48,6 +48,7 @@ from openral_msgs.msg.dds_ import (  # noqa: E402
     JointRow11_,
 )
 from sensor_msgs.msg.dds_ import JointState_  # noqa: E402
+from openral_type_hashes import user_data  # noqa: E402  (build-time RIHS01 hashes, idl/cmake/rihs01.py)
 
 MODES = {"JOINT_POSITION": 1, "CARTESIAN_DELTA": 2, "GRIPPER_POSITION": 3, "BODY_TWIST": 4}
 DROP_REASONS = [
@@ -58,14 +59,19 @@ DROP_REASONS = [
 ]
 
 
-def _qos(depth: int) -> Qos:
-    # Same profile as the node: RELIABLE, KEEP_LAST, VOLATILE, XCDR1 (what rmw_cyclonedds speaks).
-    return Qos(
+def _qos(depth: int, kind=None) -> Qos:
+    # Same profile as the node: RELIABLE, KEEP_LAST, VOLATILE, XCDR1 (what rmw_cyclonedds speaks),
+    # and, given the endpoint's type, its ROS 2 type hash in USER_DATA (the node refuses command
+    # writers that do not announce it).
+    policies = [
         Policy.Reliability.Reliable(duration(milliseconds=100)),
         Policy.History.KeepLast(depth),
         Policy.Durability.Volatile,
         Policy.DataRepresentation(use_cdrv0_representation=True),
-    )
+    ]
+    if kind is not None:
+        policies.append(Policy.Userdata(user_data(kind.__idl_typename__)))
+    return Qos(*policies)
 
 
 class _Matches(Listener):
@@ -91,13 +97,12 @@ class HalClient:
     def __init__(self, domain: int, depth: int = 16, history: int = 4000) -> None:
         self.participant = DomainParticipant(domain)
         dp = self.participant
-        cmd = _qos(depth)
         self._listeners: list[_Matches] = []
 
         def writer(name: str, kind):
             listener = _Matches()
             self._listeners.append(listener)
-            return DataWriter(dp, Topic(dp, name, kind), qos=cmd, listener=listener)
+            return DataWriter(dp, Topic(dp, name, kind), qos=_qos(depth, kind), listener=listener)
 
         self.joint_position = writer("rt/openral/safe_action/joint_position", JointPositionChunk_)
         self.cartesian_delta = writer("rt/openral/safe_action/cartesian_delta", CartesianDeltaChunk_)
@@ -106,10 +111,8 @@ class HalClient:
         self.legacy = writer("rt/openral/safe_action", ActionChunk_)
         self.cmd_vel = writer("rt/cmd_vel", Twist_)
 
-        out = _qos(history)
-
         def reader(name: str, kind):
-            return DataReader(dp, Topic(dp, name, kind), qos=out)
+            return DataReader(dp, Topic(dp, name, kind), qos=_qos(history, kind))
 
         self.joint_states = reader("rt/joint_states", JointState_)
         self.status = reader("rt/openral/hal/status", HalStatus_)

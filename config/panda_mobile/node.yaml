@@ -9,3 +9,7 @@ command_timeout: 1.0            # watchdog: no command this long -> base stops, 
 pending_traces: 8               # accumulator capacity (1..16)
 command_qos_depth: 16           # KEEP_LAST depth of the command readers (>= burst per tick)
 status_every_ticks: 1           # publish rt/openral/hal/status every N ticks
+node_name: panda_mobile_hal     # the node's name in the ROS 2 graph (ros_discovery_info)
+namespace: /                    # and its namespace
+allow_hashless_writers: false   # true: command writers announcing no RIHS01 type hash (ROS 2 Humble,
+                                # plain DDS tools) are obeyed unchecked -- see README "Talking to it from ROS 2"

@@ -23,6 +23,7 @@
 #include "openral_hal/node/dds_graph.hpp"
 #include "openral_hal/node/node_config.hpp"
 #include "openral_hal/node/realtime.hpp"
+#include "openral_hal/node/ros_discovery.hpp"
 #include "openral_hal/node/state_publisher.hpp"
 #include "openral_hal/node/tick_loop.hpp"
 
@@ -97,7 +98,8 @@ int run(const Flags & flags)
 
   auto channels = std::make_unique<Channels>();
   DdsGraph graph(config.domain, config.command_qos_depth);
-  CommandReader reader(graph, description, *channels);
+  CommandReader reader(graph, description, *channels, config.allow_hashless_writers);
+  announce_ros_node(graph, config.node_name, config.node_namespace);
   StatePublisher publisher(graph, description, *channels, backend->name(), period_ns);
   TickLoop loop(*backend, layout, config.accumulator(), *channels, config.status_every_ticks);
 

@@ -12,10 +12,25 @@ namespace
 
 constexpr int kTakeBatch = 32;
 constexpr dds_attach_t kGuardAttach = -1;
+constexpr dds_attach_t kStatusAttach = 100;  ///< + topic: the reader's match statuses (WriterGate)
+
+/// The mode a refused sample of `topic` is counted under (it is never decoded).
+std::uint8_t topic_mode(CommandTopic topic)
+{
+  switch (topic) {
+    case CommandTopic::kJointPosition: return static_cast<std::uint8_t>(Mode::kJointPosition);
+    case CommandTopic::kCartesianDelta: return static_cast<std::uint8_t>(Mode::kCartesianDelta);
+    case CommandTopic::kGripperPosition: return static_cast<std::uint8_t>(Mode::kGripperPosition);
+    case CommandTopic::kBodyTwist:
+    case CommandTopic::kCmdVel: return static_cast<std::uint8_t>(Mode::kBodyTwist);
+    default: return 0;
+  }
+}
 
 }  // namespace
 
-CommandReader::CommandReader(const DdsGraph & graph, const RobotDescription & description, Channels & channels)
+CommandReader::CommandReader(
+  const DdsGraph & graph, const RobotDescription & description, Channels & channels, bool allow_hashless_writers)
 : graph_(graph),
   decoder_(description),
   channels_(channels),
@@ -31,6 +46,10 @@ CommandReader::CommandReader(const DdsGraph & graph, const RobotDescription & de
     const dds_entity_t cond = dds_create_readcondition(reader, DDS_ANY_STATE);
     if (cond < 0 || dds_waitset_attach(waitset_, cond, t) < 0) {
       throw std::runtime_error("DDS: cannot attach command reader " + std::to_string(t));
+    }
+    gates_.emplace_back(reader, allow_hashless_writers);
+    if (dds_waitset_attach(waitset_, reader, kStatusAttach + t) < 0) {
+      throw std::runtime_error("DDS: cannot attach the match status of command reader " + std::to_string(t));
     }
   }
   if (dds_waitset_attach(waitset_, guard_, kGuardAttach) < 0) {
@@ -58,15 +77,25 @@ void CommandReader::push(const InputEvent & event) noexcept
 }
 
 template <typename Sample, typename Handler>
-void CommandReader::take_each(dds_entity_t reader, Handler && handle)
+void CommandReader::take_each(CommandTopic topic, Handler && handle)
 {
+  const dds_entity_t reader = graph_.reader(topic);
+  WriterGate & gate = gates_[static_cast<std::size_t>(topic)];
   void * samples[kTakeBatch] = {nullptr};
   dds_sample_info_t infos[kTakeBatch];
   dds_return_t n = 0;
   while ((n = dds_take(reader, samples, infos, kTakeBatch, kTakeBatch)) > 0) {
     for (dds_return_t i = 0; i < n; ++i) {
-      if (infos[i].valid_data) {
+      if (!infos[i].valid_data) {
+        continue;
+      }
+      if (gate.admit(infos[i].publication_handle)) {
         handle(*static_cast<const Sample *>(samples[i]));
+      } else {
+        Refusal why;
+        why.reason = DropReason::kWrongType;
+        why.mode = topic_mode(topic);
+        push(InputEvent{why});
       }
     }
     dds_return_loan(reader, samples, n);
@@ -74,9 +103,9 @@ void CommandReader::take_each(dds_entity_t reader, Handler && handle)
 }
 
 template <typename Sample>
-void CommandReader::take_all(dds_entity_t reader)
+void CommandReader::take_all(CommandTopic topic)
 {
-  take_each<Sample>(reader, [this](const Sample & sample) {
+  take_each<Sample>(topic, [this](const Sample & sample) {
     Refusal why;
     AnyChunk & chunk = event_->template emplace<AnyChunk>();
     if (decoder_.decode(sample, chunk, why)) {
@@ -103,33 +132,38 @@ void CommandReader::on_cmd_vel(const geometry_msgs_msg_dds__Twist_ & t)
 
 void CommandReader::run()
 {
-  dds_attach_t triggered[static_cast<int>(CommandTopic::kCount) + 1];
+  constexpr std::size_t kAttached = 2 * static_cast<std::size_t>(CommandTopic::kCount) + 1;
+  dds_attach_t triggered[kAttached];
   while (!stop_.load(std::memory_order_acquire)) {
-    const dds_return_t n = dds_waitset_wait(waitset_, triggered, static_cast<size_t>(CommandTopic::kCount) + 1, DDS_MSECS(200));
+    const dds_return_t n = dds_waitset_wait(waitset_, triggered, kAttached, DDS_MSECS(200));
     for (dds_return_t i = 0; i < n; ++i) {
-      if (triggered[i] == kGuardAttach) {
+      if (triggered[i] >= kStatusAttach) {
+        gates_[static_cast<std::size_t>(triggered[i] - kStatusAttach)].on_status();
+      }
+    }
+    for (dds_return_t i = 0; i < n; ++i) {
+      if (triggered[i] == kGuardAttach || triggered[i] >= kStatusAttach) {
         continue;
       }
       const auto topic = static_cast<CommandTopic>(triggered[i]);
-      const dds_entity_t reader = graph_.reader(topic);
       switch (topic) {
         case CommandTopic::kJointPosition:
-          take_all<openral_msgs_msg_dds__JointPositionChunk_>(reader);
+          take_all<openral_msgs_msg_dds__JointPositionChunk_>(topic);
           break;
         case CommandTopic::kCartesianDelta:
-          take_all<openral_msgs_msg_dds__CartesianDeltaChunk_>(reader);
+          take_all<openral_msgs_msg_dds__CartesianDeltaChunk_>(topic);
           break;
         case CommandTopic::kGripperPosition:
-          take_all<openral_msgs_msg_dds__GripperPositionChunk_>(reader);
+          take_all<openral_msgs_msg_dds__GripperPositionChunk_>(topic);
           break;
         case CommandTopic::kBodyTwist:
-          take_all<openral_msgs_msg_dds__BodyTwistChunk_>(reader);
+          take_all<openral_msgs_msg_dds__BodyTwistChunk_>(topic);
           break;
         case CommandTopic::kLegacy:
-          take_all<openral_msgs_msg_dds__ActionChunk_>(reader);
+          take_all<openral_msgs_msg_dds__ActionChunk_>(topic);
           break;
         case CommandTopic::kCmdVel:
-          take_each<geometry_msgs_msg_dds__Twist_>(reader, [this](const auto & twist) { on_cmd_vel(twist); });
+          take_each<geometry_msgs_msg_dds__Twist_>(topic, [this](const auto & twist) { on_cmd_vel(twist); });
           break;
         case CommandTopic::kCount:
           break;

@@ -14,6 +14,7 @@
 #include "openral_msgs/msg/HalStatus.h"
 #include "openral_msgs/msg/JointPositionChunk.h"
 #include "rosgraph_msgs/msg/Clock.h"
+#include "openral_hal/type_identity.hpp"
 #include "sensor_msgs/msg/JointState.h"
 
 namespace openral::hal
@@ -28,12 +29,6 @@ dds_entity_t check(dds_entity_t e, const std::string & what)
   }
   return e;
 }
-
-struct QosDeleter
-{
-  void operator()(dds_qos_t * q) const noexcept { dds_delete_qos(q); }
-};
-using QosPtr = std::unique_ptr<dds_qos_t, QosDeleter>;
 
 /// ROS 2 default profile for outputs, deeper KEEP_LAST for commands; always XCDR1, which is
 /// what rmw_cyclonedds speaks.
@@ -51,6 +46,19 @@ QosPtr make_qos(std::int32_t depth)
 
 }  // namespace
 
+QosPtr with_type_hash(const dds_qos_t * base, const dds_topic_descriptor_t * type)
+{
+  const std::optional<std::string_view> hash = rihs01_of(type->m_typename);
+  if (!hash) {
+    throw std::runtime_error(std::string("type ") + type->m_typename + " has no build-time RIHS01 hash (no .msg under idl/)");
+  }
+  const std::string user_data = type_hash_user_data(*hash);
+  QosPtr q(dds_create_qos());
+  dds_copy_qos(q.get(), base);
+  dds_qset_userdata(q.get(), user_data.data(), user_data.size());
+  return q;
+}
+
 DdsGraph::DdsGraph(std::uint32_t domain, std::uint32_t command_depth)
 {
   participant_ = check(dds_create_participant(domain, nullptr, nullptr), "participant on domain " + std::to_string(domain));
@@ -61,10 +69,10 @@ DdsGraph::DdsGraph(std::uint32_t domain, std::uint32_t command_depth)
       return check(dds_create_topic(participant_, d, name, nullptr, nullptr), std::string("topic ") + name);
     };
     const auto reader = [&](CommandTopic t, const dds_topic_descriptor_t * d, const char * name) {
-      readers_[static_cast<int>(t)] = check(dds_create_reader(participant_, topic(d, name), in.get(), nullptr), std::string("reader ") + name);
+      readers_[static_cast<int>(t)] = check(dds_create_reader(participant_, topic(d, name), with_type_hash(in.get(), d).get(), nullptr), std::string("reader ") + name);
     };
     const auto writer = [&](const dds_topic_descriptor_t * d, const char * name) {
-      return check(dds_create_writer(participant_, topic(d, name), out.get(), nullptr), std::string("writer ") + name);
+      return check(dds_create_writer(participant_, topic(d, name), with_type_hash(out.get(), d).get(), nullptr), std::string("writer ") + name);
     };
     reader(CommandTopic::kJointPosition, &openral_msgs_msg_dds__JointPositionChunk__desc, topics::kJointPosition);
     reader(CommandTopic::kCartesianDelta, &openral_msgs_msg_dds__CartesianDeltaChunk__desc, topics::kCartesianDelta);

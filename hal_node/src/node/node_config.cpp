@@ -2,6 +2,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <set>
 
@@ -14,7 +16,35 @@ namespace
 
 const std::set<std::string> kKnownKeys = {
   "robot_description", "backend", "layout", "rate_hz", "max_wait", "cmd_vel_timeout",
-  "command_timeout", "pending_traces", "command_qos_depth", "status_every_ticks", "domain"};
+  "command_timeout", "pending_traces", "command_qos_depth", "status_every_ticks", "domain",
+  "node_name", "namespace", "allow_hashless_writers"};
+
+/// ROS 2 name token: [A-Za-z_][A-Za-z0-9_]*, no "__".
+bool ros_name_token(const std::string & s)
+{
+  if (s.empty() || std::isdigit(static_cast<unsigned char>(s[0])) || s.find("__") != std::string::npos) {
+    return false;
+  }
+  return std::all_of(s.begin(), s.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
+}
+
+bool ros_namespace(const std::string & ns)
+{
+  if (ns == "/") {
+    return true;
+  }
+  if (ns.size() < 2 || ns[0] != '/' || ns.back() == '/') {
+    return false;
+  }
+  for (std::size_t start = 1; start <= ns.size();) {
+    const std::size_t end = std::min(ns.find('/', start), ns.size());
+    if (!ros_name_token(ns.substr(start, end - start))) {
+      return false;
+    }
+    start = end + 1;
+  }
+  return true;
+}
 
 template <typename T>
 void read(const YAML::Node & root, const char * key, T & out, const std::string & file, const char * expected)
@@ -75,6 +105,9 @@ NodeConfig NodeConfig::load(const std::filesystem::path & path)
   read(root, "command_qos_depth", c.command_qos_depth, file, "an integer");
   read(root, "status_every_ticks", c.status_every_ticks, file, "an integer");
   read(root, "domain", c.domain, file, "an integer 0..230");
+  read(root, "node_name", c.node_name, file, "a ROS 2 node name");
+  read(root, "namespace", c.node_namespace, file, "a ROS 2 namespace such as / or /robot1");
+  read(root, "allow_hashless_writers", c.allow_hashless_writers, file, "true or false");
   c.validate();
   return c;
 }
@@ -96,6 +129,8 @@ void NodeConfig::validate() const
   if (domain > 230) fail("domain", "0..230");
   if (duration_s < 0.0) fail("duration", "a non-negative number of seconds");
   if (realtime.priority < 0 || realtime.priority > 99) fail("rt-priority", "0..99");
+  if (!ros_name_token(node_name) || node_name.size() > 255) fail("node_name", "a ROS 2 node name ([A-Za-z_][A-Za-z0-9_]*), got '" + node_name + "'");
+  if (!ros_namespace(node_namespace) || node_namespace.size() > 255) fail("namespace", "a ROS 2 namespace such as / or /robot1, got '" + node_namespace + "'");
 }
 
 std::int64_t NodeConfig::period_ns() const

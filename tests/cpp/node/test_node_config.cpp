@@ -41,6 +41,30 @@ TEST(NodeConfig, shipped_config_loads_with_one_tick_max_wait)
   EXPECT_EQ(a.command_timeout_ticks, 20u);
 }
 
+TEST(NodeConfig, ros_identity_defaults_and_overrides)
+{
+  const NodeConfig c = NodeConfig::load(OPENRAL_SOURCE_DIR "/config/panda_mobile/node.yaml");
+  EXPECT_EQ(c.node_name, "panda_mobile_hal");
+  EXPECT_EQ(c.node_namespace, "/");
+  EXPECT_FALSE(c.allow_hashless_writers);
+  const NodeConfig d = NodeConfig::load(write_config(
+    "ros_identity", "robot_description: r.yaml\nnode_name: hal2\nnamespace: /robots/r_2\nallow_hashless_writers: true\n"));
+  EXPECT_EQ(d.node_name, "hal2");
+  EXPECT_EQ(d.node_namespace, "/robots/r_2");
+  EXPECT_TRUE(d.allow_hashless_writers);
+}
+
+TEST(NodeConfig, bad_ros_names_are_refused_by_field)
+{
+  for (const char * bad : {"2hal", "hal-node", "a__b", "''"}) {
+    EXPECT_NE(error_of(std::string("robot_description: r.yaml\nnode_name: ") + bad + "\n").find("'node_name'"), std::string::npos) << bad;
+  }
+  for (const char * bad : {"robots", "/robots/", "//a", "/a b", "/1a"}) {
+    EXPECT_NE(error_of(std::string("robot_description: r.yaml\nnamespace: \"") + bad + "\"\n").find("'namespace'"), std::string::npos) << bad;
+  }
+  EXPECT_NE(error_of("robot_description: r.yaml\nallow_hashless_writers: maybe\n").find("'allow_hashless_writers'"), std::string::npos);
+}
+
 TEST(NodeConfig, unknown_setting_is_refused_by_name)
 {
   EXPECT_NE(error_of("robot_description: r.yaml\nrate_hzz: 20\n").find("'rate_hzz'"), std::string::npos);

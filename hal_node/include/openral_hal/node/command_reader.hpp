@@ -4,17 +4,20 @@
 /// @file
 /// The non-real-time DDS input thread: a waitset over the six command readers, loaned takes,
 /// decode + validate, and a non-blocking push into the tick's input queue. Every taken sample
-/// becomes exactly one InputEvent (or one counted queue loss).
+/// becomes exactly one InputEvent (or one counted queue loss); a sample whose writer has not
+/// proven its type (WriterGate) becomes a WRONG_TYPE refusal without being decoded.
 
 #include <dds/dds.h>
 
 #include <atomic>
 #include <memory>
+#include <vector>
 
 #include "geometry_msgs/msg/Twist.h"
 #include "openral_hal/decoder.hpp"
 #include "openral_hal/node/channels.hpp"
 #include "openral_hal/node/dds_graph.hpp"
+#include "openral_hal/node/writer_gate.hpp"
 
 namespace openral::hal
 {
@@ -22,8 +25,10 @@ namespace openral::hal
 class CommandReader
 {
 public:
-  /// Setup: waitset and guard condition. @throws std::runtime_error. Not tick-safe.
-  CommandReader(const DdsGraph & graph, const RobotDescription & description, Channels & channels);
+  /// Setup: waitset, guard condition, one WriterGate per reader (`allow_hashless_writers`: admit
+  /// writers that announce no type hash). @throws std::runtime_error. Not tick-safe.
+  CommandReader(
+    const DdsGraph & graph, const RobotDescription & description, Channels & channels, bool allow_hashless_writers);
   ~CommandReader();
   CommandReader(const CommandReader &) = delete;
   CommandReader & operator=(const CommandReader &) = delete;
@@ -36,9 +41,9 @@ public:
 private:
   /// Loaned takes until the reader is empty; `handle(const Sample&)` per valid sample.
   template <typename Sample, typename Handler>
-  void take_each(dds_entity_t reader, Handler && handle);
+  void take_each(CommandTopic topic, Handler && handle);
   template <typename Sample>
-  void take_all(dds_entity_t reader);
+  void take_all(CommandTopic topic);
   void push(const InputEvent & event) noexcept;
   void on_cmd_vel(const geometry_msgs_msg_dds__Twist_ & twist);
 
@@ -49,6 +54,7 @@ private:
   dds_entity_t guard_{0};
   std::atomic<bool> stop_{false};
   std::unique_ptr<InputEvent> event_;
+  std::vector<WriterGate> gates_;  ///< by CommandTopic
 };
 
 }  // namespace openral::hal

@@ -36,6 +36,9 @@ struct NodeConfig
   std::uint32_t status_every_ticks{1};
   std::uint32_t domain{0};
   double duration_s{0.0};  ///< 0 = run until SIGINT/SIGTERM
+  std::string node_name{"panda_mobile_hal"};  ///< the node's name in the ROS 2 graph
+  std::string node_namespace{"/"};            ///< its namespace (ROS 2 rules: "/" or "/a/b")
+  bool allow_hashless_writers{false};  ///< admit command writers that announce no RIHS01 hash
   RealtimeOptions realtime;
 
   /// Load a node.yaml. @throws ConfigError naming the file and field.
