@@ -1,0 +1,125 @@
+"""Over the wire with real ROS 2 peers: rclpy from the PyPI wheels on rmw_fastrtps_cpp, the
+loopback-only Fast DDS profile, and the real HAL node. Run by scripts/test_ros2.sh once per
+distro venv (it sources scripts/ros2_env.sh)."""
+
+from __future__ import annotations
+
+import itertools
+import os
+import signal
+import subprocess
+import time
+from contextlib import contextmanager
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[2]
+BUILD = Path(os.environ.get("OPENRAL_BUILD_DIR", REPO / "build"))
+DISTRO = os.environ.get("OPENRAL_ROS_DISTRO", "")
+PROFILE = REPO / "config" / "fastdds-loopback.xml"
+
+for var in ("FASTRTPS_DEFAULT_PROFILES_FILE", "FASTDDS_DEFAULT_PROFILES_FILE"):
+    if os.environ.get(var) != str(PROFILE):
+        raise RuntimeError(f"{var} must be {PROFILE} (source scripts/ros2_env.sh <distro>): "
+                           "a default Fast DDS participant multicasts on every interface")
+if not os.environ.get("CYCLONEDDS_URI", "").endswith("cyclonedds-loopback.xml"):
+    raise RuntimeError("CYCLONEDDS_URI must name config/cyclonedds-loopback.xml")
+
+# Domains of their own, away from tests/python's (which count up from OPENRAL_TEST_DOMAIN).
+_base = int(os.environ.get("OPENRAL_TEST_DOMAIN", "10")) + (100 if DISTRO == "jazzy" else 150)
+_domains = itertools.count(_base)
+
+NAMES = ["base_x", "base_y", "base_yaw", *[f"panda_joint{i}" for i in range(1, 8)], "panda_gripper"]
+
+
+@contextmanager
+def hal_node(domain: int, *args: str):
+    exe = BUILD / "hal_node" / "panda_mobile_hal"
+    proc = subprocess.Popen([str(exe), "--domain", str(domain), *args],
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        yield proc
+    finally:
+        if proc.poll() is None:
+            proc.send_signal(signal.SIGTERM)
+            try:
+                proc.wait(timeout=5)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                proc.wait()
+
+
+class Peer:
+    """One rclpy node on its own context and domain, with subscriptions that keep every sample."""
+
+    def __init__(self, domain: int) -> None:
+        import rclpy
+        from rclpy.context import Context
+
+        self.domain = domain
+        self.context = Context()
+        rclpy.init(context=self.context, domain_id=domain)
+        self.node = rclpy.create_node("openral_test_peer", context=self.context)
+        self.got: dict[str, list] = {}
+
+    def subscribe(self, topic: str, kind, depth: int = 100) -> list:
+        got = self.got.setdefault(topic, [])
+        self.node.create_subscription(kind, topic, lambda m: got.append((time.monotonic(), m)), depth)
+        return got
+
+    def publisher(self, topic: str, kind, depth: int = 16):
+        return self.node.create_publisher(kind, topic, depth)
+
+    def spin_until(self, predicate, timeout: float = 15.0, what: str = "condition") -> None:
+        end = time.monotonic() + timeout
+        while time.monotonic() < end:
+            self._spin()
+            if predicate():
+                return
+        raise TimeoutError(f"{DISTRO}: {what() if callable(what) else what} not reached within {timeout} s")
+
+    def _spin(self) -> None:
+        self.executor.spin_once(timeout_sec=0.02)
+
+    def spin_for(self, seconds: float) -> None:
+        end = time.monotonic() + seconds
+        while time.monotonic() < end:
+            self._spin()
+
+    def close(self) -> None:
+        self.node.destroy_node()
+        self.context.try_shutdown()
+
+
+@pytest.fixture
+def peer_and_node(request):
+    """(peer, node process) on a fresh domain; node args from @pytest.mark.node_args(...)."""
+    from rclpy.executors import SingleThreadedExecutor
+
+    marker = request.node.get_closest_marker("node_args")
+    args = marker.args if marker else ("--backend", "twin", "--rate", "50")
+    domain = next(_domains)
+    with hal_node(domain, *args) as proc:
+        peer = Peer(domain)
+        peer.executor = SingleThreadedExecutor(context=peer.context)
+        peer.executor.add_node(peer.node)
+        try:
+            yield peer, proc
+        finally:
+            peer.close()
+
+
+def pytest_configure(config):
+    config.addinivalue_line("markers", "node_args(*args): command line of the HAL node under test")
+
+
+@pytest.fixture(scope="session")
+def build_hashes_all() -> dict[str, str]:
+    """Every hash the HAL build computed (idl/cmake/rihs01.py), by ROS type name."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("openral_type_hashes", BUILD / "python" / "openral_type_hashes.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return {"/".join(dds[:-1].split("::")[i] for i in (0, 1, 3)): h for dds, h in mod.TYPE_HASHES.items()}

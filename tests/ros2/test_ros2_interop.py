@@ -1,0 +1,311 @@
+"""A real ROS 2 stack (rclpy, rmw_fastrtps_cpp, this venv's distro) against the real node:
+outputs reach rclpy, rclpy's commands are applied, the node is in the ROS 2 graph with ROS 2's
+own type hashes, and a same-named ROS 2 type of another definition is refused."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from conftest import DISTRO, NAMES, REPO
+
+pytestmark = pytest.mark.timeout(120)
+
+RATE = 50
+WRONG_TYPE = 15
+
+
+def header(trace: int, count: int = 1):
+    from builtin_interfaces.msg import Time
+    from openral_msgs.msg import ChunkHeader
+
+    ns = time.time_ns()
+    return ChunkHeader(trace_id=trace, chunk_count=count, stamp=Time(sec=ns // 10**9, nanosec=ns % 10**9),
+                       frame_id="base_link", ee_name="panda_hand")
+
+
+def latest(got: list):
+    return got[-1][1] if got else None
+
+
+def position(js, name: str) -> float:
+    return js.position[list(js.name).index(name)]
+
+
+def wait_subscribed(peer, pub, what: str) -> None:
+    peer.spin_until(lambda: pub.get_subscription_count() > 0, what=f"{what} matched by the node")
+    # The publisher sees the node's reader first; a sample published before the node has
+    # discovered the publisher in turn is lost (VOLATILE). rclpy cannot see that side: settle.
+    peer.spin_for(1.0)
+
+
+def test_joint_states_at_tick_rate_with_the_11_names(peer_and_node):
+    from sensor_msgs.msg import JointState
+
+    peer, _ = peer_and_node
+    got = peer.subscribe("/joint_states", JointState, depth=500)
+    peer.spin_until(lambda: len(got) > 0, what="first joint_states")
+    n0, t0 = len(got), time.monotonic()
+    peer.spin_for(3.0)
+    rate = (len(got) - n0) / (time.monotonic() - t0)
+    assert rate > 0.8 * RATE, f"{DISTRO}: {rate:.1f} joint_states/s at {RATE} Hz"
+    assert list(latest(got).name) == NAMES and len(latest(got).position) == 11
+
+
+def test_clock_poses_status_and_drops_reach_rclpy(peer_and_node):
+    from geometry_msgs.msg import PoseStamped
+    from openral_msgs.msg import ActionChunk, DropEvent, HalStatus
+    from rosgraph_msgs.msg import Clock
+
+    peer, _ = peer_and_node
+    clock = peer.subscribe("/clock", Clock)
+    ee = peer.subscribe("/openral/hal/ee_pose", PoseStamped)
+    status = peer.subscribe("/openral/hal/status", HalStatus)
+    drops = peer.subscribe("/openral/hal/drops", DropEvent)
+    peer.spin_until(lambda: clock and ee and status,  # object_pose: the MuJoCo test below
+                    what=lambda: f"clock {len(clock)}, ee {len(ee)}, status {len(status)}")
+    s = latest(status)
+    assert s.backend == "twin" and s.period_ns == 10**9 // RATE and s.sim_time_ns == s.tick * s.period_ns
+    assert latest(clock).clock.sec * 10**9 + latest(clock).clock.nanosec > 0
+
+    legacy = peer.publisher("/openral/safe_action", ActionChunk)
+    wait_subscribed(peer, legacy, "legacy ActionChunk")
+    legacy.publish(ActionChunk(header=header(5), control_mode=3, n_dof=2, data=[0.0, 0.0]))  # WRONG_WIDTH
+    peer.spin_until(lambda: drops, what="a DropEvent")
+    e = latest(drops)
+    assert (e.reason_name, e.trace_id, e.expected_width, e.received_width) == ("WRONG_WIDTH", 5, 1, 2)
+
+
+def test_cmd_vel_from_rclpy_moves_the_base(peer_and_node):
+    from geometry_msgs.msg import Twist
+    from sensor_msgs.msg import JointState
+
+    peer, _ = peer_and_node
+    js = peer.subscribe("/joint_states", JointState, depth=500)
+    pub = peer.publisher("/cmd_vel", Twist)
+    wait_subscribed(peer, pub, "/cmd_vel")
+    peer.spin_until(lambda: js, what="joint_states")
+    x0 = position(latest(js), "base_x")
+    twist = Twist()
+    twist.linear.x = 0.4
+    for _ in range(10):  # 1 s of teleop at 10 Hz
+        pub.publish(twist)
+        peer.spin_for(0.1)
+    peer.spin_for(0.7)  # cmd_vel_timeout 0.5 s: stopped again
+    moved = position(latest(js), "base_x") - x0
+    assert moved == pytest.approx(0.4 * 1.5, abs=0.15), f"{DISTRO}: base moved {moved:.3f} m"
+
+
+def test_rclpy_typed_chunks_and_legacy_chunk_move_arm_gripper_and_base_exactly(peer_and_node):
+    from openral_msgs.msg import (ActionChunk, BodyTwistChunk, BodyTwistRow, CartesianDeltaChunk,
+                                  CartesianDeltaRow, GripperPositionChunk, HalStatus, JointPositionChunk,
+                                  JointRow7)
+    from sensor_msgs.msg import JointState
+
+    peer, _ = peer_and_node
+    js = peer.subscribe("/joint_states", JointState, depth=500)
+    status = peer.subscribe("/openral/hal/status", HalStatus, depth=500)
+    pubs = {t: peer.publisher(f"/openral/safe_action/{t}", k) for t, k in [
+        ("joint_position", JointPositionChunk), ("cartesian_delta", CartesianDeltaChunk),
+        ("gripper_position", GripperPositionChunk), ("body_twist", BodyTwistChunk)]}
+    pubs["legacy"] = peer.publisher("/openral/safe_action", ActionChunk)
+    for name, pub in pubs.items():
+        wait_subscribed(peer, pub, name)
+
+    def applied(trace):
+        peer.spin_until(lambda: latest(status) and latest(status).last_applied_trace_id == trace,
+                        what=lambda: f"trace {trace} applied (last status: received "
+                        f"{latest(status).received}, dropped {list(latest(status).dropped)})")
+        peer.spin_for(0.1)
+        first = next(m for _, m in status if m.last_applied_trace_id == trace)  # the tick that took it
+        return first, latest(js)
+
+    arm = [0.1, -0.3, 0.2, -2.0, 0.1, 1.8, 0.5]
+    pubs["joint_position"].publish(JointPositionChunk(header=header(1), rows7=[JointRow7(q=arm)]))
+    _, j = applied(1)
+    assert [position(j, f"panda_joint{i}") for i in range(1, 8)] == pytest.approx(arm, abs=1e-12)
+
+    # One trace of three typed chunks, as the slot dispatcher sends it.
+    h = header(2, 3)
+    pubs["cartesian_delta"].publish(CartesianDeltaChunk(header=h, rows=[CartesianDeltaRow(delta=[0.3, 0, 0, 0, 0, -0.1])]))
+    pubs["gripper_position"].publish(GripperPositionChunk(header=h, opening=[0.031]))
+    x0 = position(j, "base_x")
+    pubs["body_twist"].publish(BodyTwistChunk(header=h, rows=[BodyTwistRow(twist=[0.5, 0, 0, 0, 0, 0])] * 10))
+    s, j = applied(2)
+    assert s.traces_taken == 2 and s.partial_flushes == 0 and sum(s.dropped) == 0
+    assert list(s.last_cartesian_delta) == pytest.approx([0.3, 0, 0, 0, 0, -0.1])
+    assert position(j, "panda_gripper") == pytest.approx(0.031, abs=1e-12)
+    peer.spin_for(0.3)
+    assert position(latest(js), "base_x") - x0 == pytest.approx(0.5 * 10 / RATE, abs=1e-6)  # 10 rows
+
+    pubs["legacy"].publish(ActionChunk(header=header(3), control_mode=3, n_dof=1, data=[0.012]))
+    s, j = applied(3)
+    assert position(j, "panda_gripper") == pytest.approx(0.012, abs=1e-12)
+    assert s.applied == 5 and s.received == 5
+
+
+@pytest.mark.node_args("--backend", "mujoco", "--rate", "50")
+def test_rclpy_cartesian_delta_moves_the_simulated_arm(peer_and_node):
+    from geometry_msgs.msg import PoseStamped
+    from openral_msgs.msg import CartesianDeltaChunk, CartesianDeltaRow, HalStatus
+
+    peer, _ = peer_and_node
+    ee = peer.subscribe("/openral/hal/ee_pose", PoseStamped, depth=500)
+    obj = peer.subscribe("/openral/hal/object_pose", PoseStamped, depth=500)
+    status = peer.subscribe("/openral/hal/status", HalStatus, depth=500)
+    pub = peer.publisher("/openral/safe_action/cartesian_delta", CartesianDeltaChunk)
+    wait_subscribed(peer, pub, "cartesian_delta")
+    peer.spin_until(lambda: ee and obj, what="ee_pose and object_pose")
+    peer.spin_for(0.5)
+    z0 = latest(ee).pose.position.z
+    pub.publish(CartesianDeltaChunk(header=header(1), rows=[CartesianDeltaRow(delta=[0, 0, 0.5, 0, 0, 0])] * 40))
+    peer.spin_until(lambda: latest(status) and latest(status).last_applied_trace_id == 1, what="trace applied")
+    peer.spin_for(1.0)
+    assert latest(ee).pose.position.z - z0 > 0.05, f"{DISTRO}: the end effector did not rise"
+
+
+def wheel_hash(pkg: str, name: str) -> str:
+    for prefix in os.environ["AMENT_PREFIX_PATH"].split(os.pathsep):
+        f = Path(prefix) / "share" / pkg / "msg" / f"{name}.json"
+        if f.exists():
+            hashes = json.loads(f.read_text())["type_hashes"]
+            return next(h["hash_string"] for h in hashes if h["type_name"] == f"{pkg}/msg/{name}")
+    raise FileNotFoundError(f"{pkg}/msg/{name}.json under AMENT_PREFIX_PATH")
+
+
+ENDPOINTS = {  # ROS topic -> (pkg, type, the node's side)
+    "/joint_states": ("sensor_msgs", "JointState", "pub"),
+    "/clock": ("rosgraph_msgs", "Clock", "pub"),
+    "/openral/hal/status": ("openral_msgs", "HalStatus", "pub"),
+    "/openral/hal/drops": ("openral_msgs", "DropEvent", "pub"),
+    "/openral/hal/ee_pose": ("geometry_msgs", "PoseStamped", "pub"),
+    "/openral/hal/object_pose": ("geometry_msgs", "PoseStamped", "pub"),
+    "/cmd_vel": ("geometry_msgs", "Twist", "sub"),
+    "/openral/safe_action": ("openral_msgs", "ActionChunk", "sub"),
+    "/openral/safe_action/joint_position": ("openral_msgs", "JointPositionChunk", "sub"),
+    "/openral/safe_action/cartesian_delta": ("openral_msgs", "CartesianDeltaChunk", "sub"),
+    "/openral/safe_action/gripper_position": ("openral_msgs", "GripperPositionChunk", "sub"),
+    "/openral/safe_action/body_twist": ("openral_msgs", "BodyTwistChunk", "sub"),
+}
+
+
+def node_endpoints(node, topic: str, side: str) -> list:
+    get = node.get_publishers_info_by_topic if side == "pub" else node.get_subscriptions_info_by_topic
+    return [i for i in get(topic) if i.node_name != "openral_test_peer"]
+
+
+def test_the_node_is_in_the_ros2_graph_with_ros2s_own_type_hashes(peer_and_node):
+    peer, _ = peer_and_node
+    node = peer.node
+    peer.spin_until(lambda: ("panda_mobile_hal", "/") in node.get_node_names_and_namespaces(),
+                    what="panda_mobile_hal in the graph")
+    peer.spin_until(lambda: all(node_endpoints(node, t, side) for t, (_, _, side) in ENDPOINTS.items()),
+                    what="every endpoint of the node")
+    for topic, (pkg, name, side) in ENDPOINTS.items():
+        [info] = node_endpoints(node, topic, side)
+        assert info.topic_type == f"{pkg}/msg/{name}"
+        assert str(info.topic_type_hash) == wheel_hash(pkg, name), topic
+    assert dict(node.get_topic_names_and_types())["/joint_states"] == ["sensor_msgs/msg/JointState"]
+
+
+def test_the_nodes_endpoints_carry_its_node_name(peer_and_node):
+    peer, _ = peer_and_node
+    node = peer.node
+
+    def named():
+        return all(any(i.node_name == "panda_mobile_hal" for i in node_endpoints(node, t, side))
+                   for t, (_, _, side) in ENDPOINTS.items())
+
+    try:
+        peer.spin_until(named, timeout=8 if DISTRO == "kilted" else 15,
+                        what="every endpoint under node panda_mobile_hal")
+    except TimeoutError:
+        if DISTRO == "kilted":
+            # Measured: Kilted (rmw_fastrtps 9.3, Fast DDS 3.2) lists the node and sees the
+            # right gids and hashes, but attributes Cyclone 0.10 endpoints to
+            # _CREATED_BY_BARE_DDS_APP_: it finds no participant for them (Cyclone's SEDP leaves
+            # out PID_PARTICIPANT_GUID; Fast DDS 2.x derives it from the endpoint GUID).
+            pytest.xfail("Kilted attributes Cyclone endpoints to no participant")
+        raise
+    assert DISTRO != "kilted", "Kilted now names the node's endpoints: drop the xfail above"
+    for topic, (_, _, side) in ENDPOINTS.items():
+        [info] = node_endpoints(node, topic, side)
+        assert (info.node_name, info.node_namespace) == ("panda_mobile_hal", "/"), topic
+
+
+WRONG_PUBLISHER = r"""
+import sys, time, rclpy
+from rclpy.context import Context
+from builtin_interfaces.msg import Time
+from openral_msgs.msg import CartesianDeltaChunk, CartesianDeltaRow, ChunkHeader
+ctx = Context(); rclpy.init(context=ctx, domain_id=int(sys.argv[1]))
+node = rclpy.create_node("wrong_policy", context=ctx)
+pub = node.create_publisher(CartesianDeltaChunk, "/openral/safe_action/cartesian_delta", 16)
+end = time.monotonic() + 15
+while pub.get_subscription_count() == 0 and time.monotonic() < end:
+    time.sleep(0.05)
+assert pub.get_subscription_count() > 0, "never matched the node"
+# Until the test stops it: it cannot see when the node has discovered this publisher.
+for trace in range(1, 200):
+    # The bit pattern of 1.0 as int64, the payload that moved the arm before the check.
+    pub.publish(CartesianDeltaChunk(header=ChunkHeader(trace_id=trace, chunk_count=1, stamp=Time(sec=1)),
+                                    rows=[CartesianDeltaRow(delta=[4607182418800017408, 0, 0, 0, 0, 0])]))
+    time.sleep(0.1)
+"""
+
+
+@pytest.mark.node_args("--backend", "mujoco", "--rate", "50")
+def test_a_same_named_ros2_type_of_another_definition_is_refused_counted_and_moves_nothing(peer_and_node):
+    from geometry_msgs.msg import PoseStamped
+    from openral_msgs.msg import DropEvent, HalStatus
+
+    peer, proc = peer_and_node
+    status = peer.subscribe("/openral/hal/status", HalStatus, depth=500)
+    drops = peer.subscribe("/openral/hal/drops", DropEvent, depth=500)
+    ee = peer.subscribe("/openral/hal/ee_pose", PoseStamped, depth=500)
+    peer.spin_until(lambda: ee and status, what="ee_pose")
+    peer.spin_for(0.5)
+    p0 = latest(ee).pose.position
+
+    wrong = REPO / "build-ros2" / DISTRO / "wrong_install"
+    env = dict(os.environ)
+    env["PYTHONPATH"] = f"{wrong}/lib/python3.11/site-packages:" + env["PYTHONPATH"]
+    env["LD_LIBRARY_PATH"] = f"{wrong}/lib:" + env.get("LD_LIBRARY_PATH", "")
+    env["AMENT_PREFIX_PATH"] = f"{wrong}:" + env["AMENT_PREFIX_PATH"]
+    sender = subprocess.Popen([sys.executable, "-c", WRONG_PUBLISHER, str(peer.domain)], env=env,
+                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        peer.spin_until(lambda: latest(status) and latest(status).dropped[WRONG_TYPE] >= 5, timeout=30,
+                        what=lambda: f"5 WRONG_TYPE drops (status: {len(status)} received, last tick "
+                        f"{latest(status).tick}, chunks received {latest(status).received})")
+    except TimeoutError:
+        proc.terminate()
+        log = proc.communicate(timeout=10)[0]
+        print(log)
+        if DISTRO == "kilted" and "invalid type object" in log:
+            # Measured, about half the runs: the first sample is refused and counted, then the
+            # node's Cyclone 0.10 logs "ddsi_xt_type_init_impl with invalid type object" (type
+            # objects from Fast DDS 3 for the two conflicting openral_msgs) and the node stops
+            # exchanging data with the Kilted peers. Open: see the issue 8 report.
+            pytest.xfail("Cyclone 0.10 stalls on Fast DDS 3 type objects of a conflicting type")
+        raise
+    finally:
+        sender.kill()
+        out, _ = sender.communicate(timeout=30)
+    assert "Error" not in out, out
+    peer.spin_for(1.0)
+    s = latest(status)
+    assert s.dropped[WRONG_TYPE] >= 5 and s.received == s.dropped[WRONG_TYPE] == sum(s.dropped)
+    assert s.applied == 0 and s.last_applied_trace_id == 0
+    assert [e.reason_name for _, e in drops] == ["WRONG_TYPE"] * s.received
+    p1 = latest(ee).pose.position
+    assert abs(p1.x - p0.x) + abs(p1.y - p0.y) + abs(p1.z - p0.z) < 0.005, "the arm moved"
+    proc.terminate()
+    log, _ = proc.communicate(timeout=10)
+    assert sum("refusing writer" in ln for ln in log.splitlines()) == 1, log

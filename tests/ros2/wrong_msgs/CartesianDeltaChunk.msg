@@ -1,0 +1,2 @@
+ChunkHeader header
+CartesianDeltaRow[] rows  # 1..64
