@@ -2,11 +2,12 @@
 # Install everything this project needs on a Debian 12 machine and build it. Idempotent: apt
 # packages already installed and an up-to-date venv are skipped; the CMake build is incremental.
 #
-# Usage: bash scripts/setup.sh [--build-dir DIR] [--cmake-args "ARGS"] [--no-apt] [--no-build]
+# Usage: bash scripts/setup.sh [--build-dir DIR] [--cmake-args "ARGS"] [--no-apt] [--no-build] [--no-ros2]
 # Environment (flags win):
 #   OPENRAL_BUILD_DIR   build directory, relative to the repo or absolute (default: build)
 #   OPENRAL_CMAKE_ARGS  extra CMake arguments, e.g. "-DOPENRAL_STRICT=ON"
 #   OPENRAL_SKIP_APT=1  do not touch apt (you installed the packages yourself)
+#   OPENRAL_SKIP_ROS2=1 do not make the test-only ROS 2 venvs (scripts/setup_ros2.sh)
 #   PYTHON              interpreter the venv is made from (default: python3, must be >= 3.8)
 #
 # Afterwards `.venv/bin/python -c "import openral_hal"` works, and so do the Python classes
@@ -18,14 +19,17 @@ BUILD_DIR="${OPENRAL_BUILD_DIR:-build}"
 CMAKE_EXTRA="${OPENRAL_CMAKE_ARGS:-}"
 DO_APT=1
 DO_BUILD=1
+DO_ROS2=1
 [[ "${OPENRAL_SKIP_APT:-0}" == 1 ]] && DO_APT=0
+[[ "${OPENRAL_SKIP_ROS2:-0}" == 1 ]] && DO_ROS2=0
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --build-dir) BUILD_DIR="$2"; shift 2 ;;
     --cmake-args) CMAKE_EXTRA="$2"; shift 2 ;;
     --no-apt) DO_APT=0; shift ;;
     --no-build) DO_BUILD=0; shift ;;
-    -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
+    --no-ros2) DO_ROS2=0; shift ;;
+    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
     *) echo "setup.sh: unknown argument '$1' (try --help)" >&2; exit 2 ;;
   esac
 done
@@ -119,5 +123,9 @@ if [[ $DO_BUILD == 1 ]]; then
       || { echo "setup.sh: built, but 'import openral_hal' fails" >&2; exit 1; }
     log "python: $SITE/openral.pth -> $BUILD_DIR/python"
   fi
+fi
+# ---- 4. ROS 2 peers for the interop tests (test-only venvs, pinned; cached) ------------------
+if [[ $DO_ROS2 == 1 ]]; then
+  bash "$ROOT/scripts/setup_ros2.sh"
 fi
 log "done in $((SECONDS - T0)) s"

@@ -38,7 +38,13 @@ if [[ $pytest_rc == 5 ]]; then
   echo "test.sh: pytest collected no tests -- that is a failure, not a pass" >&2
 fi
 
-echo "test.sh: setup+build ${T_SETUP} s, ctest ${T_CTEST} s (exit ${ctest_rc}), pytest ${T_PYTEST} s (exit ${pytest_rc})"
-if [[ $ctest_rc != 0 || $pytest_rc != 0 ]]; then
+# Real ROS 2 peers (Jazzy and Kilted rclpy from the PyPI wheels) against the node.
+T3=$SECONDS
+ros2_rc=0
+bash "$ROOT/scripts/test_ros2.sh" || ros2_rc=$?
+T_ROS2=$((SECONDS - T3))
+
+echo "test.sh: setup+build ${T_SETUP} s, ctest ${T_CTEST} s (exit ${ctest_rc}), pytest ${T_PYTEST} s (exit ${pytest_rc}), ROS 2 interop ${T_ROS2} s (exit ${ros2_rc})"
+if [[ $ctest_rc != 0 || $pytest_rc != 0 || $ros2_rc != 0 ]]; then
   exit 1
 fi
