@@ -10,7 +10,7 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 DISTROS=("$@")
 [[ ${#DISTROS[@]} -gt 0 ]] || DISTROS=(jazzy kilted)
 export OPENRAL_BUILD_DIR="${OPENRAL_BUILD_DIR:-$ROOT/build}"
-export OPENRAL_TEST_DOMAIN="${OPENRAL_TEST_DOMAIN:-$((1 + $$ % 40))}"  # ROS 2 tests use +100.. (Jazzy), +150.. (Kilted)
+export OPENRAL_TEST_DOMAIN="${OPENRAL_TEST_DOMAIN:-$((1 + $$ % 40))}"  # Jazzy counts up from it, Kilted from +20
 
 bash "$ROOT/scripts/setup_ros2.sh" "${DISTROS[@]}"
 rc=0

@@ -31,11 +31,13 @@ def node_executable(build_dir: Path) -> Path:
 
 @contextmanager
 def hal_node(build_dir: Path, domain: int, *args: str, env: dict | None = None):
-    from conftest import child_env
+    if env is None:
+        from conftest import child_env
 
+        env = child_env()
     proc = subprocess.Popen(
         [str(node_executable(build_dir)), "--domain", str(domain), *args],
-        env=env or child_env(), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+        env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
     )
     try:
         yield proc

@@ -6,15 +6,16 @@ from __future__ import annotations
 
 import itertools
 import os
-import signal
-import subprocess
+import sys
 import time
-from contextlib import contextmanager
 from pathlib import Path
 
 import pytest
 
 REPO = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(REPO / "tests" / "python"))
+import node_process  # noqa: E402  (stdlib only: the ROS 2 venvs can import it)
+
 BUILD = Path(os.environ.get("OPENRAL_BUILD_DIR", REPO / "build"))
 DISTRO = os.environ.get("OPENRAL_ROS_DISTRO", "")
 PROFILE = REPO / "config" / "fastdds-loopback.xml"
@@ -26,28 +27,17 @@ for var in ("FASTRTPS_DEFAULT_PROFILES_FILE", "FASTDDS_DEFAULT_PROFILES_FILE"):
 if not os.environ.get("CYCLONEDDS_URI", "").endswith("cyclonedds-loopback.xml"):
     raise RuntimeError("CYCLONEDDS_URI must name config/cyclonedds-loopback.xml")
 
-# Domains of their own, away from tests/python's (which count up from OPENRAL_TEST_DOMAIN).
-_base = int(os.environ.get("OPENRAL_TEST_DOMAIN", "10")) + (100 if DISTRO == "jazzy" else 150)
+# A fresh domain per test, counting up from OPENRAL_TEST_DOMAIN like tests/python (which has
+# finished when these run), the two distros 20 apart.
+_base = int(os.environ.get("OPENRAL_TEST_DOMAIN", "10")) + (0 if DISTRO == "jazzy" else 20)
 _domains = itertools.count(_base)
 
 NAMES = ["base_x", "base_y", "base_yaw", *[f"panda_joint{i}" for i in range(1, 8)], "panda_gripper"]
 
 
-@contextmanager
 def hal_node(domain: int, *args: str):
-    exe = BUILD / "hal_node" / "panda_mobile_hal"
-    proc = subprocess.Popen([str(exe), "--domain", str(domain), *args],
-                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    try:
-        yield proc
-    finally:
-        if proc.poll() is None:
-            proc.send_signal(signal.SIGTERM)
-            try:
-                proc.wait(timeout=5)
-            except subprocess.TimeoutExpired:
-                proc.kill()
-                proc.wait()
+    """The real node (tests/python/node_process.py), in this environment (loopback configs)."""
+    return node_process.hal_node(BUILD, domain, *args, env=dict(os.environ))
 
 
 class Peer:

@@ -18,22 +18,13 @@ struct EndpointDeleter
   void operator()(dds_builtintopic_endpoint_t * e) const noexcept { dds_builtintopic_free_endpoint(e); }
 };
 
-std::string topic_name(dds_entity_t reader)
+/// The topic name or type name (`get` = dds_get_name / dds_get_type_name) of a reader's topic.
+std::string topic_string(dds_entity_t reader, dds_return_t (*get)(dds_entity_t, char *, size_t), const char * what)
 {
   std::array<char, 256> buf{};
   const dds_entity_t topic = dds_get_topic(reader);
-  if (topic < 0 || dds_get_name(topic, buf.data(), buf.size()) < 0) {
-    throw std::runtime_error("DDS: cannot read the topic name of a command reader");
-  }
-  return buf.data();
-}
-
-std::string type_name(dds_entity_t reader)
-{
-  std::array<char, 256> buf{};
-  const dds_entity_t topic = dds_get_topic(reader);
-  if (topic < 0 || dds_get_type_name(topic, buf.data(), buf.size()) < 0) {
-    throw std::runtime_error("DDS: cannot read the type name of a command reader");
+  if (topic < 0 || get(topic, buf.data(), buf.size()) < 0) {
+    throw std::runtime_error(std::string("DDS: cannot read the ") + what + " of a command reader");
   }
   return buf.data();
 }
@@ -68,9 +59,9 @@ const char * policy_name(std::uint32_t id)
 }  // namespace
 
 WriterGate::WriterGate(dds_entity_t reader, bool allow_hashless)
-: reader_(reader), allow_hashless_(allow_hashless), topic_(topic_name(reader))
+: reader_(reader), allow_hashless_(allow_hashless), topic_(topic_string(reader, dds_get_name, "topic name"))
 {
-  const std::string type = type_name(reader);
+  const std::string type = topic_string(reader, dds_get_type_name, "type name");
   const std::optional<std::string_view> ours = rihs01_of(type);
   if (!ours) {
     throw std::runtime_error("type " + type + " of " + topic_ + " has no build-time RIHS01 hash (no .msg under idl/)");
