@@ -48,6 +48,7 @@ from openral_msgs.msg.dds_ import (  # noqa: E402
     JointRow11_,
 )
 from sensor_msgs.msg.dds_ import JointState_  # noqa: E402
+from openral_type_hashes import user_data  # noqa: E402  (build-time RIHS01 hashes, idl/cmake/rihs01.py)
 
 import sros2_qos  # noqa: E402
 
@@ -60,14 +61,19 @@ DROP_REASONS = [
 ]
 
 
-def _qos(depth: int) -> Qos:
-    # Same profile as the node: RELIABLE, KEEP_LAST, VOLATILE, XCDR1 (what rmw_cyclonedds speaks).
-    return Qos(
+def _qos(depth: int, kind=None) -> Qos:
+    # Same profile as the node: RELIABLE, KEEP_LAST, VOLATILE, XCDR1 (what rmw_cyclonedds speaks),
+    # and, given the endpoint's type, its ROS 2 type hash in USER_DATA (the node refuses command
+    # writers that do not announce it).
+    policies = [
         Policy.Reliability.Reliable(duration(milliseconds=100)),
         Policy.History.KeepLast(depth),
         Policy.Durability.Volatile,
         Policy.DataRepresentation(use_cdrv0_representation=True),
-    )
+    ]
+    if kind is not None:
+        policies.append(Policy.Userdata(user_data(kind.__idl_typename__)))
+    return Qos(*policies)
 
 
 def dds_topic(namespace: str, relative: str) -> str:
@@ -115,14 +121,13 @@ class HalClient:
         self.participant = DomainParticipant(domain) if qos is None else DomainParticipant(domain, qos=qos)
         self.namespace = namespace
         dp = self.participant
-        cmd = _qos(depth)
         self._listeners: list[_Matches] = []
         self.refused: dict[str, str] = {}
 
         def writer(name: str, kind):
             listener = _Matches()
             try:
-                w = DataWriter(dp, Topic(dp, dds_topic(namespace, name), kind), qos=cmd, listener=listener)
+                w = DataWriter(dp, Topic(dp, dds_topic(namespace, name), kind), qos=_qos(depth, kind), listener=listener)
             except DDSException as e:
                 if e.code != DDSException.DDS_RETCODE_NOT_ALLOWED_BY_SECURITY:
                     raise
@@ -138,10 +143,8 @@ class HalClient:
         self.legacy = writer("openral/safe_action", ActionChunk_)
         self.cmd_vel = writer("cmd_vel", Twist_)
 
-        out = _qos(history)
-
         def reader(name: str, kind):
-            return DataReader(dp, Topic(dp, dds_topic(namespace, name), kind), qos=out)
+            return DataReader(dp, Topic(dp, dds_topic(namespace, name), kind), qos=_qos(history, kind))
 
         self.joint_states = reader("joint_states", JointState_)
         self.status = reader("openral/hal/status", HalStatus_)

@@ -26,6 +26,7 @@
 #include "openral_hal/node/node_config.hpp"
 #include "openral_hal/node/participant_security.hpp"
 #include "openral_hal/node/realtime.hpp"
+#include "openral_hal/node/ros_discovery.hpp"
 #include "openral_hal/node/state_publisher.hpp"
 #include "openral_hal/node/tick_loop.hpp"
 
@@ -95,7 +96,7 @@ int run(const Flags & flags)
   if (!flags.layout.empty()) config.layout = flags.layout;
   if (flags.rate_hz > 0.0) config.rate_hz = flags.rate_hz;
   if (flags.domain >= 0) config.domain = static_cast<std::uint32_t>(flags.domain);
-  if (flags.ros_namespace) config.ros_namespace = *flags.ros_namespace;
+  if (flags.ros_namespace) config.node_namespace = *flags.ros_namespace;
   config.duration_s = flags.duration_s;
   config.realtime = flags.realtime;
   config.validate();
@@ -176,11 +177,12 @@ int run(const Flags & flags)
   std::unique_ptr<CommandReader> reader_ptr;
   std::unique_ptr<StatePublisher> publisher_ptr;
   try {
-    graph = std::make_unique<DdsGraph>(config.domain, config.command_qos_depth, config.ros_namespace, participant_qos.get());
+    graph = std::make_unique<DdsGraph>(config.domain, config.command_qos_depth, config.node_namespace, participant_qos.get());
     // Lockstep runs on sim time, and a replay re-sends recorded stamps: no wall-clock stamp check.
     const StampLimits stamps = flags.lockstep ? StampLimits{} : config.stamp_limits();
-    reader_ptr = std::make_unique<CommandReader>(*graph, description, *channels, stamps);
+    reader_ptr = std::make_unique<CommandReader>(*graph, description, *channels, config.allow_hashless_writers, stamps);
     publisher_ptr = std::make_unique<StatePublisher>(*graph, description, *channels, backend->name(), period_ns);
+    announce_ros_node(*graph, config.node_name, config.node_namespace);
   } catch (...) {
     release_tick_thread();
     throw;
@@ -193,7 +195,7 @@ int run(const Flags & flags)
   spdlog::info(
     "panda_mobile_hal: backend {}, layout {}, {} Hz{}, domain {}, namespace {}, {}", backend->name(), layout.name,
     config.rate_hz, flags.lockstep ? " lockstep (ticks when a trace is ready; sim time only)" : "", config.domain,
-    config.ros_namespace, max_ticks ? std::to_string(max_ticks) + " ticks" : "until signalled");
+    config.node_namespace, max_ticks ? std::to_string(max_ticks) + " ticks" : "until signalled");
   go_promise.set_value();
 
   const timespec poll{0, 50000000};

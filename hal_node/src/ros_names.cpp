@@ -53,6 +53,7 @@ void validate_node_name(std::string_view name, std::string_view field)
 {
   if (name.empty()) fail(field, name, "expected a non-empty node name");
   if (name.size() > 255) fail(field, name, "expected at most 255 characters");
+  if (name.find("__") != std::string_view::npos) fail(field, name, "expected no '__' (reserved by ROS 2)");
   for (std::size_t i = 0; i < name.size(); ++i) {
     if (!token_char(name[i], i == 0)) {
       fail(field, name, "expected [A-Za-z_][A-Za-z0-9_]* (no '/', no leading digit)");

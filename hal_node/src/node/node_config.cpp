@@ -2,6 +2,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -18,7 +20,7 @@ namespace
 const std::set<std::string> kKnownKeys = {
   "robot_description", "backend", "layout", "rate_hz", "max_wait", "cmd_vel_timeout",
   "command_timeout", "pending_traces", "command_qos_depth", "status_every_ticks", "domain",
-  "namespace", "max_command_age", "max_clock_skew"};
+  "node_name", "namespace", "allow_hashless_writers", "max_command_age", "max_clock_skew"};
 
 /// A numeric setting's accepted range. Checked on the double the file or flag gave, before any
 /// conversion: a huge value must be refused, never wrapped through an integer cast.
@@ -93,6 +95,18 @@ void read_string(const YAML::Node & root, const char * key, std::string & out, c
   out = root[key].as<std::string>();
 }
 
+void read_bool(const YAML::Node & root, const char * key, bool & out, const std::string & file)
+{
+  if (!root[key]) {
+    return;
+  }
+  try {
+    out = root[key].as<bool>();
+  } catch (const YAML::Exception &) {
+    throw ConfigError(file + ": field '" + key + "': expected true or false");
+  }
+}
+
 std::uint32_t seconds_to_ticks(double s, std::int64_t period_ns)
 {
   // The ranges above bound s * rate by 6e5; the check only guards a future range change.
@@ -147,7 +161,9 @@ NodeConfig NodeConfig::load(const std::filesystem::path & path)
   read_number(root, kQosDepth, c.command_qos_depth, file);
   read_number(root, kStatusEvery, c.status_every_ticks, file);
   read_number(root, kDomain, c.domain, file);
-  read_string(root, "namespace", c.ros_namespace, file);
+  read_string(root, "node_name", c.node_name, file);
+  read_string(root, "namespace", c.node_namespace, file);
+  read_bool(root, "allow_hashless_writers", c.allow_hashless_writers, file);
   c.validate();
   return c;
 }
@@ -172,7 +188,8 @@ void NodeConfig::validate()
   check(kDomain, domain, where);
   check(kDuration, duration_s, where);
   if (realtime.priority < 0 || realtime.priority > 99) fail("rt-priority", "0..99");
-  ros_namespace = normalize_namespace(ros_namespace);
+  validate_node_name(node_name);
+  node_namespace = normalize_namespace(node_namespace);
 }
 
 std::int64_t NodeConfig::period_ns() const

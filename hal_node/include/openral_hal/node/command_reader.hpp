@@ -4,18 +4,21 @@
 /// @file
 /// The non-real-time DDS input thread: a waitset over the six command readers, loaned takes,
 /// decode + validate, and a non-blocking push into the tick's input queue. Every taken sample
-/// becomes exactly one InputEvent (or one counted queue loss).
+/// becomes exactly one InputEvent (or one counted queue loss); a sample whose writer has not
+/// proven its type (WriterGate) becomes a WRONG_TYPE refusal without being decoded.
 
 #include <dds/dds.h>
 
 #include <atomic>
 #include <memory>
+#include <vector>
 
 #include "geometry_msgs/msg/Twist.h"
 #include "openral_hal/decoder.hpp"
 #include "openral_hal/node/channels.hpp"
 #include "openral_hal/node/dds_graph.hpp"
 #include "openral_hal/stamp_check.hpp"
+#include "openral_hal/node/writer_gate.hpp"
 
 namespace openral::hal
 {
@@ -23,11 +26,12 @@ namespace openral::hal
 class CommandReader
 {
 public:
-  /// Setup: waitset and guard condition. Chunks whose stamp fails `stamps` (against this
-  /// host's CLOCK_REALTIME at take time) are refused TOO_OLD / FROM_FUTURE.
+  /// Setup: waitset, guard condition, one WriterGate per reader (`allow_hashless_writers`: admit
+  /// writers that announce no type hash). Chunks whose stamp fails `stamps` (against this host's
+  /// CLOCK_REALTIME at take time) are refused TOO_OLD / FROM_FUTURE.
   /// @throws std::runtime_error. Not tick-safe.
   CommandReader(
-    const DdsGraph & graph, const RobotDescription & description, Channels & channels,
+    const DdsGraph & graph, const RobotDescription & description, Channels & channels, bool allow_hashless_writers,
     const StampLimits & stamps = StampLimits{});
   ~CommandReader();
   CommandReader(const CommandReader &) = delete;
@@ -41,11 +45,13 @@ public:
 private:
   /// Loaned takes until the reader is empty; `handle(const Sample&)` per valid sample.
   template <typename Sample, typename Handler>
-  void take_each(dds_entity_t reader, Handler && handle);
+  void take_each(CommandTopic topic, Handler && handle);
   template <typename Sample>
-  void take_all(dds_entity_t reader);
+  void take_all(CommandTopic topic);
   void push(const InputEvent & event) noexcept;
   void on_cmd_vel(const geometry_msgs_msg_dds__Twist_ & twist);
+  void refuse_cmd_vel(DropReason reason) noexcept;
+  void push_cmd_vel(const CmdVel & cmd) noexcept;
 
   const DdsGraph & graph_;
   Decoder decoder_;
@@ -55,6 +61,7 @@ private:
   dds_entity_t guard_{0};
   std::atomic<bool> stop_{false};
   std::unique_ptr<InputEvent> event_;
+  std::vector<WriterGate> gates_;  ///< by CommandTopic
 };
 
 }  // namespace openral::hal
