@@ -26,6 +26,12 @@ def run_fleet(args, run_demo) -> int:
     results: dict[str, int] = {}
     errors: dict[str, str] = {}
 
+    # Every client is made here, one after the other, before any node exists: a participant made
+    # in one thread while another's discovery listener fires can deadlock the cyclonedds binding
+    # (its calls keep the GIL), and nothing matches before the nodes start.
+    from hal_client import HalClient
+    clients = {i: HalClient(args.domain, namespace=f"/robot{i}") for i in range(1, args.robots + 1)}
+
     def one(i: int) -> None:
         a = copy.copy(args)
         a.robots = 1
@@ -36,7 +42,7 @@ def run_fleet(args, run_demo) -> int:
         a.record = None if not args.record else str(Path(args.record).with_name(f"{Path(args.record).name}-robot{i}"))
         pick_demo._log_prefix.value = f"[/robot{i}] "
         try:
-            results[a.namespace] = run_demo(a)
+            results[a.namespace] = run_demo(a, clients[i])
         except Exception as exc:  # a robot's failure is reported in the summary, not a crash
             errors[a.namespace] = repr(exc)
             results[a.namespace] = 1

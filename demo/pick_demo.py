@@ -243,13 +243,13 @@ def twin_command(tick: int):
     return "DONE", cmd
 
 
-def run_demo(args) -> int:
+def run_demo(args, client: HalClient | None = None) -> int:
     out_dir = Path(args.out)
     out_dir.mkdir(parents=True, exist_ok=True)
     t_start = time.monotonic()
     node = None if args.no_node else start_node(args, out_dir)
     run = Run(args.backend)
-    client = HalClient(args.domain, namespace=args.namespace)
+    client = client or HalClient(args.domain, namespace=args.namespace)
     recorder = None
     try:
         client.wait_matched(timeout=15)

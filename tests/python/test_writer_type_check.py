@@ -99,16 +99,19 @@ def test_same_named_int64_type_and_hashless_writers_are_refused_counted_and_move
                                                 rows=[CartesianDeltaRow_(delta=[1.0, 0, 0, 0, 0, 0])]))
         for _ in range(2):
             hashless_vel.write(Twist_(linear=Vector3_(x=0.5, y=0, z=0), angular=Vector3_(x=0, y=0, z=0)))
-        s = client.wait_status(lambda s: s.dropped[WRONG_TYPE] == 10)
+        # Chunks are refused on the chunk counters (with a DropEvent each); cmd_vel, teleop, on its
+        # own counters (issue 9: outside the chunk conservation identity).
+        s = client.wait_status(lambda s: s.dropped[WRONG_TYPE] == 8 and s.cmd_vel_dropped[WRONG_TYPE] == 2)
         time.sleep(0.3)
         s = client.latest_status()
-        assert s.dropped[WRONG_TYPE] == 10 and sum(s.dropped) == 10
-        assert s.received == 10 and s.applied == 0 and s.last_applied_trace_id == 0
+        assert s.dropped[WRONG_TYPE] == 8 and sum(s.dropped) == 8
+        assert s.cmd_vel_dropped[WRONG_TYPE] == 2 and s.cmd_vel_applied == 0
+        assert s.received == 8 and s.applied == 0 and s.last_applied_trace_id == 0
         assert list(s.last_cartesian_delta) == [0.0] * 6 and not s.cmd_vel_active
         assert conserved(s)
         events = [e for e in client.received["drops"].samples if e.reason == WRONG_TYPE]
-        assert len(events) == 10 and {e.reason_name for e in events} == {"WRONG_TYPE"}
-        assert sorted(e.mode for e in events) == [2] * 8 + [4] * 2
+        assert len(events) == 8 and {e.reason_name for e in events} == {"WRONG_TYPE"}
+        assert sorted(e.mode for e in events) == [2] * 8
         after = client.latest_joint_state()
         for name in ("base_x", "base_y", "base_yaw", "panda_joint1", "panda_gripper"):
             assert joint(after, name) == pytest.approx(joint(before, name))
@@ -117,7 +120,7 @@ def test_same_named_int64_type_and_hashless_writers_are_refused_counted_and_move
         client.send_trace(20, cartesian=[[0.25, 0, 0, 0, 0, 0]])
         ok = client.wait_status(lambda s: s.last_applied_trace_id == 20)
         assert list(ok.last_cartesian_delta)[0] == pytest.approx(0.25)
-        assert ok.dropped[WRONG_TYPE] == 10
+        assert ok.dropped[WRONG_TYPE] == 8
         log = node_log(proc)
     ours = idl_registry().type_hash("openral_msgs/msg/CartesianDeltaChunk")
     wrong_lines = [ln for ln in log.splitlines() if "refusing writer" in ln and int_rows_hash() in ln]
@@ -147,12 +150,13 @@ def test_allow_hashless_writers_admits_them_but_never_a_wrong_hash(build_dir, tm
         wrong_vel = raw_writer(raw, "rt/cmd_vel", Twist_, b"typehash=RIHS01_" + b"0" * 64 + b";")
         hashless_vel = raw_writer(raw, "rt/cmd_vel", Twist_, None)
         wrong_vel.write(Twist_(linear=Vector3_(x=0.5, y=0, z=0), angular=Vector3_(x=0, y=0, z=0)))
-        client.wait_status(lambda s: s.dropped[WRONG_TYPE] == 1)
+        client.wait_status(lambda s: s.cmd_vel_dropped[WRONG_TYPE] == 1)
         hashless_vel.write(Twist_(linear=Vector3_(x=0.5, y=0, z=0), angular=Vector3_(x=0, y=0, z=0)))
         client.wait_status(lambda s: s.cmd_vel_active)
         time.sleep(0.2)
         assert joint(client.latest_joint_state(), "base_x") - x0 > 0.05
-        assert client.latest_status().dropped[WRONG_TYPE] == 1
+        assert client.latest_status().cmd_vel_dropped[WRONG_TYPE] == 1
+        assert client.latest_status().dropped[WRONG_TYPE] == 0
         log = node_log(proc)
     assert "accepted: allow_hashless_writers is on" in log
 

@@ -126,10 +126,16 @@ def test_rclpy_typed_chunks_and_legacy_chunk_move_arm_gripper_and_base_exactly(p
         first = next(m for _, m in status if m.last_applied_trace_id == trace)  # the tick that took it
         return first, latest(js)
 
+    def settled(names, targets):
+        """The twin moves joints at 0.9x their velocity limit (issue 9): wait until it is there."""
+        at = lambda: latest(js) and [position(latest(js), n) for n in names] == pytest.approx(targets, abs=1e-12)  # noqa: E731
+        peer.spin_until(at, timeout=10.0, what=lambda: f"{names} at {targets}")
+        return latest(js)
+
     arm = [0.1, -0.3, 0.2, -2.0, 0.1, 1.8, 0.5]
     pubs["joint_position"].publish(JointPositionChunk(header=header(1), rows7=[JointRow7(q=arm)]))
-    _, j = applied(1)
-    assert [position(j, f"panda_joint{i}") for i in range(1, 8)] == pytest.approx(arm, abs=1e-12)
+    applied(1)
+    j = settled([f"panda_joint{i}" for i in range(1, 8)], arm)
 
     # One trace of three typed chunks, as the slot dispatcher sends it.
     h = header(2, 3)
@@ -140,13 +146,17 @@ def test_rclpy_typed_chunks_and_legacy_chunk_move_arm_gripper_and_base_exactly(p
     s, j = applied(2)
     assert s.traces_taken == 2 and s.partial_flushes == 0 and sum(s.dropped) == 0
     assert list(s.last_cartesian_delta) == pytest.approx([0.3, 0, 0, 0, 0, -0.1])
-    assert position(j, "panda_gripper") == pytest.approx(0.031, abs=1e-12)
+    settled(["panda_gripper"], [0.031])
     peer.spin_for(0.3)
-    assert position(latest(js), "base_x") - x0 == pytest.approx(0.5 * 10 / RATE, abs=1e-6)  # 10 rows
+    # 10 rows of 0.5 m/s: at most 0.5 * 10 / RATE (the twin ramps the base speed), then it stops.
+    moved = position(latest(js), "base_x") - x0
+    assert 0.5 * 5 / RATE < moved <= 0.5 * 10 / RATE + 1e-9
+    peer.spin_for(0.2)
+    assert position(latest(js), "base_x") - x0 == pytest.approx(moved, abs=1e-12)
 
     pubs["legacy"].publish(ActionChunk(header=header(3), control_mode=3, n_dof=1, data=[0.012]))
-    s, j = applied(3)
-    assert position(j, "panda_gripper") == pytest.approx(0.012, abs=1e-12)
+    s, _ = applied(3)
+    settled(["panda_gripper"], [0.012])
     assert s.applied == 5 and s.received == 5
 
 
