@@ -6,7 +6,7 @@ target_compile_definitions(bench_backend_step PRIVATE OPENRAL_SOURCE_DIR="${PROJ
 
 # C++ policy-side client for the end-to-end latency figure (bench/run_all.sh).
 add_executable(e2e_client e2e_client.cpp)
-target_link_libraries(e2e_client PRIVATE openral::msgs openral::warnings)
+target_link_libraries(e2e_client PRIVATE openral::hal_core openral::warnings)
 
 # LD_PRELOAD heap-call counter (allocations per tick of the whole node process).
 add_library(openral_alloc_counter MODULE alloc_counter.c)

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "dds/dds.h"
+#include "openral_hal/type_identity.hpp"
 #include "openral_msgs/msg/BodyTwistChunk.h"
 #include "openral_msgs/msg/CartesianDeltaChunk.h"
 #include "openral_msgs/msg/GripperPositionChunk.h"
@@ -84,7 +85,14 @@ int main(int argc, char ** argv)
   dds_qos_t * cmd_qos = qos(16);
   dds_qos_t * out_qos = qos(256);
   const auto writer = [&](const dds_topic_descriptor_t * d, const char * name) {
-    return must(dds_create_writer(dp, must(dds_create_topic(dp, d, name, nullptr, nullptr), name), cmd_qos, nullptr), name);
+    // The node only obeys writers that announce the ROS 2 type hash of its own type (issue 8).
+    const std::string user_data = openral::hal::type_hash_user_data(openral::hal::rihs01_of(d->m_typename).value());
+    dds_qos_t * q = dds_create_qos();
+    dds_copy_qos(q, cmd_qos);
+    dds_qset_userdata(q, user_data.data(), user_data.size());
+    const dds_entity_t w = must(dds_create_writer(dp, must(dds_create_topic(dp, d, name, nullptr, nullptr), name), q, nullptr), name);
+    dds_delete_qos(q);
+    return w;
   };
   const auto reader = [&](const dds_topic_descriptor_t * d, const char * name) {
     return must(dds_create_reader(dp, must(dds_create_topic(dp, d, name, nullptr, nullptr), name), out_qos, nullptr), name);
