@@ -11,3 +11,6 @@ target_link_libraries(e2e_client PRIVATE openral::msgs openral::warnings)
 # LD_PRELOAD heap-call counter (allocations per tick of the whole node process).
 add_library(openral_alloc_counter MODULE alloc_counter.c)
 set_target_properties(openral_alloc_counter PROPERTIES PREFIX "" OUTPUT_NAME alloc_counter)
+#   cmake --build <build> --target bench_writer_check && <build>/bench/bench_writer_check [writers]
+add_executable(bench_writer_check bench_writer_check.cpp)
+target_link_libraries(bench_writer_check PRIVATE openral::hal_core openral::warnings)

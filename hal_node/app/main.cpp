@@ -25,6 +25,7 @@
 #include "openral_hal/node/node_config.hpp"
 #include "openral_hal/node/participant_security.hpp"
 #include "openral_hal/node/realtime.hpp"
+#include "openral_hal/node/ros_discovery.hpp"
 #include "openral_hal/node/state_publisher.hpp"
 #include "openral_hal/node/tick_loop.hpp"
 
@@ -87,7 +88,7 @@ int run(const Flags & flags)
   if (!flags.layout.empty()) config.layout = flags.layout;
   if (flags.rate_hz > 0.0) config.rate_hz = flags.rate_hz;
   if (flags.domain >= 0) config.domain = static_cast<std::uint32_t>(flags.domain);
-  if (flags.ros_namespace) config.ros_namespace = *flags.ros_namespace;
+  if (flags.ros_namespace) config.node_namespace = *flags.ros_namespace;
   config.duration_s = flags.duration_s;
   config.realtime = flags.realtime;
   config.validate();
@@ -116,8 +117,9 @@ int run(const Flags & flags)
   }
 
   auto channels = std::make_unique<Channels>();
-  DdsGraph graph(config.domain, config.command_qos_depth, config.ros_namespace, participant_qos.get());
-  CommandReader reader(graph, description, *channels);
+  DdsGraph graph(config.domain, config.command_qos_depth, config.node_namespace, participant_qos.get());
+  CommandReader reader(graph, description, *channels, config.allow_hashless_writers);
+  announce_ros_node(graph, config.node_name, config.node_namespace);
   StatePublisher publisher(graph, description, *channels, backend->name(), period_ns);
   TickLoop loop(*backend, layout, config.accumulator(), *channels, config.status_every_ticks);
 
@@ -159,7 +161,7 @@ int run(const Flags & flags)
   spdlog::info(
     "panda_mobile_hal: backend {}, layout {}, {} Hz{}, domain {}, namespace {}, {}", backend->name(), layout.name,
     config.rate_hz, flags.lockstep ? " lockstep (ticks when a trace is ready; sim time only)" : "", config.domain,
-    config.ros_namespace, max_ticks ? std::to_string(max_ticks) + " ticks" : "until signalled");
+    config.node_namespace, max_ticks ? std::to_string(max_ticks) + " ticks" : "until signalled");
   go_promise.set_value();
 
   const timespec poll{0, 50000000};

@@ -21,7 +21,7 @@ inline constexpr std::size_t kMaxNamespaceLength = 200;
 /// no trailing '/'. @throws ConfigError naming `field` and what was expected.
 std::string normalize_namespace(std::string_view ns, std::string_view field = "namespace");
 
-/// A ROS 2 node name: [A-Za-z_][A-Za-z0-9_]*, at most 255 characters.
+/// A ROS 2 node name: [A-Za-z_][A-Za-z0-9_]*, no "__", at most 255 characters.
 /// @throws ConfigError naming `field` and what was expected.
 void validate_node_name(std::string_view name, std::string_view field = "node_name");
 

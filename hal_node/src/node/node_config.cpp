@@ -2,6 +2,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <set>
 
@@ -16,7 +18,7 @@ namespace
 const std::set<std::string> kKnownKeys = {
   "robot_description", "backend", "layout", "rate_hz", "max_wait", "cmd_vel_timeout",
   "command_timeout", "pending_traces", "command_qos_depth", "status_every_ticks", "domain",
-  "namespace"};
+  "node_name", "namespace", "allow_hashless_writers"};
 
 template <typename T>
 void read(const YAML::Node & root, const char * key, T & out, const std::string & file, const char * expected)
@@ -77,7 +79,9 @@ NodeConfig NodeConfig::load(const std::filesystem::path & path)
   read(root, "command_qos_depth", c.command_qos_depth, file, "an integer");
   read(root, "status_every_ticks", c.status_every_ticks, file, "an integer");
   read(root, "domain", c.domain, file, "an integer 0..230");
-  read(root, "namespace", c.ros_namespace, file, "a ROS 2 namespace such as /robot1");
+  read(root, "node_name", c.node_name, file, "a ROS 2 node name");
+  read(root, "namespace", c.node_namespace, file, "a ROS 2 namespace such as / or /robot1");
+  read(root, "allow_hashless_writers", c.allow_hashless_writers, file, "true or false");
   c.validate();
   return c;
 }
@@ -99,7 +103,8 @@ void NodeConfig::validate()
   if (domain > 230) fail("domain", "0..230");
   if (duration_s < 0.0) fail("duration", "a non-negative number of seconds");
   if (realtime.priority < 0 || realtime.priority > 99) fail("rt-priority", "0..99");
-  ros_namespace = normalize_namespace(ros_namespace);
+  validate_node_name(node_name);
+  node_namespace = normalize_namespace(node_namespace);
 }
 
 std::int64_t NodeConfig::period_ns() const

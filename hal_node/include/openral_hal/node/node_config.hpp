@@ -35,8 +35,10 @@ struct NodeConfig
   std::uint32_t command_qos_depth{16};
   std::uint32_t status_every_ticks{1};
   std::uint32_t domain{0};
-  std::string ros_namespace{"/"};  ///< ROS 2 namespace of every topic; normalized by validate()
   double duration_s{0.0};  ///< 0 = run until SIGINT/SIGTERM
+  std::string node_name{"panda_mobile_hal"};  ///< the node's name in the ROS 2 graph
+  std::string node_namespace{"/"};  ///< ROS 2 namespace of the node and every topic; normalized by validate()
+  bool allow_hashless_writers{false};  ///< admit command writers that announce no RIHS01 hash
   RealtimeOptions realtime;
 
   /// Load a node.yaml. @throws ConfigError naming the file and field.
