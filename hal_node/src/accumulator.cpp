@@ -92,13 +92,21 @@ void Accumulator::refuse(const Refusal & refusal) noexcept
   drop(refusal.reason, refusal);
 }
 
-void Accumulator::lost_to_full_queue(std::uint64_t count) noexcept
+void Accumulator::lost(DropReason reason, std::uint64_t count) noexcept
 {
   for (std::uint64_t i = 0; i < count; ++i) {
     Refusal r;
-    r.reason = DropReason::kQueueFull;
+    r.reason = reason;
     refuse(r);
   }
+}
+
+void Accumulator::restart_trace_order(std::uint64_t last_applied) noexcept
+{
+  for (std::size_t i = pending_count_; i-- > 0;) {
+    drop_trace(i, DropReason::kSuperseded);
+  }
+  counters_.last_applied_trace_id = last_applied;
 }
 
 void Accumulator::offer_cmd_vel(const BodyTwist & twist) noexcept

@@ -82,7 +82,14 @@ public:
   /// Account a chunk refused before the accumulator (decoder). Tick-safe.
   void refuse(const Refusal & refusal) noexcept;
   /// Account `count` chunks lost because the input queue was full. Tick-safe.
-  void lost_to_full_queue(std::uint64_t count) noexcept;
+  void lost_to_full_queue(std::uint64_t count) noexcept { lost(DropReason::kQueueFull, count); }
+  /// Account `count` chunks a writer sent that DDS reports never reached the reader. Tick-safe.
+  void lost_in_transit(std::uint64_t count) noexcept { lost(DropReason::kLostInTransit, count); }
+  /// A new command source took over (SourceArbiter): trace order restarts after `last_applied`
+  /// (that source's own last applied trace, 0 if none), and the previous source's pending
+  /// traces are dropped SUPERSEDED so no trace mixes two sources. Held targets and the rows left
+  /// of the active trace stay until the new source's first trace is taken. Tick-safe.
+  void restart_trace_order(std::uint64_t last_applied) noexcept;
   /// Latest-wins teleop base twist (only vx, vy, wz are used). Tick-safe.
   void offer_cmd_vel(const BodyTwist & twist) noexcept;
 
@@ -123,6 +130,7 @@ private:
   };
 
   void drop(DropReason reason, const Refusal & what) noexcept;
+  void lost(DropReason reason, std::uint64_t count) noexcept;
   void drop_trace(std::size_t slot, DropReason reason) noexcept;
   void take(std::size_t slot) noexcept;
   void apply_rows(TickCommand & cmd) noexcept;

@@ -1,5 +1,7 @@
 #include "openral_hal/node/command_reader.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <stdexcept>
 #include <string>
 
@@ -27,6 +29,17 @@ std::uint8_t topic_mode(CommandTopic topic)
   }
 }
 
+std::vector<dds_entity_t> chunk_readers(const DdsGraph & graph)
+{
+  std::vector<dds_entity_t> readers;
+  for (int t = 0; t < static_cast<int>(CommandTopic::kCount); ++t) {
+    if (static_cast<CommandTopic>(t) != CommandTopic::kCmdVel) {
+      readers.push_back(graph.reader(static_cast<CommandTopic>(t)));
+    }
+  }
+  return readers;
+}
+
 }  // namespace
 
 CommandReader::CommandReader(
@@ -34,7 +47,8 @@ CommandReader::CommandReader(
 : graph_(graph),
   decoder_(description),
   channels_(channels),
-  event_(std::make_unique<InputEvent>())
+  event_(std::make_unique<InputEvent>()),
+  sources_(chunk_readers(graph))
 {
   waitset_ = dds_create_waitset(graph.participant());
   guard_ = dds_create_guardcondition(graph.participant());
@@ -48,6 +62,11 @@ CommandReader::CommandReader(
       throw std::runtime_error("DDS: cannot attach command reader " + std::to_string(t));
     }
     gates_.emplace_back(reader, allow_hashless_writers);
+    // Reader-history loss is impossible (KEEP_ALL, DdsGraph); what DDS still reports lost is counted.
+    std::uint32_t mask = 0;
+    if (dds_get_status_mask(reader, &mask) < 0 || dds_set_status_mask(reader, mask | DDS_SAMPLE_LOST_STATUS) < 0) {
+      throw std::runtime_error("DDS: cannot enable SAMPLE_LOST on command reader " + std::to_string(t));
+    }
     if (dds_waitset_attach(waitset_, reader, kStatusAttach + t) < 0) {
       throw std::runtime_error("DDS: cannot attach the match status of command reader " + std::to_string(t));
     }
@@ -91,7 +110,7 @@ void CommandReader::take_each(CommandTopic topic, Handler && handle)
         continue;
       }
       if (gate.admit(infos[i].publication_handle)) {
-        handle(*static_cast<const Sample *>(samples[i]));
+        handle(*static_cast<const Sample *>(samples[i]), infos[i].publication_handle);
       } else {
         Refusal why;
         why.reason = DropReason::kWrongType;
@@ -106,10 +125,12 @@ void CommandReader::take_each(CommandTopic topic, Handler && handle)
 template <typename Sample>
 void CommandReader::take_all(CommandTopic topic)
 {
-  take_each<Sample>(topic, [this](const Sample & sample) {
+  const dds_entity_t reader = graph_.reader(topic);
+  take_each<Sample>(topic, [this, reader](const Sample & sample, dds_instance_handle_t publication) {
     Refusal why;
-    AnyChunk & chunk = event_->template emplace<AnyChunk>();
-    if (decoder_.decode(sample, chunk, why)) {
+    SourcedChunk & sourced = event_->template emplace<SourcedChunk>();
+    if (decoder_.decode(sample, sourced.chunk, why)) {
+      sourced.source = sources_.source_of(reader, publication);
       push(*event_);
     } else {
       push(InputEvent{why});
@@ -131,6 +152,25 @@ void CommandReader::on_cmd_vel(const geometry_msgs_msg_dds__Twist_ & t)
   }
 }
 
+void CommandReader::on_source_status(CommandTopic topic)
+{
+  dds_sample_lost_status_t lost{};
+  if (dds_get_sample_lost_status(graph_.reader(topic), &lost) == 0 && lost.total_count_change > 0) {
+    channels_.lost_in_transit.fetch_add(static_cast<std::uint64_t>(lost.total_count_change), std::memory_order_acq_rel);
+    spdlog::warn("{}: DDS reports {} sample(s) lost in transit; counted LOST_IN_TRANSIT", gates_[static_cast<std::size_t>(topic)].topic(), lost.total_count_change);
+  }
+  if (topic == CommandTopic::kCmdVel) {
+    return;
+  }
+  sources_.refresh([this](std::uint64_t source) {
+    spdlog::info("command source {:#x}: all its writers are gone; another source may take over at once", source);
+    if (!channels_.sources_gone.try_push(source)) {
+      spdlog::warn("command source {:#x}: the tick is behind on gone sources; a takeover waits for command_timeout", source);
+    }
+  });
+  channels_.input_doorbell.ring();
+}
+
 void CommandReader::run()
 {
   constexpr std::size_t kAttached = 2 * static_cast<std::size_t>(CommandTopic::kCount) + 1;
@@ -140,6 +180,7 @@ void CommandReader::run()
     for (dds_return_t i = 0; i < n; ++i) {
       if (triggered[i] >= kStatusAttach) {
         gates_[static_cast<std::size_t>(triggered[i] - kStatusAttach)].on_status();
+        on_source_status(static_cast<CommandTopic>(triggered[i] - kStatusAttach));
       }
     }
     for (dds_return_t i = 0; i < n; ++i) {
@@ -164,7 +205,7 @@ void CommandReader::run()
           take_all<openral_msgs_msg_dds__ActionChunk_>(topic);
           break;
         case CommandTopic::kCmdVel:
-          take_each<geometry_msgs_msg_dds__Twist_>(topic, [this](const auto & twist) { on_cmd_vel(twist); });
+          take_each<geometry_msgs_msg_dds__Twist_>(topic, [this](const auto & twist, dds_instance_handle_t) { on_cmd_vel(twist); });
           break;
         case CommandTopic::kCount:
           break;

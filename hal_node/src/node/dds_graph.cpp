@@ -45,6 +45,17 @@ QosPtr make_qos(std::int32_t depth)
   return owner;
 }
 
+/// Commands: KEEP_ALL bounded at `depth` samples, so a reader that falls behind makes the
+/// reliable protocol hold the writer back instead of overwriting unread samples (issue 10: no
+/// uncounted loss). History kind does not take part in matching: every writer still matches.
+QosPtr make_command_qos(std::int32_t depth)
+{
+  QosPtr q = make_qos(depth);
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_ALL, 0);
+  dds_qset_resource_limits(q.get(), depth, DDS_LENGTH_UNLIMITED, depth);
+  return q;
+}
+
 }  // namespace
 
 QosPtr with_type_hash(const dds_qos_t * base, const dds_topic_descriptor_t * type)
@@ -65,7 +76,7 @@ DdsGraph::DdsGraph(
 {
   participant_ = check(dds_create_participant(domain, participant_qos, nullptr), "participant on domain " + std::to_string(domain));
   try {
-    const QosPtr in = make_qos(static_cast<std::int32_t>(command_depth));
+    const QosPtr in = make_command_qos(static_cast<std::int32_t>(command_depth));
     const QosPtr out = make_qos(10);
     const auto topic = [&](const dds_topic_descriptor_t * d, const char * relative) {
       const std::string name = dds_topic_name(ns, relative);

@@ -130,6 +130,8 @@ void StatePublisher::publish_status(const TickRecord & rec)
   st.watchdog_tripped = rec.watchdog_tripped;
   st.cmd_vel_active = rec.cmd_vel_active;
   for (std::size_t i = 0; i < 6; ++i) st.last_cartesian_delta[i] = s.last_cartesian_delta[i];
+  st.active_source = rec.active_source;
+  st.source_takeovers = rec.source_takeovers;
   (void)dds_write(graph_.status, &st);
 }
 

@@ -26,6 +26,7 @@ TickLoop::TickLoop(
   channels_(channels),
   status_every_(status_every_ticks == 0 ? 1 : status_every_ticks),
   accumulator_(std::make_unique<Accumulator>(config)),
+  arbiter_(config.command_timeout_ticks),
   event_(std::make_unique<InputEvent>()),
   timer_(backend.period_ns(), 0)
 {
@@ -47,18 +48,49 @@ void TickLoop::drain_input(LockstepGate * gate) noexcept
     acc.lost_to_full_queue(lost - input_lost_seen_);
     input_lost_seen_ = lost;
   }
+  const std::uint64_t in_transit = channels_.lost_in_transit.load(std::memory_order_acquire);
+  if (in_transit != lost_in_transit_seen_) {
+    acc.lost_in_transit(in_transit - lost_in_transit_seen_);
+    lost_in_transit_seen_ = in_transit;
+  }
+  std::uint64_t gone = 0;
+  while (channels_.sources_gone.try_pop(gone)) {
+    arbiter_.gone(gone);
+  }
   const std::int64_t now = gate ? monotonic_now_ns() : 0;
   for (std::size_t n = 0; n < kMaxEventsPerTick && channels_.input.try_pop(*event_); ++n) {
     std::visit(
       Overloaded{
-        [&](const AnyChunk & c) {
-          if (gate) gate->observe(c, now);
-          acc.offer(c);
+        [&](const SourcedChunk & c) {
+          if (!admit_source(c)) return;
+          if (gate) gate->observe(c.chunk, now);
+          acc.offer(c.chunk);
         },
         [&acc](const Refusal & r) { acc.refuse(r); },
         [&acc](const CmdVel & v) { acc.offer_cmd_vel(v.twist); }},
       *event_);
   }
+}
+
+bool TickLoop::admit_source(const SourcedChunk & c) noexcept
+{
+  Accumulator & acc = *accumulator_;
+  switch (arbiter_.offer(c.source, acc.tick(), acc.counters().last_applied_trace_id)) {
+    case SourceVerdict::kActive:
+      return true;
+    case SourceVerdict::kTakeover:
+      acc.restart_trace_order(arbiter_.resumed_trace_id());
+      return true;
+    case SourceVerdict::kConflict:
+      break;
+  }
+  Refusal why;
+  why.reason = DropReason::kSourceConflict;
+  why.trace_id = chunk_header(c.chunk).trace_id;
+  why.mode = static_cast<std::uint8_t>(chunk_mode(c.chunk));
+  why.expected_width = why.received_width = static_cast<std::uint32_t>(chunk_width(c.chunk));
+  acc.refuse(why);
+  return false;
 }
 
 void TickLoop::finish_tick(std::int64_t start, std::int64_t lateness_ns) noexcept
@@ -91,6 +123,8 @@ void TickLoop::finish_tick(std::int64_t start, std::int64_t lateness_ns) noexcep
   rec.watchdog_tripped = cmd.watchdog_tripped;
   rec.cmd_vel_active = acc.cmd_vel_active();
   rec.counters = acc.counters();
+  rec.active_source = arbiter_.active();
+  rec.source_takeovers = arbiter_.takeovers();
 
   const std::int64_t work = monotonic_now_ns() - start;
   lateness_.add(lateness_ns);

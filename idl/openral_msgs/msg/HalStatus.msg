@@ -29,3 +29,5 @@ uint64 drop_events_lost         # drop events counted but not published
 bool watchdog_tripped
 bool cmd_vel_active
 float64[6] last_cartesian_delta
+uint64 active_source            # the commanding source (node-local id of a writer participant), 0 = none yet
+uint64 source_takeovers         # times a new source took over from the previous one

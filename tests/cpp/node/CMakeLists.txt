@@ -2,6 +2,7 @@
 add_executable(openral_node_tests
   test_node_config.cpp
   test_tick_loop.cpp
+  test_tick_sources.cpp
   test_realtime.cpp
   test_participant_security.cpp)
 target_link_libraries(openral_node_tests PRIVATE openral::hal_node GTest::gtest_main openral::warnings)

@@ -29,8 +29,17 @@ struct CmdVel
   BodyTwist twist;
 };
 
+/// A decoded chunk and the source (writer participant, node-local id; 0 = unknown) it came from.
+struct SourcedChunk
+{
+  SourcedChunk() = default;
+  SourcedChunk(const AnyChunk & c, std::uint64_t from = 0) noexcept : chunk(c), source(from) {}  // NOLINT: implicit
+  AnyChunk chunk;
+  std::uint64_t source{0};
+};
+
 /// One received sample, decoded: a typed chunk, a refusal, or a teleop twist.
-using InputEvent = std::variant<AnyChunk, Refusal, CmdVel>;
+using InputEvent = std::variant<SourcedChunk, Refusal, CmdVel>;
 
 /// Timing figures of the tick loop [ns]; quantiles refreshed at status rate.
 struct TickTiming
@@ -53,6 +62,8 @@ struct TickRecord
   bool cmd_vel_active{false};
   bool publish_status{true};
   AccumulatorCounters counters;
+  std::uint64_t active_source{0};     ///< SourceArbiter: the commanding source, 0 = none yet
+  std::uint64_t source_takeovers{0};  ///< changes of the commanding source
   TickTiming timing;
   std::uint64_t rejected_actions{0};  ///< backend refused the env action
   std::uint64_t diverged_steps{0};    ///< backend restored a non-finite state
@@ -92,12 +103,16 @@ private:
 inline constexpr std::size_t kInputQueueCapacity = 64;
 inline constexpr std::size_t kRecordQueueCapacity = 256;
 inline constexpr std::size_t kDropQueueCapacity = 512;
+inline constexpr std::size_t kSourcesGoneCapacity = 16;
 
 /// All hand-offs of one node; large, so allocate it once (make_unique) at setup.
 struct Channels
 {
   SpscQueue<InputEvent, kInputQueueCapacity> input;
   std::atomic<std::uint64_t> input_lost{0};  ///< samples the reader could not queue
+  std::atomic<std::uint64_t> lost_in_transit{0};  ///< samples DDS reports lost before the reader
+  /// Sources whose writers are all gone; a full queue only delays a takeover to command_timeout.
+  SpscQueue<std::uint64_t, kSourcesGoneCapacity> sources_gone;
   SpscQueue<TickRecord, kRecordQueueCapacity> records;
   SpscQueue<DropRecord, kDropQueueCapacity> drops;
   Doorbell doorbell;        ///< tick → publisher: a record or drop is queued

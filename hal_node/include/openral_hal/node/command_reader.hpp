@@ -18,6 +18,7 @@
 #include "openral_hal/node/channels.hpp"
 #include "openral_hal/node/dds_graph.hpp"
 #include "openral_hal/node/writer_gate.hpp"
+#include "openral_hal/node/writer_sources.hpp"
 
 namespace openral::hal
 {
@@ -39,13 +40,15 @@ public:
   void stop() noexcept;
 
 private:
-  /// Loaned takes until the reader is empty; `handle(const Sample&)` per valid sample.
+  /// Loaned takes until the reader is empty; `handle(const Sample&, publication)` per valid sample.
   template <typename Sample, typename Handler>
   void take_each(CommandTopic topic, Handler && handle);
   template <typename Sample>
   void take_all(CommandTopic topic);
   void push(const InputEvent & event) noexcept;
   void on_cmd_vel(const geometry_msgs_msg_dds__Twist_ & twist);
+  /// A reader's status triggered: count DDS-reported losses, tell the tick about gone sources.
+  void on_source_status(CommandTopic topic);
 
   const DdsGraph & graph_;
   Decoder decoder_;
@@ -55,6 +58,7 @@ private:
   std::atomic<bool> stop_{false};
   std::unique_ptr<InputEvent> event_;
   std::vector<WriterGate> gates_;  ///< by CommandTopic
+  WriterSources sources_;
 };
 
 }  // namespace openral::hal

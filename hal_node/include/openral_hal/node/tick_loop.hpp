@@ -16,6 +16,7 @@
 #include "openral_hal/lockstep_gate.hpp"
 #include "openral_hal/node/channels.hpp"
 #include "openral_hal/packer.hpp"
+#include "openral_hal/source_arbiter.hpp"
 #include "openral_hal/timing_histogram.hpp"
 #include "openral_sim/backend.hpp"
 
@@ -49,6 +50,8 @@ public:
 private:
   /// Queue → accumulator, showing each chunk to `gate` if there is one. Tick-safe.
   void drain_input(LockstepGate * gate) noexcept;
+  /// Source arbitration of one chunk; a refused one is counted SOURCE_CONFLICT. Tick-safe.
+  [[nodiscard]] bool admit_source(const SourcedChunk & c) noexcept;
   /// accumulator → packer → one step → snapshot → hand-off; `start` = when the tick began.
   void finish_tick(std::int64_t start, std::int64_t lateness_ns) noexcept;
 
@@ -57,6 +60,7 @@ private:
   Channels & channels_;
   std::uint32_t status_every_;
   std::unique_ptr<Accumulator> accumulator_;
+  SourceArbiter arbiter_;
   std::unique_ptr<InputEvent> event_;  // scratch: too big for a comfortable stack frame
   EnvAction action_{};
   TickRecord record_{};
@@ -64,6 +68,7 @@ private:
   TimingHistogram work_;
   std::uint64_t ticks_{0};
   std::uint64_t input_lost_seen_{0};
+  std::uint64_t lost_in_transit_seen_{0};
   DeadlineTimer timer_;  // owned here so every tick record carries its overrun counts
 };
 
