@@ -2,7 +2,8 @@ cmake_minimum_required(VERSION 3.22)
 project(openral_hal_panda_mobile VERSION 0.1.0 LANGUAGES C CXX)
 
 option(OPENRAL_STRICT "Treat warnings as errors" OFF)
-option(OPENRAL_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+# ON: AddressSanitizer + UndefinedBehaviorSanitizer; "thread": ThreadSanitizer (the node's threads).
+set(OPENRAL_SANITIZE OFF CACHE STRING "OFF | ON (ASan + UBSan) | thread (TSan)")
 option(OPENRAL_BUILD_PYTHON "Build the openral_hal pybind11 module and Python IDL types" ON)
 option(BUILD_TESTING "Build the GoogleTest unit tests" ON)
 
@@ -29,7 +30,10 @@ add_library(openral_warnings INTERFACE)
 target_compile_options(openral_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${OPENRAL_STRICT}>:-Werror>)
 add_library(openral::warnings ALIAS openral_warnings)
 
-if(OPENRAL_SANITIZE)
+if(OPENRAL_SANITIZE STREQUAL "thread")
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+elseif(OPENRAL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()

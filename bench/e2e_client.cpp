@@ -5,9 +5,13 @@
 /// arrives (the tick is found through rt/openral/hal/status: trace_id, same sim-time stamp).
 /// Prints one JSON line: {"n", "sent", "p50_ms", "p99_ms", "max_ms"}.
 /// With --flood S it instead writes traces as fast as it can for S seconds and prints
-/// {"written", "written_per_s"} (chunks); the node's status tells what it took in.
+/// {"written", "written_per_s"} (chunks); the node's status tells what it took in. Flood writers
+/// are KEEP_ALL (they keep every unacknowledged chunk, so the node's back-pressure slows them
+/// instead of their own history overwriting), a chunk counts as written once dds_write returns
+/// OK (a back-pressure timeout is retried), and the flood ends with every chunk acknowledged.
+/// --flood-rate R paces the flood at R chunks/s (0 = flat out).
 ///
-/// Usage: e2e_client --domain N --rate HZ [--traces K | --flood S]   (CYCLONEDDS_URI must be set)
+/// Usage: e2e_client --domain N --rate HZ [--traces K | --flood S [--flood-rate R]]   (CYCLONEDDS_URI must be set)
 
 #include <algorithm>
 #include <chrono>
@@ -69,12 +73,14 @@ int main(int argc, char ** argv)
   double rate = 0.0;
   int traces = 400;
   double flood_s = 0.0;
+  double flood_rate = 0.0;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
     if (a == "--domain") domain = std::strtol(argv[i + 1], nullptr, 10);
     else if (a == "--rate") rate = std::strtod(argv[i + 1], nullptr);
     else if (a == "--traces") traces = std::atoi(argv[i + 1]);
     else if (a == "--flood") flood_s = std::strtod(argv[i + 1], nullptr);
+    else if (a == "--flood-rate") flood_rate = std::strtod(argv[i + 1], nullptr);
   }
   if (domain < 0 || !(rate > 0.0) || traces < 1 || std::getenv("CYCLONEDDS_URI") == nullptr) {
     std::fprintf(stderr, "usage: e2e_client --domain N --rate HZ [--traces K] (with CYCLONEDDS_URI set)\n");
@@ -82,6 +88,9 @@ int main(int argc, char ** argv)
   }
   const dds_entity_t dp = must(dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr), "participant");
   dds_qos_t * cmd_qos = qos(16);
+  if (flood_s > 0.0) {
+    dds_qset_history(cmd_qos, DDS_HISTORY_KEEP_ALL, 0);
+  }
   dds_qos_t * out_qos = qos(256);
   const auto writer = [&](const dds_topic_descriptor_t * d, const char * name) {
     return must(dds_create_writer(dp, must(dds_create_topic(dp, d, name, nullptr, nullptr), name), cmd_qos, nullptr), name);
@@ -162,13 +171,34 @@ int main(int argc, char ** argv)
     dds_write(w_twist, &b);
   };
   if (flood_s > 0.0) {
+    std::uint64_t written = 0;
+    const auto must_write = [&](dds_entity_t w, const void * sample) {
+      dds_return_t rc;
+      while ((rc = dds_write(w, sample)) == DDS_RETCODE_TIMEOUT) {
+      }
+      written += rc == DDS_RETCODE_OK;
+    };
     const std::int64_t t0 = now_ns();
     const std::int64_t stop = t0 + static_cast<std::int64_t>(flood_s * 1e9);
+    const double trace_period_ns = flood_rate > 0.0 ? 3e9 / flood_rate : 0.0;
     std::uint64_t k = 0;
-    while (now_ns() < stop) write_trace(base + ++k);
+    while (now_ns() < stop) {
+      const openral_msgs_msg_dds__ChunkHeader_ h = header(base + ++k);
+      openral_msgs_msg_dds__CartesianDeltaChunk_ c{h, {1, 1, &cart_row, false}};
+      openral_msgs_msg_dds__GripperPositionChunk_ g{h, {1, 1, &opening, false}};
+      openral_msgs_msg_dds__BodyTwistChunk_ b{h, {1, 1, &twist_row, false}};
+      must_write(w_cart, &c);
+      must_write(w_grip, &g);
+      must_write(w_twist, &b);
+      if (trace_period_ns > 0.0) {
+        const std::int64_t next = t0 + static_cast<std::int64_t>(static_cast<double>(k) * trace_period_ns);
+        if (next - now_ns() > 200000) std::this_thread::sleep_for(std::chrono::nanoseconds(next - now_ns()));
+      }
+    }
     const double s = static_cast<double>(now_ns() - t0) * 1e-9;
-    std::printf("{\"written\": %llu, \"written_per_s\": %.1f}\n", static_cast<unsigned long long>(3 * k),
-                static_cast<double>(3 * k) / s);
+    for (const dds_entity_t w : {w_cart, w_grip, w_twist}) (void)dds_wait_for_acks(w, DDS_SECS(30));
+    std::printf("{\"written\": %llu, \"written_per_s\": %.1f}\n", static_cast<unsigned long long>(written),
+                static_cast<double>(written) / s);
     dds_delete(dp);
     return 0;
   }

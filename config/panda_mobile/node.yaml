@@ -7,7 +7,7 @@ max_wait: 0.05                  # a partial trace waits at most this long (defau
 cmd_vel_timeout: 0.5            # teleop twist expires after this
 command_timeout: 1.0            # watchdog: no command this long -> base stops, arm holds
 pending_traces: 8               # accumulator capacity (1..16)
-command_qos_depth: 16           # samples each command reader holds (KEEP_ALL: a full reader holds the writer back)
+command_qos_depth: 256          # samples each command reader holds (KEEP_ALL: a full reader holds the writer back)
 status_every_ticks: 1           # publish rt/openral/hal/status every N ticks
 node_name: panda_mobile_hal     # the node's name in the ROS 2 graph (ros_discovery_info)
 namespace: /                    # ROS 2 namespace: /robot1 puts every topic under rt/robot1/...

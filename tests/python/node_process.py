@@ -23,7 +23,8 @@ def fresh_domain() -> int:
 
 
 def node_executable(build_dir: Path) -> Path:
-    exe = build_dir / "hal_node" / "panda_mobile_hal"
+    """The node under test: OPENRAL_NODE_EXE (e.g. a ThreadSanitizer build's) or build_dir's."""
+    exe = Path(os.environ.get("OPENRAL_NODE_EXE") or build_dir / "hal_node" / "panda_mobile_hal")
     if not exe.exists():
         raise FileNotFoundError(f"{exe} is not built")
     return exe

@@ -32,7 +32,7 @@ struct NodeConfig
   double cmd_vel_timeout_s{0.5};
   double command_timeout_s{1.0};
   std::size_t pending_traces{8};
-  std::uint32_t command_qos_depth{16};
+  std::uint32_t command_qos_depth{256};
   std::uint32_t status_every_ticks{1};
   std::uint32_t domain{0};
   double duration_s{0.0};  ///< 0 = run until SIGINT/SIGTERM
