@@ -161,35 +161,29 @@ int main(int argc, char ** argv)
     h.ee_name = ee;
     return h;
   };
+  std::uint64_t written = 0;
+  const auto must_write = [&](dds_entity_t w, const void * sample) {
+    dds_return_t rc;
+    while ((rc = dds_write(w, sample)) == DDS_RETCODE_TIMEOUT) {
+    }
+    written += rc == DDS_RETCODE_OK;
+  };
   const auto write_trace = [&](std::uint64_t trace) {
     const openral_msgs_msg_dds__ChunkHeader_ h = header(trace);
     openral_msgs_msg_dds__CartesianDeltaChunk_ c{h, {1, 1, &cart_row, false}};
     openral_msgs_msg_dds__GripperPositionChunk_ g{h, {1, 1, &opening, false}};
     openral_msgs_msg_dds__BodyTwistChunk_ b{h, {1, 1, &twist_row, false}};
-    dds_write(w_cart, &c);
-    dds_write(w_grip, &g);
-    dds_write(w_twist, &b);
+    must_write(w_cart, &c);
+    must_write(w_grip, &g);
+    must_write(w_twist, &b);
   };
   if (flood_s > 0.0) {
-    std::uint64_t written = 0;
-    const auto must_write = [&](dds_entity_t w, const void * sample) {
-      dds_return_t rc;
-      while ((rc = dds_write(w, sample)) == DDS_RETCODE_TIMEOUT) {
-      }
-      written += rc == DDS_RETCODE_OK;
-    };
     const std::int64_t t0 = now_ns();
     const std::int64_t stop = t0 + static_cast<std::int64_t>(flood_s * 1e9);
     const double trace_period_ns = flood_rate > 0.0 ? 3e9 / flood_rate : 0.0;
     std::uint64_t k = 0;
     while (now_ns() < stop) {
-      const openral_msgs_msg_dds__ChunkHeader_ h = header(base + ++k);
-      openral_msgs_msg_dds__CartesianDeltaChunk_ c{h, {1, 1, &cart_row, false}};
-      openral_msgs_msg_dds__GripperPositionChunk_ g{h, {1, 1, &opening, false}};
-      openral_msgs_msg_dds__BodyTwistChunk_ b{h, {1, 1, &twist_row, false}};
-      must_write(w_cart, &c);
-      must_write(w_grip, &g);
-      must_write(w_twist, &b);
+      write_trace(base + ++k);
       if (trace_period_ns > 0.0) {
         const std::int64_t next = t0 + static_cast<std::int64_t>(static_cast<double>(k) * trace_period_ns);
         if (next - now_ns() > 200000) std::this_thread::sleep_for(std::chrono::nanoseconds(next - now_ns()));
