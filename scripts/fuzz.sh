@@ -31,7 +31,9 @@ PATH="$ROOT/.venv/bin:$PATH" CC=clang CXX=clang++ cmake -S . -B "$BUILD" -G Ninj
 cmake --build "$BUILD" -j "$(nproc)" --target fuzz_all
 PYTHONPATH="$ROOT/build/python" "$ROOT/.venv/bin/python" tests/fuzz/make_seeds.py "$BUILD/corpus"
 
-export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}"
+# A small quarantine: the default 256 MiB one, with yaml-cpp's many small allocations, grows the
+# YAML targets' RSS past libFuzzer's 2 GiB limit within 1e6 inputs (without one it stays ~65 MiB).
+export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:quarantine_size_mb=16}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 mkdir -p "$BUILD/fuzz-work"
 printf '%-32s %10s %9s %6s %6s\n' target inputs exec/s cov ft
