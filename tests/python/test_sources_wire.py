@@ -86,11 +86,13 @@ def node_yaml(tmp_path: Path, robot_yaml: Path, command_timeout: float, **extra)
 
 
 @contextmanager
-def observed_node(build_dir, domain, config):
+def observed_node(build_dir, domain, config=None, *args, depth=1):
+    """The node (with `config`, or just `args`) and a HalClient that sees its first status;
+    the client's writers keep `depth` chunks (it only writes in the reorder test)."""
     from hal_client import HalClient
 
-    with hal_node(build_dir, domain, "--config", str(config)) as proc:
-        client = HalClient(domain, depth=1)
+    with hal_node(build_dir, domain, *(["--config", str(config)] if config else []), *args) as proc:
+        client = HalClient(domain, depth=depth)
         client.wait_matched()
         client.wait_status(lambda s: s.tick > 0)
         yield client, proc
@@ -189,8 +191,6 @@ def test_two_live_policies_never_interleave_and_the_conflict_is_counted(build_di
 
 
 def test_the_node_sigkilled_and_restarted_under_a_running_policy_obeys_it_again(build_dir, tmp_path, robot_yaml):
-    from hal_client import HalClient
-
     domain = fresh_domain()
     config = node_yaml(tmp_path, robot_yaml, 1.0)
     with policies() as start:
@@ -206,13 +206,10 @@ def test_the_node_sigkilled_and_restarted_under_a_running_policy_obeys_it_again(
 
 
 def test_reordered_and_duplicated_chunks_are_merged_or_counted_exactly(build_dir):
-    from hal_client import HalClient, conserved
+    from hal_client import conserved
 
     domain = fresh_domain()
-    with hal_node(build_dir, domain, "--backend", "twin", "--rate", "50"):
-        client = HalClient(domain)
-        client.wait_matched()
-        client.wait_status(lambda s: s.tick > 0)
+    with observed_node(build_dir, domain, None, "--backend", "twin", "--rate", "50", depth=16) as (client, _):
         sent = 0
         for trace in range(1, 21):
             order = ["gripper", "cartesian"] if trace % 2 else ["cartesian", "gripper"]
@@ -227,7 +224,6 @@ def test_reordered_and_duplicated_chunks_are_merged_or_counted_exactly(build_dir
         assert last.applied == 40 and last.partial_flushes == 0
         assert last.dropped[DUPLICATE] + last.dropped[STALE] == 4
         assert conserved(last)
-        client.close()
 
 
 def test_a_flood_loses_nothing_uncounted(build_dir, tmp_path, robot_yaml):
