@@ -3,7 +3,7 @@
 set(OPENRAL_FUZZ_TARGETS "")
 foreach(type JointPositionChunk CartesianDeltaChunk GripperPositionChunk BodyTwistChunk ActionChunk)
   add_executable(fuzz_cdr_${type} fuzz_cdr_chunk.cpp)
-  target_compile_definitions(fuzz_cdr_${type} PRIVATE OPENRAL_FUZZ_TYPE=${type} OPENRAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_definitions(fuzz_cdr_${type} PRIVATE OPENRAL_FUZZ_TYPE=${type})
   target_link_libraries(fuzz_cdr_${type} PRIVATE openral::hal_core CycloneDDS::ddsc)
   list(APPEND OPENRAL_FUZZ_TARGETS fuzz_cdr_${type})
 endforeach()
