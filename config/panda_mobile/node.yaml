@@ -9,7 +9,7 @@ command_timeout: 1.0            # watchdog: no policy trace this long -> trace r
 max_command_age: 0.5            # chunk stamp older than this -> TOO_OLD (0 = off, e.g. sim time / lockstep)
 max_clock_skew: 0.05            # chunk stamp further ahead than this -> FROM_FUTURE (0 = off)
 pending_traces: 8               # accumulator capacity (1..16)
-command_qos_depth: 16           # KEEP_LAST depth of the command readers (>= burst per tick)
+command_qos_depth: 256          # samples each command reader holds (KEEP_ALL: a full reader holds the writer back)
 status_every_ticks: 1           # publish rt/openral/hal/status every N ticks
 node_name: panda_mobile_hal     # the node's name in the ROS 2 graph (ros_discovery_info)
 namespace: /                    # ROS 2 namespace: /robot1 puts every topic under rt/robot1/...

@@ -32,3 +32,5 @@ bool cmd_vel_active
 float64[6] last_cartesian_delta
 uint64 cmd_vel_applied          # accepted as the latest teleop twist
 uint64[24] cmd_vel_dropped      # per DropReason, cmd_vel only (not in received/dropped above)
+uint64 active_source            # the commanding source (node-local id of a writer participant), 0 = none yet
+uint64 source_takeovers         # times a new source took over from the previous one

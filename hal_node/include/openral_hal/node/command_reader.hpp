@@ -19,6 +19,7 @@
 #include "openral_hal/node/dds_graph.hpp"
 #include "openral_hal/stamp_check.hpp"
 #include "openral_hal/node/writer_gate.hpp"
+#include "openral_hal/node/writer_sources.hpp"
 
 namespace openral::hal
 {
@@ -43,7 +44,7 @@ public:
   void stop() noexcept;
 
 private:
-  /// Loaned takes until the reader is empty; `handle(const Sample&)` per valid sample.
+  /// Loaned takes until the reader is empty; `handle(const Sample&, publication)` per valid sample.
   template <typename Sample, typename Handler>
   void take_each(CommandTopic topic, Handler && handle);
   template <typename Sample>
@@ -52,6 +53,8 @@ private:
   void on_cmd_vel(const geometry_msgs_msg_dds__Twist_ & twist);
   void refuse_cmd_vel(DropReason reason) noexcept;
   void push_cmd_vel(const CmdVel & cmd) noexcept;
+  /// A reader's status triggered: count DDS-reported losses, tell the tick about gone sources.
+  void on_source_status(CommandTopic topic);
 
   const DdsGraph & graph_;
   Decoder decoder_;
@@ -62,6 +65,7 @@ private:
   std::atomic<bool> stop_{false};
   std::unique_ptr<InputEvent> event_;
   std::vector<WriterGate> gates_;  ///< by CommandTopic
+  WriterSources sources_;
 };
 
 }  // namespace openral::hal

@@ -36,7 +36,7 @@ struct NodeConfig
   double max_command_age_s{0.0};  ///< chunk stamp older than this → TOO_OLD; 0 = off
   double max_clock_skew_s{0.0};   ///< chunk stamp further ahead than this → FROM_FUTURE; 0 = off
   std::size_t pending_traces{8};
-  std::uint32_t command_qos_depth{16};
+  std::uint32_t command_qos_depth{256};
   std::uint32_t status_every_ticks{1};
   std::uint32_t domain{0};
   double duration_s{0.0};  ///< 0 = run until SIGINT/SIGTERM
