@@ -10,6 +10,7 @@ when CYCLONEDDS_URI is unset.
 
 from __future__ import annotations
 
+import ctypes as ct
 import os
 import threading
 import time
@@ -22,9 +23,9 @@ if not os.environ.get("CYCLONEDDS_URI"):
         "(Cyclone's default config multicasts on the external interface)"
     )
 
-from cyclonedds.core import DDSException, Listener, Policy, Qos  # noqa: E402
+from cyclonedds.core import DDSException, Policy, Qos  # noqa: E402
 from cyclonedds.domain import DomainParticipant  # noqa: E402
-from cyclonedds.internal import InvalidSample  # noqa: E402
+from cyclonedds.internal import InvalidSample, dds_c_t, load_cyclonedds  # noqa: E402
 from cyclonedds.pub import DataWriter  # noqa: E402
 from cyclonedds.sub import DataReader  # noqa: E402
 from cyclonedds.topic import Topic  # noqa: E402
@@ -83,13 +84,19 @@ def dds_topic(namespace: str, relative: str) -> str:
     return f"rt{ns}/{relative}"
 
 
-class _Matches(Listener):
-    def __init__(self) -> None:
-        super().__init__()
-        self.count = 0
+_ddsc = load_cyclonedds()
+_ddsc.dds_get_publication_matched_status.argtypes = [dds_c_t.entity, ct.POINTER(dds_c_t.publication_matched_status)]
+_ddsc.dds_get_publication_matched_status.restype = dds_c_t.returnv
 
-    def on_publication_matched(self, writer, status) -> None:  # noqa: D401 - Cyclone callback
-        self.count = status.current_count
+
+def matched_readers(writer: DataWriter) -> int:
+    """Readers this writer has matched, polled through the C API. Not a Listener on purpose: a
+    discovery callback that needs the GIL while another thread sits in the binding can deadlock
+    the process (seen with two clients in one process under load)."""
+    status = dds_c_t.publication_matched_status()
+    if _ddsc.dds_get_publication_matched_status(writer._ref, ct.byref(status)) < 0:
+        return 0
+    return status.current_count
 
 
 @dataclass
@@ -121,19 +128,18 @@ class HalClient:
         self.participant = DomainParticipant(domain) if qos is None else DomainParticipant(domain, qos=qos)
         self.namespace = namespace
         dp = self.participant
-        self._listeners: list[_Matches] = []
+        self._writers: list[DataWriter] = []
         self.refused: dict[str, str] = {}
 
         def writer(name: str, kind):
-            listener = _Matches()
             try:
-                w = DataWriter(dp, Topic(dp, dds_topic(namespace, name), kind), qos=_qos(depth, kind), listener=listener)
+                w = DataWriter(dp, Topic(dp, dds_topic(namespace, name), kind), qos=_qos(depth, kind))
             except DDSException as e:
                 if e.code != DDSException.DDS_RETCODE_NOT_ALLOWED_BY_SECURITY:
                     raise
                 self.refused[dds_topic(namespace, name)] = str(e)
                 return None
-            self._listeners.append(listener)
+            self._writers.append(w)
             return w
 
         self.joint_position = writer("openral/safe_action/joint_position", JointPositionChunk_)
@@ -162,10 +168,10 @@ class HalClient:
         """Block until every command writer (that security allowed) has matched the node's reader."""
         end = time.monotonic() + timeout
         while time.monotonic() < end:
-            if all(m.count > 0 for m in self._listeners):
+            if all(matched_readers(w) > 0 for w in self._writers):
                 return
             time.sleep(0.01)
-        missing = [i for i, m in enumerate(self._listeners) if m.count == 0]
+        missing = [i for i, w in enumerate(self._writers) if matched_readers(w) == 0]
         raise TimeoutError(f"command writers {missing} never matched a HAL node reader")
 
     # --- commands --------------------------------------------------------------------------
