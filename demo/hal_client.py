@@ -117,6 +117,10 @@ class HalClient:
     # The cyclonedds binding builds each type's XTypes object on first use, and two threads doing
     # that at once corrupt it ("local sertype with invalid top-level type"): one at a time.
     _setup_lock = threading.Lock()
+    # ...and it serializes every sample of a type into one buffer shared by the whole process:
+    # two threads writing the same type at once mix their bytes (a chunk carrying the other
+    # robot's stamp was refused INCONSISTENT in the fleet demo). Writes, too, one at a time.
+    _write_lock = threading.Lock()
 
     def __init__(self, domain: int, depth: int = 16, history: int = 4000, enclave: str = "/policy",
                  namespace: str = "/") -> None:
@@ -217,7 +221,8 @@ class HalClient:
         for name in (order or parts.keys()):
             writer, build = parts[name]
             sample = build(h)
-            writer.write(sample)
+            with HalClient._write_lock:
+                writer.write(sample)
             if on_write:
                 on_write(writer.topic.name, sample)
         return time.monotonic_ns()
@@ -232,12 +237,15 @@ class HalClient:
             rows11=typed if width == 11 else [])
 
     def send_legacy(self, trace_id: int, mode: int, n_dof: int, data: Sequence[float], chunk_count: int = 1) -> None:
-        self.legacy.write(ActionChunk_(
-            header=self.header(trace_id, chunk_count), control_mode=mode, n_dof=n_dof,
-            data=[float(x) for x in data]))
+        chunk = ActionChunk_(header=self.header(trace_id, chunk_count), control_mode=mode, n_dof=n_dof,
+                             data=[float(x) for x in data])
+        with HalClient._write_lock:
+            self.legacy.write(chunk)
 
     def send_cmd_vel(self, vx: float = 0.0, vy: float = 0.0, wz: float = 0.0) -> None:
-        self.cmd_vel.write(Twist_(linear=Vector3_(x=vx, y=vy, z=0.0), angular=Vector3_(x=0.0, y=0.0, z=wz)))
+        twist = Twist_(linear=Vector3_(x=vx, y=vy, z=0.0), angular=Vector3_(x=0.0, y=0.0, z=wz))
+        with HalClient._write_lock:
+            self.cmd_vel.write(twist)
 
     # --- outputs ---------------------------------------------------------------------------
     def poll(self) -> dict[str, list]:

@@ -82,5 +82,6 @@ def test_pick_demo_with_two_robots_on_one_domain(build_dir, tmp_path):
     for row in fleet["robots"]:
         assert row["success"] and row["lift_cm"] >= 10.0
         assert row["chunks_sent"] == row["chunks_received"] and row["conserved"]
-        # Only a loaded host's late policy may cost a superseded trace; nothing else is dropped.
+        # Only a loaded host's late policy may cost a superseded trace (or a late chunk of one);
+        # nothing else is dropped.
         assert set(row["dropped"] or {}) <= {"SUPERSEDED", "STALE"}
