@@ -1,58 +1,55 @@
 """`pick_demo.py --robots N`: N namespaced HAL nodes (/robot1 .. /robotN) on one DDS domain,
 each with its own policy client picking its own kettle, and one combined summary.
 
-Every robot runs the single-robot demo (`run_demo`) in a thread of its own with a copy of the
-arguments that differs only in the namespace and the output folder, so the namespaces are the
+Every robot runs the single-robot demo (`pick_demo.py --namespace /robotI`) as a process of its
+own with the same arguments but the namespace and the output folder, so the namespaces are the
 only thing keeping the robots apart: a command to one reaching another, or their joint_states
-interleaving, would make the per-robot pick fail.
+interleaving, would make the per-robot pick fail or its node's accounting disagree.
 """
 
 from __future__ import annotations
 
-import copy
 import json
-import threading
+import subprocess
+import sys
 import time
 from pathlib import Path
 
 import pick_demo
 
 
-def run_fleet(args, run_demo) -> int:
+def run_fleet(args) -> int:
     if args.no_node or args.namespace not in ("", "/"):
         raise SystemExit("pick_demo: --robots N starts its own nodes under /robot1../robotN "
                          "(no --no-node, no --namespace)")
     out = Path(args.out)
+    # One process per robot, each the single-robot demo with its own client: the cyclonedds
+    # Python binding is not safe with several participants driven from threads of one process
+    # (shared serializer buffers, and a hang seen under CI), and separate policies are what a
+    # fleet runs anyway.
+    script = Path(__file__).resolve().parent / "pick_demo.py"
     results: dict[str, int] = {}
     errors: dict[str, str] = {}
-
-    # Every client is made here, one after the other, before any node exists: a participant made
-    # in one thread while another's discovery listener fires can deadlock the cyclonedds binding
-    # (its calls keep the GIL), and nothing matches before the nodes start.
-    from hal_client import HalClient
-    clients = {i: HalClient(args.domain, namespace=f"/robot{i}") for i in range(1, args.robots + 1)}
-
-    def one(i: int) -> None:
-        a = copy.copy(args)
-        a.robots = 1
-        a.namespace = f"/robot{i}"
-        a.out = str(out / f"robot{i}")
-        a.plot = None if args.no_plot else str(Path(a.out) / f"pick-{args.backend}.png")
-        a.frames = False  # one GL renderer per robot would only slow the fleet down
-        a.record = None if not args.record else str(Path(args.record).with_name(f"{Path(args.record).name}-robot{i}"))
-        pick_demo._log_prefix.value = f"[/robot{i}] "
-        try:
-            results[a.namespace] = run_demo(a, clients[i])
-        except Exception as exc:  # a robot's failure is reported in the summary, not a crash
-            errors[a.namespace] = repr(exc)
-            results[a.namespace] = 1
-
     t0 = time.monotonic()
-    threads = [threading.Thread(target=one, args=(i,), name=f"robot{i}") for i in range(1, args.robots + 1)]
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join()
+    procs = {}
+    for i in range(1, args.robots + 1):
+        cmd = [sys.executable, str(script), "--backend", args.backend, "--build", args.build, "--domain",
+               str(args.domain), "--rate", str(args.rate), "--namespace", f"/robot{i}", "--out", str(out / f"robot{i}"),
+               "--no-frames", "--max-seconds", str(args.max_seconds)]
+        cmd += ["--no-plot"] if args.no_plot else []
+        cmd += ["--lockstep"] if getattr(args, "lockstep", False) else []
+        cmd += ["--record", f"{args.record}-robot{i}"] if args.record else []
+        procs[f"/robot{i}"] = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    for ns, proc in procs.items():
+        try:
+            text, _ = proc.communicate(timeout=args.max_seconds + 60)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            text, _ = proc.communicate()
+            errors[ns] = "timed out"
+        for line in text.splitlines():
+            pick_demo.log(f"[{ns}] {line}")
+        results[ns] = proc.returncode
     wall = time.monotonic() - t0
 
     rows = []
@@ -74,7 +71,6 @@ def run_fleet(args, run_demo) -> int:
                      "chunks_applied": s.get("chunks_applied"), "dropped": s.get("dropped"),
                      "conserved": s.get("conserved"), "ticks": s.get("ticks")})
     ok = all(r["success"] for r in rows)
-    pick_demo._log_prefix.value = ""
     pick_demo.log("=" * 78)
     pick_demo.log(f"FLEET RESULT: {'SUCCESS' if ok else 'FAILURE'} - {sum(r['success'] for r in rows)}/{len(rows)} "
                   f"robots picked up their kettle, one domain ({args.domain}), {wall:.1f} s wall")

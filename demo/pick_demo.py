@@ -23,7 +23,6 @@ import statistics
 import subprocess
 import sys
 import tempfile
-import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -67,12 +66,8 @@ class Run:
     sent_at: dict = field(default_factory=dict)  # trace -> monotonic ns after the last chunk
 
 
-_log_prefix = threading.local()
-
-
 def log(msg: str) -> None:
-    """Print a line; with --robots N each robot's thread prefixes its namespace."""
-    print(getattr(_log_prefix, "value", "") + msg, flush=True)
+    print(msg, flush=True)
 
 
 def tag(args) -> str:
@@ -243,13 +238,13 @@ def twin_command(tick: int):
     return "DONE", cmd
 
 
-def run_demo(args, client: HalClient | None = None) -> int:
+def run_demo(args) -> int:
     out_dir = Path(args.out)
     out_dir.mkdir(parents=True, exist_ok=True)
     t_start = time.monotonic()
     node = None if args.no_node else start_node(args, out_dir)
     run = Run(args.backend)
-    client = client or HalClient(args.domain, namespace=args.namespace)
+    client = HalClient(args.domain, namespace=args.namespace)
     recorder = None
     try:
         client.wait_matched(timeout=15)
@@ -462,7 +457,7 @@ def main() -> int:
     args = ap.parse_args()
     if args.robots > 1:
         from fleet_demo import run_fleet
-        return run_fleet(args, run_demo)
+        return run_fleet(args)
     if args.plot is None and not args.no_plot:
         args.plot = str(Path(args.out) / f"pick-{tag(args)}.png")
     if args.no_plot:
