@@ -20,6 +20,10 @@ os.environ["CYCLONEDDS_URI"] = LOOPBACK_CONFIG.as_uri()
 # One DDS domain per test run, so parallel runs on this host (other checkouts, CI) do not see
 # each other's traffic. Override with OPENRAL_TEST_DOMAIN.
 os.environ.setdefault("OPENRAL_TEST_DOMAIN", str(1 + os.getpid() % 200))
+# A developer's own SROS2 settings would turn security on for every node and client a test starts;
+# the security tests set these variables themselves.
+for _var in [v for v in os.environ if v.startswith("ROS_SECURITY_")]:
+    del os.environ[_var]
 
 try:
     import openral_hal  # noqa: E402

@@ -48,7 +48,7 @@ def foreign_keystore(tmp_path_factory) -> Path:
 
 
 def secure_env(keystore: Path | None, strategy: str = "Enforce", **extra: str) -> dict:
-    env = {k: v for k, v in child_env().items() if not k.startswith("ROS_SECURITY_")}
+    env = child_env()
     if keystore is not None:
         env.update(ROS_SECURITY_ENABLE="true", ROS_SECURITY_STRATEGY=strategy, ROS_SECURITY_KEYSTORE=str(keystore))
     env.update(extra)
