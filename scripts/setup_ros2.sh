@@ -58,12 +58,13 @@ for distro in "${DISTROS[@]}"; do
   out="$ROOT/build-ros2/$distro"
   build_msgs "$distro" "$ROOT/idl/openral_msgs" "$out/openral_msgs" "$out/install"
   # The wrong type of the tests: the same package and type names, rows of int64
-  # (tests/ros2/wrong_msgs), built from the same package files.
+  # (tests/ros2/wrong_msgs), built from the same package files, and the node's own HalStatus and
+  # DropEvent, so that one wrong policy process can watch what the node does with it.
   wrong_src="$out/wrong_src/openral_msgs"
   mkdir -p "$wrong_src/msg"
   cp "$ROOT"/idl/openral_msgs/{package.xml,CMakeLists.txt} "$wrong_src/"
   rm -f "$wrong_src"/msg/*.msg
-  cp "$ROOT"/tests/ros2/wrong_msgs/*.msg "$wrong_src/msg/"
+  cp "$ROOT"/tests/ros2/wrong_msgs/*.msg "$ROOT"/idl/openral_msgs/msg/{HalStatus,DropEvent}.msg "$wrong_src/msg/"
   build_msgs "$distro" "$wrong_src" "$out/wrong" "$out/wrong_install"
 done
 log "done"

@@ -1,19 +1,17 @@
 """A real ROS 2 stack (rclpy, rmw_fastrtps_cpp, this venv's distro) against the real node:
-outputs reach rclpy, rclpy's commands are applied, the node is in the ROS 2 graph with ROS 2's
-own type hashes, and a same-named ROS 2 type of another definition is refused."""
+outputs reach rclpy, rclpy's commands are applied, and the node is in the ROS 2 graph with ROS
+2's own type hashes (a same-named type of another definition: test_ros2_wrong_type.py)."""
 
 from __future__ import annotations
 
 import json
 import os
-import subprocess
-import sys
 import time
 from pathlib import Path
 
 import pytest
 
-from conftest import DISTRO, NAMES, REPO
+from conftest import DISTRO, NAMES
 
 pytestmark = pytest.mark.timeout(120)
 
@@ -228,94 +226,24 @@ def test_the_nodes_endpoints_carry_its_node_name(peer_and_node):
     peer, _ = peer_and_node
     node = peer.node
 
-    def named():
-        return all(any(i.node_name == "panda_mobile_hal" for i in node_endpoints(node, t, side))
-                   for t, (_, _, side) in ENDPOINTS.items())
+    def names() -> set:
+        """(node name, namespace) of every endpoint of the node; ("not one endpoint", topic) too."""
+        found = {t: node_endpoints(node, t, side) for t, (_, _, side) in ENDPOINTS.items()}
+        return ({(i.node_name, i.node_namespace) for eps in found.values() for i in eps}
+                | {("not one endpoint", t) for t, eps in found.items() if len(eps) != 1})
 
     try:
-        peer.spin_until(named, timeout=8 if DISTRO == "kilted" else 15,
-                        what="every endpoint under node panda_mobile_hal")
+        peer.spin_until(lambda: names() == {("panda_mobile_hal", "/")}, timeout=8 if DISTRO == "kilted" else 15,
+                        what=lambda: f"every endpoint under node panda_mobile_hal (saw {names()})")
     except TimeoutError:
-        if DISTRO == "kilted":
-            # Measured: Kilted (rmw_fastrtps 9.3, Fast DDS 3.2) lists the node and sees the
-            # right gids and hashes, but attributes Cyclone 0.10 endpoints to
-            # _CREATED_BY_BARE_DDS_APP_: it finds no participant for them (Cyclone's SEDP leaves
-            # out PID_PARTICIPANT_GUID; Fast DDS 2.x derives it from the endpoint GUID).
-            pytest.xfail("Kilted attributes Cyclone endpoints to no participant")
+        if DISTRO == "kilted" and names() == {("_CREATED_BY_BARE_DDS_APP_", "_CREATED_BY_BARE_DDS_APP_")}:
+            # Kilted's rmw_fastrtps 9.3 files a remote endpoint under its
+            # PublicationBuiltinTopicData::participant_guid, which Fast DDS 3.2 fills only from
+            # PID_PARTICIPANT_GUID; Cyclone (any version) leaves that out of SEDP (the endpoint
+            # GUID already names the participant) and Fast DDS's fallback for it
+            # (WriterProxyData/ReaderProxyData::read_from_cdr_message) sets only the legacy
+            # m_rtps_participant_key. The gid is all zeros, no participant has it: bare DDS app.
+            # Measured: a Cyclone 0.10.2 that adds PID_PARTICIPANT_GUID makes this pass. README.
+            pytest.xfail("Fast DDS 3.2 files Cyclone endpoints under no participant (no PID_PARTICIPANT_GUID)")
         raise
-    assert DISTRO != "kilted", "Kilted now names the node's endpoints: drop the xfail above"
-    for topic, (_, _, side) in ENDPOINTS.items():
-        [info] = node_endpoints(node, topic, side)
-        assert (info.node_name, info.node_namespace) == ("panda_mobile_hal", "/"), topic
-
-
-WRONG_PUBLISHER = r"""
-import sys, time, rclpy
-from rclpy.context import Context
-from builtin_interfaces.msg import Time
-from openral_msgs.msg import CartesianDeltaChunk, CartesianDeltaRow, ChunkHeader
-ctx = Context(); rclpy.init(context=ctx, domain_id=int(sys.argv[1]))
-node = rclpy.create_node("wrong_policy", context=ctx)
-pub = node.create_publisher(CartesianDeltaChunk, "/openral/safe_action/cartesian_delta", 16)
-end = time.monotonic() + 15
-while pub.get_subscription_count() == 0 and time.monotonic() < end:
-    time.sleep(0.05)
-assert pub.get_subscription_count() > 0, "never matched the node"
-# Until the test stops it: it cannot see when the node has discovered this publisher.
-for trace in range(1, 200):
-    # The bit pattern of 1.0 as int64, the payload that moved the arm before the check.
-    pub.publish(CartesianDeltaChunk(header=ChunkHeader(trace_id=trace, chunk_count=1, stamp=Time(sec=1)),
-                                    rows=[CartesianDeltaRow(delta=[4607182418800017408, 0, 0, 0, 0, 0])]))
-    time.sleep(0.1)
-"""
-
-
-@pytest.mark.node_args("--backend", "mujoco", "--rate", "50")
-def test_a_same_named_ros2_type_of_another_definition_is_refused_counted_and_moves_nothing(peer_and_node):
-    from geometry_msgs.msg import PoseStamped
-    from openral_msgs.msg import DropEvent, HalStatus
-
-    peer, proc = peer_and_node
-    status = peer.subscribe("/openral/hal/status", HalStatus, depth=500)
-    drops = peer.subscribe("/openral/hal/drops", DropEvent, depth=500)
-    ee = peer.subscribe("/openral/hal/ee_pose", PoseStamped, depth=500)
-    peer.spin_until(lambda: ee and status, what="ee_pose")
-    peer.spin_for(0.5)
-    p0 = latest(ee).pose.position
-
-    wrong = REPO / "build-ros2" / DISTRO / "wrong_install"
-    env = dict(os.environ)
-    env["PYTHONPATH"] = f"{wrong}/lib/python3.11/site-packages:" + env["PYTHONPATH"]
-    env["LD_LIBRARY_PATH"] = f"{wrong}/lib:" + env.get("LD_LIBRARY_PATH", "")
-    env["AMENT_PREFIX_PATH"] = f"{wrong}:" + env["AMENT_PREFIX_PATH"]
-    sender = subprocess.Popen([sys.executable, "-c", WRONG_PUBLISHER, str(peer.domain)], env=env,
-                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    try:
-        peer.spin_until(lambda: latest(status) and latest(status).dropped[WRONG_TYPE] >= 5, timeout=30,
-                        what=lambda: f"5 WRONG_TYPE drops (status: {len(status)} received, last tick "
-                        f"{latest(status).tick}, chunks received {latest(status).received})")
-    except TimeoutError:
-        proc.terminate()
-        log = proc.communicate(timeout=10)[0]
-        print(log)
-        if DISTRO == "kilted" and "invalid type object" in log:
-            # Measured, about half the runs: the first sample is refused and counted, then the
-            # node's Cyclone 0.10 logs "ddsi_xt_type_init_impl with invalid type object" (type
-            # objects from Fast DDS 3 for the two conflicting openral_msgs) and the node stops
-            # exchanging data with the Kilted peers. Open: see the issue 8 report.
-            pytest.xfail("Cyclone 0.10 stalls on Fast DDS 3 type objects of a conflicting type")
-        raise
-    finally:
-        sender.kill()
-        out, _ = sender.communicate(timeout=30)
-    assert "Error" not in out, out
-    peer.spin_for(1.0)
-    s = latest(status)
-    assert s.dropped[WRONG_TYPE] >= 5 and s.received == s.dropped[WRONG_TYPE] == sum(s.dropped)
-    assert s.applied == 0 and s.last_applied_trace_id == 0
-    assert [e.reason_name for _, e in drops] == ["WRONG_TYPE"] * s.received
-    p1 = latest(ee).pose.position
-    assert abs(p1.x - p0.x) + abs(p1.y - p0.y) + abs(p1.z - p0.z) < 0.005, "the arm moved"
-    proc.terminate()
-    log, _ = proc.communicate(timeout=10)
-    assert sum("refusing writer" in ln for ln in log.splitlines()) == 1, log
+    assert DISTRO != "kilted", "Kilted now names the node's endpoints: drop the xfail above and in README"
