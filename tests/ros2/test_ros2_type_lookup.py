@@ -8,7 +8,7 @@ the node's Cyclone 0.10.2 included. Cyclone takes any reply for a type it has se
 member (XTypes 1.3 TK_INT8/TK_UINT8, which 0.10.2 does not know) leaves a NULL member type that
 xt_validate_impl dereferences: SIGSEGV. Fixed upstream in Cyclone 11.0.0 (81782286c, "Add error
 handling for deps in type wrapper initialization"); Debian 12 ships 0.10.2. Jazzy's Fast DDS
-2.14 does not send type lookups. Measured: 3 of 3 Kilted runs crash, README "Known limits"."""
+2.14 does not send type lookups. Measured: 9 of 9 Kilted runs crash, README "Known limits"."""
 
 from __future__ import annotations
 
