@@ -3,7 +3,10 @@
 /// Writes one trace (CARTESIAN_DELTA + GRIPPER_POSITION + BODY_TWIST) every 2-3 ticks at a
 /// random phase; the clock stops when the rt/joint_states of the first tick that applied it
 /// arrives (the tick is found through rt/openral/hal/status: trace_id, same sim-time stamp).
-/// Prints one JSON line: {"n", "sent", "p50_ms", "p99_ms", "max_ms"}.
+/// Prints one JSON line: {"n", "sent", "p50_ms", "p99_ms", "max_ms", "rows"}; each row is one
+/// measured trace [CLOCK_MONOTONIC ns]: sent, joint_states arrival, start of the tick before the
+/// applying one, then the applying tick's phases from its status (TickPhases order), for
+/// bench/e2e_breakdown.py.
 /// With --flood S it instead writes traces as fast as it can for S seconds and prints
 /// {"written", "written_per_s"} (chunks); the node's status tells what it took in. Flood writers
 /// are KEEP_ALL (they keep every unacknowledged chunk, so the node's back-pressure slows them
@@ -14,6 +17,7 @@
 /// Usage: e2e_client --domain N --rate HZ [--traces K | --flood S [--flood-rate R]]   (CYCLONEDDS_URI must be set)
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -24,7 +28,7 @@
 #include <vector>
 
 #include "dds/dds.h"
-#include "openral_hal/type_identity.hpp"
+#include "openral_hal/node/dds_qos.hpp"
 #include "openral_msgs/msg/BodyTwistChunk.h"
 #include "openral_msgs/msg/CartesianDeltaChunk.h"
 #include "openral_msgs/msg/GripperPositionChunk.h"
@@ -49,17 +53,12 @@ dds_entity_t must(dds_entity_t e, const char * what)
   return e;
 }
 
-/// The node's profile: RELIABLE, KEEP_LAST depth, VOLATILE, XCDR1.
-dds_qos_t * qos(std::int32_t depth)
+/// What the client saw of one tick's status: its sim stamp and its phases (TickPhases order).
+struct TickSeen
 {
-  dds_qos_t * q = dds_create_qos();
-  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
-  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, depth);
-  dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
-  const dds_data_representation_id_t xcdr1 = DDS_DATA_REPRESENTATION_XCDR1;
-  dds_qset_data_representation(q, 1, &xcdr1);
-  return q;
-}
+  std::int64_t stamp_ns{0};
+  std::array<std::int64_t, 8> phases{};
+};
 
 std::int64_t stamp_ns(const builtin_interfaces_msg_dds__Time_ & t)
 {
@@ -88,23 +87,18 @@ int main(int argc, char ** argv)
     return 1;
   }
   const dds_entity_t dp = must(dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr), "participant");
-  dds_qos_t * cmd_qos = qos(16);
+  // The node's own profiles: KEEP_LAST 16 like a ROS 2 policy; a flood writer is KEEP_ALL (see top).
+  const openral::hal::QosPtr cmd_qos = openral::hal::make_qos(16);
   if (flood_s > 0.0) {
-    dds_qset_history(cmd_qos, DDS_HISTORY_KEEP_ALL, 0);
+    dds_qset_history(cmd_qos.get(), DDS_HISTORY_KEEP_ALL, 0);
   }
-  dds_qos_t * out_qos = qos(256);
+  const openral::hal::QosPtr out_qos = openral::hal::make_qos(256);
   const auto writer = [&](const dds_topic_descriptor_t * d, const char * name) {
-    // The node only obeys writers that announce the ROS 2 type hash of its own type (issue 8).
-    const std::string user_data = openral::hal::type_hash_user_data(openral::hal::rihs01_of(d->m_typename).value());
-    dds_qos_t * q = dds_create_qos();
-    dds_copy_qos(q, cmd_qos);
-    dds_qset_userdata(q, user_data.data(), user_data.size());
-    const dds_entity_t w = must(dds_create_writer(dp, must(dds_create_topic(dp, d, name, nullptr, nullptr), name), q, nullptr), name);
-    dds_delete_qos(q);
-    return w;
+    const openral::hal::QosPtr q = openral::hal::with_type_hash(cmd_qos.get(), d);
+    return must(dds_create_writer(dp, must(dds_create_topic(dp, d, name, nullptr, nullptr), name), q.get(), nullptr), name);
   };
   const auto reader = [&](const dds_topic_descriptor_t * d, const char * name) {
-    return must(dds_create_reader(dp, must(dds_create_topic(dp, d, name, nullptr, nullptr), name), out_qos, nullptr), name);
+    return must(dds_create_reader(dp, must(dds_create_topic(dp, d, name, nullptr, nullptr), name), out_qos.get(), nullptr), name);
   };
   const dds_entity_t w_cart = writer(&openral_msgs_msg_dds__CartesianDeltaChunk__desc, "rt/openral/safe_action/cartesian_delta");
   const dds_entity_t w_grip = writer(&openral_msgs_msg_dds__GripperPositionChunk__desc, "rt/openral/safe_action/gripper_position");
@@ -125,7 +119,8 @@ int main(int argc, char ** argv)
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
 
   std::map<std::int64_t, std::int64_t> js_arrival;  // sim stamp -> arrival [ns]
-  std::map<std::uint64_t, std::int64_t> first_tick;  // trace -> sim stamp of the tick applying it
+  std::map<std::uint64_t, std::uint64_t> first_tick;  // trace -> the tick applying it
+  std::map<std::uint64_t, TickSeen> ticks;
   std::map<std::uint64_t, std::int64_t> sent_at;
   const auto take_all = [&] {
     void * buf[64] = {nullptr};
@@ -142,7 +137,10 @@ int main(int argc, char ** argv)
     n = dds_take(r_st, buf, info, 64, 64);
     for (dds_return_t i = 0; i < n; ++i) {
       const auto * s = static_cast<openral_msgs_msg_dds__HalStatus_ *>(buf[i]);
-      if (info[i].valid_data && s->trace_id != 0) first_tick.emplace(s->trace_id, s->sim_time_ns);
+      if (!info[i].valid_data) continue;
+      ticks[s->tick] = TickSeen{s->sim_time_ns, {s->tick_deadline_ns, s->tick_start_ns, s->input_queued_ns,
+        s->step_start_ns, s->step_end_ns, s->record_queued_ns, s->joint_states_write_ns, s->joint_states_written_ns}};
+      if (s->trace_id != 0) first_tick.emplace(s->trace_id, s->tick);
     }
     if (n > 0) dds_return_loan(r_st, buf, n);
   };
@@ -219,19 +217,27 @@ int main(int argc, char ** argv)
     dds_waitset_wait(ws, nullptr, 0, end - now_ns());
     take_all();
   }
+  // Per measured trace: sent, arrival, start of the tick before the applying one, its phases.
   std::vector<double> ms;
+  std::string rows;
   for (const auto & [trace, sent] : sent_at) {
     const auto tick = first_tick.find(trace);
     if (tick == first_tick.end()) continue;
-    const auto js = js_arrival.find(tick->second);
-    if (js != js_arrival.end()) ms.push_back(static_cast<double>(js->second - sent) / 1e6);
+    const auto seen = ticks.find(tick->second);
+    const auto before = ticks.find(tick->second - 1);
+    if (seen == ticks.end() || before == ticks.end()) continue;
+    const auto js = js_arrival.find(seen->second.stamp_ns);
+    if (js == js_arrival.end()) continue;
+    ms.push_back(static_cast<double>(js->second - sent) / 1e6);
+    rows += (rows.empty() ? "[" : ", [") + std::to_string(sent) + ", " + std::to_string(js->second) + ", " +
+            std::to_string(before->second.phases[1]);
+    for (const std::int64_t p : seen->second.phases) rows += ", " + std::to_string(p);
+    rows += "]";
   }
   std::sort(ms.begin(), ms.end());
   const auto q = [&](double p) { return ms.empty() ? -1.0 : ms[std::min(ms.size() - 1, static_cast<std::size_t>(p * ms.size()))]; };
-  std::printf("{\"n\": %zu, \"sent\": %d, \"p50_ms\": %.4f, \"p99_ms\": %.4f, \"max_ms\": %.4f}\n", ms.size(), traces,
-              q(0.5), q(0.99), ms.empty() ? -1.0 : ms.back());
-  dds_delete_qos(cmd_qos);
-  dds_delete_qos(out_qos);
+  std::printf("{\"n\": %zu, \"sent\": %d, \"p50_ms\": %.4f, \"p99_ms\": %.4f, \"max_ms\": %.4f, \"rows\": [%s]}\n",
+              ms.size(), traces, q(0.5), q(0.99), ms.empty() ? -1.0 : ms.back(), rows.c_str());
   dds_delete(dp);
   return ms.empty() ? 2 : 0;
 }

@@ -63,11 +63,58 @@ def settled_status(client: HalClient, quiet_s: float = 1.0, timeout: float = 30.
     return last
 
 
+def node_config(tmp: Path, rate_hz: int, depth: int = 0) -> Path:
+    config = tmp / "node.yaml"
+    # A plain DDS tool may announce no RIHS01 hash: allow it, or it is refused WRONG_TYPE.
+    config.write_text(
+        f"robot_description: {REPO / 'config/panda_mobile/robot.yaml'}\nbackend: twin\nrate_hz: {rate_hz}\n"
+        "command_timeout: 1.0\nallow_hashless_writers: true\n" + (f"command_qos_depth: {depth}\n" if depth else ""))
+    return config
+
+
+def idle_status(exe: Path, config: Path, domain: int, seconds: float):
+    """The status of a node that ran idle for `seconds` (its lateness is the floor)."""
+    proc = node(exe, config, domain)
+    client = observe(domain)
+    time.sleep(seconds)
+    s = client.latest_status()
+    client.close()
+    stop(proc)
+    return s
+
+
+def flood(exe: Path, build: Path, config: Path, domain: int, seconds: float, rate_hz: int, chunks_per_s: float) -> dict:
+    """e2e_client floods a fresh node at `chunks_per_s` (0 = flat out) for `seconds`; the node's
+    settled status against the writer's own count, and the node's RSS during the flood."""
+    proc = node(exe, config, domain)
+    client = observe(domain)
+    time.sleep(2.0)
+    writer = subprocess.Popen(
+        [str(build / "bench" / "e2e_client"), "--domain", str(domain), "--rate", str(rate_hz),
+         "--flood", str(seconds), "--flood-rate", str(chunks_per_s)], stdout=subprocess.PIPE, text=True)
+    time.sleep(min(5.0, seconds / 4))  # past start-up: pools and queues at their working size
+    rss = [rss_kib(proc.pid)]
+    while writer.poll() is None:
+        time.sleep(1.0)
+        rss.append(rss_kib(proc.pid))
+    out = json.loads(writer.stdout.read().strip().splitlines()[-1])
+    s = settled_status(client)
+    rss.append(rss_kib(proc.pid))
+    client.close()
+    stop(proc)
+    return {"seconds": seconds, "rate_hz": rate_hz, "nominal_chunks_per_s": 3 * rate_hz, "target_chunks_per_s": chunks_per_s,
+            "writer_written": out["written"], "writer_per_s": out["written_per_s"], "node_received": int(s.received),
+            "received_per_s": int(s.received) / seconds, "node_applied": int(s.applied), "conserved": conserved(s),
+            "exact": int(s.received) == out["written"], "dropped": dropped_by_reason(s),
+            "lateness_p99_flood_us": s.lateness_p99_ns / 1e3,
+            "rss_start_kib": rss[0], "rss_end_kib": rss[-1], "rss_max_kib": max(rss)}
+
+
 def main() -> int:
     p = argparse.ArgumentParser()
     p.add_argument("--seconds", type=float, default=60.0)
     p.add_argument("--rate-hz", type=int, default=100)
-    p.add_argument("--factor", type=float, default=100.0)
+    p.add_argument("--factor", type=float, default=100.0, help="x the nominal chunk rate; 0 = flat out")
     p.add_argument("--domain", type=int, default=170)
     p.add_argument("--depth", type=int, default=0, help="command_qos_depth of the node (0: its default)")
     p.add_argument("--build", type=Path, default=Path(os.environ.get("OPENRAL_BUILD_DIR", REPO / "build")))
@@ -75,53 +122,19 @@ def main() -> int:
     exe = Path(os.environ.get("OPENRAL_NODE_EXE", a.build / "hal_node" / "panda_mobile_hal"))
     nominal = 3 * a.rate_hz
     with tempfile.TemporaryDirectory() as tmp:
-        config = Path(tmp) / "node.yaml"
-        # e2e_client announces no RIHS01 hash (a plain DDS tool): allow it, or it is refused WRONG_TYPE.
-        config.write_text(
-            f"robot_description: {REPO / 'config/panda_mobile/robot.yaml'}\nbackend: twin\nrate_hz: {a.rate_hz}\n"
-            "command_timeout: 1.0\nallow_hashless_writers: true\n" + (f"command_qos_depth: {a.depth}\n" if a.depth else ""))
-
-        idle = node(exe, config, a.domain)
-        client = observe(a.domain)
-        time.sleep(a.seconds)
-        idle_status = client.latest_status()
-        client.close()
-        stop(idle)
-
-        flood = node(exe, config, a.domain + 1)
-        client = observe(a.domain + 1)
-        time.sleep(2.0)
-        writer = subprocess.Popen(
-            [str(a.build / "bench" / "e2e_client"), "--domain", str(a.domain + 1), "--rate", str(a.rate_hz),
-             "--flood", str(a.seconds), "--flood-rate", str(nominal * a.factor)], stdout=subprocess.PIPE, text=True)
-        time.sleep(min(5.0, a.seconds / 4))  # past start-up: pools and queues at their working size
-        rss = [rss_kib(flood.pid)]
-        while writer.poll() is None:
-            time.sleep(1.0)
-            rss.append(rss_kib(flood.pid))
-        out = json.loads(writer.stdout.read().strip().splitlines()[-1])
-        s = settled_status(client)
-        rss.append(rss_kib(flood.pid))
-        client.close()
-        stop(flood)
-
-    res = {
-        "seconds": a.seconds, "rate_hz": a.rate_hz, "nominal_chunks_per_s": nominal,
-        "target_chunks_per_s": nominal * a.factor, "writer_written": out["written"],
-        "writer_per_s": out["written_per_s"], "node_received": int(s.received), "conserved": conserved(s),
-        "exact": int(s.received) == out["written"], "dropped": dropped_by_reason(s),
-        "lateness_p99_idle_us": idle_status.lateness_p99_ns / 1e3, "lateness_p99_flood_us": s.lateness_p99_ns / 1e3,
-        "rss_start_kib": rss[0], "rss_end_kib": rss[-1], "rss_max_kib": max(rss),
-    }
+        config = node_config(Path(tmp), a.rate_hz, a.depth)
+        idle = idle_status(exe, config, a.domain, a.seconds)
+        res = flood(exe, a.build, config, a.domain + 1, a.seconds, a.rate_hz, nominal * a.factor)
+    res["lateness_p99_idle_us"] = idle.lateness_p99_ns / 1e3
     ratio = res["lateness_p99_flood_us"] / max(res["lateness_p99_idle_us"], 1e-3)
     drift = (res["rss_max_kib"] - res["rss_start_kib"]) / 1024
-    print(f"flood {a.seconds:.0f} s into a {a.rate_hz} Hz twin node, target {nominal * a.factor:.0f} chunks/s "
-          f"({a.factor:.0f}x nominal {nominal}/s)")
-    print(f"  writer written {out['written']} ({out['written_per_s']:.0f}/s = {out['written_per_s'] / nominal:.0f}x nominal)")
-    print(f"  node received  {s.received}  exact={res['exact']}  conserved={res['conserved']}  dropped={res['dropped']}")
+    target = f"target {nominal * a.factor:.0f} chunks/s ({a.factor:.0f}x nominal {nominal}/s)" if a.factor else "flat out"
+    print(f"flood {a.seconds:.0f} s into a {a.rate_hz} Hz twin node, {target}")
+    print(f"  writer written {res['writer_written']} ({res['writer_per_s']:.0f}/s = {res['writer_per_s'] / nominal:.0f}x nominal)")
+    print(f"  node received  {res['node_received']}  exact={res['exact']}  conserved={res['conserved']}  dropped={res['dropped']}")
     print(f"  tick lateness p99: idle {res['lateness_p99_idle_us']:.0f} us, flood {res['lateness_p99_flood_us']:.0f} us "
           f"({ratio:.2f}x; floor <= 2x)")
-    print(f"  RSS {rss[0] / 1024:.1f} -> {rss[-1] / 1024:.1f} MiB (max drift {drift:.2f} MiB; floor <= 2)")
+    print(f"  RSS {res['rss_start_kib'] / 1024:.1f} -> {res['rss_end_kib'] / 1024:.1f} MiB (max drift {drift:.2f} MiB; floor <= 2)")
     print("  reproduce: bash bench/run_flood_bench.sh " + " ".join(sys.argv[1:]))
     print(json.dumps(res))
     ok = res["exact"] and res["conserved"] and ratio <= 2.0 and drift <= 2.0

@@ -34,6 +34,7 @@ os.environ["CYCLONEDDS_URI"] = (REPO / "config" / "cyclonedds-loopback.xml").as_
 sys.path.insert(0, str(REPO / "demo"))
 
 from cyclonedds.internal import InvalidSample  # noqa: E402
+from e2e_breakdown import phases_of, rows_from  # noqa: E402
 from hal_client import HalClient, trace_latencies_ms  # noqa: E402
 
 
@@ -69,6 +70,8 @@ class Arrivals:
     def __init__(self, client: HalClient) -> None:
         self.joint_states: dict[int, int] = {}  # sim stamp ns -> arrival monotonic ns
         self.status_by_trace: dict[int, int] = {}  # trace id -> sim stamp ns of first tick with it
+        self.tick_by_trace: dict[int, int] = {}  # trace id -> first tick with it
+        self.ticks: dict[int, tuple] = {}  # tick -> (sim stamp ns, its phases: e2e_breakdown.PHASES)
         self._stop = False
         self._threads = [
             threading.Thread(target=self._run, args=(client.joint_states, self._on_js), daemon=True),
@@ -87,8 +90,10 @@ class Arrivals:
         self.joint_states.setdefault(js.header.stamp.sec * 1_000_000_000 + js.header.stamp.nanosec, now)
 
     def _on_status(self, s, now) -> None:
+        self.ticks[s.tick] = (s.sim_time_ns, phases_of(s))
         if s.trace_id:
             self.status_by_trace.setdefault(s.trace_id, s.sim_time_ns)
+            self.tick_by_trace.setdefault(s.trace_id, s.tick)
 
     def stop(self) -> None:
         self._stop = True
@@ -96,8 +101,10 @@ class Arrivals:
             t.join(timeout=1)
 
 
-def end_to_end(exe: Path, domain: int, rate: int, traces: int, cpu: dict | None = None) -> list[float]:
-    """Latencies [ms]; `cpu` gets the node's and this process's CPU use [%] while traces flowed."""
+def end_to_end(exe: Path, domain: int, rate: int, traces: int, cpu: dict | None = None,
+               rows: list | None = None) -> list[float]:
+    """Latencies [ms]; `cpu` gets the node's and this process's CPU use [%] while traces flowed,
+    `rows` the per-trace timestamps for e2e_breakdown.breakdown()."""
     proc = start_node(exe, domain, rate)
     try:
         client = HalClient(domain)
@@ -118,6 +125,8 @@ def end_to_end(exe: Path, domain: int, rate: int, traces: int, cpu: dict | None 
             cpu["client"] = 100 * (time.process_time() - own0) / wall
         time.sleep(0.5)
         arrivals.stop()
+        if rows is not None:
+            rows.extend(rows_from(sent, arrivals.tick_by_trace, arrivals.ticks, arrivals.joint_states))
         return trace_latencies_ms(sent, arrivals.status_by_trace, arrivals.joint_states)
     finally:
         stop_node(proc)

@@ -20,6 +20,7 @@ import shutil
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -28,7 +29,9 @@ os.environ["CYCLONEDDS_URI"] = (REPO / "config" / "cyclonedds-loopback.xml").as_
 sys.path.insert(0, str(REPO / "bench"))
 sys.path.insert(0, str(REPO / "demo"))
 
+import flood_bench  # noqa: E402
 import node_latency  # noqa: E402
+from e2e_breakdown import breakdown, print_breakdown  # noqa: E402
 from hal_client import HalClient  # noqa: E402
 
 ROWS: list[tuple[str, str, str, str]] = []  # figure, ours, peer / floor, verdict
@@ -119,6 +122,7 @@ def node_memory(build: Path, domain: int, out: Path, ticks: int) -> dict:
 
 
 def e2e_cpp(build: Path, domain: int, rate: int, traces: int) -> dict:
+    """bench/e2e_client against a twin node: its JSON line, with per-trace rows."""
     proc = node_latency.start_node(build / "hal_node" / "panda_mobile_hal", domain, rate)
     try:
         r = subprocess.run([str(build / "bench" / "e2e_client"), "--domain", str(domain), "--rate", str(rate),
@@ -128,26 +132,25 @@ def e2e_cpp(build: Path, domain: int, rate: int, traces: int) -> dict:
         node_latency.stop_node(proc)
 
 
-def flood(build: Path, domain: int, seconds: float) -> dict:
-    """A C++ writer sends traces as fast as it can to a 500 Hz node; what did the node take in?"""
-    proc = node_latency.start_node(build / "hal_node" / "panda_mobile_hal", domain, 500)
-    try:
-        r = subprocess.run([str(build / "bench" / "e2e_client"), "--domain", str(domain), "--rate", "500",
-                            "--flood", str(seconds)], capture_output=True, text=True, timeout=120)
-        res = json.loads(r.stdout.strip().splitlines()[-1])
-        client = HalClient(domain)
-        time.sleep(1.0)
-        s = client.latest_status()
-        end = time.monotonic() + 5
-        while (s is None or s.tick == 0) and time.monotonic() < end:
-            time.sleep(0.1)
-            s = client.latest_status()
-        from hal_client import conserved, dropped_by_reason
-        res.update({"node_received": int(s.received), "node_applied": int(s.applied), "dropped": dropped_by_reason(s),
-                    "conserved": conserved(s), "received_per_s": s.received / seconds})
-        return res
-    finally:
-        node_latency.stop_node(proc)
+def flood_rows(build: Path, domain: int, seconds: float, res: dict) -> None:
+    """bench/flood_bench.py's measurement, shorter: 100 Hz twin node idle, then flooded by a
+    back-pressured KEEP_ALL writer at 100x nominal (run_flood_bench.sh's default) and flat out."""
+    exe = build / "hal_node" / "panda_mobile_hal"
+    with tempfile.TemporaryDirectory() as tmp:
+        config = flood_bench.node_config(Path(tmp), 100)
+        idle = flood_bench.idle_status(exe, config, domain, seconds)
+        res["flood"] = {"lateness_p99_idle_us": idle.lateness_p99_ns / 1e3}
+        for name, rate in (("100x", 30000.0), ("flat_out", 0.0)):
+            f = res["flood"][name] = flood_bench.flood(exe, build, config, domain + 1, seconds, 100, rate)
+            ratio = f["lateness_p99_flood_us"] / max(res["flood"]["lateness_p99_idle_us"], 1e-3)
+            drift = (f["rss_max_kib"] - f["rss_start_kib"]) / 1024
+            row(f"flood {seconds:.0f} s -> 100 Hz node, {'100x nominal' if rate else 'flat out'}",
+                f"{f['received_per_s']:.0f} chunks/s received, written {'==' if f['exact'] else '!='} received "
+                f"({f['node_received']})",
+                f"lateness p99 idle {res['flood']['lateness_p99_idle_us']:.0f} -> {f['lateness_p99_flood_us']:.0f} us "
+                f"({ratio:.2f}x), RSS drift {drift:.2f} MiB",
+                f"{'exact' if f['exact'] else 'NOT exact'}, conservation {'ok' if f['conserved'] else 'BROKEN'}; "
+                f"drops {f['dropped']}")
 
 
 def lateness(build: Path, domain: int, rate: int, seconds: int, load: bool) -> dict:
@@ -170,81 +173,73 @@ def main() -> int:
     ap.add_argument("--domain", type=int, default=180)
     ap.add_argument("--json", default=str(REPO / "out" / "bench.json"))
     ap.add_argument("--quick", action="store_true", help="short runs (lateness 5 s, 100 traces): a smoke test")
+    ap.add_argument("--only", default="", help="comma list of sections to run: step,episode,memory,e2e,lateness,flood")
     a = ap.parse_args()
+    want = lambda name: not a.only or name in a.only.split(",")  # noqa: E731
     build, out = Path(a.build), Path(a.json).parent
     out.mkdir(parents=True, exist_ok=True)
     late_s, traces, rs_steps = (5, 100, 100) if a.quick else (30, 400, 400)
-    res: dict = {"machine": machine(), "command": "bash bench/run_all.sh" + (" --quick" if a.quick else "")}
+    res: dict = {"machine": machine(), "command": " ".join(["bash bench/run_all.sh", *(["--quick"] if a.quick else []),
+                                                              *([f"--only {a.only}"] if a.only else [])])}
     print(f"# openral HAL benchmark - {res['machine']['cpu']}, {res['machine']['cores']} cores, "
           f"kernel {res['machine']['kernel']}, load {res['machine']['load_avg_at_start'][0]:.1f}")
     print(f"  {'figure':44s} {'ours':34s} {'peer / floor':34s} verdict")
 
-    b = res["backend_step"] = backend_step(build)
-    for rate, x in b.items():
-        row(f"backend step {rate} ({x['substeps']} substeps) med/p99", f"{x['step_med_us']:.0f} / {x['step_p99_us']:.0f} us",
-            f"mj_step {x['floor_med_us']:.0f} / {x['floor_p99_us']:.0f} us (held {x['held_med_us']:.0f})",
-            f"{x['overhead_pct']:+.1f} % vs floor, {x['overhead_held_pct']:+.1f} % vs held")
+    if want("step"):
+        b = res["backend_step"] = backend_step(build)
+        for rate, x in b.items():
+            row(f"backend step {rate} ({x['substeps']} substeps) med/p99", f"{x['step_med_us']:.0f} / {x['step_p99_us']:.0f} us",
+                f"mj_step {x['floor_med_us']:.0f} / {x['floor_p99_us']:.0f} us (held {x['held_med_us']:.0f})",
+                f"{x['overhead_pct']:+.1f} % vs floor, {x['overhead_held_pct']:+.1f} % vs held")
 
-    rs = res["robosuite_step"] = robosuite("step", rs_steps)
-    ours20 = b["20Hz"]["step_med_us"]
-    if rs:
-        row("20 Hz control step med/p99 (OSC, 25 substeps)", f"{ours20:.0f} / {b['20Hz']['step_p99_us']:.0f} us",
-            f"robosuite {rs['robosuite']} env.step {rs['median_us']:.0f} / {rs['p99_us']:.0f} us",
-            f"ours {rs['median_us'] / ours20:.1f}x faster")
-    else:
-        row("20 Hz control step (robosuite peer)", f"{ours20:.0f} us", "no .venv-robosuite: bash bench/setup_peers.sh", "SKIPPED")
+        rs = res["robosuite_step"] = robosuite("step", rs_steps)
+        ours20 = b["20Hz"]["step_med_us"]
+        if rs:
+            row("20 Hz control step med/p99 (OSC, 25 substeps)", f"{ours20:.0f} / {b['20Hz']['step_p99_us']:.0f} us",
+                f"robosuite {rs['robosuite']} env.step {rs['median_us']:.0f} / {rs['p99_us']:.0f} us",
+                f"ours {rs['median_us'] / ours20:.1f}x faster")
+        else:
+            row("20 Hz control step (robosuite peer)", f"{ours20:.0f} us", "no .venv-robosuite: bash bench/setup_peers.sh", "SKIPPED")
 
-    ep = res["lockstep_episode"] = lockstep_episode(build, a.domain, out / "lockstep")
-    again = res["lockstep_episode_again"] = lockstep_episode(build, a.domain, out / "lockstep-again")
-    e = ep["episode"]
-    rse = res["robosuite_episode"] = robosuite("episode", 400)
-    row("closed-loop pick episode (policy over DDS)",
-        f"{e['ticks_per_s']:.0f} ticks/s = {e['speed_x_real_time']:.1f}x RT",
-        f"robosuite loop {rse['ticks_per_s']:.0f} ticks/s = {rse['speed_x_real_time']:.1f}x RT" if rse else "SKIPPED",
-        f"{'>= 10x RT: met' if e['speed_x_real_time'] >= 10 else '< 10x RT: NOT met'}; {ep['result']}"
-        + (f"; robosuite lift {rse['lift_m'] * 100:.0f} cm" if rse else ""))
-    same = ep["joint_states_sha256"] == again["joint_states_sha256"]
-    row("lockstep joint_states sha256, two runs", ep["joint_states_sha256"]["digest"][:16] + "...",
-        f"{again['joint_states_sha256']['digest'][:16]}... ({ep['joint_states_sha256']['ticks']} ticks)",
-        "identical" if same else "DIFFERENT")
-    mem = res["node_memory"] = node_memory(build, a.domain + 6, out, 100 if a.quick else 500)
-    row("node RSS (lockstep MuJoCo episode)", f"{mem['rss_kib'] / 1024:.1f} MiB (peak {mem['hwm_kib'] / 1024:.1f})")
-    row("heap calls per tick, whole node process", f"{mem['allocs_per_tick']:.1f}", "tick thread itself: 0 (openral_tick_alloc_test)",
-        "DDS de/serialization in the I/O threads")
+    if want("episode"):
+        ep = res["lockstep_episode"] = lockstep_episode(build, a.domain, out / "lockstep")
+        again = res["lockstep_episode_again"] = lockstep_episode(build, a.domain, out / "lockstep-again")
+        e = ep["episode"]
+        rse = res["robosuite_episode"] = robosuite("episode", 400)
+        row("closed-loop pick episode (policy over DDS)",
+            f"{e['ticks_per_s']:.0f} ticks/s = {e['speed_x_real_time']:.1f}x RT",
+            f"robosuite loop {rse['ticks_per_s']:.0f} ticks/s = {rse['speed_x_real_time']:.1f}x RT" if rse else "SKIPPED",
+            f"{'>= 10x RT: met' if e['speed_x_real_time'] >= 10 else '< 10x RT: NOT met'}; {ep['result']}"
+            + (f"; robosuite lift {rse['lift_m'] * 100:.0f} cm" if rse else ""))
+        same = ep["joint_states_sha256"] == again["joint_states_sha256"]
+        row("lockstep joint_states sha256, two runs", ep["joint_states_sha256"]["digest"][:16] + "...",
+            f"{again['joint_states_sha256']['digest'][:16]}... ({ep['joint_states_sha256']['ticks']} ticks)",
+            "identical" if same else "DIFFERENT")
+    if want("memory"):
+        mem = res["node_memory"] = node_memory(build, a.domain + 6, out, 100 if a.quick else 500)
+        row("node RSS (lockstep MuJoCo episode)", f"{mem['rss_kib'] / 1024:.1f} MiB (peak {mem['hwm_kib'] / 1024:.1f})")
+        row("heap calls per tick, whole node process", f"{mem['allocs_per_tick']:.1f}", "tick thread itself: 0 (openral_tick_alloc_test)",
+            "DDS de/serialization in the I/O threads")
 
-    rtt_med, rtt_p99 = node_latency.ddsperf_floor(10, a.domain + 1)
-    res["ddsperf_rtt_us"] = {"p50": rtt_med, "p99": rtt_p99}
-    row("ddsperf round trip p50/p99", "", f"{rtt_med:.0f} / {rtt_p99:.0f} us")
-    res["e2e"] = {}
-    for rate in (100, 500):
-        t_ms = 1000 / rate
-        goal50, goal99 = t_ms / 2 + 2 * rtt_med / 1e3, t_ms + 4 * rtt_p99 / 1e3
-        cpp = e2e_cpp(build, a.domain + 2, rate, traces)
-        py = node_latency.end_to_end(build / "hal_node" / "panda_mobile_hal", a.domain + 3, rate, traces)
-        py_r = {"n": len(py), "p50_ms": statistics.median(py), "p99_ms": node_latency.percentile(py, 0.99)}
-        res["e2e"][rate] = {"cpp": cpp, "python": py_r, "goal_p50_ms": goal50, "goal_p99_ms": goal99}
-        for who, r in (("C++", cpp), ("Python", py_r)):
-            met = r["p50_ms"] <= goal50 and r["p99_ms"] <= goal99
-            row(f"e2e {rate} Hz, {who} client p50/p99", f"{r['p50_ms']:.2f} / {r['p99_ms']:.2f} ms (n={r['n']})",
-                f"goal {goal50:.2f} / {goal99:.2f} ms", "met" if met else "NOT met")
+    if want("e2e"):
+        e2e(a, build, traces, res)
 
-    res["lateness"] = {}
-    have_stress = shutil.which("stress-ng") is not None
-    for rate in (500, 1000):
-        for load in (False, True):
-            if load and not have_stress:
-                row(f"tick lateness {rate} Hz, loaded", "no stress-ng: bash bench/setup_peers.sh", "", "SKIPPED")
-                continue
-            r = lateness(build, a.domain + 4, rate, late_s, load)
-            res["lateness"][f"{rate}{'_loaded' if load else ''}"] = r
-            row(f"tick lateness {rate} Hz x {late_s} s, {'stress-ng all CPUs' if load else 'idle'}",
-                f"p50 {r['p50_us']:.0f} p99 {r['p99_us']:.0f} max {r['max_us']:.0f} us",
-                f"overruns {r['overruns']}, missed {r['missed']}", f"work p99 {r['work_p99_us']:.0f} us")
+    if want("lateness"):
+        res["lateness"] = {}
+        have_stress = shutil.which("stress-ng") is not None
+        for rate in (500, 1000):
+            for load in (False, True):
+                if load and not have_stress:
+                    row(f"tick lateness {rate} Hz, loaded", "no stress-ng: bash bench/setup_peers.sh", "", "SKIPPED")
+                    continue
+                r = lateness(build, a.domain + 4, rate, late_s, load)
+                res["lateness"][f"{rate}{'_loaded' if load else ''}"] = r
+                row(f"tick lateness {rate} Hz x {late_s} s, {'stress-ng all CPUs' if load else 'idle'}",
+                    f"p50 {r['p50_us']:.0f} p99 {r['p99_us']:.0f} max {r['max_us']:.0f} us",
+                    f"overruns {r['overruns']}, missed {r['missed']}", f"work p99 {r['work_p99_us']:.0f} us")
 
-    fl = res["flood"] = flood(build, a.domain + 5, 3.0 if a.quick else 10.0)
-    row("flood: C++ writer flat out -> 500 Hz node", f"{fl['received_per_s']:.0f} chunks/s received, {fl['node_applied']} applied",
-        f"writer {fl['written_per_s']:.0f} chunks/s ({fl['written'] - fl['node_received']} never delivered)",
-        f"conservation {'ok' if fl['conserved'] else 'BROKEN'}; drops {fl['dropped']}")
+    if want("flood"):
+        flood_rows(build, a.domain + 5, 3.0 if a.quick else 10.0, res)
 
     res["table"] = [dict(zip(("figure", "ours", "peer_or_floor", "verdict"), r)) for r in ROWS]
     Path(a.json).write_text(json.dumps(res, indent=2, default=str))

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "geometry_msgs/msg/Twist.h"
+#include "openral_hal/deadline_timer.hpp"
 
 namespace openral::hal
 {
@@ -149,6 +150,7 @@ void CommandReader::take_all(CommandTopic topic)
       push(InputEvent{refusal_of(chunk, *late)});
     } else {
       sourced.source = sources_.source_of(reader, publication);
+      sourced.queued_ns = monotonic_now_ns();
       push(*event_);
     }
   });

@@ -31,45 +31,7 @@ dds_entity_t check(dds_entity_t e, const std::string & what)
   return e;
 }
 
-/// ROS 2 default profile for outputs, deeper KEEP_LAST for commands; always XCDR1, which is
-/// what rmw_cyclonedds speaks.
-QosPtr make_qos(std::int32_t depth)
-{
-  QosPtr owner(dds_create_qos());
-  dds_qos_t * q = owner.get();
-  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
-  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, depth);
-  dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
-  const dds_data_representation_id_t xcdr1 = DDS_DATA_REPRESENTATION_XCDR1;
-  dds_qset_data_representation(q, 1, &xcdr1);
-  return owner;
-}
-
-/// Commands: KEEP_ALL bounded at `depth` samples, so a reader that falls behind makes the
-/// reliable protocol hold the writer back instead of overwriting unread samples (issue 10: no
-/// uncounted loss). History kind does not take part in matching: every writer still matches.
-QosPtr make_command_qos(std::int32_t depth)
-{
-  QosPtr q = make_qos(depth);
-  dds_qset_history(q.get(), DDS_HISTORY_KEEP_ALL, 0);
-  dds_qset_resource_limits(q.get(), depth, DDS_LENGTH_UNLIMITED, depth);
-  return q;
-}
-
 }  // namespace
-
-QosPtr with_type_hash(const dds_qos_t * base, const dds_topic_descriptor_t * type)
-{
-  const std::optional<std::string_view> hash = rihs01_of(type->m_typename);
-  if (!hash) {
-    throw std::runtime_error(std::string("type ") + type->m_typename + " has no build-time RIHS01 hash (no .msg under idl/)");
-  }
-  const std::string user_data = type_hash_user_data(*hash);
-  QosPtr q(dds_create_qos());
-  dds_copy_qos(q.get(), base);
-  dds_qset_userdata(q.get(), user_data.data(), user_data.size());
-  return q;
-}
 
 DdsGraph::DdsGraph(
   std::uint32_t domain, std::uint32_t command_depth, const std::string & ns, const dds_qos_t * participant_qos)

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include "geometry_msgs/msg/PoseStamped.h"
+#include "openral_hal/deadline_timer.hpp"
 #include "openral_msgs/msg/DropEvent.h"
 #include "openral_msgs/msg/HalStatus.h"
 #include "rosgraph_msgs/msg/Clock.h"
@@ -69,7 +70,7 @@ StatePublisher::StatePublisher(
   }
 }
 
-void StatePublisher::publish(const TickRecord & rec)
+void StatePublisher::publish_joint_states(TickRecord & rec)
 {
   const sim::Snapshot & s = rec.snapshot;
   sensor_msgs_msg_dds__JointState_ js{};
@@ -79,17 +80,22 @@ void StatePublisher::publish(const TickRecord & rec)
   js.position = view(s.position);
   js.velocity = view(s.velocity);
   js.effort = view(s.effort);
+  rec.phases.joint_states_write_ns = monotonic_now_ns();
   (void)dds_write(graph_.joint_states, &js);
+  rec.phases.joint_states_written_ns = monotonic_now_ns();
 
   rosgraph_msgs_msg_dds__Clock_ clock{};
   clock.clock = js.header.stamp;
   (void)dds_write(graph_.clock, &clock);
+}
 
+void StatePublisher::publish_rest(const TickRecord & rec)
+{
+  const sim::Snapshot & s = rec.snapshot;
   write_pose(graph_.ee_pose, s.sim_time_ns, s.ee_position, s.ee_orientation);
   if (s.has_object) {
     write_pose(graph_.object_pose, s.sim_time_ns, s.object_position, s.object_orientation);
   }
-
   if (rec.publish_status) {
     publish_status(rec);
   }
@@ -134,6 +140,15 @@ void StatePublisher::publish_status(const TickRecord & rec)
   for (std::size_t i = 0; i < 6; ++i) st.last_cartesian_delta[i] = s.last_cartesian_delta[i];
   st.active_source = rec.active_source;
   st.source_takeovers = rec.source_takeovers;
+  const TickPhases & p = rec.phases;
+  st.tick_deadline_ns = p.deadline_ns;
+  st.tick_start_ns = p.start_ns;
+  st.input_queued_ns = p.input_queued_ns;
+  st.step_start_ns = p.step_start_ns;
+  st.step_end_ns = p.step_end_ns;
+  st.record_queued_ns = p.record_queued_ns;
+  st.joint_states_write_ns = p.joint_states_write_ns;
+  st.joint_states_written_ns = p.joint_states_written_ns;
   (void)dds_write(graph_.status, &st);
 }
 
@@ -177,15 +192,22 @@ void StatePublisher::log_drops(bool force)
 void StatePublisher::run()
 {
   DropRecord drop;
-  const auto drain = [&]() {
+  const auto publish_drops = [&]() {
     while (channels_.drops.try_pop(drop)) {
       publish_drop(drop);
     }
+  };
+  const auto drain = [&]() {
     while (channels_.records.try_pop(*record_)) {
-      publish(*record_);
+      // joint_states is what a policy waits for: it goes out before everything else, drop
+      // events before the status that counts them.
+      publish_joint_states(*record_);
+      publish_drops();
+      publish_rest(*record_);
       ++records_published_;
       std::swap(record_, last_);
     }
+    publish_drops();
   };
   while (!stop_.load(std::memory_order_acquire)) {
     (void)channels_.doorbell.wait_for(100000000);  // 100 ms: also bounds shutdown latency

@@ -1,5 +1,7 @@
 #include "openral_hal/node/tick_loop.hpp"
 
+#include <algorithm>
+
 namespace openral::hal
 {
 namespace
@@ -65,6 +67,7 @@ void TickLoop::drain_input(LockstepGate * gate) noexcept
           if (!admit_source(c)) return;
           if (gate) gate->observe(c.chunk, now);
           acc.offer(c.chunk);
+          record_.phases.input_queued_ns = std::max(record_.phases.input_queued_ns, c.queued_ns);
         },
         [&acc](const Refusal & r) { acc.refuse(r); }},
       *event_);
@@ -106,9 +109,14 @@ bool TickLoop::admit_source(const SourcedChunk & c) noexcept
 void TickLoop::finish_tick(std::int64_t start, std::int64_t lateness_ns) noexcept
 {
   Accumulator & acc = *accumulator_;
+  TickPhases & phases = record_.phases;
+  phases.start_ns = start;
   const TickCommand cmd = acc.resolve();
   packer_.pack(cmd, action_);
-  switch (backend_.step(action_)) {
+  phases.step_start_ns = monotonic_now_ns();
+  const sim::StepResult stepped = backend_.step(action_);
+  phases.step_end_ns = monotonic_now_ns();
+  switch (stepped) {
     case sim::StepResult::kOk:
       break;
     case sim::StepResult::kRejectedAction:
@@ -152,10 +160,12 @@ void TickLoop::finish_tick(std::int64_t start, std::int64_t lateness_ns) noexcep
     rec.timing.work_p99_ns = work_.quantile(0.99);
     rec.timing.work_max_ns = work_.max();
   }
+  phases.record_queued_ns = monotonic_now_ns();
   if (!channels_.records.try_push(rec)) {
     rec.records_lost++;
   }
   channels_.doorbell.ring();
+  phases.input_queued_ns = 0;  // lockstep drains several times per tick: reset only here
 }
 
 void TickLoop::run(const std::atomic<bool> & stop, std::uint64_t max_ticks) noexcept
@@ -170,6 +180,7 @@ void TickLoop::run(const std::atomic<bool> & stop, std::uint64_t max_ticks) noex
     if (stop.load(std::memory_order_acquire)) {
       break;
     }
+    record_.phases.deadline_ns = timer_.deadline_ns();
     const std::int64_t late = timer_.wait();
     tick(late);
     (void)timer_.advance(monotonic_now_ns());

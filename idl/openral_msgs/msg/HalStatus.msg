@@ -34,3 +34,12 @@ uint64 cmd_vel_applied          # accepted as the latest teleop twist
 uint64[24] cmd_vel_dropped      # per DropReason, cmd_vel only (not in received/dropped above)
 uint64 active_source            # the commanding source (node-local id of a writer participant), 0 = none yet
 uint64 source_takeovers         # times a new source took over from the previous one
+# Tick phases (issue 12 latency breakdown): CLOCK_MONOTONIC of the node's host [ns], 0 = not taken
+int64 tick_deadline_ns        # when this tick was due (0 in lockstep)
+int64 tick_start_ns           # when it woke and began draining its input
+int64 input_queued_ns         # latest time a chunk drained by this tick was queued by the reader (0 = none)
+int64 step_start_ns           # accumulator resolved, action packed: backend step begins
+int64 step_end_ns             # backend step (physics, joint limiter) returned
+int64 record_queued_ns        # tick record handed to the publisher thread
+int64 joint_states_write_ns   # publisher called dds_write for this tick's joint_states
+int64 joint_states_written_ns # that dds_write returned

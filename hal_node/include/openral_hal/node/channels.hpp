@@ -17,6 +17,7 @@
 #include "openral_hal/accumulator.hpp"
 #include "openral_hal/commands.hpp"
 #include "openral_hal/drop_reason.hpp"
+#include "openral_hal/node/tick_phases.hpp"
 #include "openral_hal/spsc_queue.hpp"
 #include "openral_sim/backend.hpp"
 
@@ -39,6 +40,7 @@ struct SourcedChunk
   SourcedChunk(const AnyChunk & c, std::uint64_t from = 0) noexcept : chunk(c), source(from) {}  // NOLINT: implicit
   AnyChunk chunk;
   std::uint64_t source{0};
+  std::int64_t queued_ns{0};  ///< CLOCK_MONOTONIC when the reader queued it (TickPhases)
 };
 
 /// One received chunk sample, decoded: a typed chunk (with its source) or its refusal.
@@ -68,6 +70,7 @@ struct TickRecord
   std::uint64_t active_source{0};     ///< SourceArbiter: the commanding source, 0 = none yet
   std::uint64_t source_takeovers{0};  ///< changes of the commanding source
   TickTiming timing;
+  TickPhases phases;
   std::uint64_t rejected_actions{0};  ///< backend refused the env action
   std::uint64_t diverged_steps{0};    ///< backend restored a non-finite state
   std::uint64_t records_lost{0};      ///< records the publisher could not take in time

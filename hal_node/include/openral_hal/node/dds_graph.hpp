@@ -13,6 +13,8 @@
 #include <memory>
 #include <string>
 
+#include "openral_hal/node/dds_qos.hpp"
+
 namespace openral::hal
 {
 
@@ -44,16 +46,6 @@ enum class CommandTopic : int
   kCmdVel,
   kCount,
 };
-
-struct QosDeleter
-{
-  void operator()(dds_qos_t * q) const noexcept { dds_delete_qos(q); }
-};
-using QosPtr = std::unique_ptr<dds_qos_t, QosDeleter>;
-
-/// `base` plus USER_DATA `typehash=RIHS01_…;` of `type`, as ROS 2 endpoints announce it.
-/// @throws std::runtime_error if the type has no build-time hash. Not tick-safe.
-QosPtr with_type_hash(const dds_qos_t * base, const dds_topic_descriptor_t * type);
 
 class DdsGraph
 {

@@ -36,7 +36,10 @@ public:
   const TickRecord & last() const noexcept { return *last_; }
 
 private:
-  void publish(const TickRecord & rec);
+  /// joint_states and clock of one tick; stamps the write into rec.phases.
+  void publish_joint_states(TickRecord & rec);
+  /// Poses and (at status rate) status of one tick.
+  void publish_rest(const TickRecord & rec);
   void publish_status(const TickRecord & rec);
   void publish_drop(const DropRecord & drop);
   void log_drops(bool force);
