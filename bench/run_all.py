@@ -132,6 +132,36 @@ def e2e_cpp(build: Path, domain: int, rate: int, traces: int) -> dict:
         node_latency.stop_node(proc)
 
 
+def e2e(a, build: Path, traces: int, res: dict) -> None:
+    """C++ and Python clients vs the ddsperf round trip, each split into its parts (e2e_breakdown)."""
+    rtt_med, rtt_p99 = node_latency.ddsperf_floor(10, a.domain + 1)
+    res["ddsperf_rtt_us"] = {"p50": rtt_med, "p99": rtt_p99}
+    row("ddsperf round trip p50/p99", "", f"{rtt_med:.0f} / {rtt_p99:.0f} us")
+    res["e2e"] = {}
+    blocks = []
+    for rate in (100, 500):
+        t_ms = 1000 / rate
+        goal50, goal99 = t_ms / 2 + 2 * rtt_med / 1e3, t_ms + 4 * rtt_p99 / 1e3
+        cpp = e2e_cpp(build, a.domain + 2, rate, traces)
+        py_rows: list = []
+        py = node_latency.end_to_end(build / "hal_node" / "panda_mobile_hal", a.domain + 3, rate, traces, rows=py_rows)
+        py_r = {"n": len(py), "p50_ms": statistics.median(py), "p99_ms": node_latency.percentile(py, 0.99)}
+        cpp["breakdown"] = breakdown(cpp.pop("rows", []), 1e9 / rate)
+        py_r["breakdown"] = breakdown(py_rows, 1e9 / rate)
+        res["e2e"][rate] = {"cpp": cpp, "python": py_r, "goal_p50_ms": goal50, "goal_p99_ms": goal99}
+        for who, r in (("C++", cpp), ("Python", py_r)):
+            met50, met99 = r["p50_ms"] <= goal50, r["p99_ms"] <= goal99
+            b = r["breakdown"]
+            row(f"e2e {rate} Hz, {who} client p50/p99", f"{r['p50_ms']:.2f} / {r['p99_ms']:.2f} ms (n={r['n']})",
+                f"goal {goal50:.2f} / {goal99:.2f} ms",
+                ("met" if met50 and met99 else f"p50 {'met' if met50 else 'NOT met'}, p99 {'met' if met99 else 'NOT met'}")
+                + (f"; beyond the phase wait {b['overhead_median_us']:.0f} us (2 RTT = {2 * rtt_med:.0f})" if b else ""))
+            blocks.append((f"e2e {rate} Hz, {who} client", b))
+    print("  where the e2e time goes (bench/e2e_breakdown.py):")
+    for title, b in blocks:
+        print_breakdown(title, b, rtt_med)
+
+
 def flood_rows(build: Path, domain: int, seconds: float, res: dict) -> None:
     """bench/flood_bench.py's measurement, shorter: 100 Hz twin node idle, then flooded by a
     back-pressured KEEP_ALL writer at 100x nominal (run_flood_bench.sh's default) and flat out."""

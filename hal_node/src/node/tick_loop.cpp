@@ -1,5 +1,7 @@
 #include "openral_hal/node/tick_loop.hpp"
 
+#include <sys/prctl.h>
+
 #include <algorithm>
 
 namespace openral::hal
@@ -172,6 +174,9 @@ void TickLoop::run(const std::atomic<bool> & stop, std::uint64_t max_ticks) noex
 {
   // At slow rates the wait is sliced so a stop request is seen within kStopSlice.
   constexpr std::int64_t kStopSlice = 100000000;  // 100 ms
+  // A normal thread's sleeps may end up to its timer slack late (50 us by default), and every
+  // command waits for the tick: ask for the tightest wake-up (SCHED_FIFO ignores the slack).
+  (void)prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
   timer_.restart(monotonic_now_ns());
   while (!stop.load(std::memory_order_acquire) && (max_ticks == 0 || ticks_ < max_ticks)) {
     while (timer_.deadline_ns() - monotonic_now_ns() > kStopSlice && !stop.load(std::memory_order_acquire)) {

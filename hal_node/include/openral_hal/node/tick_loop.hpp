@@ -34,7 +34,8 @@ public:
   /// One tick. `lateness_ns` is how late the wake-up was. Tick-safe.
   void tick(std::int64_t lateness_ns) noexcept;
 
-  /// Periodic loop on CLOCK_MONOTONIC until `stop` or `max_ticks` ticks (0 = unbounded).
+  /// Periodic loop on CLOCK_MONOTONIC until `stop` or `max_ticks` ticks (0 = unbounded); sets
+  /// the calling thread's timer slack to 1 ns (PR_SET_TIMERSLACK) so wake-ups are not 50 us late.
   /// Tick-safe once started (the loop itself only sleeps and ticks).
   void run(const std::atomic<bool> & stop, std::uint64_t max_ticks) noexcept;
 
