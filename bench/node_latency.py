@@ -150,12 +150,14 @@ def security_cost(exe: Path, domain: int, traces: int) -> None:
                       f"client {cpu['client']:.1f} %", flush=True)
 
 
-def ddsperf_floor(seconds: int, domain: int) -> tuple[float, float]:
-    """Round-trip median/p99 [µs] from `ddsperf ping` against `ddsperf pong`."""
-    pong = subprocess.Popen(["ddsperf", "-D", str(seconds + 2), "-i", str(domain), "pong"],
+def ddsperf_floor(seconds: int, domain: int, mode: str = "listener") -> tuple[float, float]:
+    """Round-trip median/p99 [µs] from `ddsperf ping` against `ddsperf pong`. `mode` listener
+    (ddsperf's default: both ends take in Cyclone's receive thread) or waitset (an application
+    thread wakes on each end, as in the node and in our clients)."""
+    pong = subprocess.Popen(["ddsperf", "-D", str(seconds + 2), "-i", str(domain), "pong", mode],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
-        out = subprocess.run(["ddsperf", "-D", str(seconds), "-i", str(domain), "ping", "100Hz", "size", "256"],
+        out = subprocess.run(["ddsperf", "-D", str(seconds), "-i", str(domain), "ping", "100Hz", "size", "256", mode],
                              capture_output=True, text=True, timeout=seconds + 10).stdout
     finally:
         pong.wait(timeout=seconds + 10)

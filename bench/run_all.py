@@ -136,7 +136,11 @@ def e2e(a, build: Path, traces: int, res: dict) -> None:
     """C++ and Python clients vs the ddsperf round trip, each split into its parts (e2e_breakdown)."""
     rtt_med, rtt_p99 = node_latency.ddsperf_floor(10, a.domain + 1)
     res["ddsperf_rtt_us"] = {"p50": rtt_med, "p99": rtt_p99}
-    row("ddsperf round trip p50/p99", "", f"{rtt_med:.0f} / {rtt_p99:.0f} us")
+    row("ddsperf round trip p50/p99", "", f"{rtt_med:.0f} / {rtt_p99:.0f} us", "RTT of the goal")
+    ws_med, ws_p99 = node_latency.ddsperf_floor(10, a.domain + 1, "waitset")
+    res["ddsperf_rtt_waitset_us"] = {"p50": ws_med, "p99": ws_p99}
+    row("ddsperf round trip p50/p99, waitset mode", "", f"{ws_med:.0f} / {ws_p99:.0f} us",
+        "an app thread wakes per sample, as in node and clients")
     res["e2e"] = {}
     blocks = []
     for rate in (100, 500):
