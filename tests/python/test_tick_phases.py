@@ -60,8 +60,11 @@ def test_periodic_tick_phases_are_ordered_and_start_after_the_chunks_were_queued
             assert chain == sorted(chain) and chain[0] > 0, dict(zip(CHAIN, chain))
             # The reader queued the trace's last chunk after the client began writing, before the tick drained.
             assert sent[trace] <= s.input_queued_ns <= s.tick_start_ns
-        idle = [s for s in client.received["status"].samples if s.trace_id == 0 and s.tick > 2]
-        assert idle and all(s.input_queued_ns == 0 for s in idle)  # nothing drained: no stamp
+        # A tick stamps input_queued_ns exactly when it drained chunks (its `received` grew).
+        by_tick = {s.tick: s for s in client.received["status"].samples}
+        took = {t: s.received > by_tick[t - 1].received for t, s in by_tick.items() if t - 1 in by_tick}
+        assert any(took.values()) and not all(took.values())
+        assert all((by_tick[t].input_queued_ns > 0) == drained for t, drained in took.items())
         client.close()
 
 
