@@ -1,5 +1,9 @@
 #include "openral_hal/node/tick_loop.hpp"
 
+#include <sys/prctl.h>
+
+#include <algorithm>
+
 namespace openral::hal
 {
 namespace
@@ -65,6 +69,7 @@ void TickLoop::drain_input(LockstepGate * gate) noexcept
           if (!admit_source(c)) return;
           if (gate) gate->observe(c.chunk, now);
           acc.offer(c.chunk);
+          record_.phases.input_queued_ns = std::max(record_.phases.input_queued_ns, c.queued_ns);
         },
         [&acc](const Refusal & r) { acc.refuse(r); }},
       *event_);
@@ -106,9 +111,14 @@ bool TickLoop::admit_source(const SourcedChunk & c) noexcept
 void TickLoop::finish_tick(std::int64_t start, std::int64_t lateness_ns) noexcept
 {
   Accumulator & acc = *accumulator_;
+  TickPhases & phases = record_.phases;
+  phases.start_ns = start;
   const TickCommand cmd = acc.resolve();
   packer_.pack(cmd, action_);
-  switch (backend_.step(action_)) {
+  phases.step_start_ns = monotonic_now_ns();
+  const sim::StepResult stepped = backend_.step(action_);
+  phases.step_end_ns = monotonic_now_ns();
+  switch (stepped) {
     case sim::StepResult::kOk:
       break;
     case sim::StepResult::kRejectedAction:
@@ -152,16 +162,21 @@ void TickLoop::finish_tick(std::int64_t start, std::int64_t lateness_ns) noexcep
     rec.timing.work_p99_ns = work_.quantile(0.99);
     rec.timing.work_max_ns = work_.max();
   }
+  phases.record_queued_ns = monotonic_now_ns();
   if (!channels_.records.try_push(rec)) {
     rec.records_lost++;
   }
   channels_.doorbell.ring();
+  phases.input_queued_ns = 0;  // lockstep drains several times per tick: reset only here
 }
 
 void TickLoop::run(const std::atomic<bool> & stop, std::uint64_t max_ticks) noexcept
 {
   // At slow rates the wait is sliced so a stop request is seen within kStopSlice.
   constexpr std::int64_t kStopSlice = 100000000;  // 100 ms
+  // A normal thread's sleeps may end up to its timer slack late (50 us by default), and every
+  // command waits for the tick: ask for the tightest wake-up (SCHED_FIFO ignores the slack).
+  (void)prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
   timer_.restart(monotonic_now_ns());
   while (!stop.load(std::memory_order_acquire) && (max_ticks == 0 || ticks_ < max_ticks)) {
     while (timer_.deadline_ns() - monotonic_now_ns() > kStopSlice && !stop.load(std::memory_order_acquire)) {
@@ -170,6 +185,7 @@ void TickLoop::run(const std::atomic<bool> & stop, std::uint64_t max_ticks) noex
     if (stop.load(std::memory_order_acquire)) {
       break;
     }
+    record_.phases.deadline_ns = timer_.deadline_ns();
     const std::int64_t late = timer_.wait();
     tick(late);
     (void)timer_.advance(monotonic_now_ns());
