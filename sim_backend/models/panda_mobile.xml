@@ -183,10 +183,13 @@
   </tendon>
 
   <actuator>
-    <!-- Base: velocity servos on the world-frame slides and the yaw hinge. -->
+    <!-- Base: velocity servos on the world-frame slides and the yaw hinge. The yaw gain is what
+         keeps the base inside its velocity limit while joint1 reacts on it with up to 87 N·m:
+         at kv 300 a base turning at its cap was pushed to 1.04x the 1.5 rad/s limit; 1000 keeps
+         kv dt / I (I >= ~2 kg·m² with the arm) well under Euler's stability bound of 2. -->
     <velocity name="base_x_vel" joint="base_x" kv="1500" forcelimited="true" forcerange="-1500 1500"/>
     <velocity name="base_y_vel" joint="base_y" kv="1500" forcelimited="true" forcerange="-1500 1500"/>
-    <velocity name="base_yaw_vel" joint="base_yaw" kv="300" forcelimited="true" forcerange="-500 500"/>
+    <velocity name="base_yaw_vel" joint="base_yaw" kv="1000" forcelimited="true" forcerange="-500 500"/>
     <!-- Arm: torque motors, ctrlrange = the Panda's torque limits [N·m]. -->
     <motor name="panda_joint1_motor" class="arm" joint="panda_joint1" ctrlrange="-87 87"/>
     <motor name="panda_joint2_motor" class="arm" joint="panda_joint2" ctrlrange="-87 87"/>

@@ -1,5 +1,7 @@
 #include "arm_dynamics.hpp"
 
+#include <algorithm>
+
 namespace openral::sim::detail
 {
 
@@ -21,9 +23,52 @@ void ArmDynamics::update(const mjModel * m, const mjData * d, const ModelMap & m
         mass(k, kk) = d->qM[adr];
         mass(kk, k) = d->qM[adr];
       }
+      for (int b = 0; b < kBaseJoints; ++b) {
+        if (j == map.dof[static_cast<std::size_t>(b)]) {
+          base_coupling(k, b) = d->qM[adr];
+        }
+      }
+    }
+  }
+  // The base block, from the base dofs' own ancestor rows (x -> y -> yaw in any order).
+  for (int b = 0; b < kBaseJoints; ++b) {
+    const int i = map.dof[static_cast<std::size_t>(b)];
+    base_bias[b] = d->qfrc_bias[i];
+    int adr = m->dof_Madr[i];
+    for (int j = i; j >= 0; j = m->dof_parentid[j], ++adr) {
+      for (int c = 0; c < kBaseJoints; ++c) {
+        if (j == map.dof[static_cast<std::size_t>(c)]) {
+          base_mass(b, c) = d->qM[adr];
+          base_mass(c, b) = d->qM[adr];
+        }
+      }
     }
   }
   mass_llt.compute(mass);
+}
+
+void ArmDynamics::couple_base(const Eigen::Vector3d & f_base) noexcept
+{
+  const Eigen::LLT<Eigen::Matrix3d> base_llt(base_mass);
+  const Eigen::Matrix<double, 3, 7> k = base_llt.solve(base_coupling.transpose());  // M_bb⁻¹ M_ba
+  mass.noalias() -= base_coupling * k;
+  bias.noalias() += k.transpose() * (f_base - base_bias);
+  mass_llt.compute(mass);
+}
+
+double actuator_force(const mjModel * m, const mjData * d, int a) noexcept
+{
+  double ctrl = d->ctrl[a];
+  if (m->actuator_ctrllimited[a]) {
+    ctrl = std::clamp(ctrl, m->actuator_ctrlrange[2 * a], m->actuator_ctrlrange[2 * a + 1]);
+  }
+  const mjtNum * bias = m->actuator_biasprm + a * mjNBIAS;
+  double force = m->actuator_gainprm[a * mjNGAIN] * ctrl + bias[0] + bias[1] * d->actuator_length[a] +
+                 bias[2] * d->actuator_velocity[a];
+  if (m->actuator_forcelimited[a]) {
+    force = std::clamp(force, m->actuator_forcerange[2 * a], m->actuator_forcerange[2 * a + 1]);
+  }
+  return m->actuator_gear[6 * a] * force;
 }
 
 }  // namespace openral::sim::detail

@@ -211,6 +211,22 @@ struct MujocoBackend::Impl
     const mjModel * m = model.get();
     mjData * d = data.get();
     dyn.update(m, d, map);
+    // The base first: its servo forces this substep are known, and the arm controllers below
+    // work in the model of an arm on that driven base (ArmDynamics::couple_base).
+    const std::array<double, 3> pose{d->qpos[map.qpos[0]], d->qpos[map.qpos[1]], d->qpos[map.qpos[2]]};
+    std::array<double, 3> v = base_pose_mode ? detail::base_pose_servo(pose, base_target, base_kp, base_limits)
+                                             : detail::base_twist_to_world(pose[2], base_twist, base_limits);
+    // A base-frame twist inside the command limits can still exceed a slide's own velocity
+    // limit once rotated (vx = vy = 1 at 45°): scale the linear part down together.
+    const double over = std::max({1.0, std::abs(v[0]) / limiter.velocity_cap(0), std::abs(v[1]) / limiter.velocity_cap(1)});
+    v = {v[0] / over, v[1] / over, std::clamp(v[2], -limiter.velocity_cap(2), limiter.velocity_cap(2))};
+    Eigen::Vector3d f_base;
+    for (std::size_t i = 0; i < 3; ++i) {
+      base_ctrl[i] = limiter.ramp_base(base_ctrl[i], v[i], substep_s);
+      d->ctrl[map.actuator[i]] = base_ctrl[i];
+      f_base[static_cast<int>(i)] = detail::actuator_force(m, d, map.actuator[i]);
+    }
+    dyn.couple_base(f_base);
     std::array<double, kArmJoints> tau{};
     if (arm_joint_mode) {
       for (std::size_t k = 0; k < kArmJoints; ++k) {
@@ -226,17 +242,6 @@ struct MujocoBackend::Impl
     (void)detail::saturate_in_joint_space(dyn, limiter, substep_s, map, tau, arm_joint_mode);
     for (std::size_t k = 0; k < kArmJoints; ++k) {
       d->ctrl[map.actuator[kBaseJoints + k]] = tau[k];
-    }
-    const std::array<double, 3> pose{d->qpos[map.qpos[0]], d->qpos[map.qpos[1]], d->qpos[map.qpos[2]]};
-    std::array<double, 3> v = base_pose_mode ? detail::base_pose_servo(pose, base_target, base_kp, base_limits)
-                                             : detail::base_twist_to_world(pose[2], base_twist, base_limits);
-    // A base-frame twist inside the command limits can still exceed a slide's own velocity
-    // limit once rotated (vx = vy = 1 at 45°): scale the linear part down together.
-    const double over = std::max({1.0, std::abs(v[0]) / limiter.velocity_cap(0), std::abs(v[1]) / limiter.velocity_cap(1)});
-    v = {v[0] / over, v[1] / over, std::clamp(v[2], -limiter.velocity_cap(2), limiter.velocity_cap(2))};
-    for (std::size_t i = 0; i < 3; ++i) {
-      base_ctrl[i] = limiter.ramp_base(base_ctrl[i], v[i], substep_s);
-      d->ctrl[map.actuator[i]] = base_ctrl[i];
     }
     const std::size_t g = hal::kJointCount - 1;
     gripper_reference = limiter.step_toward(g, gripper_reference, gripper_opening, substep_s);
