@@ -14,7 +14,7 @@ set_target_properties(openral_alloc_counter PROPERTIES PREFIX "" OUTPUT_NAME all
 # Joint envelope (issue 9): velocity / position excursions, OSC step response, scripted pick.
 #   cmake --build <build> --target bench_safety_envelope && <build>/bench/bench_safety_envelope
 add_executable(bench_safety_envelope bench_safety_envelope.cpp)
-target_link_libraries(bench_safety_envelope PRIVATE openral::sim openral::warnings)
+target_link_libraries(bench_safety_envelope PRIVATE openral::sim mujoco::mujoco openral::warnings)  # free_space.hpp: FK
 target_compile_definitions(bench_safety_envelope PRIVATE OPENRAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 #   cmake --build <build> --target bench_writer_check && <build>/bench/bench_writer_check [writers]
 add_executable(bench_writer_check bench_writer_check.cpp)

@@ -13,7 +13,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
-#include <utility>
 
 #include "openral_hal/packer.hpp"
 #include "openral_hal/robot_description.hpp"
@@ -170,19 +169,27 @@ void pick(const RobotDescription & d)
               e.gripper_opening);
 }
 
-/// Worst over the body joints (base + arm) and, apart, the gripper opening.
-std::pair<Envelope, Envelope> random_commands(const RobotDescription & d, int ticks, std::uint64_t seed)
+/// Worst of one random-command run, per joint group.
+struct RandomRun
+{
+  Envelope base;     ///< wire joints 0..2
+  Envelope arm;      ///< 3..9
+  Envelope gripper;  ///< 10, the opening
+};
+
+RandomRun random_commands(const RobotDescription & d, int ticks, std::uint64_t seed)
 {
   Rig r(d);
   openral::bench::RandomCommands gen(d, seed);
-  Envelope body;
-  Envelope gripper;
+  RandomRun run;
   for (int t = 0; t < ticks; ++t) {
     r.step(gen.next(r.snap()));
-    body.add(d, r.snap(), 0, 9);
-    gripper.add(d, r.snap(), 10, 10);
+    const Snapshot s = r.snap();
+    run.base.add(d, s, 0, 2);
+    run.arm.add(d, s, 3, 9);
+    run.gripper.add(d, s, 10, 10);
   }
-  return {body, gripper};
+  return run;
 }
 
 void print(const RobotDescription & d, const char * what, const Envelope & e)
@@ -210,14 +217,30 @@ int main(int argc, char ** argv)
     if (e.past > osc.past) osc.past = e.past, osc.past_joint = e.past_joint;
   }
   print(d, "OSC delta held 10 s (+x, +z, -z, +y, +az)", osc);
+  // The property (issue 9): no joint over 1.05x its velocity limit, none outside its range.
+  constexpr double kRatioFloor = 1.05;
+  double worst_ratio = 0.0;
+  double worst_past = 0.0;
+  int failed = 0;
+  std::printf("random surfaces, %d ticks per seed: peak |qd| / limit (joint), worst excursion past a limit [rad, m]\n", ticks);
   for (int seed = 1; seed <= seeds; ++seed) {
-    const auto [body, gripper] = random_commands(d, ticks, static_cast<std::uint64_t>(seed));
-    print(d, ("random surfaces, seed " + std::to_string(seed) + ", base + arm").c_str(), body);
-    print(d, "                        gripper opening", gripper);
+    const RandomRun run = random_commands(d, ticks, static_cast<std::uint64_t>(seed));
+    const double ratio = std::max({run.base.ratio, run.arm.ratio, run.gripper.ratio});
+    const double past = std::max({run.base.past, run.arm.past, run.gripper.past});
+    const bool ok = ratio <= kRatioFloor && past <= 0.0;
+    failed += ok ? 0 : 1;
+    worst_ratio = std::max(worst_ratio, ratio);
+    worst_past = std::max(worst_past, past);
+    std::printf("  seed %2d  arm %.3fx (%s)  base %.3fx (%s)  gripper %.3fx  past %.4f  %s\n", seed, run.arm.ratio,
+                d.joints[run.arm.ratio_joint].name.c_str(), run.base.ratio, d.joints[run.base.ratio_joint].name.c_str(),
+                run.gripper.ratio, past, ok ? "ok" : "FAIL");
   }
+  std::printf("%s: %d of %d seeds x %d ticks within %.2fx the velocity limits and inside the ranges "
+              "(worst %.3fx, %.4f past)\n", failed == 0 ? "PASS" : "FAIL", seeds - failed, seeds, ticks, kRatioFloor,
+              worst_ratio, worst_past);
   osc_step_response(d);
   pick(d);
   std::printf("reproduce: cmake --build build -j2 --target bench_safety_envelope && "
               "./build/bench/bench_safety_envelope %d %d\n", ticks, seeds);
-  return 0;
+  return failed == 0 ? 0 : 1;
 }

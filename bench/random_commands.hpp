@@ -5,7 +5,8 @@
 // (tests/cpp/sim/test_joint_envelope.cpp) and bench/bench_safety_envelope.cpp: segments of 1..40
 // ticks, each one surface (7-wide / 10-wide joint targets, at or near the declared limits, a
 // full-scale OSC delta, a base twist, gripper moves, idle), half of them re-drawn every tick.
-// Every value is inside what the decoder accepts, so nothing here is a malformed command.
+// Every value is inside what the decoder accepts, so nothing here is a malformed command, and
+// the hand stays clear of the table and the kettle (free_space.hpp says why).
 
 #include <algorithm>
 #include <array>
@@ -13,6 +14,7 @@
 #include <cstdint>
 #include <random>
 
+#include "free_space.hpp"
 #include "openral_hal/robot_description.hpp"
 #include "openral_hal/tick_command.hpp"
 #include "openral_sim/backend.hpp"
@@ -23,7 +25,10 @@ namespace openral::bench
 class RandomCommands
 {
 public:
-  RandomCommands(const hal::RobotDescription & d, std::uint64_t seed) : d_(d), rng_(seed) {}
+  RandomCommands(const hal::RobotDescription & d, std::uint64_t seed) : d_(d), rng_(seed), free_(d)
+  {
+    for (std::size_t i = 0; i < hal::kJointCount; ++i) speed_[i] = 0.9 * d.joints[i].velocity;
+  }
 
   /// The next tick's command, after the state `s` the last one left.
   hal::TickCommand next(const sim::Snapshot & s)
@@ -37,12 +42,17 @@ public:
       left_ = 1 + static_cast<int>(rng_() % 40);
       surface_ = static_cast<int>(rng_() % 6);
       jitter_ = rng_() % 2 == 0;
-      draw();
+      draw(s);
     } else if (jitter_) {
-      draw();
+      draw(s);
     }
     --left_;
     hal::TickCommand out = cmd_;
+    if (!free_.now_clear(s)) {  // the base drifted or the OSC went too close: back off upwards
+      out.base_twist = {};
+      if (!out.joints.arm) out.cartesian.delta = {0.0, 0.0, 1.0, 0.0, 0.0, 0.0};
+      return out;
+    }
     // An OSC delta that would take the hand out of the free workspace in front of the robot
     // (into the table, the floor or its own base) turns back: contact impulses are physics, not
     // a command the envelope can shape.
@@ -71,7 +81,27 @@ private:
 
   double uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng_); }
 
-  void draw()
+  /// A 7-wide (surface 0) or 10-wide (surface 1) joint target into `t`.
+  void draw_joints(hal::JointTarget & t, const sim::Snapshot & s)
+  {
+    t.arm = true;
+    t.base = surface_ == 1;
+    if (!t.base) {
+      for (std::size_t i = 0; i < 3; ++i) t.q[i] = s.position[i];  // the path check's base
+    }
+    for (std::size_t i = surface_ == 1 ? 0 : 3; i < 10; ++i) {
+      const auto & j = d_.joints[i];
+      // Joints 1, 5, 7 anywhere in their range; the others within 1.2 rad of the ready
+      // pose, so the arm is not commanded through its own base or the table: contact
+      // impulses are physics, not a command the envelope can shape.
+      const bool free_joint = i == 3 || i == 7 || i == 9;
+      const double lo = i < 3 ? -0.5 : free_joint ? j.lower : std::max(j.lower, kReady[i - 3] - 1.2);
+      const double hi = i < 3 ? 0.5 : free_joint ? j.upper : std::min(j.upper, kReady[i - 3] + 1.2);
+      t.q[i] = rng_() % 4 == 0 ? (rng_() % 2 ? lo : hi) : uniform(lo, hi);
+    }
+  }
+
+  void draw(const sim::Snapshot & s)
   {
     const bool keep_gripper = cmd_.gripper_commanded;
     const double opening = cmd_.gripper_opening;
@@ -83,17 +113,17 @@ private:
     switch (surface_) {
       case 0:  // 7-wide joint targets, often at a limit
       case 1:  // 10-wide: base pose too
-        cmd_.joints.arm = true;
-        cmd_.joints.base = surface_ == 1;
-        for (std::size_t i = surface_ == 1 ? 0 : 3; i < 10; ++i) {
-          const auto & j = d_.joints[i];
-          // Joints 1, 5, 7 anywhere in their range; the others within 1.2 rad of the ready
-          // pose, so the arm is not commanded through its own base or the table: contact
-          // impulses are physics, not a command the envelope can shape.
-          const bool free_joint = i == 3 || i == 7 || i == 9;
-          const double lo = i < 3 ? -0.5 : free_joint ? j.lower : std::max(j.lower, kReady[i - 3] - 1.2);
-          const double hi = i < 3 ? 0.5 : free_joint ? j.upper : std::min(j.upper, kReady[i - 3] + 1.2);
-          cmd_.joints.q[i] = rng_() % 4 == 0 ? (rng_() % 2 ? lo : hi) : uniform(lo, hi);
+        for (int attempt = 0; attempt < 8; ++attempt) {
+          hal::JointTarget j = joints;
+          draw_joints(j, s);
+          if (free_.path_clear(s, j.q, speed_)) {
+            cmd_.joints = j;
+            return;
+          }
+        }
+        if (joints.arm && !free_.path_clear(s, joints.q, speed_)) {
+          cmd_.joints.q = s.position;  // nothing clear: the arm holds where it is
+          cmd_.joints.base = false;
         }
         break;
       case 2:  // OSC delta, often full scale
@@ -125,6 +155,8 @@ private:
   int left_{0};
   int surface_{0};
   bool jitter_{false};
+  FreeSpace free_;
+  std::array<double, hal::kJointCount> speed_{};  ///< the limiter's caps [rad/s, m/s]
 };
 
 }  // namespace openral::bench

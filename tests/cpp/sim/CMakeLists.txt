@@ -9,7 +9,7 @@ set(OPENRAL_SIM_TEST_SOURCES
   test_osc_controller.cpp
   test_scripted_pick.cpp)
 add_executable(openral_sim_tests ${OPENRAL_SIM_TEST_SOURCES})
-target_link_libraries(openral_sim_tests PRIVATE openral::sim GTest::gtest_main openral::warnings)
+target_link_libraries(openral_sim_tests PRIVATE openral::sim mujoco::mujoco GTest::gtest_main openral::warnings)
 target_compile_definitions(openral_sim_tests PRIVATE OPENRAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(openral_sim_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench)  # random_commands.hpp
 gtest_discover_tests(openral_sim_tests TEST_PREFIX "sim."

@@ -40,31 +40,46 @@ struct Worst
 /// pushes them a few millimetres in, whatever the servo target (which stays 0.5 mm inside).
 constexpr double kFingerSoftStop = 0.005;  // [m]
 
-TEST(JointEnvelope, ten_thousand_ticks_of_random_commands_never_leave_the_envelope)
+/// Seeds 5, 9 and 11 are the ones that broke the envelope before the base-acceleration
+/// feed-forward and the free-space commands (bench/bench_safety_envelope.cpp checks 32).
+class RandomCommandsSeed : public ::testing::TestWithParam<std::uint64_t>
+{
+};
+
+TEST_P(RandomCommandsSeed, ten_thousand_ticks_of_random_commands_never_leave_the_envelope)
 {
   const auto d = testing::description();
   const ActionMaker make(d);
   MujocoBackend b(d, "", k20Hz);
   DigitalTwin twin(d, "", k20Hz);
-  bench::RandomCommands gen(d, 2026);
+  bench::RandomCommands gen(d, GetParam());
   Worst mujoco;
   Worst kinematic;
+  double travel = 0.0;  // arm joint-space path length [rad]: the commands do move the arm
   for (int t = 0; t < 10000; ++t) {
-    const hal::EnvAction a = make(gen.next(snap(b)));
+    const Snapshot before = snap(b);
+    const hal::EnvAction a = make(gen.next(before));
     ASSERT_EQ(b.step(a), StepResult::kOk) << "tick " << t;
     ASSERT_EQ(twin.step(a), StepResult::kOk);
-    mujoco.add(d, snap(b));
+    const Snapshot after = snap(b);
+    for (std::size_t i = 3; i < 10; ++i) travel += std::abs(after.position[i] - before.position[i]);
+    mujoco.add(d, after);
     kinematic.add(d, snap(twin));
   }
   EXPECT_LE(mujoco.ratio, 1.05);
+  EXPECT_GT(mujoco.ratio, 0.8);  // some joint ran at its cap: the envelope was exercised
+  EXPECT_GT(travel, 1000.0);
   EXPECT_LE(mujoco.past, 0.0);
   EXPECT_LE(mujoco.gripper_past, kFingerSoftStop);
   EXPECT_LE(kinematic.ratio, 1.0);
   EXPECT_LE(kinematic.past, 0.0);
   EXPECT_LE(kinematic.gripper_past, 0.0);
-  std::printf("mujoco: peak %.3fx velocity limit, %.4f past a limit, opening %.4f m past; twin: %.3fx, %.4f\n",
-              mujoco.ratio, mujoco.past, mujoco.gripper_past, kinematic.ratio, kinematic.past);
+  std::printf("seed %llu mujoco: peak %.3fx velocity limit, %.4f past a limit, opening %.4f m past, arm travel "
+              "%.0f rad; twin: %.3fx, %.4f\n", static_cast<unsigned long long>(GetParam()), mujoco.ratio, mujoco.past,
+              mujoco.gripper_past, travel, kinematic.ratio, kinematic.past);
 }
+
+INSTANTIATE_TEST_SUITE_P(JointEnvelope, RandomCommandsSeed, ::testing::Values(5u, 9u, 11u, 2026u));
 
 TEST(JointEnvelope, one_radian_step_on_joint1_peaks_at_most_at_1_05x_its_velocity_limit)
 {
