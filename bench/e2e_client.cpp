@@ -9,9 +9,12 @@
 /// are KEEP_ALL (they keep every unacknowledged chunk, so the node's back-pressure slows them
 /// instead of their own history overwriting), a chunk counts as written once dds_write returns
 /// OK (a back-pressure timeout is retried), and the flood ends with every chunk acknowledged.
-/// --flood-rate R paces the flood at R chunks/s (0 = flat out).
+/// --flood-rate R paces the flood at R chunks/s (0 = flat out); --flood-depth D makes the flood
+/// writers KEEP_LAST D instead, so they overwrite their own unacknowledged chunks: the node sees
+/// the holes in each writer's header.seq (1, 2, 3, ... per writer) and counts them SEQUENCE_GAP.
 ///
-/// Usage: e2e_client --domain N --rate HZ [--traces K | --flood S [--flood-rate R]]   (CYCLONEDDS_URI must be set)
+/// Usage: e2e_client --domain N --rate HZ [--traces K | --flood S [--flood-rate R] [--flood-depth D]]
+/// (CYCLONEDDS_URI must be set)
 
 #include <algorithm>
 #include <chrono>
@@ -75,6 +78,7 @@ int main(int argc, char ** argv)
   int traces = 400;
   double flood_s = 0.0;
   double flood_rate = 0.0;
+  int flood_depth = 0;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
     if (a == "--domain") domain = std::strtol(argv[i + 1], nullptr, 10);
@@ -82,6 +86,7 @@ int main(int argc, char ** argv)
     else if (a == "--traces") traces = std::atoi(argv[i + 1]);
     else if (a == "--flood") flood_s = std::strtod(argv[i + 1], nullptr);
     else if (a == "--flood-rate") flood_rate = std::strtod(argv[i + 1], nullptr);
+    else if (a == "--flood-depth") flood_depth = std::atoi(argv[i + 1]);
   }
   if (domain < 0 || !(rate > 0.0) || traces < 1 || std::getenv("CYCLONEDDS_URI") == nullptr) {
     std::fprintf(stderr, "usage: e2e_client --domain N --rate HZ [--traces K] (with CYCLONEDDS_URI set)\n");
@@ -90,7 +95,7 @@ int main(int argc, char ** argv)
   const dds_entity_t dp = must(dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr), "participant");
   dds_qos_t * cmd_qos = qos(16);
   if (flood_s > 0.0) {
-    dds_qset_history(cmd_qos, DDS_HISTORY_KEEP_ALL, 0);
+    dds_qset_history(cmd_qos, flood_depth > 0 ? DDS_HISTORY_KEEP_LAST : DDS_HISTORY_KEEP_ALL, flood_depth);
   }
   dds_qos_t * out_qos = qos(256);
   const auto writer = [&](const dds_topic_descriptor_t * d, const char * name) {
@@ -157,9 +162,11 @@ int main(int argc, char ** argv)
   const double period_ns = 1e9 / rate;
   // Trace ids above any earlier client's, so a node that already ran stays non-STALE.
   const std::uint64_t base = static_cast<std::uint64_t>(now_ns() / 1000);
+  std::uint64_t seq = 0;  // each of the three writers writes once per trace: one count serves all
   const auto header = [&](std::uint64_t trace) {
     openral_msgs_msg_dds__ChunkHeader_ h{};
     h.trace_id = trace;
+    h.seq = ++seq;
     h.chunk_count = 3;
     const std::int64_t wall = std::chrono::duration_cast<std::chrono::nanoseconds>(
       std::chrono::system_clock::now().time_since_epoch()).count();

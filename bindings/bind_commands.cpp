@@ -259,7 +259,8 @@ void bind_commands(py::module_ & m)
     .value("TOO_OLD", hal::DropReason::kTooOld)
     .value("FROM_FUTURE", hal::DropReason::kFromFuture)
     .value("SOURCE_CONFLICT", hal::DropReason::kSourceConflict)
-    .value("LOST_IN_TRANSIT", hal::DropReason::kLostInTransit);
+    .value("LOST_IN_TRANSIT", hal::DropReason::kLostInTransit)
+    .value("SEQUENCE_GAP", hal::DropReason::kSequenceGap);
   m.def("drop_reason_name", &hal::drop_reason_name, py::arg("reason"));
 
   m.attr("MODE_COUNT") = hal::kModeCount;

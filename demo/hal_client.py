@@ -11,6 +11,7 @@ when CYCLONEDDS_URI is unset.
 from __future__ import annotations
 
 import ctypes as ct
+import dataclasses
 import os
 import threading
 import time
@@ -58,7 +59,7 @@ DROP_REASONS = [
     "NON_FINITE", "OUT_OF_RANGE", "WRONG_WIDTH", "UNKNOWN_MODE", "BAD_HORIZON", "BAD_HEADER",
     "UNKNOWN_FRAME", "UNKNOWN_EE", "NON_PLANAR_TWIST", "STALE", "DUPLICATE", "INCONSISTENT",
     "OVERFLOW", "SUPERSEDED", "QUEUE_FULL", "WRONG_TYPE", "TOO_OLD", "FROM_FUTURE",
-    "SOURCE_CONFLICT", "LOST_IN_TRANSIT",
+    "SOURCE_CONFLICT", "LOST_IN_TRANSIT", "SEQUENCE_GAP",
 ]
 
 
@@ -112,7 +113,9 @@ class HalClient:
 
     Honours ROS 2's ROS_SECURITY_* variables (demo/sros2_qos.py) as enclave `enclave` (the override
     variable wins). A writer the enclave's permissions refuse is None, its reason in `refused`.
-    Every topic lives under the ROS 2 `namespace` (dds_topic)."""
+    Every topic lives under the ROS 2 `namespace` (dds_topic). Each command writer numbers its
+    chunks 1, 2, 3, ... in header.seq (the node counts the holes SEQUENCE_GAP); `sequenced=False`
+    writes seq 0, as a hand-written rclpy publisher does (the node then cannot see gaps)."""
 
     # The cyclonedds binding builds each type's XTypes object on first use, and two threads doing
     # that at once corrupt it ("local sertype with invalid top-level type"): one at a time.
@@ -123,7 +126,9 @@ class HalClient:
     _write_lock = threading.Lock()
 
     def __init__(self, domain: int, depth: int = 16, history: int = 4000, enclave: str = "/policy",
-                 namespace: str = "/") -> None:
+                 namespace: str = "/", sequenced: bool = True) -> None:
+        self.sequenced = sequenced
+        self._seq: dict[int, int] = {}  # id(writer) -> the last seq it wrote
         with HalClient._setup_lock:
             self._setup(domain, depth, history, enclave, namespace)
 
@@ -181,13 +186,21 @@ class HalClient:
     # --- commands --------------------------------------------------------------------------
     @staticmethod
     def header(trace_id: int, chunk_count: int, stamp_ns: Optional[int] = None, frame_id: str = "",
-               ee_name: str = "") -> ChunkHeader_:
+               ee_name: str = "", seq: int = 0) -> ChunkHeader_:
         stamp_ns = time.time_ns() if stamp_ns is None else stamp_ns
         return ChunkHeader_(
-            trace_id=trace_id, chunk_count=chunk_count,
+            trace_id=trace_id, seq=seq, chunk_count=chunk_count,
             stamp=Time_(sec=stamp_ns // 1_000_000_000, nanosec=stamp_ns % 1_000_000_000),
             frame_id=frame_id, ee_name=ee_name,
         )
+
+    def numbered(self, writer: DataWriter, chunk):
+        """`chunk` with `writer`'s next header.seq (a copy of the header: chunks of one trace
+        share theirs). Call once per chunk, before its first write attempt."""
+        if self.sequenced:
+            n = self._seq[id(writer)] = self._seq.get(id(writer), 0) + 1
+            chunk.header = dataclasses.replace(chunk.header, seq=n)
+        return chunk
 
     def send_trace(
         self,
@@ -220,7 +233,7 @@ class HalClient:
         h = self.header(trace_id, count, stamp_ns, frame_id="base_link", ee_name="panda_hand")
         for name in (order or parts.keys()):
             writer, build = parts[name]
-            sample = build(h)
+            sample = self.numbered(writer, build(h))
             with HalClient._write_lock:
                 writer.write(sample)
             if on_write:
@@ -237,8 +250,8 @@ class HalClient:
             rows11=typed if width == 11 else [])
 
     def send_legacy(self, trace_id: int, mode: int, n_dof: int, data: Sequence[float], chunk_count: int = 1) -> None:
-        chunk = ActionChunk_(header=self.header(trace_id, chunk_count), control_mode=mode, n_dof=n_dof,
-                             data=[float(x) for x in data])
+        chunk = self.numbered(self.legacy, ActionChunk_(
+            header=self.header(trace_id, chunk_count), control_mode=mode, n_dof=n_dof, data=[float(x) for x in data]))
         with HalClient._write_lock:
             self.legacy.write(chunk)
 

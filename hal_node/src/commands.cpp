@@ -88,6 +88,8 @@ const char * drop_reason_name(DropReason reason) noexcept
       return "SOURCE_CONFLICT";
     case DropReason::kLostInTransit:
       return "LOST_IN_TRANSIT";
+    case DropReason::kSequenceGap:
+      return "SEQUENCE_GAP";
   }
   return "UNKNOWN";
 }

@@ -20,7 +20,8 @@ REPO = Path(__file__).resolve().parents[2]
 
 
 def header(trace: int, count: int = 1, frame: str = "base_link", ee: str = "panda_hand") -> ChunkHeader_:
-    return ChunkHeader_(trace_id=trace, chunk_count=count, stamp=Time_(sec=1, nanosec=5), frame_id=frame, ee_name=ee)
+    return ChunkHeader_(trace_id=trace, seq=trace, chunk_count=count, stamp=Time_(sec=1, nanosec=5), frame_id=frame,
+                        ee_name=ee)
 
 
 ARM = [0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.8]  # inside every panda joint's limits

@@ -25,7 +25,8 @@ from hal_client import HalClient  # noqa: E402
 from openral_msgs.msg.dds_ import BodyTwistChunk_, BodyTwistRow_, CartesianDeltaChunk_, CartesianDeltaRow_  # noqa: E402
 
 
-def write(writer, sample) -> None:
+def write(client: HalClient, writer, sample) -> None:
+    client.numbered(writer, sample)  # once: a retried write keeps its seq
     while True:
         try:
             writer.write(sample)
@@ -45,9 +46,10 @@ def main() -> int:
     p.add_argument("--hang-mid-trace", action="store_true")
     p.add_argument("--linger", type=float, default=0.5)
     p.add_argument("--depth", type=int, default=16)
+    p.add_argument("--unsequenced", action="store_true", help="header.seq 0, as a hand-written rclpy publisher")
     a = p.parse_args()
 
-    client = HalClient(a.domain, depth=a.depth, history=1)
+    client = HalClient(a.domain, depth=a.depth, history=1, sequenced=not a.unsequenced)
     client.wait_matched(timeout=30.0)
     print("matched", flush=True)
     sent = 0
@@ -55,8 +57,8 @@ def main() -> int:
     next_at = time.monotonic()
     for trace in range(a.first, a.first + a.count):
         h = client.header(trace, 2, frame_id="base_link", ee_name="panda_hand")
-        write(client.cartesian_delta, CartesianDeltaChunk_(header=h, rows=[CartesianDeltaRow_(delta=[0.05, 0, 0, 0, 0, 0])]))
-        write(client.body_twist, BodyTwistChunk_(header=h, rows=[BodyTwistRow_(twist=[a.vx, 0, 0, 0, 0, 0])]))
+        write(client, client.cartesian_delta, CartesianDeltaChunk_(header=h, rows=[CartesianDeltaRow_(delta=[0.05, 0, 0, 0, 0, 0])]))
+        write(client, client.body_twist, BodyTwistChunk_(header=h, rows=[BodyTwistRow_(twist=[a.vx, 0, 0, 0, 0, 0])]))
         sent += 2
         if period:
             print(f"sent {sent} {trace}", flush=True)
@@ -66,7 +68,7 @@ def main() -> int:
     if a.hang_mid_trace:
         trace = a.first + a.count
         h = client.header(trace, 2, frame_id="base_link", ee_name="panda_hand")
-        write(client.cartesian_delta, CartesianDeltaChunk_(header=h, rows=[CartesianDeltaRow_(delta=[0.05, 0, 0, 0, 0, 0])]))
+        write(client, client.cartesian_delta, CartesianDeltaChunk_(header=h, rows=[CartesianDeltaRow_(delta=[0.05, 0, 0, 0, 0, 0])]))
         print(f"hanging {sent + 1} {trace}", flush=True)
         while True:
             time.sleep(1.0)

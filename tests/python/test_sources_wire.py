@@ -6,6 +6,7 @@ be SIGKILLed, and an observing HalClient that only reads the node's outputs.
 
 from __future__ import annotations
 
+import json
 import signal
 import subprocess
 import sys
@@ -22,7 +23,7 @@ from node_process import fresh_domain, hal_node
 pytestmark = pytest.mark.timeout(180)
 
 HERE = Path(__file__).resolve().parent
-STALE, DUPLICATE, INCONSISTENT, CONFLICT = 9, 10, 11, 18
+STALE, DUPLICATE, INCONSISTENT, SUPERSEDED, CONFLICT, SEQUENCE_GAP = 9, 10, 11, 13, 18, 20
 
 
 class Policy:
@@ -240,3 +241,58 @@ def test_a_flood_loses_nothing_uncounted(build_dir, tmp_path, robot_yaml):
         time.sleep(0.5)
         last = client.latest_status()
         assert last.received == 12000 and conserved(last), (last.received, last.dropped)
+
+
+def test_a_keep_last_writer_overwriting_its_own_chunks_is_counted_sequence_gap(build_dir, tmp_path, robot_yaml):
+    """A KEEP_LAST 1 writer flooding flat out into a shallow reader overwrites its own unacknowledged
+    chunks; no reader sees those, but the holes in each writer's header.seq do: writer sent ==
+    node received, SEQUENCE_GAP > 0, conservation exact."""
+    from hal_client import conserved
+
+    domain = fresh_domain()
+    config = node_yaml(tmp_path, robot_yaml, 1.0, command_qos_depth=4)
+    with observed_node(build_dir, domain, config) as (client, _):
+        flood = subprocess.run(
+            [str(build_dir / "bench" / "e2e_client"), "--domain", str(domain), "--rate", "50", "--flood", "3",
+             "--flood-depth", "1"], env=child_env(), capture_output=True, text=True, timeout=90)
+        assert flood.returncode == 0, flood.stderr
+        written = json.loads(flood.stdout.strip().splitlines()[-1])["written"]
+        client.wait_status(lambda s: s.received >= written and s.pending == 0, timeout=30)
+        time.sleep(0.5)
+        last = client.latest_status()
+        assert last.received == written and conserved(last), (written, last.received, list(last.dropped))
+        assert last.dropped[SEQUENCE_GAP] > 0, "no overwrite happened: the test proves nothing"
+        assert last.applied > 0
+
+
+def test_an_unsequenced_writer_is_obeyed_and_never_counted_a_gap(build_dir, tmp_path, robot_yaml):
+    """header.seq 0 (a hand-written rclpy publisher): obeyed as before; no gap can be seen."""
+    from hal_client import conserved
+
+    domain = fresh_domain()
+    with observed_node(build_dir, domain, node_yaml(tmp_path, robot_yaml, 1.0)) as (client, _), policies() as start:
+        a = start(domain, "--first", "1", "--count", "30", "--rate", "50", "--unsequenced")
+        assert a.wait_exit() == 0
+        last = client.wait_status(lambda s: s.last_applied_trace_id == 30 and s.received == a.sent() == 60)
+        # Under load two traces can meet in one tick: the older is SUPERSEDED, nothing else.
+        assert sum(last.dropped) == last.dropped[SUPERSEDED] and last.dropped[SEQUENCE_GAP] == 0
+        assert last.applied >= 2 and conserved(last)
+
+
+def test_a_chunk_written_twice_with_the_same_seq_is_refused_duplicate(build_dir):
+    from hal_client import conserved
+    from openral_msgs.msg.dds_ import GripperPositionChunk_
+
+    domain = fresh_domain()
+    with observed_node(build_dir, domain, None, "--backend", "twin", "--rate", "50", depth=16) as (client, _):
+        client.send_trace(1, gripper=[0.04])
+        client.wait_status(lambda s: s.last_applied_trace_id == 1)
+        h = client.header(2, 1)
+        again = client.numbered(client.gripper_position, GripperPositionChunk_(header=h, opening=[0.03]))
+        client.gripper_position.write(again)
+        client.gripper_position.write(again)  # the same seq: a duplicate, never decoded
+        client.wait_status(lambda s: s.last_applied_trace_id == 2)
+        client.send_trace(3, gripper=[0.02])
+        last = client.wait_status(lambda s: s.last_applied_trace_id == 3 and s.received == 4)
+        assert last.dropped[DUPLICATE] == 1 and last.dropped[SEQUENCE_GAP] == 0
+        assert last.applied == 3 and conserved(last)

@@ -62,11 +62,11 @@ def c_header(sec, nanosec, frame):
 
 
 def chunk_headers(ts, trace_id=0x0123456789ABCDEF, count=3, sec=-5, nanosec=999_999_999,
-                  frame="base_link", ee="panda_hand"):
-    c = om.ChunkHeader_(trace_id=trace_id, chunk_count=count, stamp=Time_(sec=sec, nanosec=nanosec),
+                  frame="base_link", ee="panda_hand", seq=0xFEDCBA9876543210):
+    c = om.ChunkHeader_(trace_id=trace_id, seq=seq, chunk_count=count, stamp=Time_(sec=sec, nanosec=nanosec),
                         frame_id=frame, ee_name=ee)
     r = ts.types["openral_msgs/msg/ChunkHeader"](
-        trace_id=trace_id, chunk_count=count, stamp=r_time(ts, sec, nanosec), frame_id=frame,
+        trace_id=trace_id, seq=seq, chunk_count=count, stamp=r_time(ts, sec, nanosec), frame_id=frame,
         ee_name=ee)
     return c, r
 
@@ -210,10 +210,10 @@ names = st.text(st.characters(min_codepoint=32, max_codepoint=126), max_size=40)
 
 @settings(max_examples=100, deadline=None)
 @given(trace=st.integers(0, 2**64 - 1), count=st.integers(0, 255), sec=st.integers(-2**31, 2**31 - 1),
-       nsec=st.integers(0, 2**32 - 1), frame=names, ee=names,
+       nsec=st.integers(0, 2**32 - 1), frame=names, ee=names, seq=st.integers(0, 2**64 - 1),
        rows=st.lists(st.lists(finite, min_size=6, max_size=6), max_size=70))
-def test_random_cartesian_chunks_serialize_identically(ts, trace, count, sec, nsec, frame, ee, rows):
-    ch, rh = chunk_headers(ts, trace, count, sec, nsec, frame, ee)
+def test_random_cartesian_chunks_serialize_identically(ts, trace, count, sec, nsec, frame, ee, seq, rows):
+    ch, rh = chunk_headers(ts, trace, count, sec, nsec, frame, ee, seq)
     c = om.CartesianDeltaChunk_(header=ch, rows=[om.CartesianDeltaRow_(delta=r) for r in rows])
     R = ts.types["openral_msgs/msg/CartesianDeltaRow"]
     r = ts.types["openral_msgs/msg/CartesianDeltaChunk"](

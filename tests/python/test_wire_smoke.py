@@ -75,7 +75,7 @@ def test_python_writer_to_cpp_reader_payload_is_equal(probe, dds_domain):
     wait_for_line(probe, probe.stderr, "READY", 15)
 
     sent = CartesianDeltaChunk_(
-        header=ChunkHeader_(trace_id=2**64 - 2, chunk_count=3,
+        header=ChunkHeader_(trace_id=2**64 - 2, seq=2**64 - 3, chunk_count=3,
                             stamp=Time_(sec=1_700_000_000, nanosec=123_456_789),
                             frame_id="panda_link0", ee_name="panda_hand \"q\""),
         rows=[CartesianDeltaRow_(delta=[0.1, -0.2, 0.3, -0.4, 0.5, -0.6]),
@@ -95,7 +95,7 @@ def test_python_writer_to_cpp_reader_payload_is_equal(probe, dds_domain):
     assert probe.returncode == 0, f"probe exit {probe.returncode}: {err}"
     got = json.loads(out)
     h = sent.header
-    assert got["trace_id"] == h.trace_id and got["chunk_count"] == h.chunk_count
+    assert got["trace_id"] == h.trace_id and got["seq"] == h.seq and got["chunk_count"] == h.chunk_count
     assert got["stamp"] == {"sec": h.stamp.sec, "nanosec": h.stamp.nanosec}
     assert got["frame_id"] == h.frame_id and got["ee_name"] == h.ee_name
     assert got["rows"] == [list(r.delta) for r in sent.rows]  # %.17g: exact doubles

@@ -103,6 +103,8 @@ public:
   void lost_to_full_queue(std::uint64_t count) noexcept { lost(DropReason::kQueueFull, count); }
   /// Account `count` chunks a writer sent that DDS reports never reached the reader. Tick-safe.
   void lost_in_transit(std::uint64_t count) noexcept { lost(DropReason::kLostInTransit, count); }
+  /// Account `count` chunks missing from a writer's header.seq numbering. Tick-safe.
+  void lost_to_sequence_gap(std::uint64_t count) noexcept { lost(DropReason::kSequenceGap, count); }
   /// A new command source took over (SourceArbiter): trace order restarts after `last_applied`
   /// (that source's own last applied trace, 0 if none), and the previous source's pending
   /// traces are dropped SUPERSEDED so no trace mixes two sources. Held targets and the rows left

@@ -36,9 +36,10 @@ enum class DropReason : std::uint8_t
   kTooOld = 16,          ///< stamp older than max_command_age
   kFromFuture = 17,      ///< stamp further ahead than max_clock_skew
   kSourceConflict = 18,  ///< a second source while another one commands
-  kLostInTransit = 19,   ///< a writer's sequence gap: sent but never taken by the node
+  kLostInTransit = 19,   ///< DDS reports a sample lost before the reader (SAMPLE_LOST)
+  kSequenceGap = 20,     ///< a gap in a writer's header.seq: sent, never taken (writer history overwrite)
 };
-inline constexpr std::size_t kDropReasonCount = 24;  ///< wire array size (room for four more)
+inline constexpr std::size_t kDropReasonCount = 24;  ///< wire array size (room for three more)
 
 /// @return stable upper-case name such as "WRONG_WIDTH". Tick-safe.
 const char * drop_reason_name(DropReason reason) noexcept;

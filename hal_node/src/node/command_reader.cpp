@@ -38,17 +38,6 @@ std::int64_t wall_now_ns() noexcept
   return static_cast<std::int64_t>(t.tv_sec) * 1000000000LL + t.tv_nsec;
 }
 
-std::vector<dds_entity_t> chunk_readers(const DdsGraph & graph)
-{
-  std::vector<dds_entity_t> readers;
-  for (int t = 0; t < static_cast<int>(CommandTopic::kCount); ++t) {
-    if (static_cast<CommandTopic>(t) != CommandTopic::kCmdVel) {
-      readers.push_back(graph.reader(static_cast<CommandTopic>(t)));
-    }
-  }
-  return readers;
-}
-
 }  // namespace
 
 CommandReader::CommandReader(
@@ -59,7 +48,7 @@ CommandReader::CommandReader(
   stamps_(stamps),
   channels_(channels),
   event_(std::make_unique<InputEvent>()),
-  sources_(chunk_readers(graph))
+  writers_(graph, allow_hashless_writers)
 {
   waitset_ = dds_create_waitset(graph.participant());
   guard_ = dds_create_guardcondition(graph.participant());
@@ -72,7 +61,6 @@ CommandReader::CommandReader(
     if (cond < 0 || dds_waitset_attach(waitset_, cond, t) < 0) {
       throw std::runtime_error("DDS: cannot attach command reader " + std::to_string(t));
     }
-    gates_.emplace_back(reader, allow_hashless_writers);
     // Reader-history loss is impossible (KEEP_ALL, DdsGraph); what DDS still reports lost is counted.
     std::uint32_t mask = 0;
     if (dds_get_status_mask(reader, &mask) < 0 || dds_set_status_mask(reader, mask | DDS_SAMPLE_LOST_STATUS) < 0) {
@@ -107,11 +95,20 @@ void CommandReader::push(const InputEvent & event) noexcept
   channels_.input_doorbell.ring();  // a lost event must wake a lockstep loop too: it is counted
 }
 
+bool CommandReader::lost_to_full_queue() noexcept
+{
+  if (channels_.input.size() < kInputQueueCapacity) {
+    return false;
+  }
+  channels_.input_lost.fetch_add(1, std::memory_order_acq_rel);
+  channels_.input_doorbell.ring();
+  return true;
+}
+
 template <typename Sample, typename Handler>
 void CommandReader::take_each(CommandTopic topic, Handler && handle)
 {
   const dds_entity_t reader = graph_.reader(topic);
-  WriterGate & gate = gates_[static_cast<std::size_t>(topic)];
   void * samples[kTakeBatch] = {nullptr};
   dds_sample_info_t infos[kTakeBatch];
   dds_return_t n = 0;
@@ -120,8 +117,9 @@ void CommandReader::take_each(CommandTopic topic, Handler && handle)
       if (!infos[i].valid_data) {
         continue;
       }
-      if (gate.admit(infos[i].publication_handle)) {
-        handle(*static_cast<const Sample *>(samples[i]), infos[i].publication_handle);
+      WriterRecord * writer = writers_.record(topic, infos[i].publication_handle);
+      if (writers_.admits(topic, writer)) {
+        handle(*static_cast<const Sample *>(samples[i]), *writer);
       } else if (topic == CommandTopic::kCmdVel) {
         refuse_cmd_vel(DropReason::kWrongType);  // teleop keeps its own counters
       } else {
@@ -138,8 +136,10 @@ void CommandReader::take_each(CommandTopic topic, Handler && handle)
 template <typename Sample>
 void CommandReader::take_all(CommandTopic topic)
 {
-  const dds_entity_t reader = graph_.reader(topic);
-  take_each<Sample>(topic, [this, reader](const Sample & sample, dds_instance_handle_t publication) {
+  take_each<Sample>(topic, [this, topic](const Sample & sample, WriterRecord & writer) {
+    if (!in_sequence(topic, sample, writer) || lost_to_full_queue()) {
+      return;
+    }
     Refusal why;
     SourcedChunk & sourced = event_->template emplace<SourcedChunk>();
     const AnyChunk & chunk = sourced.chunk;
@@ -148,10 +148,41 @@ void CommandReader::take_all(CommandTopic topic)
     } else if (const auto late = check_stamp(chunk_header(chunk).stamp_ns, wall_now_ns(), stamps_)) {
       push(InputEvent{refusal_of(chunk, *late)});
     } else {
-      sourced.source = sources_.source_of(reader, publication);
+      sourced.source = writer.source;
       push(*event_);
     }
   });
+}
+
+template <typename Sample>
+bool CommandReader::in_sequence(CommandTopic topic, const Sample & sample, WriterRecord & writer)
+{
+  const SeqCheck seq = writer.next(sample.header.seq);
+  switch (seq.step) {
+    case SeqStep::kUnsequenced:
+    case SeqStep::kInOrder:
+      return true;
+    case SeqStep::kGap:
+      channels_.sequence_gaps.fetch_add(seq.missed, std::memory_order_acq_rel);
+      if (writer.missed == seq.missed) {  // its first gap: one line per writer, not one per gap
+        spdlog::warn(
+          "{}: writer {:#x} skipped {} chunk(s) before seq {} (overwritten in its own history?); counted "
+          "SEQUENCE_GAP, later gaps of this writer silently",
+          writers_.topic_name(topic), writer.source, seq.missed, sample.header.seq);
+      }
+      return true;
+    case SeqStep::kRestart:
+      spdlog::info("{}: a writer of source {:#x} restarted its count at seq {}", writers_.topic_name(topic), writer.source, sample.header.seq);
+      return true;
+    case SeqStep::kDuplicate:
+      break;
+  }
+  Refusal why;
+  why.reason = DropReason::kDuplicate;
+  why.trace_id = sample.header.trace_id;
+  why.mode = topic_mode(topic);
+  push(InputEvent{why});
+  return false;
 }
 
 void CommandReader::on_cmd_vel(const geometry_msgs_msg_dds__Twist_ & t)
@@ -184,12 +215,9 @@ void CommandReader::on_source_status(CommandTopic topic)
   dds_sample_lost_status_t lost{};
   if (dds_get_sample_lost_status(graph_.reader(topic), &lost) == 0 && lost.total_count_change > 0) {
     channels_.lost_in_transit.fetch_add(static_cast<std::uint64_t>(lost.total_count_change), std::memory_order_acq_rel);
-    spdlog::warn("{}: DDS reports {} sample(s) lost in transit; counted LOST_IN_TRANSIT", gates_[static_cast<std::size_t>(topic)].topic(), lost.total_count_change);
+    spdlog::warn("{}: DDS reports {} sample(s) lost in transit; counted LOST_IN_TRANSIT", writers_.topic_name(topic), lost.total_count_change);
   }
-  if (topic == CommandTopic::kCmdVel) {
-    return;
-  }
-  sources_.refresh([this](std::uint64_t source) {
+  writers_.on_status(topic, [this](std::uint64_t source) {
     spdlog::info("command source {:#x}: all its writers are gone; another source may take over at once", source);
     if (!channels_.sources_gone.try_push(source)) {
       spdlog::warn("command source {:#x}: the tick is behind on gone sources; a takeover waits for command_timeout", source);
@@ -206,7 +234,6 @@ void CommandReader::run()
     const dds_return_t n = dds_waitset_wait(waitset_, triggered, kAttached, DDS_MSECS(200));
     for (dds_return_t i = 0; i < n; ++i) {
       if (triggered[i] >= kStatusAttach) {
-        gates_[static_cast<std::size_t>(triggered[i] - kStatusAttach)].on_status();
         on_source_status(static_cast<CommandTopic>(triggered[i] - kStatusAttach));
       }
     }
@@ -232,7 +259,7 @@ void CommandReader::run()
           take_all<openral_msgs_msg_dds__ActionChunk_>(topic);
           break;
         case CommandTopic::kCmdVel:
-          take_each<geometry_msgs_msg_dds__Twist_>(topic, [this](const auto & twist, dds_instance_handle_t) { on_cmd_vel(twist); });
+          take_each<geometry_msgs_msg_dds__Twist_>(topic, [this](const auto & twist, WriterRecord &) { on_cmd_vel(twist); });
           break;
         case CommandTopic::kCount:
           break;

@@ -53,6 +53,11 @@ void TickLoop::drain_input(LockstepGate * gate) noexcept
     acc.lost_in_transit(in_transit - lost_in_transit_seen_);
     lost_in_transit_seen_ = in_transit;
   }
+  const std::uint64_t gaps = channels_.sequence_gaps.load(std::memory_order_acquire);
+  if (gaps != sequence_gaps_seen_) {
+    acc.lost_to_sequence_gap(gaps - sequence_gaps_seen_);
+    sequence_gaps_seen_ = gaps;
+  }
   std::uint64_t gone = 0;
   while (channels_.sources_gone.try_pop(gone)) {
     arbiter_.gone(gone);

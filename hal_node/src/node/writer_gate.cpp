@@ -3,7 +3,6 @@
 #include <spdlog/spdlog.h>
 
 #include <array>
-#include <memory>
 #include <stdexcept>
 
 namespace openral::hal
@@ -12,11 +11,6 @@ namespace
 {
 
 constexpr std::uint32_t kStatusMask = DDS_SUBSCRIPTION_MATCHED_STATUS | DDS_REQUESTED_INCOMPATIBLE_QOS_STATUS;
-
-struct EndpointDeleter
-{
-  void operator()(dds_builtintopic_endpoint_t * e) const noexcept { dds_builtintopic_free_endpoint(e); }
-};
 
 /// The topic name or type name (`get` = dds_get_name / dds_get_type_name) of a reader's topic.
 std::string topic_string(dds_entity_t reader, dds_return_t (*get)(dds_entity_t, char *, size_t), const char * what)
@@ -72,31 +66,18 @@ WriterGate::WriterGate(dds_entity_t reader, bool allow_hashless)
   }
 }
 
-bool WriterGate::admit(dds_instance_handle_t publication)
+WriterVerdict WriterGate::judge(const dds_builtintopic_endpoint_t & writer) const
 {
-  const std::optional<WriterVerdict> v = verdicts_.verdict(publication, [&] { return judge(publication); });
-  // A writer that is gone before it could be looked up has not proven its type.
-  return v && admitted(*v, allow_hashless_);
-}
-
-std::optional<WriterVerdict> WriterGate::judge(dds_instance_handle_t publication)
-{
-  const std::unique_ptr<dds_builtintopic_endpoint_t, EndpointDeleter> writer(
-    dds_get_matched_publication_data(reader_, publication));
-  if (!writer) {
-    spdlog::warn("{}: a sample of writer {:#x}, which is no longer matched: refused, its type is unproven", topic_, publication);
-    return std::nullopt;
-  }
   void * data = nullptr;
   std::size_t size = 0;
   std::string user_data;
-  if (writer->qos != nullptr && dds_qget_userdata(writer->qos, &data, &size) && data != nullptr) {
+  if (writer.qos != nullptr && dds_qget_userdata(writer.qos, &data, &size) && data != nullptr) {
     user_data.assign(static_cast<const char *>(data), size);
   }
   dds_free(data);
   const std::optional<std::string_view> theirs = announced_type_hash(user_data);
   const WriterVerdict v = judge_writer(ours_, theirs);
-  const std::string who = guid_hex(writer->key);
+  const std::string who = guid_hex(writer.key);
   switch (v) {
     case WriterVerdict::kAccepted:
       spdlog::debug("{}: writer {} announces our type hash {}", topic_, who, ours_);
@@ -104,7 +85,7 @@ std::optional<WriterVerdict> WriterGate::judge(dds_instance_handle_t publication
     case WriterVerdict::kWrongHash:
       spdlog::warn(
         "{}: refusing writer {} ({}): its type hash {} is not ours {}; every sample it sends is dropped WRONG_TYPE",
-        topic_, who, writer->type_name, *theirs, ours_);
+        topic_, who, writer.type_name, *theirs, ours_);
       break;
     case WriterVerdict::kNoHash:
       if (allow_hashless_) {
@@ -120,20 +101,11 @@ std::optional<WriterVerdict> WriterGate::judge(dds_instance_handle_t publication
   return v;
 }
 
-void WriterGate::on_status()
+bool WriterGate::on_status()
 {
   std::uint32_t status = 0;
   if (dds_take_status(reader_, &status, kStatusMask) < 0) {
-    return;
-  }
-  if (status & DDS_SUBSCRIPTION_MATCHED_STATUS) {
-    std::array<dds_instance_handle_t, 64> matched{};
-    const dds_return_t n = dds_get_matched_publications(reader_, matched.data(), matched.size());
-    for (dds_return_t i = 0; i < n && i < static_cast<dds_return_t>(matched.size()); ++i) {
-      if (!verdicts_.known(matched[i])) {
-        (void)verdicts_.verdict(matched[i], [&] { return judge(matched[i]); });
-      }
-    }
+    return false;
   }
   if (status & DDS_REQUESTED_INCOMPATIBLE_QOS_STATUS) {
     dds_requested_incompatible_qos_status_t q{};
@@ -144,6 +116,7 @@ void WriterGate::on_status()
         topic_, q.total_count_change, policy_name(q.last_policy_id));
     }
   }
+  return (status & DDS_SUBSCRIPTION_MATCHED_STATUS) != 0;
 }
 
 }  // namespace openral::hal

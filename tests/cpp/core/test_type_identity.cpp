@@ -47,37 +47,5 @@ TEST(TypeIdentity, VerdictsAndTheHashlessSwitch)
   EXPECT_TRUE(admitted(WriterVerdict::kNoHash, true));
 }
 
-TEST(TypeIdentity, EachWriterIsJudgedOnceAndFailedLookupsAreRetried)
-{
-  WriterVerdicts cache;
-  int calls = 0;
-  const auto wrong = [&] { ++calls; return std::optional<WriterVerdict>(WriterVerdict::kWrongHash); };
-  for (int i = 0; i < 3; ++i) {
-    EXPECT_EQ(cache.verdict(7, wrong), WriterVerdict::kWrongHash);
-  }
-  EXPECT_EQ(calls, 1);
-  EXPECT_EQ(cache.verdict(8, [] { return std::optional<WriterVerdict>(WriterVerdict::kAccepted); }), WriterVerdict::kAccepted);
-  EXPECT_EQ(cache.verdict(7, wrong), WriterVerdict::kWrongHash);
-  EXPECT_EQ(calls, 1);
-
-  const auto gone = [&] { ++calls; return std::optional<WriterVerdict>(); };
-  EXPECT_FALSE(cache.verdict(9, gone));
-  EXPECT_FALSE(cache.known(9));
-  EXPECT_FALSE(cache.verdict(9, gone));
-  EXPECT_EQ(calls, 3);
-  EXPECT_EQ(cache.size(), 2u);
-}
-
-TEST(TypeIdentity, CacheStartsOverInsteadOfGrowingWithoutBound)
-{
-  WriterVerdicts cache;
-  const auto ok = [] { return std::optional<WriterVerdict>(WriterVerdict::kAccepted); };
-  for (std::uint64_t w = 0; w < WriterVerdicts::kMaxWriters + 10; ++w) {
-    ASSERT_TRUE(cache.verdict(w, ok));
-  }
-  EXPECT_LE(cache.size(), WriterVerdicts::kMaxWriters);
-  EXPECT_TRUE(cache.known(WriterVerdicts::kMaxWriters + 9));
-}
-
 }  // namespace
 }  // namespace openral::hal

@@ -41,9 +41,9 @@ void print_json_string(const char * s)
 void print_sample(const openral_msgs_msg_dds__CartesianDeltaChunk_ & s)
 {
   std::printf(
-    "{\"trace_id\": %" PRIu64 ", \"chunk_count\": %u, \"stamp\": {\"sec\": %" PRId32
+    "{\"trace_id\": %" PRIu64 ", \"seq\": %" PRIu64 ", \"chunk_count\": %u, \"stamp\": {\"sec\": %" PRId32
     ", \"nanosec\": %" PRIu32 "}, \"frame_id\": ",
-    s.header.trace_id, static_cast<unsigned>(s.header.chunk_count), s.header.stamp.sec,
+    s.header.trace_id, s.header.seq, static_cast<unsigned>(s.header.chunk_count), s.header.stamp.sec,
     s.header.stamp.nanosec);
   print_json_string(s.header.frame_id);
   std::printf(", \"ee_name\": ");

@@ -117,6 +117,7 @@ struct Channels
   SpscQueue<CmdVel, kCmdVelQueueCapacity> cmd_vel;
   std::atomic<std::uint64_t> cmd_vel_lost{0};  ///< cmd_vel samples the reader could not queue
   std::atomic<std::uint64_t> lost_in_transit{0};  ///< samples DDS reports lost before the reader
+  std::atomic<std::uint64_t> sequence_gaps{0};    ///< chunks missing from writers' header.seq
   /// Sources whose writers are all gone; a full queue only delays a takeover to command_timeout.
   SpscQueue<std::uint64_t, kSourcesGoneCapacity> sources_gone;
   SpscQueue<TickRecord, kRecordQueueCapacity> records;

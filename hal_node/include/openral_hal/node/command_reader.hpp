@@ -5,21 +5,20 @@
 /// The non-real-time DDS input thread: a waitset over the six command readers, loaned takes,
 /// decode + validate, and a non-blocking push into the tick's input queue. Every taken sample
 /// becomes exactly one InputEvent (or one counted queue loss); a sample whose writer has not
-/// proven its type (WriterGate) becomes a WRONG_TYPE refusal without being decoded.
+/// proven its type (WriterGate) becomes a WRONG_TYPE refusal without being decoded; chunks a
+/// writer numbered but the node never took (a gap in header.seq) are counted SEQUENCE_GAP.
 
 #include <dds/dds.h>
 
 #include <atomic>
 #include <memory>
-#include <vector>
 
 #include "geometry_msgs/msg/Twist.h"
 #include "openral_hal/decoder.hpp"
 #include "openral_hal/node/channels.hpp"
 #include "openral_hal/node/dds_graph.hpp"
 #include "openral_hal/stamp_check.hpp"
-#include "openral_hal/node/writer_gate.hpp"
-#include "openral_hal/node/writer_sources.hpp"
+#include "openral_hal/node/writer_table.hpp"
 
 namespace openral::hal
 {
@@ -44,12 +43,21 @@ public:
   void stop() noexcept;
 
 private:
-  /// Loaned takes until the reader is empty; `handle(const Sample&, publication)` per valid sample.
+  /// Loaned takes until the reader is empty; `handle(const Sample&, WriterRecord&)` per valid
+  /// sample of an admitted writer.
   template <typename Sample, typename Handler>
   void take_each(CommandTopic topic, Handler && handle);
   template <typename Sample>
   void take_all(CommandTopic topic);
   void push(const InputEvent & event) noexcept;
+  /// If the input queue is full, count the sample QUEUE_FULL now, before its decode: under a
+  /// flood most samples meet a full queue, and a decode whose event is lost anyway only costs the
+  /// reader (and the core it shares with the tick) time. @return whether it was counted.
+  [[nodiscard]] bool lost_to_full_queue() noexcept;
+  /// Check a chunk's header.seq against its writer's record. @return false if the chunk is a
+  /// duplicate (refused DUPLICATE here); a gap is added to Channels::sequence_gaps.
+  template <typename Sample>
+  [[nodiscard]] bool in_sequence(CommandTopic topic, const Sample & sample, WriterRecord & writer);
   void on_cmd_vel(const geometry_msgs_msg_dds__Twist_ & twist);
   void refuse_cmd_vel(DropReason reason) noexcept;
   void push_cmd_vel(const CmdVel & cmd) noexcept;
@@ -64,8 +72,7 @@ private:
   dds_entity_t guard_{0};
   std::atomic<bool> stop_{false};
   std::unique_ptr<InputEvent> event_;
-  std::vector<WriterGate> gates_;  ///< by CommandTopic
-  WriterSources sources_;
+  WriterTable writers_;
 };
 
 }  // namespace openral::hal

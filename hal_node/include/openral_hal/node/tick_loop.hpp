@@ -71,6 +71,7 @@ private:
   std::uint64_t input_lost_seen_{0};
   std::uint64_t cmd_vel_lost_seen_{0};
   std::uint64_t lost_in_transit_seen_{0};
+  std::uint64_t sequence_gaps_seen_{0};
   DeadlineTimer timer_;  // owned here so every tick record carries its overrun counts
 };
 

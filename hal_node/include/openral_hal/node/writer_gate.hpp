@@ -2,11 +2,10 @@
 #define OPENRAL_HAL__NODE__WRITER_GATE_HPP_
 
 /// @file
-/// The RIHS01 check of a command reader's writers (DESIGN §8), on the DDS input thread: each
-/// writer is looked up once (dds_get_matched_publication_data → USER_DATA), judged, logged
-/// once, and its verdict cached by publication handle; every sample then costs one lookup in
-/// that cache before it may reach the decoder. Also the log line for writers whose QoS can
-/// never match. The rules themselves are in openral_hal/type_identity.hpp.
+/// The RIHS01 check of one command reader's writers (DESIGN §8), on the DDS input thread: a
+/// writer's USER_DATA is judged and logged once, when WriterTable first looks the writer up;
+/// the verdict is kept in its WriterRecord. Also the log line for writers whose QoS can never
+/// match. The rules themselves are in openral_hal/type_identity.hpp.
 
 #include <dds/dds.h>
 
@@ -26,24 +25,26 @@ public:
   /// Not tick-safe.
   WriterGate(dds_entity_t reader, bool allow_hashless);
 
-  /// May samples of writer `publication` be decoded? DDS input thread only; not tick-safe (a
-  /// writer seen for the first time is looked up, and may allocate and log).
-  [[nodiscard]] bool admit(dds_instance_handle_t publication);
+  /// The verdict on matched `writer` from the type hash in its USER_DATA, logged. Once per
+  /// writer; DDS input thread only; not tick-safe (allocates, logs).
+  WriterVerdict judge(const dds_builtintopic_endpoint_t & writer) const;
 
-  /// Judge newly matched writers while they are surely alive, and log a writer whose QoS cannot
-  /// match. Call when the reader's status condition triggers. DDS input thread only.
-  void on_status();
+  /// May samples of a writer with verdict `v` be decoded? Tick-safe.
+  [[nodiscard]] bool admits(WriterVerdict v) const noexcept { return admitted(v, allow_hashless_); }
 
+  /// Take the reader's match statuses and log a writer whose QoS cannot match. Call when the
+  /// reader's status condition triggers. @return whether the matched writers changed. DDS
+  /// input thread only.
+  [[nodiscard]] bool on_status();
+
+  dds_entity_t reader() const noexcept { return reader_; }
   const std::string & topic() const noexcept { return topic_; }
 
 private:
-  std::optional<WriterVerdict> judge(dds_instance_handle_t publication);
-
   dds_entity_t reader_;
   bool allow_hashless_;
   std::string topic_;
   std::string ours_;
-  WriterVerdicts verdicts_;
 };
 
 }  // namespace openral::hal
