@@ -1,11 +1,18 @@
 """Flood benchmark (issue 10): a C++ writer floods a twin node at `--factor` x the nominal chunk
 rate (3 chunks per tick at `--rate-hz`) for `--seconds`, then checks the accounting against the
-writer's own count and compares tick lateness and RSS with an idle node.
+writer's own count and compares tick lateness and RSS with idle nodes.
 
     bash bench/run_flood_bench.sh [--seconds 60] [--rate-hz 100] [--factor 100] [--domain 170]
 
+Two idle references, because a shared machine's load moves between minutes: an idle node run
+alone before the flood (as the issue words it), and an idle *control* node run at the same time
+as the flooded one, on its own domain, so it sees the same outside load and the same writer
+process; flood vs control isolates what the flood costs the flooded node's own tick. The 1-min
+load average is printed per phase, and the flooded node's CPU time per thread (where the flood's
+work lands: the DDS input thread `hal_input`, Cyclone's `recv`, the tick).
+
 Prints one row per figure and a JSON line. Floors (issue 10): writer written == node received,
-conservation exact, lateness p99 under flood <= 2x idle, RSS drift <= 2 MiB.
+conservation exact, lateness p99 under flood <= 2x idle (both references), RSS drift <= 2 MiB.
 """
 
 from __future__ import annotations
@@ -30,6 +37,25 @@ def rss_kib(pid: int) -> int:
         if line.startswith("VmRSS:"):
             return int(line.split()[1])
     raise RuntimeError("no VmRSS")
+
+
+def thread_cpu_s(pid: int) -> dict[str, float]:
+    """CPU seconds (user + system) per thread name of process `pid`."""
+    tick = os.sysconf("SC_CLK_TCK")
+    out: dict[str, float] = {}
+    for task in Path(f"/proc/{pid}/task").iterdir():
+        try:
+            stat = (task / "stat").read_text()
+        except OSError:
+            continue
+        name = stat[stat.index("(") + 1:stat.rindex(")")]
+        fields = stat[stat.rindex(")") + 2:].split()
+        out[name] = out.get(name, 0.0) + (int(fields[11]) + int(fields[12])) / tick
+    return out
+
+
+def load1() -> float:
+    return os.getloadavg()[0]
 
 
 def node(exe: Path, config: Path, domain: int) -> subprocess.Popen:
@@ -81,16 +107,22 @@ def main() -> int:
             f"robot_description: {REPO / 'config/panda_mobile/robot.yaml'}\nbackend: twin\nrate_hz: {a.rate_hz}\n"
             "command_timeout: 1.0\nallow_hashless_writers: true\n" + (f"command_qos_depth: {a.depth}\n" if a.depth else ""))
 
+        load = {"idle_start": load1()}
         idle = node(exe, config, a.domain)
         client = observe(a.domain)
         time.sleep(a.seconds)
         idle_status = client.latest_status()
         client.close()
         stop(idle)
+        load["idle_end"] = load1()
 
+        control = node(exe, config, a.domain + 2)
+        control_client = observe(a.domain + 2)
         flood = node(exe, config, a.domain + 1)
         client = observe(a.domain + 1)
         time.sleep(2.0)
+        load["flood_start"] = load1()
+        cpu0, t_cpu0 = thread_cpu_s(flood.pid), time.monotonic()
         writer = subprocess.Popen(
             [str(a.build / "bench" / "e2e_client"), "--domain", str(a.domain + 1), "--rate", str(a.rate_hz),
              "--flood", str(a.seconds), "--flood-rate", str(nominal * a.factor)], stdout=subprocess.PIPE, text=True)
@@ -99,32 +131,46 @@ def main() -> int:
         while writer.poll() is None:
             time.sleep(1.0)
             rss.append(rss_kib(flood.pid))
+        cpu1, t_cpu1 = thread_cpu_s(flood.pid), time.monotonic()
+        load["flood_end"] = load1()
+        control_status = control_client.latest_status()
         out = json.loads(writer.stdout.read().strip().splitlines()[-1])
         s = settled_status(client)
         rss.append(rss_kib(flood.pid))
         client.close()
+        control_client.close()
         stop(flood)
+        stop(control)
 
+    wall = t_cpu1 - t_cpu0
+    cpu = {k: round(100.0 * (cpu1.get(k, 0.0) - v) / wall, 1) for k, v in cpu0.items() if cpu1.get(k, 0.0) - v > 0.05 * wall}
     res = {
         "seconds": a.seconds, "rate_hz": a.rate_hz, "nominal_chunks_per_s": nominal,
         "target_chunks_per_s": nominal * a.factor, "writer_written": out["written"],
         "writer_per_s": out["written_per_s"], "node_received": int(s.received), "conserved": conserved(s),
         "exact": int(s.received) == out["written"], "dropped": dropped_by_reason(s),
         "lateness_p99_idle_us": idle_status.lateness_p99_ns / 1e3, "lateness_p99_flood_us": s.lateness_p99_ns / 1e3,
+        "lateness_p99_control_us": control_status.lateness_p99_ns / 1e3, "load1": load,
+        "flood_node_cpu_percent_by_thread": cpu,
         "rss_start_kib": rss[0], "rss_end_kib": rss[-1], "rss_max_kib": max(rss),
     }
     ratio = res["lateness_p99_flood_us"] / max(res["lateness_p99_idle_us"], 1e-3)
+    ratio_control = res["lateness_p99_flood_us"] / max(res["lateness_p99_control_us"], 1e-3)
     drift = (res["rss_max_kib"] - res["rss_start_kib"]) / 1024
     print(f"flood {a.seconds:.0f} s into a {a.rate_hz} Hz twin node, target {nominal * a.factor:.0f} chunks/s "
           f"({a.factor:.0f}x nominal {nominal}/s)")
     print(f"  writer written {out['written']} ({out['written_per_s']:.0f}/s = {out['written_per_s'] / nominal:.0f}x nominal)")
     print(f"  node received  {s.received}  exact={res['exact']}  conserved={res['conserved']}  dropped={res['dropped']}")
-    print(f"  tick lateness p99: idle {res['lateness_p99_idle_us']:.0f} us, flood {res['lateness_p99_flood_us']:.0f} us "
+    print(f"  tick lateness p99: idle before {res['lateness_p99_idle_us']:.0f} us, flood {res['lateness_p99_flood_us']:.0f} us "
           f"({ratio:.2f}x; floor <= 2x)")
+    print(f"  tick lateness p99: idle control beside the flood {res['lateness_p99_control_us']:.0f} us "
+          f"({ratio_control:.2f}x; floor <= 2x)")
+    print("  load average (1 min): idle {idle_start:.1f}..{idle_end:.1f}, flood {flood_start:.1f}..{flood_end:.1f}".format(**load))
+    print(f"  flooded node CPU % by thread: {cpu}")
     print(f"  RSS {rss[0] / 1024:.1f} -> {rss[-1] / 1024:.1f} MiB (max drift {drift:.2f} MiB; floor <= 2)")
     print("  reproduce: bash bench/run_flood_bench.sh " + " ".join(sys.argv[1:]))
     print(json.dumps(res))
-    ok = res["exact"] and res["conserved"] and ratio <= 2.0 and drift <= 2.0
+    ok = res["exact"] and res["conserved"] and ratio <= 2.0 and ratio_control <= 2.0 and drift <= 2.0
     return 0 if ok else 1
 
 

@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <pthread.h>
+
 #include <ctime>
 #include <stdexcept>
 #include <string>
@@ -228,6 +230,7 @@ void CommandReader::on_source_status(CommandTopic topic)
 
 void CommandReader::run()
 {
+  pthread_setname_np(pthread_self(), "hal_input");  // so per-thread CPU (top -H, flood bench) names it
   constexpr std::size_t kAttached = 2 * static_cast<std::size_t>(CommandTopic::kCount) + 1;
   dds_attach_t triggered[kAttached];
   while (!stop_.load(std::memory_order_acquire)) {
