@@ -3,6 +3,7 @@ rate (3 chunks per tick at `--rate-hz`) for `--seconds`, then checks the account
 writer's own count and compares tick lateness and RSS with idle nodes.
 
     bash bench/run_flood_bench.sh [--seconds 60] [--rate-hz 100] [--factor 100] [--domain 170]
+                                  [--depth N] [--writer-depth D]
 
 Two idle references, because a shared machine's load moves between minutes: an idle node run
 alone before the flood (as the issue words it), and an idle *control* node run at the same time
@@ -96,6 +97,8 @@ def main() -> int:
     p.add_argument("--factor", type=float, default=100.0)
     p.add_argument("--domain", type=int, default=170)
     p.add_argument("--depth", type=int, default=0, help="command_qos_depth of the node (0: its default)")
+    p.add_argument("--writer-depth", type=int, default=0,
+                   help="KEEP_LAST depth of the flood writers (0: KEEP_ALL); their overwrites are counted SEQUENCE_GAP")
     p.add_argument("--build", type=Path, default=Path(os.environ.get("OPENRAL_BUILD_DIR", REPO / "build")))
     a = p.parse_args()
     exe = Path(os.environ.get("OPENRAL_NODE_EXE", a.build / "hal_node" / "panda_mobile_hal"))
@@ -125,7 +128,8 @@ def main() -> int:
         cpu0, t_cpu0 = thread_cpu_s(flood.pid), time.monotonic()
         writer = subprocess.Popen(
             [str(a.build / "bench" / "e2e_client"), "--domain", str(a.domain + 1), "--rate", str(a.rate_hz),
-             "--flood", str(a.seconds), "--flood-rate", str(nominal * a.factor)], stdout=subprocess.PIPE, text=True)
+             "--flood", str(a.seconds), "--flood-rate", str(nominal * a.factor), "--flood-depth", str(a.writer_depth)],
+            stdout=subprocess.PIPE, text=True)
         time.sleep(min(5.0, a.seconds / 4))  # past start-up: pools and queues at their working size
         rss = [rss_kib(flood.pid)]
         while writer.poll() is None:
