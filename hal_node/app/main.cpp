@@ -35,9 +35,6 @@ namespace
 
 using namespace openral::hal;
 
-/// Nice levels the DDS threads sit below the tick thread (weight 335 vs 1024 in CFS/EEVDF).
-constexpr int kDdsThreadsNice = 5;
-
 /// A real-time option that --require-rt demanded and the system refused: exit 3.
 class RealtimeError : public std::runtime_error
 {
@@ -176,12 +173,6 @@ int run(const Flags & flags)
     }
   }
 
-  // Every thread made from here on (Cyclone's receive threads, the DDS input and output threads)
-  // inherits a lower CPU weight than the tick thread made above: under a command flood the input
-  // path yields the core to the tick, not the other way round (bench/flood_bench.py).
-  if (const RealtimeResult r = lower_thread_priority(kDdsThreadsNice); !r.ok) {
-    spdlog::warn("DDS threads: {} (they keep the tick thread's weight)", r.message);
-  }
   std::unique_ptr<DdsGraph> graph;
   std::unique_ptr<CommandReader> reader_ptr;
   std::unique_ptr<StatePublisher> publisher_ptr;

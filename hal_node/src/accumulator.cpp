@@ -89,11 +89,17 @@ void Accumulator::refuse(const Refusal & refusal) noexcept
 
 void Accumulator::lost(DropReason reason, std::uint64_t count) noexcept
 {
-  for (std::uint64_t i = 0; i < count; ++i) {
-    Refusal r;
-    r.reason = reason;
-    refuse(r);
+  // What `count` refuse() calls would do, in time bounded by the drop-event buffer rather than
+  // by the loss: a writer flooding flat out loses ~10^4 chunks per tick (SEQUENCE_GAP).
+  counters_.received += count;
+  counters_.dropped[static_cast<std::size_t>(reason)] += count;
+  const std::uint64_t events = std::min<std::uint64_t>(count, drops_.size() - drop_count_);
+  for (std::uint64_t i = 0; i < events; ++i) {
+    drops_[drop_count_] = Refusal{};
+    drops_[drop_count_].reason = reason;
+    ++drop_count_;
   }
+  counters_.drop_events_lost += count - events;
 }
 
 void Accumulator::refuse_cmd_vel(DropReason reason) noexcept

@@ -3,9 +3,6 @@
 #include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
-#include <sys/resource.h>
-#include <sys/syscall.h>
-#include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
@@ -59,18 +56,6 @@ RealtimeResult pin_to_cpu(int cpu)
     return {false, "pinning to CPU " + std::to_string(cpu) + " failed: " + std::strerror(rc)};
   }
   return {true, "pinned to CPU " + std::to_string(cpu)};
-}
-
-RealtimeResult lower_thread_priority(int increment)
-{
-  // PRIO_PROCESS with a thread id sets that one thread's nice value on Linux (setpriority(2)).
-  const auto tid = static_cast<id_t>(syscall(SYS_gettid));
-  errno = 0;
-  const int now = getpriority(PRIO_PROCESS, tid);
-  if (errno != 0 || setpriority(PRIO_PROCESS, tid, now + increment) != 0) {
-    return {false, std::string("nice +") + std::to_string(increment) + " failed: " + std::strerror(errno)};
-  }
-  return {true, "nice " + std::to_string(now + increment)};
 }
 
 bool kernel_is_preempt_rt()

@@ -467,6 +467,18 @@ TEST_F(AccumulatorTest, decoder_refusals_and_queue_losses_are_counted_as_receive
   EXPECT_TRUE(k.conserved());
 }
 
+TEST_F(AccumulatorTest, a_loss_larger_than_the_drop_event_buffer_is_counted_whole_in_bounded_time)
+{
+  const std::uint64_t n = 1'000'000'000ULL;  // a loop per chunk would take seconds
+  acc_->lost_to_sequence_gap(n);
+  const auto & k = acc_->counters();
+  EXPECT_EQ(k.received, n);
+  EXPECT_EQ(k.dropped[static_cast<std::size_t>(DropReason::kSequenceGap)], n);
+  EXPECT_EQ(drops(*acc_).size(), kMaxDropEventsPerTick);
+  EXPECT_EQ(k.drop_events_lost, n - kMaxDropEventsPerTick);
+  EXPECT_TRUE(k.conserved());
+}
+
 TEST_F(AccumulatorTest, bad_config_is_refused_naming_the_field)
 {
   AccumulatorConfig c;

@@ -23,9 +23,6 @@ RealtimeResult lock_memory(std::size_t stack_bytes = 256 * 1024);
 RealtimeResult set_fifo_priority(int priority);
 /// Pin the calling thread to one CPU.
 RealtimeResult pin_to_cpu(int cpu);
-/// Raise the calling thread's nice value by `increment` (a lower CPU weight: always allowed,
-/// no privilege needed). Threads it creates afterwards inherit it.
-RealtimeResult lower_thread_priority(int increment);
 /// @return true if the running kernel reports PREEMPT_RT (/sys/kernel/realtime).
 bool kernel_is_preempt_rt();
 
