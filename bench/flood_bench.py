@@ -1,11 +1,19 @@
 """Flood benchmark (issue 10): a C++ writer floods a twin node at `--factor` x the nominal chunk
 rate (3 chunks per tick at `--rate-hz`) for `--seconds`, then checks the accounting against the
-writer's own count and compares tick lateness and RSS with an idle node.
+writer's own count and compares tick lateness and RSS with idle nodes.
 
     bash bench/run_flood_bench.sh [--seconds 60] [--rate-hz 100] [--factor 100] [--domain 170]
+                                  [--depth N] [--writer-depth D]
+
+Two idle references, because a shared machine's load moves between minutes: an idle node run
+alone before the flood (as the issue words it), and an idle *control* node run at the same time
+as the flooded one, on its own domain, so it sees the same outside load and the same writer
+process; flood vs control isolates what the flood costs the flooded node's own tick. The 1-min
+load average is printed per phase, and the flooded node's CPU time per thread (where the flood's
+work lands: the DDS input thread `hal_input`, Cyclone's `recv`, the tick).
 
 Prints one row per figure and a JSON line. Floors (issue 10): writer written == node received,
-conservation exact, lateness p99 under flood <= 2x idle, RSS drift <= 2 MiB.
+conservation exact, lateness p99 under flood <= 2x idle (both references), RSS drift <= 2 MiB.
 """
 
 from __future__ import annotations
@@ -30,6 +38,25 @@ def rss_kib(pid: int) -> int:
         if line.startswith("VmRSS:"):
             return int(line.split()[1])
     raise RuntimeError("no VmRSS")
+
+
+def thread_cpu_s(pid: int) -> dict[str, float]:
+    """CPU seconds (user + system) per thread name of process `pid`."""
+    tick = os.sysconf("SC_CLK_TCK")
+    out: dict[str, float] = {}
+    for task in Path(f"/proc/{pid}/task").iterdir():
+        try:
+            stat = (task / "stat").read_text()
+        except OSError:
+            continue
+        name = stat[stat.index("(") + 1:stat.rindex(")")]
+        fields = stat[stat.rindex(")") + 2:].split()
+        out[name] = out.get(name, 0.0) + (int(fields[11]) + int(fields[12])) / tick
+    return out
+
+
+def load1() -> float:
+    return os.getloadavg()[0]
 
 
 def node(exe: Path, config: Path, domain: int) -> subprocess.Popen:
@@ -83,26 +110,44 @@ def idle_status(exe: Path, config: Path, domain: int, seconds: float):
     return s
 
 
-def flood(exe: Path, build: Path, config: Path, domain: int, seconds: float, rate_hz: int, chunks_per_s: float) -> dict:
-    """e2e_client floods a fresh node at `chunks_per_s` (0 = flat out) for `seconds`; the node's
-    settled status against the writer's own count, and the node's RSS during the flood."""
+def flood(exe: Path, build: Path, config: Path, domain: int, seconds: float, rate_hz: int, chunks_per_s: float,
+          writer_depth: int = 0, control_domain: int | None = None) -> dict:
+    """e2e_client floods a fresh node at `chunks_per_s` (0 = flat out) for `seconds`, its writers
+    KEEP_LAST `writer_depth` (0: KEEP_ALL); the node's settled status against the writer's own
+    count, the node's RSS and CPU per thread during the flood, the 1-min load average, and, with
+    `control_domain`, the lateness of an idle control node run beside it on that domain."""
+    control = node(exe, config, control_domain) if control_domain is not None else None
+    control_client = observe(control_domain) if control_domain is not None else None
     proc = node(exe, config, domain)
     client = observe(domain)
     time.sleep(2.0)
+    load = {"flood_start": load1()}
+    cpu0, t_cpu0 = thread_cpu_s(proc.pid), time.monotonic()
     writer = subprocess.Popen(
         [str(build / "bench" / "e2e_client"), "--domain", str(domain), "--rate", str(rate_hz),
-         "--flood", str(seconds), "--flood-rate", str(chunks_per_s)], stdout=subprocess.PIPE, text=True)
+         "--flood", str(seconds), "--flood-rate", str(chunks_per_s), "--flood-depth", str(writer_depth)],
+        stdout=subprocess.PIPE, text=True)
     time.sleep(min(5.0, seconds / 4))  # past start-up: pools and queues at their working size
     rss = [rss_kib(proc.pid)]
     while writer.poll() is None:
         time.sleep(1.0)
         rss.append(rss_kib(proc.pid))
+    cpu1, t_cpu1 = thread_cpu_s(proc.pid), time.monotonic()
+    load["flood_end"] = load1()
+    control_status = control_client.latest_status() if control_client is not None else None
     out = json.loads(writer.stdout.read().strip().splitlines()[-1])
     s = settled_status(client)
     rss.append(rss_kib(proc.pid))
     client.close()
     stop(proc)
-    return {"seconds": seconds, "rate_hz": rate_hz, "nominal_chunks_per_s": 3 * rate_hz, "target_chunks_per_s": chunks_per_s,
+    if control is not None:
+        control_client.close()
+        stop(control)
+    wall = t_cpu1 - t_cpu0
+    cpu = {k: round(100.0 * (cpu1.get(k, 0.0) - v) / wall, 1) for k, v in cpu0.items() if cpu1.get(k, 0.0) - v > 0.05 * wall}
+    return {"load1": load, "flood_node_cpu_percent_by_thread": cpu,
+            "lateness_p99_control_us": control_status.lateness_p99_ns / 1e3 if control_status else None,
+            "seconds": seconds, "rate_hz": rate_hz, "nominal_chunks_per_s": 3 * rate_hz, "target_chunks_per_s": chunks_per_s,
             "writer_written": out["written"], "writer_per_s": out["written_per_s"], "node_received": int(s.received),
             "received_per_s": int(s.received) / seconds, "node_applied": int(s.applied), "conserved": conserved(s),
             "exact": int(s.received) == out["written"], "dropped": dropped_by_reason(s),
@@ -117,27 +162,38 @@ def main() -> int:
     p.add_argument("--factor", type=float, default=100.0, help="x the nominal chunk rate; 0 = flat out")
     p.add_argument("--domain", type=int, default=170)
     p.add_argument("--depth", type=int, default=0, help="command_qos_depth of the node (0: its default)")
+    p.add_argument("--writer-depth", type=int, default=0,
+                   help="KEEP_LAST depth of the flood writers (0: KEEP_ALL); their overwrites are counted SEQUENCE_GAP")
     p.add_argument("--build", type=Path, default=Path(os.environ.get("OPENRAL_BUILD_DIR", REPO / "build")))
     a = p.parse_args()
     exe = Path(os.environ.get("OPENRAL_NODE_EXE", a.build / "hal_node" / "panda_mobile_hal"))
     nominal = 3 * a.rate_hz
     with tempfile.TemporaryDirectory() as tmp:
         config = node_config(Path(tmp), a.rate_hz, a.depth)
+        idle_start = load1()
         idle = idle_status(exe, config, a.domain, a.seconds)
-        res = flood(exe, a.build, config, a.domain + 1, a.seconds, a.rate_hz, nominal * a.factor)
+        idle_end = load1()
+        res = flood(exe, a.build, config, a.domain + 1, a.seconds, a.rate_hz, nominal * a.factor,
+                    a.writer_depth, control_domain=a.domain + 2)
+    res["load1"].update(idle_start=idle_start, idle_end=idle_end)
     res["lateness_p99_idle_us"] = idle.lateness_p99_ns / 1e3
     ratio = res["lateness_p99_flood_us"] / max(res["lateness_p99_idle_us"], 1e-3)
+    ratio_control = res["lateness_p99_flood_us"] / max(res["lateness_p99_control_us"], 1e-3)
     drift = (res["rss_max_kib"] - res["rss_start_kib"]) / 1024
     target = f"target {nominal * a.factor:.0f} chunks/s ({a.factor:.0f}x nominal {nominal}/s)" if a.factor else "flat out"
     print(f"flood {a.seconds:.0f} s into a {a.rate_hz} Hz twin node, {target}")
     print(f"  writer written {res['writer_written']} ({res['writer_per_s']:.0f}/s = {res['writer_per_s'] / nominal:.0f}x nominal)")
     print(f"  node received  {res['node_received']}  exact={res['exact']}  conserved={res['conserved']}  dropped={res['dropped']}")
-    print(f"  tick lateness p99: idle {res['lateness_p99_idle_us']:.0f} us, flood {res['lateness_p99_flood_us']:.0f} us "
+    print(f"  tick lateness p99: idle before {res['lateness_p99_idle_us']:.0f} us, flood {res['lateness_p99_flood_us']:.0f} us "
           f"({ratio:.2f}x; floor <= 2x)")
+    print(f"  tick lateness p99: idle control beside the flood {res['lateness_p99_control_us']:.0f} us "
+          f"({ratio_control:.2f}x; floor <= 2x)")
+    print("  load average (1 min): idle {idle_start:.1f}..{idle_end:.1f}, flood {flood_start:.1f}..{flood_end:.1f}".format(**res["load1"]))
+    print(f"  flooded node CPU % by thread: {res['flood_node_cpu_percent_by_thread']}")
     print(f"  RSS {res['rss_start_kib'] / 1024:.1f} -> {res['rss_end_kib'] / 1024:.1f} MiB (max drift {drift:.2f} MiB; floor <= 2)")
     print("  reproduce: bash bench/run_flood_bench.sh " + " ".join(sys.argv[1:]))
     print(json.dumps(res))
-    ok = res["exact"] and res["conserved"] and ratio <= 2.0 and drift <= 2.0
+    ok = res["exact"] and res["conserved"] and ratio <= 2.0 and ratio_control <= 2.0 and drift <= 2.0
     return 0 if ok else 1
 
 
