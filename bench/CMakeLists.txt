@@ -19,3 +19,7 @@ target_compile_definitions(bench_safety_envelope PRIVATE OPENRAL_SOURCE_DIR="${P
 #   cmake --build <build> --target bench_writer_check && <build>/bench/bench_writer_check [writers]
 add_executable(bench_writer_check bench_writer_check.cpp)
 target_link_libraries(bench_writer_check PRIVATE openral::hal_core openral::warnings)
+# One joint_states dds_write, timed alone (issue 12: what the e2e "dds_write" part is).
+#   cmake --build <build> --target bench_dds_write && <build>/bench/bench_dds_write DOMAIN [HZ] [N]
+add_executable(bench_dds_write bench_dds_write.cpp)
+target_link_libraries(bench_dds_write PRIVATE openral::hal_core openral::warnings)

@@ -22,6 +22,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <mutex>
 #include <random>
 #include <string>
 #include <thread>
@@ -65,6 +66,29 @@ std::int64_t stamp_ns(const builtin_interfaces_msg_dds__Time_ & t)
   return static_cast<std::int64_t>(t.sec) * 1000000000LL + t.nanosec;
 }
 
+/// joint_states arrivals, written by Cyclone's receive thread (the listener below).
+struct JsArrivals
+{
+  std::mutex mutex;
+  std::map<std::int64_t, std::int64_t> by_stamp;  // sim stamp -> arrival [ns]
+};
+
+void take_joint_states(dds_entity_t reader, void * arg)
+{
+  auto & js = *static_cast<JsArrivals *>(arg);
+  void * buf[16] = {nullptr};
+  dds_sample_info_t info[16];
+  const dds_return_t n = dds_take(reader, buf, info, 16, 16);
+  const std::int64_t t = now_ns();
+  const std::lock_guard<std::mutex> lock(js.mutex);
+  for (dds_return_t i = 0; i < n; ++i) {
+    if (info[i].valid_data) {
+      js.by_stamp.emplace(stamp_ns(static_cast<sensor_msgs_msg_dds__JointState_ *>(buf[i])->header.stamp), t);
+    }
+  }
+  if (n > 0) dds_return_loan(reader, buf, n);
+}
+
 }  // namespace
 
 int main(int argc, char ** argv)
@@ -97,16 +121,21 @@ int main(int argc, char ** argv)
     const openral::hal::QosPtr q = openral::hal::with_type_hash(cmd_qos.get(), d);
     return must(dds_create_writer(dp, must(dds_create_topic(dp, d, name, nullptr, nullptr), name), q.get(), nullptr), name);
   };
-  const auto reader = [&](const dds_topic_descriptor_t * d, const char * name) {
-    return must(dds_create_reader(dp, must(dds_create_topic(dp, d, name, nullptr, nullptr), name), out_qos.get(), nullptr), name);
+  const auto reader = [&](const dds_topic_descriptor_t * d, const char * name, const dds_listener_t * l) {
+    return must(dds_create_reader(dp, must(dds_create_topic(dp, d, name, nullptr, nullptr), name), out_qos.get(), l), name);
   };
   const dds_entity_t w_cart = writer(&openral_msgs_msg_dds__CartesianDeltaChunk__desc, "rt/openral/safe_action/cartesian_delta");
   const dds_entity_t w_grip = writer(&openral_msgs_msg_dds__GripperPositionChunk__desc, "rt/openral/safe_action/gripper_position");
   const dds_entity_t w_twist = writer(&openral_msgs_msg_dds__BodyTwistChunk__desc, "rt/openral/safe_action/body_twist");
-  const dds_entity_t r_js = reader(&sensor_msgs_msg_dds__JointState__desc, "rt/joint_states");
-  const dds_entity_t r_st = reader(&openral_msgs_msg_dds__HalStatus__desc, "rt/openral/hal/status");
+  // joint_states is what a latency-sensitive policy waits for: it is taken in Cyclone's receive
+  // thread (listener, as ddsperf measures its RTT), saving the wake-up of an application thread.
+  JsArrivals js;
+  dds_listener_t * js_listener = dds_create_listener(&js);
+  dds_lset_data_available(js_listener, take_joint_states);
+  const dds_entity_t r_js = reader(&sensor_msgs_msg_dds__JointState__desc, "rt/joint_states", js_listener);
+  dds_delete_listener(js_listener);
+  const dds_entity_t r_st = reader(&openral_msgs_msg_dds__HalStatus__desc, "rt/openral/hal/status", nullptr);
   const dds_entity_t ws = must(dds_create_waitset(dp), "waitset");
-  dds_waitset_attach(ws, dds_create_readcondition(r_js, DDS_ANY_STATE), 1);
   dds_waitset_attach(ws, dds_create_readcondition(r_st, DDS_ANY_STATE), 2);
 
   // Wait for the node: every writer matched and its status flowing.
@@ -118,23 +147,13 @@ int main(int argc, char ** argv)
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
 
-  std::map<std::int64_t, std::int64_t> js_arrival;  // sim stamp -> arrival [ns]
   std::map<std::uint64_t, std::uint64_t> first_tick;  // trace -> the tick applying it
   std::map<std::uint64_t, TickSeen> ticks;
   std::map<std::uint64_t, std::int64_t> sent_at;
   const auto take_all = [&] {
     void * buf[64] = {nullptr};
     dds_sample_info_t info[64];
-    dds_return_t n = dds_take(r_js, buf, info, 64, 64);
-    const std::int64_t t = now_ns();
-    for (dds_return_t i = 0; i < n; ++i) {
-      if (info[i].valid_data) {
-        js_arrival.emplace(stamp_ns(static_cast<sensor_msgs_msg_dds__JointState_ *>(buf[i])->header.stamp), t);
-      }
-    }
-    if (n > 0) dds_return_loan(r_js, buf, n);
-    buf[0] = nullptr;
-    n = dds_take(r_st, buf, info, 64, 64);
+    const dds_return_t n = dds_take(r_st, buf, info, 64, 64);
     for (dds_return_t i = 0; i < n; ++i) {
       const auto * s = static_cast<openral_msgs_msg_dds__HalStatus_ *>(buf[i]);
       if (!info[i].valid_data) continue;
@@ -217,6 +236,9 @@ int main(int argc, char ** argv)
     dds_waitset_wait(ws, nullptr, 0, end - now_ns());
     take_all();
   }
+  dds_set_listener(r_js, nullptr);
+  const std::lock_guard<std::mutex> lock(js.mutex);
+  const std::map<std::int64_t, std::int64_t> & js_arrival = js.by_stamp;
   // Per measured trace: sent, arrival, start of the tick before the applying one, its phases.
   std::vector<double> ms;
   std::string rows;
