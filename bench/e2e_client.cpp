@@ -3,6 +3,7 @@
 /// Writes one trace (CARTESIAN_DELTA + GRIPPER_POSITION + BODY_TWIST) every 2-3 ticks at a
 /// random phase; the clock stops when the rt/joint_states of the first tick that applied it
 /// arrives (the tick is found through rt/openral/hal/status: trace_id, same sim-time stamp).
+/// joint_states is taken in a listener (Cyclone's receive thread), status on a waitset.
 /// Prints one JSON line: {"n", "sent", "p50_ms", "p99_ms", "max_ms", "rows"}; each row is one
 /// measured trace [CLOCK_MONOTONIC ns]: sent, joint_states arrival, start of the tick before the
 /// applying one, then the applying tick's phases from its status (TickPhases order), for
