@@ -100,7 +100,7 @@ int run(const Flags & flags)
   config.duration_s = flags.duration_s;
   config.realtime = flags.realtime;
   config.validate();
-  const ParticipantQos participant_qos = participant_qos_from_environment(flags.enclave);
+  const QosPtr participant_qos = participant_qos_from_environment(flags.enclave);
   if (flags.lockstep && config.backend != "mujoco" && config.backend != "twin") {
     throw ConfigError("--lockstep: expected a sim backend (mujoco or twin), got '" + config.backend + "'");
   }

@@ -170,7 +170,7 @@ bool CommandReader::in_sequence(CommandTopic topic, const Sample & sample, Write
       channels_.sequence_gaps.fetch_add(seq.missed, std::memory_order_acq_rel);
       if (writer.missed == seq.missed) {  // its first gap: one line per writer, not one per gap
         spdlog::warn(
-          "{}: writer {:#x} skipped {} chunk(s) before seq {} (overwritten in its own history?); counted "
+          "{}: a writer of source {:#x} skipped {} chunk(s) before seq {} (overwritten in its own history?); counted "
           "SEQUENCE_GAP, later gaps of this writer silently",
           writers_.topic_name(topic), writer.source, seq.missed, sample.header.seq);
       }

@@ -40,10 +40,10 @@ std::string security_plugin_dir()
     " (Debian: apt-get install libddsc0debian)");
 }
 
-ParticipantQos secure_participant_qos(const EnclaveFiles & files)
+QosPtr secure_participant_qos(const EnclaveFiles & files)
 {
   const std::string dir = security_plugin_dir() + "/";
-  ParticipantQos qos(dds_create_qos());
+  QosPtr qos(dds_create_qos());
   const auto prop = [&](const char * name, const std::string & value) { dds_qset_prop(qos.get(), name, value.c_str()); };
   const auto file = [&](const char * name, const std::string & path) { prop(name, "file:" + path); };
   prop("dds.sec.auth.library.path", dir + kPlugins[0]);
@@ -64,7 +64,7 @@ ParticipantQos secure_participant_qos(const EnclaveFiles & files)
   return qos;
 }
 
-ParticipantQos participant_qos_from_environment(const std::string & enclave_option)
+QosPtr participant_qos_from_environment(const std::string & enclave_option)
 {
   const SecuritySettings settings = SecuritySettings::from_environment(enclave_option, kDefaultEnclave);
   std::string warning;

@@ -3,6 +3,8 @@
 #include <sys/prctl.h>
 
 #include <algorithm>
+#include <atomic>
+#include <cstdint>
 
 namespace openral::hal
 {
@@ -19,6 +21,15 @@ struct Overloaded : Ts...
 };
 template <class... Ts>
 Overloaded(Ts...) -> Overloaded<Ts...>;
+
+/// How much the input thread's monotonic loss counter grew since the tick last looked.
+std::uint64_t growth(const std::atomic<std::uint64_t> & counter, std::uint64_t & seen) noexcept
+{
+  const std::uint64_t now = counter.load(std::memory_order_acquire);
+  const std::uint64_t grown = now - seen;
+  seen = now;
+  return grown;
+}
 
 }  // namespace
 
@@ -47,21 +58,10 @@ void TickLoop::tick(std::int64_t lateness_ns) noexcept
 void TickLoop::drain_input(LockstepGate * gate) noexcept
 {
   Accumulator & acc = *accumulator_;
-  const std::uint64_t lost = channels_.input_lost.load(std::memory_order_acquire);
-  if (lost != input_lost_seen_) {
-    acc.lost_to_full_queue(lost - input_lost_seen_);
-    input_lost_seen_ = lost;
-  }
-  const std::uint64_t in_transit = channels_.lost_in_transit.load(std::memory_order_acquire);
-  if (in_transit != lost_in_transit_seen_) {
-    acc.lost_in_transit(in_transit - lost_in_transit_seen_);
-    lost_in_transit_seen_ = in_transit;
-  }
-  const std::uint64_t gaps = channels_.sequence_gaps.load(std::memory_order_acquire);
-  if (gaps != sequence_gaps_seen_) {
-    acc.lost_to_sequence_gap(gaps - sequence_gaps_seen_);
-    sequence_gaps_seen_ = gaps;
-  }
+  // A count of 0 accounts nothing.
+  acc.lost_to_full_queue(growth(channels_.input_lost, input_lost_seen_));
+  acc.lost_in_transit(growth(channels_.lost_in_transit, lost_in_transit_seen_));
+  acc.lost_to_sequence_gap(growth(channels_.sequence_gaps, sequence_gaps_seen_));
   std::uint64_t gone = 0;
   while (channels_.sources_gone.try_pop(gone)) {
     arbiter_.gone(gone);
@@ -79,9 +79,7 @@ void TickLoop::drain_input(LockstepGate * gate) noexcept
         [&acc](const Refusal & r) { acc.refuse(r); }},
       *event_);
   }
-  const std::uint64_t cmd_vel_lost = channels_.cmd_vel_lost.load(std::memory_order_acquire);
-  acc.cmd_vel_lost_to_full_queue(cmd_vel_lost - cmd_vel_lost_seen_);
-  cmd_vel_lost_seen_ = cmd_vel_lost;
+  acc.cmd_vel_lost_to_full_queue(growth(channels_.cmd_vel_lost, cmd_vel_lost_seen_));
   CmdVel teleop;
   for (std::size_t n = 0; n < kCmdVelQueueCapacity && channels_.cmd_vel.try_pop(teleop); ++n) {
     if (teleop.accepted) {

@@ -33,7 +33,7 @@ TEST(ParticipantSecurity, PluginsAreFoundNextToTheLoadedLibddsc)
 
 TEST(ParticipantSecurity, QosNamesThePluginsAndTheEnclaveFiles)
 {
-  const ParticipantQos qos = secure_participant_qos(EnclaveFiles::in_keystore("/ks", "/policy"));
+  const QosPtr qos = secure_participant_qos(EnclaveFiles::in_keystore("/ks", "/policy"));
   EXPECT_EQ(prop(qos.get(), "dds.sec.auth.identity_certificate"), "file:/ks/enclaves/policy/cert.pem");
   EXPECT_EQ(prop(qos.get(), "dds.sec.auth.private_key"), "file:/ks/enclaves/policy/key.pem");
   EXPECT_EQ(prop(qos.get(), "dds.sec.access.governance"), "file:/ks/enclaves/policy/governance.p7s");

@@ -6,21 +6,13 @@
 /// the `dds.sec.*` properties naming the three plugins and the enclave's files. Setup code, not
 /// tick-safe; throws ConfigError.
 
-#include <dds/dds.h>
-
-#include <memory>
 #include <string>
 
+#include "openral_hal/node/dds_qos.hpp"
 #include "openral_hal/sros2_security.hpp"
 
 namespace openral::hal
 {
-
-struct ParticipantQosDeleter
-{
-  void operator()(dds_qos_t * q) const noexcept { dds_delete_qos(q); }
-};
-using ParticipantQos = std::unique_ptr<dds_qos_t, ParticipantQosDeleter>;
 
 /// The directory holding libdds_security_{auth,ac,crypto}.so for the libddsc this process runs:
 /// Debian's private `libddsc0debian/` next to it, else libddsc's own directory (upstream's
@@ -28,12 +20,12 @@ using ParticipantQos = std::unique_ptr<dds_qos_t, ParticipantQosDeleter>;
 std::string security_plugin_dir();
 
 /// Participant QoS with the `dds.sec.*` properties for `files`. @throws ConfigError.
-ParticipantQos secure_participant_qos(const EnclaveFiles & files);
+QosPtr secure_participant_qos(const EnclaveFiles & files);
 
 /// The node's participant QoS from ROS_SECURITY_* and --enclave (default /panda_mobile_hal):
 /// nullptr = unsecured. Logs which enclave it runs as, or warns when it runs unsecured.
 /// @throws ConfigError naming the variable or the file and why.
-ParticipantQos participant_qos_from_environment(const std::string & enclave_option);
+QosPtr participant_qos_from_environment(const std::string & enclave_option);
 
 }  // namespace openral::hal
 
