@@ -31,14 +31,9 @@ os.environ["CYCLONEDDS_URI"] = (REPO / "config" / "cyclonedds-loopback.xml").as_
 sys.path.insert(0, str(REPO / "demo"))
 
 from hal_client import HalClient, conserved  # noqa: E402
+from node_latency import cpu_seconds  # noqa: E402
 
 RATE_HZ = 50
-CLK_TCK = os.sysconf("SC_CLK_TCK")
-
-
-def cpu_seconds(pid: int) -> float:
-    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
-    return (int(fields[11]) + int(fields[12])) / CLK_TCK  # utime, stime
 
 
 def run_fleet(exe: Path, n: int, domain: int, seconds: float, backend: str) -> dict:

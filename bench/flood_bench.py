@@ -100,7 +100,7 @@ def node_config(tmp: Path, rate_hz: int, depth: int = 0) -> Path:
 
 
 def idle_status(exe: Path, config: Path, domain: int, seconds: float):
-    """The status of a node that ran idle for `seconds` (its lateness is the floor)."""
+    """The status of a node that ran idle for `seconds` (the "idle before" reference, `lateness_p99_idle_us`)."""
     proc = node(exe, config, domain)
     client = observe(domain)
     time.sleep(seconds)
@@ -152,7 +152,8 @@ def flood(exe: Path, build: Path, config: Path, domain: int, seconds: float, rat
             "received_per_s": int(s.received) / seconds, "node_applied": int(s.applied), "conserved": conserved(s),
             "exact": int(s.received) == out["written"], "dropped": dropped_by_reason(s),
             "lateness_p99_flood_us": s.lateness_p99_ns / 1e3,
-            "rss_start_kib": rss[0], "rss_end_kib": rss[-1], "rss_max_kib": max(rss)}
+            "rss_start_kib": rss[0], "rss_end_kib": rss[-1], "rss_max_kib": max(rss),
+            "rss_drift_mib": (max(rss) - rss[0]) / 1024}
 
 
 def main() -> int:
@@ -179,7 +180,7 @@ def main() -> int:
     res["lateness_p99_idle_us"] = idle.lateness_p99_ns / 1e3
     ratio = res["lateness_p99_flood_us"] / max(res["lateness_p99_idle_us"], 1e-3)
     ratio_control = res["lateness_p99_flood_us"] / max(res["lateness_p99_control_us"], 1e-3)
-    drift = (res["rss_max_kib"] - res["rss_start_kib"]) / 1024
+    drift = res["rss_drift_mib"]
     target = f"target {nominal * a.factor:.0f} chunks/s ({a.factor:.0f}x nominal {nominal}/s)" if a.factor else "flat out"
     print(f"flood {a.seconds:.0f} s into a {a.rate_hz} Hz twin node, {target}")
     print(f"  writer written {res['writer_written']} ({res['writer_per_s']:.0f}/s = {res['writer_per_s'] / nominal:.0f}x nominal)")

@@ -177,7 +177,7 @@ def flood_rows(build: Path, domain: int, seconds: float, res: dict) -> None:
         for name, rate in (("100x", 30000.0), ("flat_out", 0.0)):
             f = res["flood"][name] = flood_bench.flood(exe, build, config, domain + 1, seconds, 100, rate)
             ratio = f["lateness_p99_flood_us"] / max(res["flood"]["lateness_p99_idle_us"], 1e-3)
-            drift = (f["rss_max_kib"] - f["rss_start_kib"]) / 1024
+            drift = f["rss_drift_mib"]
             row(f"flood {seconds:.0f} s -> 100 Hz node, {'100x nominal' if rate else 'flat out'}",
                 f"{f['received_per_s']:.0f} chunks/s received, written {'==' if f['exact'] else '!='} received "
                 f"({f['node_received']})",

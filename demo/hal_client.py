@@ -135,7 +135,6 @@ class HalClient:
     def _setup(self, domain: int, depth: int, history: int, enclave: str, namespace: str) -> None:
         qos = sros2_qos.participant_qos(enclave)
         self.participant = DomainParticipant(domain) if qos is None else DomainParticipant(domain, qos=qos)
-        self.namespace = namespace
         dp = self.participant
         self._writers: list[DataWriter] = []
         self.refused: dict[str, str] = {}
@@ -186,10 +185,10 @@ class HalClient:
     # --- commands --------------------------------------------------------------------------
     @staticmethod
     def header(trace_id: int, chunk_count: int, stamp_ns: Optional[int] = None, frame_id: str = "",
-               ee_name: str = "", seq: int = 0) -> ChunkHeader_:
+               ee_name: str = "") -> ChunkHeader_:
         stamp_ns = time.time_ns() if stamp_ns is None else stamp_ns
         return ChunkHeader_(
-            trace_id=trace_id, seq=seq, chunk_count=chunk_count,
+            trace_id=trace_id, seq=0, chunk_count=chunk_count,  # numbered() sets seq
             stamp=Time_(sec=stamp_ns // 1_000_000_000, nanosec=stamp_ns % 1_000_000_000),
             frame_id=frame_id, ee_name=ee_name,
         )

@@ -37,7 +37,7 @@ from cyclonedds.util import duration  # noqa: E402
 import openral_hal as hal  # noqa: E402
 from hal_client import (  # noqa: E402
     HalClient, conserved, dropped_by_reason, first_tick_stamps, trace_latencies_ms)
-from trajectory_digest import trajectory_digest  # noqa: E402
+from trajectory_digest import stamp_ns, trajectory_digest  # noqa: E402
 
 RETURN_TICKS = 30          # drive back this long after the hold
 RETURN_SPEED = -0.15       # [m/s]
@@ -91,10 +91,6 @@ def start_node(args, out_dir: Path) -> subprocess.Popen:
     return subprocess.Popen(cmd, stdout=node_log, stderr=subprocess.STDOUT, env=dict(os.environ))
 
 
-def stamp_ns(header) -> int:
-    return header.stamp.sec * 1_000_000_000 + header.stamp.nanosec
-
-
 class Observer:
     """Assembles one Snapshot per tick from joint_states + ee_pose (+ object_pose)."""
 
@@ -122,18 +118,18 @@ class Observer:
         new = self.client.poll()
         # A lockstep node re-sends its tick-0 state until the first trace: record each tick once.
         for m in new["joint_states"]:
-            s = stamp_ns(m.header)
+            s = stamp_ns(m)
             if s not in self.js:
                 self._unrecorded.append(("joint_states", m, s))
             self.js[s] = m
             self.js_arrival.setdefault(s, now)
         for m in new["ee_pose"]:
-            s = stamp_ns(m.header)
+            s = stamp_ns(m)
             if s not in self.ee:
                 self._unrecorded.append(("ee_pose", m, s))
             self.ee[s] = m
         for m in new["object_pose"]:
-            self.obj[stamp_ns(m.header)] = m
+            self.obj[stamp_ns(m)] = m
         for m in new["status"]:
             if m.tick not in self.status_ticks:
                 self._unrecorded.append(("status", m, m.sim_time_ns))

@@ -44,7 +44,8 @@ def int_rows_hash() -> str:
 
 
 def raw_writer(dp, topic: str, kind, user_data: bytes | None, reliable: bool = True):
-    from cyclonedds.core import Listener, Policy, Qos
+    from cyclonedds.core import Policy, Qos
+    from hal_client import matched_readers
     from cyclonedds.pub import DataWriter
     from cyclonedds.topic import Topic
     from cyclonedds.util import duration
@@ -54,13 +55,11 @@ def raw_writer(dp, topic: str, kind, user_data: bytes | None, reliable: bool = T
                 Policy.DataRepresentation(use_cdrv0_representation=True)]
     if user_data is not None:
         policies.append(Policy.Userdata(user_data))
-    matched = []
-    listener = Listener(on_publication_matched=lambda _w, st: matched.append(st.current_count))
-    w = DataWriter(dp, Topic(dp, topic, kind), qos=Qos(*policies), listener=listener)
+    w = DataWriter(dp, Topic(dp, topic, kind), qos=Qos(*policies))
     end = time.monotonic() + 10
-    while reliable and not (matched and matched[-1] > 0) and time.monotonic() < end:
+    while reliable and matched_readers(w) == 0 and time.monotonic() < end:
         time.sleep(0.01)
-    assert not reliable or (matched and matched[-1] > 0), f"{topic}: raw writer never matched the node"
+    assert not reliable or matched_readers(w) > 0, f"{topic}: raw writer never matched the node"
     return w
 
 
