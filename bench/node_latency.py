@@ -36,6 +36,7 @@ sys.path.insert(0, str(REPO / "demo"))
 from cyclonedds.internal import InvalidSample  # noqa: E402
 from e2e_breakdown import phases_of, rows_from  # noqa: E402
 from hal_client import HalClient, trace_latencies_ms  # noqa: E402
+from trajectory_digest import stamp_ns  # noqa: E402
 
 
 def percentile(values, q):
@@ -87,7 +88,7 @@ class Arrivals:
                     handle(sample, time.monotonic_ns())
 
     def _on_js(self, js, now) -> None:
-        self.joint_states.setdefault(js.header.stamp.sec * 1_000_000_000 + js.header.stamp.nanosec, now)
+        self.joint_states.setdefault(stamp_ns(js), now)
 
     def _on_status(self, s, now) -> None:
         self.ticks[s.tick] = (s.sim_time_ns, phases_of(s))

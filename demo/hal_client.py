@@ -18,6 +18,8 @@ import time
 from dataclasses import dataclass, field
 from typing import Iterable, Optional, Sequence
 
+from trajectory_digest import stamp_ns
+
 if not os.environ.get("CYCLONEDDS_URI"):
     raise RuntimeError(
         "CYCLONEDDS_URI is unset: export it to file://<repo>/config/cyclonedds-loopback.xml "
@@ -165,8 +167,10 @@ class HalClient:
         self.drops = reader("openral/hal/drops", DropEvent_)
         self.ee_pose = reader("openral/hal/ee_pose", PoseStamped_)
         self.object_pose = reader("openral/hal/object_pose", PoseStamped_)
+        # status first: the node writes a tick's other outputs before its status, so a poll
+        # that takes status N then takes the rest of tick N as well.
         self.received = {
-            "joint_states": Received(), "status": Received(), "drops": Received(),
+            "status": Received(), "joint_states": Received(), "drops": Received(),
             "ee_pose": Received(), "object_pose": Received(),
         }
         self._lock = threading.Lock()
@@ -280,20 +284,28 @@ class HalClient:
         s = self.received["status"].samples
         return s[-1] if s else None
 
-    def wait_status(self, predicate, timeout: float = 10.0, poll_s: float = 0.005) -> HalStatus_:
-        """Wait for a status that satisfies predicate(status)."""
+    def wait_sample(self, topic: str, predicate, timeout: float = 10.0, poll_s: float = 0.005):
+        """Wait for a sample on `topic` (a key of `received`) that satisfies predicate(sample)."""
         end = time.monotonic() + timeout
         seen = 0
         while time.monotonic() < end:
             self.poll()
-            samples = self.received["status"].samples
+            samples = self.received[topic].samples
             for s in samples[seen:]:
                 if predicate(s):
                     return s
             seen = len(samples)
             time.sleep(poll_s)
-        last = self.received["status"].samples[-1] if self.received["status"].samples else None
-        raise TimeoutError(f"no status matched within {timeout} s; last status: {last}")
+        last = self.received[topic].samples[-1] if self.received[topic].samples else None
+        raise TimeoutError(f"no {topic} sample matched within {timeout} s; last: {last}")
+
+    def wait_status(self, predicate, timeout: float = 10.0, poll_s: float = 0.005) -> HalStatus_:
+        """Wait for a status that satisfies predicate(status)."""
+        return self.wait_sample("status", predicate, timeout, poll_s)
+
+    def wait_joint_state_at(self, sim_time_ns: int, timeout: float = 3.0) -> JointState_:
+        """The joint_states the node published for the tick that ended at `sim_time_ns`."""
+        return self.wait_sample("joint_states", lambda js: stamp_ns(js) == sim_time_ns, timeout, 0.002)
 
     def latest_joint_state(self) -> Optional[JointState_]:
         self.poll()
@@ -302,6 +314,11 @@ class HalClient:
 
     def close(self) -> None:
         self.participant = None
+
+
+def joint_position(js: JointState_, name: str) -> float:
+    """The position of joint `name` in a joint_states sample."""
+    return js.position[list(js.name).index(name)]
 
 
 def valid(samples: list) -> list:

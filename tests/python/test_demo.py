@@ -45,6 +45,7 @@ def test_pick_demo_lifts_the_kettle_with_one_step_per_tick_and_no_drops(build_di
 
     sys.path.insert(0, str(REPO / "demo"))
     from bag_recorder import typestore
+    from trajectory_digest import stamp_ns
 
     store = typestore()
     with Reader(bag) as reader:
@@ -54,7 +55,7 @@ def test_pick_demo_lifts_the_kettle_with_one_step_per_tick_and_no_drops(build_di
             msg = store.deserialize_cdr(raw, conn.msgtype)
             if conn.topic == "/joint_states":
                 assert list(msg.name)[0] == "base_x" and len(msg.position) == 11
-                stamps.append(msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec)
+                stamps.append(stamp_ns(msg))
             elif conn.topic == "/openral/hal/status":
                 ticks.append(msg.tick)
     assert counts["/joint_states"] == counts["/openral/hal/status"] == len(set(ticks))

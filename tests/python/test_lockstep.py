@@ -30,6 +30,7 @@ def lockstep(build_dir):
 
 def test_no_tick_without_a_trace_then_exactly_one_per_trace(lockstep):
     from hal_client import conserved
+    from trajectory_digest import stamp_ns
 
     client, _ = lockstep
     time.sleep(0.6)  # twelve wall-clock periods
@@ -48,7 +49,8 @@ def test_no_tick_without_a_trace_then_exactly_one_per_trace(lockstep):
     last = statuses[-1]
     assert last.applied == 120 and last.partial_flushes == 0 and sum(last.dropped) == 0
     assert wall < 40 * PERIOD_NS / 1e9  # 2 s of sim time in less wall time, even on a loaded CI host
-    stamps = {js.header.stamp.sec * 10**9 + js.header.stamp.nanosec for js in client.received["joint_states"].samples}
+    client.wait_joint_state_at(40 * PERIOD_NS)  # topics arrive independently: status 40 may come first
+    stamps = {stamp_ns(js) for js in client.received["joint_states"].samples}
     assert stamps == {k * PERIOD_NS for k in range(0, 41)}
 
 

@@ -16,7 +16,9 @@ from dataclasses import dataclass
 import pytest
 
 from conftest import child_env
+from hal_client import joint_position
 from node_process import fresh_domain, hal_node, node_executable
+from trajectory_digest import stamp_ns
 
 pytestmark = pytest.mark.timeout(120)
 
@@ -35,10 +37,6 @@ def twin(build_dir):
         client.wait_status(lambda s: s.tick > 0)
         yield client, proc
         client.close()
-
-
-def joint(js, name):
-    return js.position[list(js.name).index(name)]
 
 
 def test_three_chunks_in_any_order_make_exactly_one_step_per_tick(twin):
@@ -114,33 +112,33 @@ def test_stale_duplicate_and_wrong_width_chunks_are_typed_drops_that_never_move_
     s = client.wait_status(lambda s: s.last_applied_trace_id == trace + 1)
     time.sleep(0.3)  # the twin's gripper travels 0.03 m at 0.9 x 0.2 m/s
     after = client.latest_joint_state()
-    assert joint(after, "panda_gripper") == pytest.approx(0.02)
+    assert joint_position(after, "panda_gripper") == pytest.approx(0.02)
     for name in ["base_x", "base_y", "panda_joint1", "panda_joint4"]:
-        assert joint(after, name) == pytest.approx(joint(before, name))
+        assert joint_position(after, name) == pytest.approx(joint_position(before, name))
     assert conserved(client.latest_status())
     assert s.dropped[9] == 1 and s.dropped[10] == 1  # STALE, DUPLICATE counters
 
 
 def test_cmd_vel_moves_the_base_and_expires(twin):
     client, _ = twin
-    x0 = joint(client.latest_joint_state(), "base_x")
+    x0 = joint_position(client.latest_joint_state(), "base_x")
     client.send_cmd_vel(vx=0.5)
     active = client.wait_status(lambda s: s.cmd_vel_active)
     time.sleep(0.3)
-    moving = joint(client.latest_joint_state(), "base_x")
+    moving = joint_position(client.latest_joint_state(), "base_x")
     assert moving - x0 > 0.05
     client.wait_status(lambda s: s.tick > active.tick and not s.cmd_vel_active, timeout=3)
     time.sleep(0.1)
-    x1 = joint(client.latest_joint_state(), "base_x")
+    x1 = joint_position(client.latest_joint_state(), "base_x")
     time.sleep(0.3)
-    x2 = joint(client.latest_joint_state(), "base_x")
+    x2 = joint_position(client.latest_joint_state(), "base_x")
     assert x2 == pytest.approx(x1)  # expired: the base has stopped
     assert x1 - x0 == pytest.approx(0.5 * 0.5, abs=0.05)  # cmd_vel_timeout = 0.5 s
 
 
 def test_watchdog_stops_the_base_when_commands_stop(twin):
     client, _ = twin
-    x0 = joint(client.latest_joint_state(), "base_x")
+    x0 = joint_position(client.latest_joint_state(), "base_x")
     trace = client.latest_status().last_applied_trace_id + 1
     # 64 rows = 1.28 s of driving at 50 Hz, but the watchdog (command_timeout 1 s) cuts it.
     client.send_trace(trace, body_twist=[[0.3, 0, 0, 0, 0, 0]] * 64)
@@ -149,7 +147,7 @@ def test_watchdog_stops_the_base_when_commands_stop(twin):
     tripped = client.wait_status(lambda s: s.watchdog_tripped and s.tick > taken.tick, timeout=5)
     assert (tripped.tick - taken.tick) * PERIOD_NS == pytest.approx(1e9, abs=2 * PERIOD_NS)
     time.sleep(0.6)
-    x = joint(client.latest_joint_state(), "base_x")
+    x = joint_position(client.latest_joint_state(), "base_x")
     assert x - x0 == pytest.approx(0.3 * 1.0, abs=0.03)
 
 
@@ -174,7 +172,7 @@ def test_joint_states_carry_11_names_readable_by_a_ros2_defined_reader(build_dir
     assert list(js.name) == [
         "base_x", "base_y", "base_yaw", *[f"panda_joint{i}" for i in range(1, 8)], "panda_gripper"]
     assert len(js.position) == len(js.velocity) == len(js.effort) == 11
-    stamps = [m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec for m in got]
+    stamps = [stamp_ns(m) for m in got]
     assert all(b - a == PERIOD_NS for a, b in zip(stamps, stamps[1:]))  # sim time, one tick apart
 
 
@@ -251,9 +249,9 @@ def test_watchdog_stops_a_base_driven_by_a_10_wide_joint_target_on_mujoco(build_
         taken = client.wait_status(lambda s: s.last_applied_trace_id == trace)
         tripped = client.wait_status(lambda s: s.watchdog_tripped and s.tick > taken.tick, timeout=5)
         time.sleep(0.6)  # let the velocity servo bring it to rest
-        x1 = joint(client.latest_joint_state(), "base_x")
+        x1 = joint_position(client.latest_joint_state(), "base_x")
         time.sleep(0.5)
-        x2 = joint(client.latest_joint_state(), "base_x")
+        x2 = joint_position(client.latest_joint_state(), "base_x")
     assert tripped.tick - taken.tick == 20  # command_timeout 1 s at 20 Hz
     assert abs(x2 - x1) < 0.01, "the base kept driving after the watchdog tripped"
     assert x2 < 2.0

@@ -9,6 +9,7 @@ import time
 import pytest
 
 from conftest import child_env
+from hal_client import joint_position
 from node_process import fresh_domain, hal_node, node_executable
 
 pytestmark = pytest.mark.timeout(120)
@@ -23,22 +24,6 @@ def connect(domain):
     return client
 
 
-def joint(js, name):
-    return js.position[list(js.name).index(name)]
-
-
-def state_at(client, sim_time_ns, timeout=3.0):
-    """The joint_states the node published for the tick that ended at `sim_time_ns`."""
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        client.poll()
-        for js in client.received["joint_states"].samples:
-            if js.header.stamp.sec * 1_000_000_000 + js.header.stamp.nanosec == sim_time_ns:
-                return js
-        time.sleep(0.01)
-    raise TimeoutError(f"no joint_states stamped {sim_time_ns}")
-
-
 def test_a_joint_trajectory_stops_at_the_trip_where_the_arm_is(build_dir):
     """Issue 9, reproduction 1: 40 rows, joint1 +1.6 rad over 2 s, command_timeout 1 s."""
     domain = fresh_domain()
@@ -51,14 +36,14 @@ def test_a_joint_trajectory_stops_at_the_trip_where_the_arm_is(build_dir):
         client.send_trace(trace, joints=rows, gripper=openings)
         taken = client.wait_status(lambda s: s.last_applied_trace_id == trace)
         tripped = client.wait_status(lambda s: s.watchdog_tripped and s.tick > taken.tick, timeout=5)
-        at_trip = state_at(client, tripped.sim_time_ns)
+        at_trip = client.wait_joint_state_at(tripped.sim_time_ns)
         time.sleep(1.5)  # the rest of the trajectory's 2 s, and then some
         final = client.latest_joint_state()
     assert tripped.tick - taken.tick == 20
-    moved_after = joint(final, "panda_joint1") - joint(at_trip, "panda_joint1")
+    moved_after = joint_position(final, "panda_joint1") - joint_position(at_trip, "panda_joint1")
     assert abs(moved_after) < 0.15, f"joint1 moved {moved_after:+.3f} rad after the trip (was +0.93)"
-    assert joint(final, "panda_gripper") == pytest.approx(joint(at_trip, "panda_gripper"), abs=0.01)
-    assert joint(final, "base_x") == pytest.approx(joint(at_trip, "base_x"), abs=0.005)
+    assert joint_position(final, "panda_gripper") == pytest.approx(joint_position(at_trip, "panda_gripper"), abs=0.01)
+    assert joint_position(final, "base_x") == pytest.approx(joint_position(at_trip, "base_x"), abs=0.005)
 
 
 def test_a_zero_cmd_vel_after_the_trip_revives_nothing(build_dir):

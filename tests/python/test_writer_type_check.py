@@ -20,6 +20,7 @@ WRONG_TYPE = 15
 from cyclonedds.idl import IdlStruct  # noqa: E402
 from cyclonedds.idl.annotations import final  # noqa: E402
 from cyclonedds.idl.types import array, int64, sequence  # noqa: E402
+from hal_client import joint_position  # noqa: E402
 from openral_msgs.msg.dds_ import ChunkHeader_  # noqa: E402
 
 
@@ -69,10 +70,6 @@ def node_log(proc) -> str:
     return out
 
 
-def joint(js, name):
-    return js.position[list(js.name).index(name)]
-
-
 def test_same_named_int64_type_and_hashless_writers_are_refused_counted_and_move_nothing(build_dir):
     from cyclonedds.domain import DomainParticipant
     from hal_client import HalClient, conserved
@@ -113,7 +110,7 @@ def test_same_named_int64_type_and_hashless_writers_are_refused_counted_and_move
         assert sorted(e.mode for e in events) == [2] * 8
         after = client.latest_joint_state()
         for name in ("base_x", "base_y", "base_yaw", "panda_joint1", "panda_gripper"):
-            assert joint(after, name) == pytest.approx(joint(before, name))
+            assert joint_position(after, name) == pytest.approx(joint_position(before, name))
 
         # Our own client, which announces the hash, is still obeyed on the same reader.
         client.send_trace(20, cartesian=[[0.25, 0, 0, 0, 0, 0]])
@@ -144,7 +141,7 @@ def test_allow_hashless_writers_admits_them_but_never_a_wrong_hash(build_dir, tm
         client = HalClient(domain)
         client.wait_matched()
         client.wait_status(lambda s: s.tick > 0)
-        x0 = joint(client.latest_joint_state(), "base_x")
+        x0 = joint_position(client.latest_joint_state(), "base_x")
         raw = DomainParticipant(domain)
         wrong_vel = raw_writer(raw, "rt/cmd_vel", Twist_, b"typehash=RIHS01_" + b"0" * 64 + b";")
         hashless_vel = raw_writer(raw, "rt/cmd_vel", Twist_, None)
@@ -153,7 +150,7 @@ def test_allow_hashless_writers_admits_them_but_never_a_wrong_hash(build_dir, tm
         hashless_vel.write(Twist_(linear=Vector3_(x=0.5, y=0, z=0), angular=Vector3_(x=0, y=0, z=0)))
         client.wait_status(lambda s: s.cmd_vel_active)
         time.sleep(0.2)
-        assert joint(client.latest_joint_state(), "base_x") - x0 > 0.05
+        assert joint_position(client.latest_joint_state(), "base_x") - x0 > 0.05
         assert client.latest_status().cmd_vel_dropped[WRONG_TYPE] == 1
         assert client.latest_status().dropped[WRONG_TYPE] == 0
         log = node_log(proc)
