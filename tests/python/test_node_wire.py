@@ -16,9 +16,11 @@ from dataclasses import dataclass
 import pytest
 
 from conftest import child_env
-from hal_client import joint_position
 from node_process import fresh_domain, hal_node, node_executable
-from trajectory_digest import stamp_ns
+
+# node_process puts demo/ on the path
+from hal_client import joint_position  # noqa: E402
+from trajectory_digest import stamp_ns  # noqa: E402
 
 pytestmark = pytest.mark.timeout(120)
 

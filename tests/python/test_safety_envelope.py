@@ -9,8 +9,10 @@ import time
 import pytest
 
 from conftest import child_env
-from hal_client import joint_position
 from node_process import fresh_domain, hal_node, node_executable
+
+# node_process puts demo/ on the path
+from hal_client import joint_position  # noqa: E402
 
 pytestmark = pytest.mark.timeout(120)
 
