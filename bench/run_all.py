@@ -121,11 +121,13 @@ def node_memory(build: Path, domain: int, out: Path, ticks: int) -> dict:
         node_latency.stop_node(proc)
 
 
-def e2e_cpp(build: Path, domain: int, rate: int, traces: int) -> dict:
-    """bench/e2e_client against a twin node: its JSON line, with per-trace rows."""
-    proc = node_latency.start_node(build / "hal_node" / "panda_mobile_hal", domain, rate)
+def e2e_cpp(build: Path, domain: int, rate: int, traces: int, node: tuple = (), client: str = "") -> dict:
+    """bench/e2e_client (or `client`) against a twin node: its JSON line, with per-trace rows.
+    `node` = (executable, *extra args) replaces the build's node with its default options."""
+    exe, *extra = node or (build / "hal_node" / "panda_mobile_hal",)
+    proc = node_latency.start_node(Path(exe), domain, rate, *extra)
     try:
-        r = subprocess.run([str(build / "bench" / "e2e_client"), "--domain", str(domain), "--rate", str(rate),
+        r = subprocess.run([client or str(build / "bench" / "e2e_client"), "--domain", str(domain), "--rate", str(rate),
                             "--traces", str(traces)], capture_output=True, text=True, timeout=300)
         return json.loads(r.stdout.strip().splitlines()[-1])
     finally:

@@ -132,6 +132,7 @@ int run(const Flags & flags)
 
   auto channels = std::make_unique<Channels>();
   TickLoop loop(*backend, layout, config.accumulator(), *channels, config.status_every_ticks);
+  loop.set_spin_ns(std::int64_t{config.realtime.spin_us} * 1000);
 
   std::atomic<bool> stop{false};
   std::atomic<bool> tick_done{false};
@@ -240,6 +241,7 @@ int main(int argc, char ** argv)
   app.add_option("--rt-priority", flags.realtime.priority, "SCHED_FIFO priority for the tick thread (1..99)")->check(CLI::Range(1, 99));
   app.add_flag("--lock-memory", flags.realtime.lock_memory, "mlockall the process");
   app.add_option("--cpu", flags.realtime.cpu, "pin the tick thread to this CPU")->check(CLI::NonNegativeNumber);
+  app.add_option("--spin-us", flags.realtime.spin_us, "busy-wait the last N us before each tick deadline (CPU for wake-up lateness; 0 = sleep only)")->check(CLI::NonNegativeNumber);
   app.add_flag("--require-rt", flags.realtime.require, "fail instead of warning when a real-time option cannot be applied");
   app.add_option("--enclave", flags.enclave, "SROS2 enclave (default /panda_mobile_hal; ROS_SECURITY_ENCLAVE_OVERRIDE wins)");
   app.add_flag("--lockstep", flags.lockstep, "sim backends: tick when the next trace is ready instead of on the wall clock");

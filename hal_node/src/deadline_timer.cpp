@@ -34,14 +34,30 @@ void sleep_until_ns(std::int64_t t_ns) noexcept
   }
 }
 
-DeadlineTimer::DeadlineTimer(std::int64_t period_ns, std::int64_t start_ns) noexcept
-: period_ns_(period_ns), deadline_ns_(start_ns + period_ns)
+void sleep_then_spin_until_ns(std::int64_t t_ns, std::int64_t spin_ns) noexcept
+{
+  if (spin_ns <= 0) {
+    sleep_until_ns(t_ns);
+    return;
+  }
+  sleep_until_ns(t_ns - spin_ns);
+  while (monotonic_now_ns() < t_ns) {
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();  // let a hyperthread sibling run; a spin needs no full core
+#elif defined(__aarch64__)
+    asm volatile("yield");
+#endif
+  }
+}
+
+DeadlineTimer::DeadlineTimer(std::int64_t period_ns, std::int64_t start_ns, std::int64_t spin_ns) noexcept
+: period_ns_(period_ns), deadline_ns_(start_ns + period_ns), spin_ns_(spin_ns)
 {
 }
 
 std::int64_t DeadlineTimer::wait() noexcept
 {
-  sleep_until_ns(deadline_ns_);
+  sleep_then_spin_until_ns(deadline_ns_, spin_ns_);
   const std::int64_t late = monotonic_now_ns() - deadline_ns_;
   return late > 0 ? late : 0;
 }

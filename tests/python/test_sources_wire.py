@@ -275,7 +275,7 @@ def test_an_unsequenced_writer_is_obeyed_and_never_counted_a_gap(build_dir, tmp_
         assert a.wait_exit() == 0
         last = client.wait_status(lambda s: s.last_applied_trace_id == 30 and s.received == a.sent() == 60)
         # Under load two traces can meet in one tick: the older is SUPERSEDED, nothing else.
-        assert sum(last.dropped) == last.dropped[SUPERSEDED] and last.dropped[SEQUENCE_GAP] == 0
+        assert sum(last.dropped) == last.dropped[SUPERSEDED] and last.dropped[SEQUENCE_GAP] == 0, str(list(last.dropped))
         assert last.applied >= 2 and conserved(last)
 
 

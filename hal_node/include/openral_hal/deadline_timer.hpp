@@ -28,17 +28,26 @@ std::int64_t monotonic_now_ns() noexcept;
 /// Sleep until the absolute CLOCK_MONOTONIC time `t_ns` (retried on EINTR). Tick-safe.
 void sleep_until_ns(std::int64_t t_ns) noexcept;
 
+/// Sleep until `spin_ns` before `t_ns`, then busy-wait until `t_ns`: a timer wake-up on a
+/// general-purpose kernel lands tens of microseconds late, a spin lands within a clock read. Costs
+/// up to `spin_ns` of CPU per call. `spin_ns` <= 0 is a plain sleep_until_ns. Tick-safe.
+void sleep_then_spin_until_ns(std::int64_t t_ns, std::int64_t spin_ns) noexcept;
+
 class DeadlineTimer
 {
 public:
-  /// First deadline one period after `start_ns`. Not tick-safe only in that it is setup.
-  DeadlineTimer(std::int64_t period_ns, std::int64_t start_ns) noexcept;
+  /// First deadline one period after `start_ns`; each wait() spins its last `spin_ns` (0 = pure
+  /// sleep, see sleep_then_spin_until_ns). Not tick-safe only in that it is setup.
+  DeadlineTimer(std::int64_t period_ns, std::int64_t start_ns, std::int64_t spin_ns = 0) noexcept;
+
+  /// Setup: spin the last `spin_ns` of every wait (0 = none).
+  void set_spin_ns(std::int64_t spin_ns) noexcept { spin_ns_ = spin_ns; }
 
   /// Start over: first deadline one period after `start_ns`, counters kept. Tick-safe.
   void restart(std::int64_t start_ns) noexcept { deadline_ns_ = start_ns + period_ns_; }
 
-  /// Sleep until the current deadline (clock_nanosleep, TIMER_ABSTIME, retried on EINTR).
-  /// @return lateness of the wake-up [ns] (>= 0). Tick-safe.
+  /// Sleep until the current deadline (clock_nanosleep, TIMER_ABSTIME, retried on EINTR; the
+  /// last spin_ns busy-waited). @return lateness of the wake-up [ns] (>= 0). Tick-safe.
   std::int64_t wait() noexcept;
 
   /// Call after the tick's work: advances the deadline, counting and skipping missed ones.
@@ -52,6 +61,7 @@ public:
 private:
   std::int64_t period_ns_;
   std::int64_t deadline_ns_;
+  std::int64_t spin_ns_;
   std::uint64_t overruns_{0};
   std::uint64_t missed_{0};
 };

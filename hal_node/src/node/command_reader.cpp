@@ -60,10 +60,6 @@ CommandReader::CommandReader(
   }
   for (int t = 0; t < static_cast<int>(CommandTopic::kCount); ++t) {
     const dds_entity_t reader = graph.reader(static_cast<CommandTopic>(t));
-    const dds_entity_t cond = dds_create_readcondition(reader, DDS_ANY_STATE);
-    if (cond < 0 || dds_waitset_attach(waitset_, cond, t) < 0) {
-      throw std::runtime_error("DDS: cannot attach command reader " + std::to_string(t));
-    }
     // Reader-history loss is impossible (KEEP_ALL, DdsGraph); what DDS still reports lost is counted.
     std::uint32_t mask = 0;
     if (dds_get_status_mask(reader, &mask) < 0 || dds_set_status_mask(reader, mask | DDS_SAMPLE_LOST_STATUS) < 0) {
@@ -76,18 +72,55 @@ CommandReader::CommandReader(
   if (dds_waitset_attach(waitset_, guard_, kGuardAttach) < 0) {
     throw std::runtime_error("DDS: cannot attach the stop guard condition");
   }
+  using ListenerPtr = std::unique_ptr<dds_listener_t, decltype(&dds_delete_listener)>;
+  for (int t = 0; t < static_cast<int>(CommandTopic::kCount); ++t) {
+    const auto topic = static_cast<CommandTopic>(t);
+    ListenerArg & arg = listener_args_[static_cast<std::size_t>(t)];
+    arg.topic = topic;
+    arg.self.store(this, std::memory_order_release);
+    const ListenerPtr listener(dds_create_listener(&arg), &dds_delete_listener);
+    if (!listener) {
+      throw std::runtime_error("DDS: cannot create the listener of command reader " + std::to_string(t));
+    }
+    dds_lset_data_available(listener.get(), &CommandReader::on_data_available);
+    if (dds_set_listener(graph.reader(topic), listener.get()) < 0) {
+      stop();
+      throw std::runtime_error("DDS: cannot set the listener of command reader " + std::to_string(t));
+    }
+  }
+  // A sample that arrived before its listener was set raises no callback of its own.
+  const std::lock_guard<std::mutex> lock(mutex_);
+  for (int t = 0; t < static_cast<int>(CommandTopic::kCount); ++t) {
+    take_topic(static_cast<CommandTopic>(t));
+  }
 }
 
 CommandReader::~CommandReader()
 {
+  stop();
   dds_delete(waitset_);
   dds_delete(guard_);
 }
 
 void CommandReader::stop() noexcept
 {
+  for (int t = 0; t < static_cast<int>(CommandTopic::kCount); ++t) {
+    (void)dds_set_listener(graph_.reader(static_cast<CommandTopic>(t)), nullptr);  // waits out a call
+  }
+  (void)listener_calls_.load(std::memory_order_acquire);
   stop_.store(true, std::memory_order_release);
   dds_set_guardcondition(guard_, true);
+}
+
+void CommandReader::on_data_available(dds_entity_t, void * arg)
+{
+  const ListenerArg & a = *static_cast<const ListenerArg *>(arg);
+  CommandReader & self = *a.self.load(std::memory_order_acquire);
+  {
+    const std::lock_guard<std::mutex> lock(self.mutex_);
+    self.take_topic(a.topic);
+  }
+  self.listener_calls_.fetch_add(1, std::memory_order_release);
 }
 
 void CommandReader::push(const InputEvent & event) noexcept
@@ -230,44 +263,43 @@ void CommandReader::on_source_status(CommandTopic topic)
   channels_.input_doorbell.ring();
 }
 
+void CommandReader::take_topic(CommandTopic topic)
+{
+  switch (topic) {
+    case CommandTopic::kJointPosition:
+      take_all<openral_msgs_msg_dds__JointPositionChunk_>(topic);
+      break;
+    case CommandTopic::kCartesianDelta:
+      take_all<openral_msgs_msg_dds__CartesianDeltaChunk_>(topic);
+      break;
+    case CommandTopic::kGripperPosition:
+      take_all<openral_msgs_msg_dds__GripperPositionChunk_>(topic);
+      break;
+    case CommandTopic::kBodyTwist:
+      take_all<openral_msgs_msg_dds__BodyTwistChunk_>(topic);
+      break;
+    case CommandTopic::kLegacy:
+      take_all<openral_msgs_msg_dds__ActionChunk_>(topic);
+      break;
+    case CommandTopic::kCmdVel:
+      take_each<geometry_msgs_msg_dds__Twist_>(topic, [this](const auto & twist, WriterRecord &) { on_cmd_vel(twist); });
+      break;
+    case CommandTopic::kCount:
+      break;
+  }
+}
+
 void CommandReader::run()
 {
-  pthread_setname_np(pthread_self(), "hal_input");  // so per-thread CPU (top -H, flood bench) names it
-  constexpr std::size_t kAttached = 2 * static_cast<std::size_t>(CommandTopic::kCount) + 1;
+  pthread_setname_np(pthread_self(), "hal_status");  // so per-thread CPU (top -H, flood bench) names it
+  constexpr std::size_t kAttached = static_cast<std::size_t>(CommandTopic::kCount) + 1;
   dds_attach_t triggered[kAttached];
   while (!stop_.load(std::memory_order_acquire)) {
     const dds_return_t n = dds_waitset_wait(waitset_, triggered, kAttached, DDS_MSECS(200));
     for (dds_return_t i = 0; i < n; ++i) {
       if (triggered[i] >= kStatusAttach) {
+        const std::lock_guard<std::mutex> lock(mutex_);
         on_source_status(static_cast<CommandTopic>(triggered[i] - kStatusAttach));
-      }
-    }
-    for (dds_return_t i = 0; i < n; ++i) {
-      if (triggered[i] == kGuardAttach || triggered[i] >= kStatusAttach) {
-        continue;
-      }
-      const auto topic = static_cast<CommandTopic>(triggered[i]);
-      switch (topic) {
-        case CommandTopic::kJointPosition:
-          take_all<openral_msgs_msg_dds__JointPositionChunk_>(topic);
-          break;
-        case CommandTopic::kCartesianDelta:
-          take_all<openral_msgs_msg_dds__CartesianDeltaChunk_>(topic);
-          break;
-        case CommandTopic::kGripperPosition:
-          take_all<openral_msgs_msg_dds__GripperPositionChunk_>(topic);
-          break;
-        case CommandTopic::kBodyTwist:
-          take_all<openral_msgs_msg_dds__BodyTwistChunk_>(topic);
-          break;
-        case CommandTopic::kLegacy:
-          take_all<openral_msgs_msg_dds__ActionChunk_>(topic);
-          break;
-        case CommandTopic::kCmdVel:
-          take_each<geometry_msgs_msg_dds__Twist_>(topic, [this](const auto & twist, WriterRecord &) { on_cmd_vel(twist); });
-          break;
-        case CommandTopic::kCount:
-          break;
       }
     }
   }

@@ -56,6 +56,21 @@ TEST(DeadlineTimer, real_clock_sleeps_until_the_absolute_deadline)
   EXPECT_GE(monotonic_now_ns() - start, 10 * kMs);
 }
 
+TEST(DeadlineTimer, a_spinning_wait_never_returns_before_its_deadline)
+{
+  constexpr std::int64_t kMs = 1000000;
+  // Half a period of spin, and a spin longer than the period: both still end at the deadline.
+  for (const std::int64_t spin : {kMs, 5 * kMs}) {
+    DeadlineTimer t(2 * kMs, monotonic_now_ns(), spin);
+    for (int i = 0; i < 5; ++i) {
+      const std::int64_t deadline = t.deadline_ns();
+      EXPECT_GE(t.wait(), 0);
+      EXPECT_GE(monotonic_now_ns(), deadline);
+      (void)t.advance(monotonic_now_ns());
+    }
+  }
+}
+
 }  // namespace
 }  // namespace openral::hal
 

@@ -174,3 +174,28 @@ TEST(NodeConfig, seconds_round_up_to_whole_ticks)
 
 }  // namespace
 }  // namespace openral::hal
+
+namespace openral::hal
+{
+namespace
+{
+
+TEST(NodeConfig, a_tick_spin_must_be_shorter_than_the_period)
+{
+  NodeConfig c;
+  c.rate_hz = 500.0;  // 2000 us
+  c.realtime.spin_us = 150;
+  EXPECT_NO_THROW(c.validate());
+  for (const int bad : {2000, -1}) {
+    c.realtime.spin_us = bad;
+    try {
+      c.validate();
+      ADD_FAILURE() << "spin-us " << bad << " accepted";
+    } catch (const ConfigError & e) {
+      EXPECT_NE(std::string(e.what()).find("'spin-us'"), std::string::npos) << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace openral::hal

@@ -22,6 +22,7 @@ struct RealtimeOptions
   bool lock_memory{false};
   int cpu{-1};          ///< pin the tick thread to this CPU, -1 = no pinning
   bool require{false};  ///< failing to get any of the above is an error, not a warning
+  int spin_us{0};       ///< busy-wait the last spin_us [us] before each deadline, 0 = sleep only
 };
 
 struct NodeConfig

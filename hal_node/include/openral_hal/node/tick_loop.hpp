@@ -39,6 +39,10 @@ public:
   /// Tick-safe once started (the loop itself only sleeps and ticks).
   void run(const std::atomic<bool> & stop, std::uint64_t max_ticks) noexcept;
 
+  /// Setup: run() busy-waits the last `spin_ns` before each deadline (DeadlineTimer), trading that
+  /// much CPU per tick for a wake-up within a clock read of the deadline. 0 = sleep only.
+  void set_spin_ns(std::int64_t spin_ns) noexcept { timer_.set_spin_ns(spin_ns); }
+
   /// Lockstep loop (sim backends only, hal_node/src/node/lockstep_loop.cpp): ticks when
   /// LockstepGate says so, never on the wall clock. NOT real-time: it blocks on the input
   /// doorbell (sem_clockwait, 100 ms slices) and logs once per watchdog silence.
