@@ -1,13 +1,18 @@
 /// @file
 /// e2e_client: end-to-end latency of the HAL node from a C++ policy on the Cyclone C API.
-/// Writes one trace (CARTESIAN_DELTA + GRIPPER_POSITION + BODY_TWIST) every 2-3 ticks at a
-/// random phase; the clock stops when the rt/joint_states of the first tick that applied it
+/// Writes one trace (CARTESIAN_DELTA + GRIPPER_POSITION + BODY_TWIST) every 2-3 ticks; the clock stops when the rt/joint_states of the first tick that applied it
 /// arrives (the tick is found through rt/openral/hal/status: trace_id, same sim-time stamp).
 /// joint_states is taken in a listener (Cyclone's receive thread), status on a waitset.
 /// Prints one JSON line: {"n", "sent", "p50_ms", "p99_ms", "max_ms", "rows"}; each row is one
 /// measured trace [CLOCK_MONOTONIC ns]: sent, joint_states arrival, start of the tick before the
 /// applying one, then the applying tick's phases from its status (TickPhases order), for
 /// bench/e2e_breakdown.py.
+/// Phases: a command waits for the next tick, on average T/2, and the goal's p50 counts on that
+/// wait being uniform over the period. A few hundred random phases leave the median of the wait
+/// itself ~T/(2 sqrt(n)) off T/2, as large as the latency being measured. So by default
+/// (--phase stratified) the client reads the node's tick grid from its status (CLOCK_MONOTONIC:
+/// same host) and sends trace k at grid phase frac(k * golden ratio) * T, a sequence that covers
+/// the period evenly for every n; --phase random draws each gap uniformly from 2-3 periods.
 /// With --flood S it instead writes traces as fast as it can for S seconds and prints
 /// {"written", "written_per_s"} (chunks); the node's status tells what it took in. Flood writers
 /// are KEEP_ALL (they keep every unacknowledged chunk, so the node's back-pressure slows them
@@ -17,7 +22,8 @@
 /// writers KEEP_LAST D instead, so they overwrite their own unacknowledged chunks: the node sees
 /// the holes in each writer's header.seq (1, 2, 3, ... per writer) and counts them SEQUENCE_GAP.
 ///
-/// Usage: e2e_client --domain N --rate HZ [--traces K | --flood S [--flood-rate R] [--flood-depth D]]
+/// Usage: e2e_client --domain N --rate HZ [--traces K [--phase stratified|random] | --flood S [--flood-rate R]
+///        [--flood-depth D]]
 /// (CYCLONEDDS_URI must be set)
 
 #include <algorithm>
@@ -103,6 +109,7 @@ int main(int argc, char ** argv)
   double flood_s = 0.0;
   double flood_rate = 0.0;
   int flood_depth = 0;
+  std::string phase_mode = "stratified";
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
     if (a == "--domain") domain = std::strtol(argv[i + 1], nullptr, 10);
@@ -111,8 +118,10 @@ int main(int argc, char ** argv)
     else if (a == "--flood") flood_s = std::strtod(argv[i + 1], nullptr);
     else if (a == "--flood-rate") flood_rate = std::strtod(argv[i + 1], nullptr);
     else if (a == "--flood-depth") flood_depth = std::atoi(argv[i + 1]);
+    else if (a == "--phase") phase_mode = argv[i + 1];
   }
-  if (domain < 0 || !(rate > 0.0) || traces < 1 || std::getenv("CYCLONEDDS_URI") == nullptr) {
+  if (domain < 0 || !(rate > 0.0) || traces < 1 || std::getenv("CYCLONEDDS_URI") == nullptr ||
+      (phase_mode != "stratified" && phase_mode != "random")) {
     std::fprintf(stderr, "usage: e2e_client --domain N --rate HZ [--traces K] (with CYCLONEDDS_URI set)\n");
     return 1;
   }
@@ -229,11 +238,26 @@ int main(int argc, char ** argv)
     dds_delete(dp);
     return 0;
   }
+  take_all();
+  const std::int64_t grid = ticks.empty() ? 0 : ticks.rbegin()->second.phases[0];  // a tick deadline
+  if (phase_mode == "stratified" && grid == 0) {
+    std::fprintf(stderr, "e2e_client: no status from the node yet, so no tick grid to stratify on\n");
+    return 1;
+  }
   for (int k = 1; k <= traces; ++k) {
     const std::uint64_t trace = base + static_cast<std::uint64_t>(k);
     write_trace(trace);
     sent_at[trace] = now_ns();
-    const std::int64_t next = now_ns() + static_cast<std::int64_t>(period_ns * phase(rng));
+    std::int64_t next = now_ns() + static_cast<std::int64_t>(period_ns * phase(rng));
+    if (phase_mode == "stratified") {
+      // Two periods on, then forward to the grid phase frac(k * golden) * T.
+      const double golden = 0.6180339887498949;
+      const double frac = static_cast<double>(k) * golden - static_cast<double>(static_cast<std::int64_t>(static_cast<double>(k) * golden));
+      const auto period = static_cast<std::int64_t>(period_ns);
+      const std::int64_t earliest = now_ns() + 2 * period;
+      const std::int64_t target = grid + static_cast<std::int64_t>(frac * period_ns);
+      next = target + ((earliest - target) / period + 1) * period;
+    }
     while (now_ns() < next) {
       dds_waitset_wait(ws, nullptr, 0, next - now_ns());
       take_all();

@@ -10,7 +10,7 @@ alone before the flood (as the issue words it), and an idle *control* node run a
 as the flooded one, on its own domain, so it sees the same outside load and the same writer
 process; flood vs control isolates what the flood costs the flooded node's own tick. The 1-min
 load average is printed per phase, and the flooded node's CPU time per thread (where the flood's
-work lands: the DDS input thread `hal_input`, Cyclone's `recv`, the tick).
+work lands: Cyclone's receive thread `recvUC`, which runs the node's command listener, and the tick).
 
 Prints one row per figure and a JSON line. Floors (issue 10): writer written == node received,
 conservation exact, lateness p99 under flood <= 2x idle (both references), RSS drift <= 2 MiB.

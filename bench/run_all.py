@@ -121,6 +121,9 @@ def node_memory(build: Path, domain: int, out: Path, ticks: int) -> dict:
         node_latency.stop_node(proc)
 
 
+SPIN_US = 60  # the tick's median wake-up lateness here is ~45 us
+
+
 def e2e_cpp(build: Path, domain: int, rate: int, traces: int, node: tuple = (), client: str = "") -> dict:
     """bench/e2e_client (or `client`) against a twin node: its JSON line, with per-trace rows.
     `node` = (executable, *extra args) replaces the build's node with its default options."""
@@ -145,10 +148,13 @@ def e2e(a, build: Path, traces: int, res: dict) -> None:
         "an app thread wakes per sample, as in node and clients")
     res["e2e"] = {}
     blocks = []
+    # The C++ client stratifies its phases over the tick grid (bench/e2e_client.cpp), and takes 5x
+    # the traces, so its p50 is not a draw of a few hundred phases.
+    cpp_traces = 5 * traces
     for rate in (100, 500):
         t_ms = 1000 / rate
         goal50, goal99 = t_ms / 2 + 2 * rtt_med / 1e3, t_ms + 4 * rtt_p99 / 1e3
-        cpp = e2e_cpp(build, a.domain + 2, rate, traces)
+        cpp = e2e_cpp(build, a.domain + 2, rate, cpp_traces)
         py_rows: list = []
         py = node_latency.end_to_end(build / "hal_node" / "panda_mobile_hal", a.domain + 3, rate, traces, rows=py_rows)
         py_r = {"n": len(py), "p50_ms": statistics.median(py), "p99_ms": node_latency.percentile(py, 0.99)}
@@ -163,6 +169,17 @@ def e2e(a, build: Path, traces: int, res: dict) -> None:
                 ("met" if met50 and met99 else f"p50 {'met' if met50 else 'NOT met'}, p99 {'met' if met99 else 'NOT met'}")
                 + (f"; beyond the phase wait {b['overhead_median_us']:.0f} us (2 RTT = {2 * rtt_med:.0f})" if b else ""))
             blocks.append((f"e2e {rate} Hz, {who} client", b))
+    # The tick's wake-up lateness spun away (--spin-us): what it buys with the policy on the same 2 cores.
+    spin = e2e_cpp(build, a.domain + 7, 500, cpp_traces, (build / "hal_node" / "panda_mobile_hal", "--spin-us", str(SPIN_US)))
+    spin["breakdown"] = breakdown(spin.pop("rows", []), 1e9 / 500)
+    res["e2e"]["500_spin"] = spin
+    b = spin["breakdown"]
+    goal50 = res["e2e"][500]["goal_p50_ms"]
+    row(f"e2e 500 Hz, C++ client, node --spin-us {SPIN_US}", f"{spin['p50_ms']:.2f} / {spin['p99_ms']:.2f} ms (n={spin['n']})",
+        f"goal {goal50:.2f} ms p50", f"p50 {'met' if spin['p50_ms'] <= goal50 else 'NOT met'}"
+        + (f"; lateness {b['parts']['tick wake-up lateness']['median_us']:.0f} us, beyond the phase wait "
+           f"{b['overhead_median_us']:.0f} us" if b else ""))
+    blocks.append((f"e2e 500 Hz, C++ client, node --spin-us {SPIN_US}", b))
     print("  where the e2e time goes (bench/e2e_breakdown.py):")
     for title, b in blocks:
         print_breakdown(title, b, rtt_med)
@@ -189,14 +206,14 @@ def flood_rows(build: Path, domain: int, seconds: float, res: dict) -> None:
                 f"drops {f['dropped']}")
 
 
-def lateness(build: Path, domain: int, rate: int, seconds: int, load: bool) -> dict:
+def lateness(build: Path, domain: int, rate: int, seconds: int, load: bool, extra: tuple = ()) -> dict:
     stress = None
     if load:
         stress = subprocess.Popen(["stress-ng", "--cpu", str(os.cpu_count()), "--timeout", f"{seconds + 10}s", "--quiet"],
                                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         time.sleep(1)
     try:
-        return node_latency.lateness(build / "hal_node" / "panda_mobile_hal", domain, rate, seconds, [])
+        return node_latency.lateness(build / "hal_node" / "panda_mobile_hal", domain, rate, seconds, list(extra))
     finally:
         if stress:
             stress.terminate()
@@ -273,6 +290,10 @@ def main() -> int:
                 row(f"tick lateness {rate} Hz x {late_s} s, {'stress-ng all CPUs' if load else 'idle'}",
                     f"p50 {r['p50_us']:.0f} p99 {r['p99_us']:.0f} max {r['max_us']:.0f} us",
                     f"overruns {r['overruns']}, missed {r['missed']}", f"work p99 {r['work_p99_us']:.0f} us")
+        r = res["lateness"]["500_spin"] = lateness(build, a.domain + 4, 500, late_s, False, ("--spin-us", str(SPIN_US)))
+        row(f"tick lateness 500 Hz x {late_s} s, idle, --spin-us {SPIN_US}",
+            f"p50 {r['p50_us']:.0f} p99 {r['p99_us']:.0f} max {r['max_us']:.0f} us",
+            f"overruns {r['overruns']}, missed {r['missed']}", f"spin costs {SPIN_US * 500 / 1e4:.0f} % of a core")
 
     if want("flood"):
         flood_rows(build, a.domain + 5, 3.0 if a.quick else 10.0, res)
