@@ -36,6 +36,7 @@ sys.path.insert(0, str(REPO / "demo"))
 from cyclonedds.internal import InvalidSample  # noqa: E402
 from e2e_breakdown import phases_of, rows_from  # noqa: E402
 from hal_client import HalClient, trace_latencies_ms  # noqa: E402
+from sros2_qos import security_env  # noqa: E402
 from trajectory_digest import stamp_ns  # noqa: E402
 
 
@@ -142,7 +143,7 @@ def security_cost(exe: Path, domain: int, traces: int) -> None:
                 for k in [k for k in os.environ if k.startswith("ROS_SECURITY_")]:
                     del os.environ[k]
                 if secure:  # node: its default enclave /panda_mobile_hal; client: HalClient's /policy
-                    os.environ.update(ROS_SECURITY_ENABLE="true", ROS_SECURITY_STRATEGY="Enforce", ROS_SECURITY_KEYSTORE=tmp)
+                    os.environ.update(security_env(tmp))
                 cpu: dict = {}
                 # A fresh domain per run: Cyclone keeps one security set-up per domain and process.
                 lat = end_to_end(exe, domain + 10 + 2 * rate // 100 + n, rate, traces, cpu)

@@ -183,8 +183,8 @@ class HalClient:
             if all(matched_readers(w) > 0 for w in self._writers):
                 return
             time.sleep(0.01)
-        missing = [i for i, w in enumerate(self._writers) if matched_readers(w) == 0]
-        raise TimeoutError(f"command writers {missing} never matched a HAL node reader")
+        missing = [w.topic.name for w in self._writers if matched_readers(w) == 0]
+        raise TimeoutError(f"command writers of {missing} never matched a HAL node reader")
 
     # --- commands --------------------------------------------------------------------------
     @staticmethod

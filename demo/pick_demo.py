@@ -37,6 +37,7 @@ from cyclonedds.util import duration  # noqa: E402
 import openral_hal as hal  # noqa: E402
 from hal_client import (  # noqa: E402
     HalClient, conserved, dropped_by_reason, first_tick_stamps, trace_latencies_ms)
+from sros2_qos import security_env  # noqa: E402
 from trajectory_digest import stamp_ns, trajectory_digest  # noqa: E402
 
 RETURN_TICKS = 30          # drive back this long after the hold
@@ -463,7 +464,7 @@ def main() -> int:
     with tempfile.TemporaryDirectory(prefix="openral-keystore-") as keystore:
         subprocess.run(["bash", str(REPO / "scripts" / "keystore.sh"), keystore], check=True)
         # The node runs as its default enclave /panda_mobile_hal, HalClient as /policy.
-        os.environ.update(ROS_SECURITY_ENABLE="true", ROS_SECURITY_STRATEGY="Enforce", ROS_SECURITY_KEYSTORE=keystore)
+        os.environ.update(security_env(keystore))
         os.environ.pop("ROS_SECURITY_ENCLAVE_OVERRIDE", None)
         log(f"[setup] DDS Security on (Enforce): node /panda_mobile_hal, client /policy, keystore {keystore}")
         return run_demo(args)

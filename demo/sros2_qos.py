@@ -64,6 +64,11 @@ def plugin_dir() -> Path:
     raise SecurityConfigError(f"DDS Security plugins not found in {searched or 'any loaded libddsc directory'}")
 
 
+def security_env(keystore, strategy: str = "Enforce") -> dict[str, str]:
+    """The ROS_SECURITY_* variables that turn SROS2 security on with `keystore` (Enforce or Permissive)."""
+    return {"ROS_SECURITY_ENABLE": "true", "ROS_SECURITY_STRATEGY": strategy, "ROS_SECURITY_KEYSTORE": str(keystore)}
+
+
 def participant_qos(default_enclave: str) -> Optional[Qos]:
     """Participant QoS with the dds.sec.* properties, or None to run unsecured."""
     enabled = _variable("ROS_SECURITY_ENABLE", ("", "true", "false")) == "true"

@@ -31,6 +31,23 @@ def node_executable(build_dir: Path) -> Path:
 
 
 @contextmanager
+def connected_node(build_dir: Path, domain: int, *args: str, first_tick: int = 1, env: dict | None = None, **client_kwargs):
+    """hal_node, plus a HalClient (`client_kwargs`) that has matched the node's endpoints and seen
+    a status of tick >= `first_tick` (0: the initial state a lockstep node re-sends until a trace).
+    Yields (client, proc)."""
+    from hal_client import HalClient
+
+    with hal_node(build_dir, domain, *args, env=env) as proc:
+        client = HalClient(domain, **client_kwargs)
+        try:
+            client.wait_matched()
+            client.wait_status(lambda s: s.tick >= first_tick)
+            yield client, proc
+        finally:
+            client.close()
+
+
+@contextmanager
 def hal_node(build_dir: Path, domain: int, *args: str, env: dict | None = None):
     if env is None:
         from conftest import child_env

@@ -7,7 +7,7 @@ import time
 
 import pytest
 
-from node_process import fresh_domain, hal_node
+from node_process import connected_node, fresh_domain
 
 pytestmark = pytest.mark.timeout(120)
 
@@ -16,16 +16,11 @@ PERIOD_NS = 50_000_000  # --rate 20
 
 @pytest.fixture
 def lockstep(build_dir):
-    from hal_client import HalClient
-
     domain = fresh_domain()
     # 0.5 s for a trace's missing chunks: a loaded CI host must not split a trace into a partial one.
-    with hal_node(build_dir, domain, "--lockstep", "--lockstep-wait", "0.5", "--backend", "twin", "--rate", "20") as proc:
-        client = HalClient(domain)
-        client.wait_matched()
-        client.wait_status(lambda s: s.tick == 0)  # the initial state, re-sent until a trace
-        yield client, proc
-        client.close()
+    with connected_node(build_dir, domain, "--lockstep", "--lockstep-wait", "0.5", "--backend", "twin", "--rate", "20",
+                        first_tick=0) as node:
+        yield node
 
 
 def test_no_tick_without_a_trace_then_exactly_one_per_trace(lockstep):

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import pytest
 
 from conftest import child_env
-from node_process import fresh_domain, hal_node, node_executable
+from node_process import connected_node, fresh_domain, hal_node, node_executable
 
 # node_process puts demo/ on the path
 from hal_client import joint_position  # noqa: E402
@@ -30,15 +30,8 @@ PERIOD_NS = 20_000_000  # --rate 50
 @pytest.fixture
 def twin(build_dir):
     """A twin-backend node at 50 Hz and a connected client."""
-    from hal_client import HalClient
-
-    domain = fresh_domain()
-    with hal_node(build_dir, domain, "--backend", "twin", "--rate", "50") as proc:
-        client = HalClient(domain)
-        client.wait_matched()
-        client.wait_status(lambda s: s.tick > 0)
-        yield client, proc
-        client.close()
+    with connected_node(build_dir, fresh_domain(), "--backend", "twin", "--rate", "50") as node:
+        yield node
 
 
 def test_three_chunks_in_any_order_make_exactly_one_step_per_tick(twin):
@@ -236,13 +229,7 @@ def test_bad_config_files_exit_nonzero_naming_the_field(build_dir, tmp_path, rob
 
 
 def test_watchdog_stops_a_base_driven_by_a_10_wide_joint_target_on_mujoco(build_dir):
-    from hal_client import HalClient
-
-    domain = fresh_domain()
-    with hal_node(build_dir, domain, "--backend", "mujoco", "--rate", "20"):
-        client = HalClient(domain)
-        client.wait_matched()
-        client.wait_status(lambda s: s.tick > 0)
+    with connected_node(build_dir, fresh_domain(), "--backend", "mujoco", "--rate", "20") as (client, _):
         js = client.latest_joint_state()
         target = list(js.position[:10])
         target[0] = 5.0  # far away: the base would drive for seconds

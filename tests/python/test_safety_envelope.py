@@ -9,7 +9,7 @@ import time
 import pytest
 
 from conftest import child_env
-from node_process import fresh_domain, hal_node, node_executable
+from node_process import connected_node, fresh_domain, node_executable
 
 # node_process puts demo/ on the path
 from hal_client import joint_position  # noqa: E402
@@ -17,20 +17,10 @@ from hal_client import joint_position  # noqa: E402
 pytestmark = pytest.mark.timeout(120)
 
 
-def connect(domain):
-    from hal_client import HalClient
-
-    client = HalClient(domain)
-    client.wait_matched()
-    client.wait_status(lambda s: s.tick > 0)
-    return client
-
-
 def test_a_joint_trajectory_stops_at_the_trip_where_the_arm_is(build_dir):
     """Issue 9, reproduction 1: 40 rows, joint1 +1.6 rad over 2 s, command_timeout 1 s."""
     domain = fresh_domain()
-    with hal_node(build_dir, domain, "--backend", "mujoco", "--rate", "20"):
-        client = connect(domain)
+    with connected_node(build_dir, domain, "--backend", "mujoco", "--rate", "20") as (client, _):
         q0 = list(client.latest_joint_state().position[3:10])
         rows = [[q0[0] + 0.04 * k, *q0[1:]] for k in range(40)]
         openings = [0.08 - 0.002 * k for k in range(40)]
@@ -51,8 +41,7 @@ def test_a_joint_trajectory_stops_at_the_trip_where_the_arm_is(build_dir):
 def test_a_zero_cmd_vel_after_the_trip_revives_nothing(build_dir):
     """Issue 9, reproduction 2: a 60-row dz = +1 trace, tripped; 0.5 s of zero cmd_vel."""
     domain = fresh_domain()
-    with hal_node(build_dir, domain, "--backend", "mujoco", "--rate", "20"):
-        client = connect(domain)
+    with connected_node(build_dir, domain, "--backend", "mujoco", "--rate", "20") as (client, _):
         trace = client.latest_status().last_applied_trace_id + 1
         client.send_trace(trace, cartesian=[[0, 0, 1.0, 0, 0, 0]] * 60)
         taken = client.wait_status(lambda s: s.last_applied_trace_id == trace)
@@ -78,8 +67,7 @@ def test_a_cmd_vel_flood_leaves_the_chunk_counters_untouched(build_dir):
     from hal_client import conserved
 
     domain = fresh_domain()
-    with hal_node(build_dir, domain, "--backend", "twin", "--rate", "50"):
-        client = connect(domain)
+    with connected_node(build_dir, domain, "--backend", "twin", "--rate", "50") as (client, _):
         before = client.latest_status()
         trace = before.last_applied_trace_id + 1
         for i in range(3000):
@@ -102,8 +90,7 @@ def test_old_and_future_stamps_are_refused(build_dir):
     from hal_client import DROP_REASONS, conserved
 
     domain = fresh_domain()
-    with hal_node(build_dir, domain, "--backend", "twin", "--rate", "50"):
-        client = connect(domain)
+    with connected_node(build_dir, domain, "--backend", "twin", "--rate", "50") as (client, _):
         trace = client.latest_status().last_applied_trace_id + 1
         now = time.time_ns()
         client.send_trace(trace, gripper=[0.01], stamp_ns=now - 2_000_000_000)

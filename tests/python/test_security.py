@@ -20,6 +20,7 @@ import pytest
 
 from conftest import REPO, child_env
 from node_process import fresh_domain, hal_node
+from sros2_qos import security_env  # node_process puts demo/ on the path
 
 KEYSTORE_SH = REPO / "scripts" / "keystore.sh"
 PEER = Path(__file__).with_name("secure_peer.py")
@@ -50,7 +51,7 @@ def foreign_keystore(tmp_path_factory) -> Path:
 def secure_env(keystore: Path | None, strategy: str = "Enforce", **extra: str) -> dict:
     env = child_env()
     if keystore is not None:
-        env.update(ROS_SECURITY_ENABLE="true", ROS_SECURITY_STRATEGY=strategy, ROS_SECURITY_KEYSTORE=str(keystore))
+        env.update(security_env(keystore, strategy))
     env.update(extra)
     return env
 

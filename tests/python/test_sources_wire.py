@@ -18,7 +18,7 @@ from pathlib import Path
 import pytest
 
 from conftest import child_env
-from node_process import fresh_domain, hal_node
+from node_process import connected_node, fresh_domain, hal_node
 
 pytestmark = pytest.mark.timeout(180)
 
@@ -90,14 +90,8 @@ def node_yaml(tmp_path: Path, robot_yaml: Path, command_timeout: float, **extra)
 def observed_node(build_dir, domain, config=None, *args, depth=1):
     """The node (with `config`, or just `args`) and a HalClient that sees its first status;
     the client's writers keep `depth` chunks (it only writes in the reorder test)."""
-    from hal_client import HalClient
-
-    with hal_node(build_dir, domain, *(["--config", str(config)] if config else []), *args) as proc:
-        client = HalClient(domain, depth=depth)
-        client.wait_matched()
-        client.wait_status(lambda s: s.tick > 0)
-        yield client, proc
-        client.close()
+    with connected_node(build_dir, domain, *(["--config", str(config)] if config else []), *args, depth=depth) as node:
+        yield node
 
 
 def test_a_restarted_policy_counting_from_one_is_obeyed_at_once_after_a_clean_exit(build_dir, tmp_path, robot_yaml):

@@ -11,7 +11,7 @@ import time
 import pytest
 
 from conftest import REPO
-from node_process import fresh_domain, hal_node
+from node_process import connected_node, fresh_domain
 
 sys.path.insert(0, str(REPO / "bench"))
 
@@ -44,13 +44,8 @@ def applying(client, sent: dict) -> dict:
 
 
 def test_periodic_tick_phases_are_ordered_and_start_after_the_chunks_were_queued(build_dir):
-    from hal_client import HalClient
-
     domain = fresh_domain()
-    with hal_node(build_dir, domain, "--backend", "twin", "--rate", "50"):
-        client = HalClient(domain)
-        client.wait_matched()
-        client.wait_status(lambda s: s.tick > 0)
+    with connected_node(build_dir, domain, "--backend", "twin", "--rate", "50") as (client, _):
         sent = drive(client, 8, 0.03)
         for trace, s in applying(client, sent).items():
             assert s.tick_deadline_ns > 0
@@ -65,24 +60,17 @@ def test_periodic_tick_phases_are_ordered_and_start_after_the_chunks_were_queued
         took = {t: s.received > by_tick[t - 1].received for t, s in by_tick.items() if t - 1 in by_tick}
         assert any(took.values()) and not all(took.values())
         assert all((by_tick[t].input_queued_ns > 0) == drained for t, drained in took.items())
-        client.close()
 
 
 def test_lockstep_ticks_have_no_deadline_but_every_other_phase(build_dir):
-    from hal_client import HalClient
-
     domain = fresh_domain()
-    with hal_node(build_dir, domain, "--lockstep", "--backend", "twin", "--rate", "20"):
-        client = HalClient(domain)
-        client.wait_matched()
-        client.wait_status(lambda s: s.tick == 0)
+    with connected_node(build_dir, domain, "--lockstep", "--backend", "twin", "--rate", "20", first_tick=0) as (client, _):
         sent = drive(client, 5, 0.0)
         for trace, s in applying(client, sent).items():
             assert s.tick_deadline_ns == 0
             chain = [getattr(s, f) for f in CHAIN]
             assert chain == sorted(chain) and chain[0] > 0
             assert sent[trace] <= s.input_queued_ns <= s.tick_start_ns
-        client.close()
 
 
 def test_breakdown_parts_add_up_to_the_measured_latency():

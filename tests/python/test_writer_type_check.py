@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import pytest
 
-from node_process import REPO, fresh_domain, hal_node
+from node_process import REPO, connected_node, fresh_domain, hal_node
 from test_rihs01 import idl_registry
 
 pytestmark = pytest.mark.timeout(120)
@@ -72,15 +72,12 @@ def node_log(proc) -> str:
 
 def test_same_named_int64_type_and_hashless_writers_are_refused_counted_and_move_nothing(build_dir):
     from cyclonedds.domain import DomainParticipant
-    from hal_client import HalClient, conserved
+    from hal_client import conserved
     from openral_msgs.msg.dds_ import CartesianDeltaChunk_, CartesianDeltaRow_
     from geometry_msgs.msg.dds_ import Twist_, Vector3_
 
     domain = fresh_domain()
-    with hal_node(build_dir, domain, "--backend", "twin", "--rate", "50") as proc:
-        client = HalClient(domain)
-        client.wait_matched()
-        client.wait_status(lambda s: s.tick > 0)
+    with connected_node(build_dir, domain, "--backend", "twin", "--rate", "50") as (client, proc):
         before = client.latest_joint_state()
         raw = DomainParticipant(domain)
         wrong = raw_writer(raw, "rt/openral/safe_action/cartesian_delta", IntChunk,
@@ -130,17 +127,13 @@ def test_same_named_int64_type_and_hashless_writers_are_refused_counted_and_move
 def test_allow_hashless_writers_admits_them_but_never_a_wrong_hash(build_dir, tmp_path):
     from cyclonedds.domain import DomainParticipant
     from geometry_msgs.msg.dds_ import Twist_, Vector3_
-    from hal_client import HalClient
 
     cfg = (REPO / "config" / "panda_mobile" / "node.yaml").read_text()
     cfg = cfg.replace("robot_description: robot.yaml", f"robot_description: {REPO}/config/panda_mobile/robot.yaml")
     cfg = cfg.replace("allow_hashless_writers: false", "allow_hashless_writers: true")
     (tmp_path / "node.yaml").write_text(cfg)
     domain = fresh_domain()
-    with hal_node(build_dir, domain, "--backend", "twin", "--rate", "50", "--config", str(tmp_path / "node.yaml")) as proc:
-        client = HalClient(domain)
-        client.wait_matched()
-        client.wait_status(lambda s: s.tick > 0)
+    with connected_node(build_dir, domain, "--backend", "twin", "--rate", "50", "--config", str(tmp_path / "node.yaml")) as (client, proc):
         x0 = joint_position(client.latest_joint_state(), "base_x")
         raw = DomainParticipant(domain)
         wrong_vel = raw_writer(raw, "rt/cmd_vel", Twist_, b"typehash=RIHS01_" + b"0" * 64 + b";")

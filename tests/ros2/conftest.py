@@ -40,17 +40,34 @@ def hal_node(domain: int, *args: str):
     return node_process.hal_node(BUILD, domain, *args, env=dict(os.environ))
 
 
+def wheel_hash(type_name: str) -> str:
+    """The RIHS01 hash of `type_name` ("pkg/msg/Name") in the type description that the ROS 2
+    wheels or the colcon build installed (share/<pkg>/msg/<Name>.json on AMENT_PREFIX_PATH)."""
+    import json
+
+    pkg, _, name = type_name.split("/")
+    for prefix in os.environ["AMENT_PREFIX_PATH"].split(os.pathsep):
+        f = Path(prefix) / "share" / pkg / "msg" / f"{name}.json"
+        if f.exists():
+            hashes = json.loads(f.read_text())["type_hashes"]
+            return next(h["hash_string"] for h in hashes if h["type_name"] == type_name)
+    raise FileNotFoundError(f"{pkg}/msg/{name}.json under AMENT_PREFIX_PATH")
+
+
 class Peer:
-    """One rclpy node on its own context and domain, with subscriptions that keep every sample."""
+    """One rclpy node on its own context, domain and executor, with subscriptions that keep every sample."""
 
     def __init__(self, domain: int) -> None:
         import rclpy
         from rclpy.context import Context
+        from rclpy.executors import SingleThreadedExecutor
 
         self.domain = domain
         self.context = Context()
         rclpy.init(context=self.context, domain_id=domain)
         self.node = rclpy.create_node("openral_test_peer", context=self.context)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
         self.got: dict[str, list] = {}
 
     def subscribe(self, topic: str, kind, depth: int = 100) -> list:
@@ -78,6 +95,7 @@ class Peer:
             self._spin()
 
     def close(self) -> None:
+        self.executor.shutdown()
         self.node.destroy_node()
         self.context.try_shutdown()
 
@@ -85,15 +103,11 @@ class Peer:
 @pytest.fixture
 def peer_and_node(request):
     """(peer, node process) on a fresh domain; node args from @pytest.mark.node_args(...)."""
-    from rclpy.executors import SingleThreadedExecutor
-
     marker = request.node.get_closest_marker("node_args")
     args = marker.args if marker else ("--backend", "twin", "--rate", "50")
     domain = next(_domains)
     with hal_node(domain, *args) as proc:
         peer = Peer(domain)
-        peer.executor = SingleThreadedExecutor(context=peer.context)
-        peer.executor.add_node(peer.node)
         try:
             yield peer, proc
         finally:

@@ -16,7 +16,6 @@ def base_x(js) -> float:
 
 def test_namespaced_nodes_are_independent_from_ros2():
     from geometry_msgs.msg import Twist
-    from rclpy.executors import SingleThreadedExecutor
     from sensor_msgs.msg import JointState
 
     domain = next(_domains)
@@ -24,17 +23,14 @@ def test_namespaced_nodes_are_independent_from_ros2():
         for ns in ("/robot1", "/robot2"):
             stack.enter_context(hal_node(domain, "--backend", "twin", "--rate", "50", "--namespace", ns))
         peer = Peer(domain)
-        peer.executor = SingleThreadedExecutor(context=peer.context)
-        peer.executor.add_node(peer.node)
         try:
             js1 = peer.subscribe("/robot1/joint_states", JointState, depth=500)
             js2 = peer.subscribe("/robot2/joint_states", JointState, depth=500)
             root = peer.subscribe("/joint_states", JointState, depth=10)
             peer.spin_until(lambda: js1 and js2, what="joint_states of both robots")
-            names = set(peer.node.get_node_names_and_namespaces())
             peer.spin_until(lambda: {("panda_mobile_hal", "/robot1"), ("panda_mobile_hal", "/robot2")}
                             <= set(peer.node.get_node_names_and_namespaces()),
-                            what=lambda: f"both nodes in the graph (saw {names})")
+                            what=lambda: f"both nodes in the graph (saw {set(peer.node.get_node_names_and_namespaces())})")
             pub = peer.publisher("/robot1/cmd_vel", Twist)
             peer.spin_until(lambda: pub.get_subscription_count() > 0, what="robot1's cmd_vel reader")
             peer.spin_for(1.0)  # the node must have discovered the publisher too (see test_ros2_interop)

@@ -4,14 +4,11 @@ outputs reach rclpy, rclpy's commands are applied, and the node is in the ROS 2 
 
 from __future__ import annotations
 
-import json
-import os
 import time
-from pathlib import Path
 
 import pytest
 
-from conftest import DISTRO, NAMES
+from conftest import DISTRO, NAMES, wheel_hash
 
 pytestmark = pytest.mark.timeout(120)
 
@@ -178,15 +175,6 @@ def test_rclpy_cartesian_delta_moves_the_simulated_arm(peer_and_node):
     assert latest(ee).pose.position.z - z0 > 0.05, f"{DISTRO}: the end effector did not rise"
 
 
-def wheel_hash(pkg: str, name: str) -> str:
-    for prefix in os.environ["AMENT_PREFIX_PATH"].split(os.pathsep):
-        f = Path(prefix) / "share" / pkg / "msg" / f"{name}.json"
-        if f.exists():
-            hashes = json.loads(f.read_text())["type_hashes"]
-            return next(h["hash_string"] for h in hashes if h["type_name"] == f"{pkg}/msg/{name}")
-    raise FileNotFoundError(f"{pkg}/msg/{name}.json under AMENT_PREFIX_PATH")
-
-
 ENDPOINTS = {  # ROS topic -> (pkg, type, the node's side)
     "/joint_states": ("sensor_msgs", "JointState", "pub"),
     "/clock": ("rosgraph_msgs", "Clock", "pub"),
@@ -218,7 +206,7 @@ def test_the_node_is_in_the_ros2_graph_with_ros2s_own_type_hashes(peer_and_node)
     for topic, (pkg, name, side) in ENDPOINTS.items():
         [info] = node_endpoints(node, topic, side)
         assert info.topic_type == f"{pkg}/msg/{name}"
-        assert str(info.topic_type_hash) == wheel_hash(pkg, name), topic
+        assert str(info.topic_type_hash) == wheel_hash(f"{pkg}/msg/{name}"), topic
     assert dict(node.get_topic_names_and_types())["/joint_states"] == ["sensor_msgs/msg/JointState"]
 
 

@@ -4,13 +4,11 @@ same .msg files, and the share/<pkg>/msg/*.json the wheels and the colcon build 
 
 from __future__ import annotations
 
-import json
-import os
 from pathlib import Path
 
 import pytest
 
-from conftest import REPO
+from conftest import REPO, wheel_hash
 
 
 def ros2_generator_hashes(tmp_path: Path) -> dict[str, str]:
@@ -42,14 +40,8 @@ def test_ros2s_generator_gives_every_build_hash(tmp_path, build_hashes_all):
 
 
 def test_installed_type_descriptions_carry_every_build_hash(build_hashes_all):
-    prefixes = [Path(p) for p in os.environ["AMENT_PREFIX_PATH"].split(os.pathsep)]
     for type_name, ours in build_hashes_all.items():
-        pkg, _, name = type_name.split("/")
-        files = [p / "share" / pkg / "msg" / f"{name}.json" for p in prefixes]
-        f = next((f for f in files if f.exists()), None)
-        assert f is not None, f"no installed {pkg}/msg/{name}.json"
-        hashes = {h["type_name"]: h["hash_string"] for h in json.loads(f.read_text())["type_hashes"]}
-        assert hashes[type_name] == ours, type_name
+        assert wheel_hash(type_name) == ours, type_name
 
 
 @pytest.mark.parametrize("type_name,value", [
