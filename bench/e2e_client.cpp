@@ -29,6 +29,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
@@ -122,7 +123,8 @@ int main(int argc, char ** argv)
   }
   if (domain < 0 || !(rate > 0.0) || traces < 1 || std::getenv("CYCLONEDDS_URI") == nullptr ||
       (phase_mode != "stratified" && phase_mode != "random")) {
-    std::fprintf(stderr, "usage: e2e_client --domain N --rate HZ [--traces K] (with CYCLONEDDS_URI set)\n");
+    std::fprintf(stderr, "usage: e2e_client --domain N --rate HZ [--traces K] [--phase stratified|random] "
+                         "(with CYCLONEDDS_URI set)\n");
     return 1;
   }
   const dds_entity_t dp = must(dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr), "participant");
@@ -241,7 +243,8 @@ int main(int argc, char ** argv)
   take_all();
   const std::int64_t grid = ticks.empty() ? 0 : ticks.rbegin()->second.phases[0];  // a tick deadline
   if (phase_mode == "stratified" && grid == 0) {
-    std::fprintf(stderr, "e2e_client: no status from the node yet, so no tick grid to stratify on\n");
+    std::fprintf(stderr, "e2e_client: no tick deadline in the node's status (none yet, or a lockstep node): "
+                         "nothing to stratify on; use --phase random\n");
     return 1;
   }
   for (int k = 1; k <= traces; ++k) {
@@ -253,7 +256,7 @@ int main(int argc, char ** argv)
       // Two periods on, then forward to the grid phase frac(k * golden) * T.
       const double golden = 0.6180339887498949;
       const double frac = static_cast<double>(k) * golden - static_cast<double>(static_cast<std::int64_t>(static_cast<double>(k) * golden));
-      const auto period = static_cast<std::int64_t>(period_ns);
+      const std::int64_t period = std::llround(period_ns);  // as the node rounds it
       const std::int64_t earliest = now_ns() + 2 * period;
       const std::int64_t target = grid + static_cast<std::int64_t>(frac * period_ns);
       next = target + ((earliest - target) / period + 1) * period;

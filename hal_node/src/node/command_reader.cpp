@@ -55,11 +55,24 @@ CommandReader::CommandReader(
 {
   waitset_ = dds_create_waitset(graph.participant());
   guard_ = dds_create_guardcondition(graph.participant());
+  try {
+    attach_statuses();
+    install_listeners();
+  } catch (...) {
+    stop();  // no listener may outlive a reader that was never built
+    dds_delete(waitset_);
+    dds_delete(guard_);
+    throw;
+  }
+}
+
+void CommandReader::attach_statuses()
+{
   if (waitset_ < 0 || guard_ < 0) {
     throw std::runtime_error("DDS: cannot create the command waitset");
   }
   for (int t = 0; t < static_cast<int>(CommandTopic::kCount); ++t) {
-    const dds_entity_t reader = graph.reader(static_cast<CommandTopic>(t));
+    const dds_entity_t reader = graph_.reader(static_cast<CommandTopic>(t));
     // Reader-history loss is impossible (KEEP_ALL, DdsGraph); what DDS still reports lost is counted.
     std::uint32_t mask = 0;
     if (dds_get_status_mask(reader, &mask) < 0 || dds_set_status_mask(reader, mask | DDS_SAMPLE_LOST_STATUS) < 0) {
@@ -72,6 +85,10 @@ CommandReader::CommandReader(
   if (dds_waitset_attach(waitset_, guard_, kGuardAttach) < 0) {
     throw std::runtime_error("DDS: cannot attach the stop guard condition");
   }
+}
+
+void CommandReader::install_listeners()
+{
   using ListenerPtr = std::unique_ptr<dds_listener_t, decltype(&dds_delete_listener)>;
   for (int t = 0; t < static_cast<int>(CommandTopic::kCount); ++t) {
     const auto topic = static_cast<CommandTopic>(t);
@@ -83,8 +100,7 @@ CommandReader::CommandReader(
       throw std::runtime_error("DDS: cannot create the listener of command reader " + std::to_string(t));
     }
     dds_lset_data_available(listener.get(), &CommandReader::on_data_available);
-    if (dds_set_listener(graph.reader(topic), listener.get()) < 0) {
-      stop();
+    if (dds_set_listener(graph_.reader(topic), listener.get()) < 0) {
       throw std::runtime_error("DDS: cannot set the listener of command reader " + std::to_string(t));
     }
   }
@@ -116,9 +132,12 @@ void CommandReader::on_data_available(dds_entity_t, void * arg)
 {
   const ListenerArg & a = *static_cast<const ListenerArg *>(arg);
   CommandReader & self = *a.self.load(std::memory_order_acquire);
-  {
+  try {
     const std::lock_guard<std::mutex> lock(self.mutex_);
     self.take_topic(a.topic);
+  } catch (const std::exception & e) {
+    // Nothing may unwind into Cyclone's C frames (they hold its delivery locks).
+    spdlog::error("{}: command listener failed: {}", self.writers_.topic_name(a.topic), e.what());
   }
   self.listener_calls_.fetch_add(1, std::memory_order_release);
 }

@@ -112,7 +112,7 @@ bool WriterGate::on_status()
     if (dds_get_requested_incompatible_qos_status(reader_, &q) == 0 && q.total_count_change > 0) {
       spdlog::warn(
         "{}: {} writer(s) offer QoS that cannot match this reader ({}); the node never sees their samples "
-        "(commands take RELIABLE, VOLATILE, KEEP_LAST, XCDR1)",
+        "(command readers ask for RELIABLE writers and XCDR1 data)",
         topic_, q.total_count_change, policy_name(q.last_policy_id));
     }
   }

@@ -58,6 +58,9 @@ private:
     CommandTopic topic{CommandTopic::kCount};
   };
   static void on_data_available(dds_entity_t reader, void * arg);
+  /// Setup, from the constructor: the status waitset, then the listeners. @throws std::runtime_error.
+  void attach_statuses();
+  void install_listeners();
   /// Take everything `topic`'s reader holds. Caller holds mutex_.
   void take_topic(CommandTopic topic);
   /// Loaned takes until the reader is empty; `handle(const Sample&, WriterRecord&)` per valid

@@ -2,7 +2,7 @@
 #define OPENRAL_HAL__NODE__WRITER_GATE_HPP_
 
 /// @file
-/// The RIHS01 check of one command reader's writers (DESIGN §8), on the DDS input thread: a
+/// The RIHS01 check of one command reader's writers (DESIGN §8), in the DDS command input: a
 /// writer's USER_DATA is judged and logged once, when WriterTable first looks the writer up;
 /// the verdict is kept in its WriterRecord. Also the log line for writers whose QoS can never
 /// match. The rules themselves are in openral_hal/type_identity.hpp.
@@ -26,7 +26,7 @@ public:
   WriterGate(dds_entity_t reader, bool allow_hashless);
 
   /// The verdict on matched `writer` from the type hash in its USER_DATA, logged. Once per
-  /// writer; DDS input thread only; not tick-safe (allocates, logs).
+  /// writer; DDS command input only; not tick-safe (allocates, logs).
   WriterVerdict judge(const dds_builtintopic_endpoint_t & writer) const;
 
   /// May samples of a writer with verdict `v` be decoded? Tick-safe.
@@ -34,7 +34,7 @@ public:
 
   /// Take the reader's match statuses and log a writer whose QoS cannot match. Call when the
   /// reader's status condition triggers. @return whether the matched writers changed. DDS
-  /// input thread only.
+  /// command input only.
   [[nodiscard]] bool on_status();
 
   dds_entity_t reader() const noexcept { return reader_; }
