@@ -8,7 +8,9 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <functional>
 #include <memory>
+#include <string>
 #include <thread>
 #include <variant>
 
@@ -21,10 +23,13 @@ namespace openral::hal
 namespace
 {
 
-/// A domain no other process on this host uses during the test run (loopback only).
-std::uint32_t own_domain(std::uint32_t offset)
+/// A domain for the running test: ctest starts each test as its own process, all children of
+/// one ctest, so the parent's pid plus the test's name gives the tests of one run distinct domains.
+std::uint32_t own_domain()
 {
-  return 201 + (static_cast<std::uint32_t>(getpid()) + offset) % 29;
+  const std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  const std::size_t h = static_cast<std::size_t>(getppid()) % 29 + std::hash<std::string>{}(name) % 29;
+  return 201 + static_cast<std::uint32_t>(h % 29);  // the three names here hash to 0, 23, 4 mod 29
 }
 
 /// A policy-side participant with one CARTESIAN_DELTA writer that announces our type hash.
@@ -93,49 +98,54 @@ std::uint64_t next_trace(Channels & channels, std::chrono::milliseconds timeout 
   return 0;
 }
 
-TEST(CommandReader, a_chunk_reaches_the_input_queue_through_the_listener)
+/// The node's side: its DDS graph on a domain of this test's own, and the tick's channels.
+class CommandReaderTest : public ::testing::Test
 {
-  const RobotDescription description = testing::shipped_description();
-  DdsGraph graph(own_domain(0), 256);
-  auto channels = std::make_unique<Channels>();
-  CommandReader reader(graph, description, *channels, false);
-  Policy policy(own_domain(0));
+protected:
+  std::uint32_t domain() const { return domain_; }
+  std::unique_ptr<CommandReader> start_reader()
+  {
+    return std::make_unique<CommandReader>(graph_, description_, *channels_, false);
+  }
+
+  const std::uint32_t domain_ = own_domain();
+  const RobotDescription description_ = testing::shipped_description();
+  DdsGraph graph_{domain_, 256};
+  std::unique_ptr<Channels> channels_ = std::make_unique<Channels>();
+};
+
+TEST_F(CommandReaderTest, a_chunk_reaches_the_input_queue_through_the_listener)
+{
+  const auto reader = start_reader();
+  Policy policy(domain());
   ASSERT_TRUE(policy.matched());
   for (std::uint64_t trace = 1; trace <= 3; ++trace) {
     policy.send(trace);
-    EXPECT_EQ(next_trace(*channels), trace);
+    EXPECT_EQ(next_trace(*channels_), trace);
   }
-  reader.stop();
 }
 
-TEST(CommandReader, a_chunk_already_in_the_reader_when_the_listeners_go_in_is_taken)
+TEST_F(CommandReaderTest, a_chunk_already_in_the_reader_when_the_listeners_go_in_is_taken)
 {
-  const RobotDescription description = testing::shipped_description();
-  DdsGraph graph(own_domain(1), 256);
-  auto channels = std::make_unique<Channels>();
-  Policy policy(own_domain(1));
+  Policy policy(domain());
   ASSERT_TRUE(policy.matched());
   policy.send(7);
   std::this_thread::sleep_for(std::chrono::milliseconds(200));  // delivered into the reader's history
-  CommandReader reader(graph, description, *channels, false);
-  EXPECT_EQ(next_trace(*channels), 7u);
-  reader.stop();
+  const auto reader = start_reader();
+  EXPECT_EQ(next_trace(*channels_), 7u);
 }
 
-TEST(CommandReader, after_stop_nothing_more_is_queued)
+TEST_F(CommandReaderTest, after_stop_nothing_more_is_queued)
 {
-  const RobotDescription description = testing::shipped_description();
-  DdsGraph graph(own_domain(2), 256);
-  auto channels = std::make_unique<Channels>();
-  CommandReader reader(graph, description, *channels, false);
-  Policy policy(own_domain(2));
+  const auto reader = start_reader();
+  Policy policy(domain());
   ASSERT_TRUE(policy.matched());
   policy.send(1);
-  ASSERT_EQ(next_trace(*channels), 1u);
-  reader.stop();
-  reader.stop();  // idempotent
+  ASSERT_EQ(next_trace(*channels_), 1u);
+  reader->stop();
+  reader->stop();  // idempotent
   policy.send(2);
-  EXPECT_EQ(next_trace(*channels, std::chrono::milliseconds(300)), 0u);
+  EXPECT_EQ(next_trace(*channels_, std::chrono::milliseconds(300)), 0u);
 }
 
 }  // namespace
