@@ -25,7 +25,7 @@ std::string type_hash_user_data(std::string_view rihs01);
 /// The hash announced in a USER_DATA string of `key=value;` pairs, or nullopt if it names none
 /// (ROS 2 Humble, plain DDS tools). A value that is not `RIHS01_` + 64 lower-case hex digits is
 /// returned as it is, so the log shows what the writer announced. Not tick-safe in spirit (DDS
-/// input thread), but it does not allocate.
+/// command input), but it does not allocate.
 std::optional<std::string_view> announced_type_hash(std::string_view user_data) noexcept;
 
 enum class WriterVerdict : std::uint8_t

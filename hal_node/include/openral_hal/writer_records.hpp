@@ -2,9 +2,9 @@
 #define OPENRAL_HAL__WRITER_RECORDS_HPP_
 
 /// @file
-/// One record per command writer, keyed by its publication handle, on the DDS input thread:
-/// the writer's RIHS01 verdict (issue 8), its source (issue 10) and the last `header.seq` it
-/// sent, so each sample costs one hash lookup for all three. No DDS here: node/writer_table.hpp
+/// One record per command writer, keyed by its publication handle, in the DDS command input
+/// (CommandReader's listener): the writer's RIHS01 verdict (issue 8), its source (issue 10) and
+/// the last `header.seq` it sent, so each sample costs one hash lookup for all three. No DDS here: node/writer_table.hpp
 /// fills a record from one dds_get_matched_publication_data call per writer.
 ///
 /// Sequence numbers (`ChunkHeader.seq`): each writer numbers its own chunks 1, 2, 3, ... A gap
@@ -46,12 +46,12 @@ struct WriterRecord
   /// Take `seq`, the number on the writer's next sample. The first number seen is the baseline:
   /// what a writer sent before this node matched it was never this node's to take (a restarted
   /// node under a running policy). Reliable writers deliver in order, so a smaller number is a
-  /// restart, never a huge gap. No allocation; DDS input thread.
+  /// restart, never a huge gap. No allocation; DDS command input.
   [[nodiscard]] SeqCheck next(std::uint64_t seq) noexcept;
 };
 
 /// Records by writer (publication) handle, for all command readers of one node (DDS instance
-/// handles are unique per node). A new writer allocates one map node, on the DDS input thread.
+/// handles are unique per node). A new writer allocates one map node, in the DDS command input.
 class WriterRecords
 {
 public:

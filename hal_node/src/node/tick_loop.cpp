@@ -22,7 +22,7 @@ struct Overloaded : Ts...
 template <class... Ts>
 Overloaded(Ts...) -> Overloaded<Ts...>;
 
-/// How much the input thread's monotonic loss counter grew since the tick last looked.
+/// How much the DDS input's monotonic loss counter grew since the tick last looked.
 std::uint64_t growth(const std::atomic<std::uint64_t> & counter, std::uint64_t & seen) noexcept
 {
   const std::uint64_t now = counter.load(std::memory_order_acquire);
