@@ -210,9 +210,8 @@ struct MujocoBackend::Impl
   {
     const mjModel * m = model.get();
     mjData * d = data.get();
-    dyn.update(m, d, map);
     // The base first: its servo forces this substep are known, and the arm controllers below
-    // work in the model of an arm on that driven base (ArmDynamics::couple_base).
+    // work in the model of an arm on that driven base (ArmDynamics::update).
     const std::array<double, 3> pose{d->qpos[map.qpos[0]], d->qpos[map.qpos[1]], d->qpos[map.qpos[2]]};
     std::array<double, 3> v = base_pose_mode ? detail::base_pose_servo(pose, base_target, base_kp, base_limits)
                                              : detail::base_twist_to_world(pose[2], base_twist, base_limits);
@@ -226,7 +225,7 @@ struct MujocoBackend::Impl
       d->ctrl[map.actuator[i]] = base_ctrl[i];
       f_base[static_cast<int>(i)] = detail::actuator_force(m, d, map.actuator[i]);
     }
-    dyn.couple_base(f_base);
+    dyn.update(m, d, map, f_base);
     std::array<double, kArmJoints> tau{};
     if (arm_joint_mode) {
       for (std::size_t k = 0; k < kArmJoints; ++k) {
