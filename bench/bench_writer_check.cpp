@@ -1,6 +1,7 @@
 // Per-sample cost of the per-writer record (issues 8 and 10): what CommandReader does for every
 // taken sample once its writer is known — one lookup in WriterRecords, the RIHS01 admit rule,
-// and the header.seq gap check. Runs in the DDS command input (a listener on Cyclone's receive thread), never on the tick thread.
+// and the header.seq gap check. Runs in the DDS command input (a listener on Cyclone's receive
+// thread), never on the tick thread.
 //   cmake --build build --target bench_writer_check && ./build/bench/bench_writer_check [writers]
 #include <algorithm>
 #include <chrono>

@@ -50,8 +50,8 @@ void sleep_then_spin_until_ns(std::int64_t t_ns, std::int64_t spin_ns) noexcept
   }
 }
 
-DeadlineTimer::DeadlineTimer(std::int64_t period_ns, std::int64_t start_ns, std::int64_t spin_ns) noexcept
-: period_ns_(period_ns), deadline_ns_(start_ns + period_ns), spin_ns_(spin_ns)
+DeadlineTimer::DeadlineTimer(std::int64_t period_ns, std::int64_t start_ns) noexcept
+: period_ns_(period_ns), deadline_ns_(start_ns + period_ns)
 {
 }
 

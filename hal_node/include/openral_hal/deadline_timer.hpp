@@ -36,11 +36,11 @@ void sleep_then_spin_until_ns(std::int64_t t_ns, std::int64_t spin_ns) noexcept;
 class DeadlineTimer
 {
 public:
-  /// First deadline one period after `start_ns`; each wait() spins its last `spin_ns` (0 = pure
-  /// sleep, see sleep_then_spin_until_ns). Not tick-safe only in that it is setup.
-  DeadlineTimer(std::int64_t period_ns, std::int64_t start_ns, std::int64_t spin_ns = 0) noexcept;
+  /// First deadline one period after `start_ns`. Not tick-safe only in that it is setup.
+  DeadlineTimer(std::int64_t period_ns, std::int64_t start_ns) noexcept;
 
-  /// Setup: spin the last `spin_ns` of every wait (0 = none).
+  /// Setup: spin the last `spin_ns` of every wait (0 = pure sleep, the default; see
+  /// sleep_then_spin_until_ns).
   void set_spin_ns(std::int64_t spin_ns) noexcept { spin_ns_ = spin_ns; }
 
   /// Start over: first deadline one period after `start_ns`, counters kept. Tick-safe.
@@ -61,7 +61,7 @@ public:
 private:
   std::int64_t period_ns_;
   std::int64_t deadline_ns_;
-  std::int64_t spin_ns_;
+  std::int64_t spin_ns_{0};
   std::uint64_t overruns_{0};
   std::uint64_t missed_{0};
 };

@@ -4,8 +4,9 @@
 /// @file
 /// One record per command writer, keyed by its publication handle, in the DDS command input
 /// (CommandReader's listener): the writer's RIHS01 verdict (issue 8), its source (issue 10) and
-/// the last `header.seq` it sent, so each sample costs one hash lookup for all three. No DDS here: node/writer_table.hpp
-/// fills a record from one dds_get_matched_publication_data call per writer.
+/// the last `header.seq` it sent, so each sample costs one hash lookup for all three. No DDS
+/// here: node/writer_table.hpp fills a record from one dds_get_matched_publication_data call
+/// per writer.
 ///
 /// Sequence numbers (`ChunkHeader.seq`): each writer numbers its own chunks 1, 2, 3, ... A gap
 /// is chunks the writer sent that never reached the node (a KEEP_LAST writer overwrote them in

@@ -17,8 +17,7 @@ namespace
 {
 
 constexpr int kTakeBatch = 32;
-constexpr dds_attach_t kGuardAttach = -1;
-constexpr dds_attach_t kStatusAttach = 100;  ///< + topic: the reader's match statuses (WriterGate)
+constexpr dds_attach_t kGuardAttach = -1;  ///< a reader's statuses attach as its CommandTopic
 
 /// The mode a refused sample of `topic` is counted under (it is never decoded).
 std::uint8_t topic_mode(CommandTopic topic)
@@ -78,7 +77,7 @@ void CommandReader::attach_statuses()
     if (dds_get_status_mask(reader, &mask) < 0 || dds_set_status_mask(reader, mask | DDS_SAMPLE_LOST_STATUS) < 0) {
       throw std::runtime_error("DDS: cannot enable SAMPLE_LOST on command reader " + std::to_string(t));
     }
-    if (dds_waitset_attach(waitset_, reader, kStatusAttach + t) < 0) {
+    if (dds_waitset_attach(waitset_, reader, t) < 0) {
       throw std::runtime_error("DDS: cannot attach the match status of command reader " + std::to_string(t));
     }
   }
@@ -316,9 +315,9 @@ void CommandReader::run()
   while (!stop_.load(std::memory_order_acquire)) {
     const dds_return_t n = dds_waitset_wait(waitset_, triggered, kAttached, DDS_MSECS(200));
     for (dds_return_t i = 0; i < n; ++i) {
-      if (triggered[i] >= kStatusAttach) {
+      if (triggered[i] != kGuardAttach) {
         const std::lock_guard<std::mutex> lock(mutex_);
-        on_source_status(static_cast<CommandTopic>(triggered[i] - kStatusAttach));
+        on_source_status(static_cast<CommandTopic>(triggered[i]));
       }
     }
   }

@@ -61,7 +61,8 @@ TEST(DeadlineTimer, a_spinning_wait_never_returns_before_its_deadline)
   constexpr std::int64_t kMs = 1000000;
   // Half a period of spin, and a spin longer than the period: both still end at the deadline.
   for (const std::int64_t spin : {kMs, 5 * kMs}) {
-    DeadlineTimer t(2 * kMs, monotonic_now_ns(), spin);
+    DeadlineTimer t(2 * kMs, monotonic_now_ns());
+    t.set_spin_ns(spin);
     for (int i = 0; i < 5; ++i) {
       const std::int64_t deadline = t.deadline_ns();
       EXPECT_GE(t.wait(), 0);

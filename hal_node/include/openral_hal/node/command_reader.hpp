@@ -31,9 +31,10 @@ namespace openral::hal
 class CommandReader
 {
 public:
-  /// Setup: listeners, status waitset, guard condition, one WriterGate per reader (`allow_hashless_writers`: admit
-  /// writers that announce no type hash). Chunks whose stamp fails `stamps` (against this host's
-  /// CLOCK_REALTIME at take time) are refused TOO_OLD / FROM_FUTURE.
+  /// Setup: listeners, status waitset, guard condition, one WriterGate per reader
+  /// (`allow_hashless_writers`: admit writers that announce no type hash). Chunks whose stamp
+  /// fails `stamps` (against this host's CLOCK_REALTIME at take time) are refused TOO_OLD /
+  /// FROM_FUTURE.
   /// @throws std::runtime_error. Not tick-safe.
   CommandReader(
     const DdsGraph & graph, const RobotDescription & description, Channels & channels, bool allow_hashless_writers,

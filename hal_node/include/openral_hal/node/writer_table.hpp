@@ -4,8 +4,8 @@
 /// @file
 /// The node's command writers, in the DDS command input (its listener and status thread, under
 /// CommandReader's mutex): one WriterRecord per writer (RIHS01 verdict, source, last
-/// header.seq) filled by one dds_get_matched_publication_data call, so a
-/// sample costs one hash lookup (writer_records.hpp); and which sources (writer participants,
+/// header.seq) filled by one dds_get_matched_publication_data call, so a sample costs one hash
+/// lookup (writer_records.hpp); and which sources (writer participants,
 /// DESIGN §9) still have a matched writer. A source id is the participant's instance handle:
 /// node-local, never reused while the node runs, and new for a restarted policy. The
 /// arbitration itself is SourceArbiter, on the tick thread.
@@ -33,8 +33,8 @@ public:
   WriterTable(const DdsGraph & graph, bool allow_hashless);
 
   /// The record of the writer of a sample of `topic`, or nullptr if that writer was never
-  /// looked up and is no longer matched (its type is unproven). DDS command input only (CommandReader's mutex); not
-  /// tick-safe (a new writer allocates and logs once).
+  /// looked up and is no longer matched (its type is unproven). DDS command input only
+  /// (CommandReader's mutex); not tick-safe (a new writer allocates and logs once).
   WriterRecord * record(CommandTopic topic, dds_instance_handle_t publication)
   {
     return records_.find(publication, [&] { return look_up(topic, publication); });
@@ -48,7 +48,8 @@ public:
 
   /// The reader of `topic` reported a status: look up newly matched writers while they are
   /// surely alive and, after a match change on a chunk topic, call `gone(std::uint64_t source)`
-  /// for each source that no longer has a matched writer. DDS command input only (CommandReader's mutex).
+  /// for each source that no longer has a matched writer. DDS command input only
+  /// (CommandReader's mutex).
   template <typename Gone>
   void on_status(CommandTopic topic, Gone && gone)
   {
