@@ -1,7 +1,8 @@
 /// @file
 /// e2e_client: end-to-end latency of the HAL node from a C++ policy on the Cyclone C API.
-/// Writes one trace (CARTESIAN_DELTA + GRIPPER_POSITION + BODY_TWIST) every 2-3 ticks; the clock stops when the rt/joint_states of the first tick that applied it
-/// arrives (the tick is found through rt/openral/hal/status: trace_id, same sim-time stamp).
+/// Writes one trace (CARTESIAN_DELTA + GRIPPER_POSITION + BODY_TWIST) every 2-3 ticks; the
+/// clock stops when the rt/joint_states of the first tick that applied it arrives (the tick is
+/// found through rt/openral/hal/status: trace_id, same sim-time stamp).
 /// joint_states is taken in a listener (Cyclone's receive thread), status on a waitset.
 /// Prints one JSON line: {"n", "sent", "p50_ms", "p99_ms", "max_ms", "rows"}; each row is one
 /// measured trace [CLOCK_MONOTONIC ns]: sent, joint_states arrival, start of the tick before the
@@ -247,20 +248,23 @@ int main(int argc, char ** argv)
                          "nothing to stratify on; use --phase random\n");
     return 1;
   }
+  const std::int64_t period = std::llround(period_ns);  // as the node rounds it
+  // When to write the trace after trace k: random, or two periods on and then forward to the grid
+  // phase frac(k * golden ratio) * T.
+  const auto next_send = [&](int k) -> std::int64_t {
+    if (phase_mode == "random") {
+      return now_ns() + static_cast<std::int64_t>(period_ns * phase(rng));
+    }
+    const double x = static_cast<double>(k) * 0.6180339887498949;
+    const std::int64_t target = grid + static_cast<std::int64_t>((x - std::floor(x)) * period_ns);
+    const std::int64_t earliest = now_ns() + 2 * period;
+    return target + ((earliest - target) / period + 1) * period;
+  };
   for (int k = 1; k <= traces; ++k) {
     const std::uint64_t trace = base + static_cast<std::uint64_t>(k);
     write_trace(trace);
     sent_at[trace] = now_ns();
-    std::int64_t next = now_ns() + static_cast<std::int64_t>(period_ns * phase(rng));
-    if (phase_mode == "stratified") {
-      // Two periods on, then forward to the grid phase frac(k * golden) * T.
-      const double golden = 0.6180339887498949;
-      const double frac = static_cast<double>(k) * golden - static_cast<double>(static_cast<std::int64_t>(static_cast<double>(k) * golden));
-      const std::int64_t period = std::llround(period_ns);  // as the node rounds it
-      const std::int64_t earliest = now_ns() + 2 * period;
-      const std::int64_t target = grid + static_cast<std::int64_t>(frac * period_ns);
-      next = target + ((earliest - target) / period + 1) * period;
-    }
+    const std::int64_t next = next_send(k);
     while (now_ns() < next) {
       dds_waitset_wait(ws, nullptr, 0, next - now_ns());
       take_all();

@@ -31,6 +31,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "demo"))
 
 from hal_client import HalClient, conserved, dropped_by_reason  # noqa: E402
+from node_latency import stat_cpu_seconds  # noqa: E402
 
 
 def rss_kib(pid: int) -> int:
@@ -42,7 +43,6 @@ def rss_kib(pid: int) -> int:
 
 def thread_cpu_s(pid: int) -> dict[str, float]:
     """CPU seconds (user + system) per thread name of process `pid`."""
-    tick = os.sysconf("SC_CLK_TCK")
     out: dict[str, float] = {}
     for task in Path(f"/proc/{pid}/task").iterdir():
         try:
@@ -50,8 +50,7 @@ def thread_cpu_s(pid: int) -> dict[str, float]:
         except OSError:
             continue
         name = stat[stat.index("(") + 1:stat.rindex(")")]
-        fields = stat[stat.rindex(")") + 2:].split()
-        out[name] = out.get(name, 0.0) + (int(fields[11]) + int(fields[12])) / tick
+        out[name] = out.get(name, 0.0) + stat_cpu_seconds(stat)
     return out
 
 

@@ -53,10 +53,15 @@ def start_node(exe: Path, domain: int, rate: int, *extra: str) -> subprocess.Pop
         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
 
 
-def cpu_seconds(pid: int) -> float:
-    """utime + stime of a process so far [s] (/proc/PID/stat fields 14 and 15)."""
-    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+def stat_cpu_seconds(stat: str) -> float:
+    """utime + stime [s] from the text of a /proc/.../stat file (fields 14 and 15)."""
+    fields = stat.rsplit(")", 1)[1].split()
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def cpu_seconds(pid: int) -> float:
+    """utime + stime of a process so far [s]."""
+    return stat_cpu_seconds(Path(f"/proc/{pid}/stat").read_text())
 
 
 def stop_node(proc: subprocess.Popen) -> str:

@@ -148,6 +148,18 @@ def e2e(a, build: Path, traces: int, res: dict) -> None:
         "an app thread wakes per sample, as in node and clients")
     res["e2e"] = {}
     blocks = []
+
+    def report(label: str, r: dict, goal50: float, goal99: float) -> None:
+        """One table row for client run `r` (p50_ms, p99_ms, n, breakdown) and its breakdown block."""
+        met50, met99 = r["p50_ms"] <= goal50, r["p99_ms"] <= goal99
+        b = r["breakdown"]
+        row(f"{label} p50/p99", f"{r['p50_ms']:.2f} / {r['p99_ms']:.2f} ms (n={r['n']})",
+            f"goal {goal50:.2f} / {goal99:.2f} ms",
+            ("met" if met50 and met99 else f"p50 {'met' if met50 else 'NOT met'}, p99 {'met' if met99 else 'NOT met'}")
+            + (f"; lateness {b['parts']['tick wake-up lateness']['median_us']:.0f} us, beyond the phase wait "
+               f"{b['overhead_median_us']:.0f} us (2 RTT = {2 * rtt_med:.0f})" if b else ""))
+        blocks.append((label, b))
+
     # The C++ client stratifies its phases over the tick grid (bench/e2e_client.cpp), and takes 5x
     # the traces, so its p50 is not a draw of a few hundred phases.
     cpp_traces = 5 * traces
@@ -161,25 +173,14 @@ def e2e(a, build: Path, traces: int, res: dict) -> None:
         cpp["breakdown"] = breakdown(cpp.pop("rows", []), 1e9 / rate)
         py_r["breakdown"] = breakdown(py_rows, 1e9 / rate)
         res["e2e"][rate] = {"cpp": cpp, "python": py_r, "goal_p50_ms": goal50, "goal_p99_ms": goal99}
-        for who, r in (("C++", cpp), ("Python", py_r)):
-            met50, met99 = r["p50_ms"] <= goal50, r["p99_ms"] <= goal99
-            b = r["breakdown"]
-            row(f"e2e {rate} Hz, {who} client p50/p99", f"{r['p50_ms']:.2f} / {r['p99_ms']:.2f} ms (n={r['n']})",
-                f"goal {goal50:.2f} / {goal99:.2f} ms",
-                ("met" if met50 and met99 else f"p50 {'met' if met50 else 'NOT met'}, p99 {'met' if met99 else 'NOT met'}")
-                + (f"; beyond the phase wait {b['overhead_median_us']:.0f} us (2 RTT = {2 * rtt_med:.0f})" if b else ""))
-            blocks.append((f"e2e {rate} Hz, {who} client", b))
+        report(f"e2e {rate} Hz, C++ client", cpp, goal50, goal99)
+        report(f"e2e {rate} Hz, Python client", py_r, goal50, goal99)
     # The tick's wake-up lateness spun away (--spin-us): what it buys with the policy on the same 2 cores.
     spin = e2e_cpp(build, a.domain + 7, 500, cpp_traces, (build / "hal_node" / "panda_mobile_hal", "--spin-us", str(SPIN_US)))
     spin["breakdown"] = breakdown(spin.pop("rows", []), 1e9 / 500)
     res["e2e"]["500_spin"] = spin
-    b = spin["breakdown"]
-    goal50 = res["e2e"][500]["goal_p50_ms"]
-    row(f"e2e 500 Hz, C++ client, node --spin-us {SPIN_US}", f"{spin['p50_ms']:.2f} / {spin['p99_ms']:.2f} ms (n={spin['n']})",
-        f"goal {goal50:.2f} ms p50", f"p50 {'met' if spin['p50_ms'] <= goal50 else 'NOT met'}"
-        + (f"; lateness {b['parts']['tick wake-up lateness']['median_us']:.0f} us, beyond the phase wait "
-           f"{b['overhead_median_us']:.0f} us" if b else ""))
-    blocks.append((f"e2e 500 Hz, C++ client, node --spin-us {SPIN_US}", b))
+    report(f"e2e 500 Hz, C++ client, node --spin-us {SPIN_US}", spin, res["e2e"][500]["goal_p50_ms"],
+           res["e2e"][500]["goal_p99_ms"])
     print("  where the e2e time goes (bench/e2e_breakdown.py):")
     for title, b in blocks:
         print_breakdown(title, b, rtt_med)
@@ -280,20 +281,19 @@ def main() -> int:
     if want("lateness"):
         res["lateness"] = {}
         have_stress = shutil.which("stress-ng") is not None
-        for rate in (500, 1000):
-            for load in (False, True):
-                if load and not have_stress:
-                    row(f"tick lateness {rate} Hz, loaded", "no stress-ng: bash bench/setup_peers.sh", "", "SKIPPED")
-                    continue
-                r = lateness(build, a.domain + 4, rate, late_s, load)
-                res["lateness"][f"{rate}{'_loaded' if load else ''}"] = r
-                row(f"tick lateness {rate} Hz x {late_s} s, {'stress-ng all CPUs' if load else 'idle'}",
-                    f"p50 {r['p50_us']:.0f} p99 {r['p99_us']:.0f} max {r['max_us']:.0f} us",
-                    f"overruns {r['overruns']}, missed {r['missed']}", f"work p99 {r['work_p99_us']:.0f} us")
-        r = res["lateness"]["500_spin"] = lateness(build, a.domain + 4, 500, late_s, False, ("--spin-us", str(SPIN_US)))
-        row(f"tick lateness 500 Hz x {late_s} s, idle, --spin-us {SPIN_US}",
-            f"p50 {r['p50_us']:.0f} p99 {r['p99_us']:.0f} max {r['max_us']:.0f} us",
-            f"overruns {r['overruns']}, missed {r['missed']}", f"spin costs {SPIN_US * 500 / 1e4:.0f} % of a core")
+        spin = ("--spin-us", str(SPIN_US))
+        for key, rate, load, extra in (("500", 500, False, ()), ("500_loaded", 500, True, ()),
+                                       ("1000", 1000, False, ()), ("1000_loaded", 1000, True, ()),
+                                       ("500_spin", 500, False, spin)):
+            if load and not have_stress:
+                row(f"tick lateness {rate} Hz, loaded", "no stress-ng: bash bench/setup_peers.sh", "", "SKIPPED")
+                continue
+            r = res["lateness"][key] = lateness(build, a.domain + 4, rate, late_s, load, extra)
+            row(f"tick lateness {rate} Hz x {late_s} s, {'stress-ng all CPUs' if load else 'idle'}"
+                + (f", --spin-us {SPIN_US}" if extra else ""),
+                f"p50 {r['p50_us']:.0f} p99 {r['p99_us']:.0f} max {r['max_us']:.0f} us",
+                f"overruns {r['overruns']}, missed {r['missed']}", f"work p99 {r['work_p99_us']:.0f} us"
+                + (f"; the spin costs {SPIN_US * rate / 1e4:.0f} % of a core" if extra else ""))
 
     if want("flood"):
         flood_rows(build, a.domain + 5, 3.0 if a.quick else 10.0, res)
