@@ -240,17 +240,24 @@ def test_a_flood_loses_nothing_uncounted(build_dir, tmp_path, robot_yaml):
 def test_a_keep_last_writer_overwriting_its_own_chunks_is_counted_sequence_gap(build_dir, tmp_path, robot_yaml):
     """A KEEP_LAST 1 writer flooding flat out into a shallow reader overwrites its own unacknowledged
     chunks; no reader sees those, but the holes in each writer's header.seq do: writer sent ==
-    node received, SEQUENCE_GAP > 0, conservation exact."""
+    node received, SEQUENCE_GAP > 0, conservation exact. The node's command listener keeps up
+    with a flat-out writer on a fast host, so the node is stopped for 0.3 s mid-flood (a stalled
+    reader host): its socket overflows and the writer has long overwritten what it resends."""
     from hal_client import conserved
 
     domain = fresh_domain()
     config = node_yaml(tmp_path, robot_yaml, 1.0, command_qos_depth=4)
-    with observed_node(build_dir, domain, config) as (client, _):
-        flood = subprocess.run(
+    with observed_node(build_dir, domain, config) as (client, node):
+        flood = subprocess.Popen(
             [str(build_dir / "bench" / "e2e_client"), "--domain", str(domain), "--rate", "50", "--flood", "3",
-             "--flood-depth", "1"], env=child_env(), capture_output=True, text=True, timeout=90)
-        assert flood.returncode == 0, flood.stderr
-        written = json.loads(flood.stdout.strip().splitlines()[-1])["written"]
+             "--flood-depth", "1"], env=child_env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        time.sleep(1.5)  # matched and flooding
+        node.send_signal(signal.SIGSTOP)
+        time.sleep(0.3)
+        node.send_signal(signal.SIGCONT)
+        out, err = flood.communicate(timeout=90)
+        assert flood.returncode == 0, err
+        written = json.loads(out.strip().splitlines()[-1])["written"]
         client.wait_status(lambda s: s.received >= written and s.pending == 0, timeout=30)
         time.sleep(0.5)
         last = client.latest_status()
