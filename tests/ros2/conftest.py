@@ -94,6 +94,23 @@ class Peer:
         while time.monotonic() < end:
             self._spin()
 
+    def heard(self, pub, probe, status: list, count, timeout: float = 15.0) -> None:
+        """Publishes the harmless `probe` every 0.1 s until `count(latest status)` grows, then lets
+        the last probes land. The publisher sees the node's reader first; a VOLATILE sample sent
+        before the node has discovered the publisher in turn is lost, and rclpy cannot see that
+        side, so only a counted probe proves the node hears `pub` (a fixed settle time did not,
+        on a loaded CI host)."""
+        self.spin_until(lambda: status and pub.get_subscription_count() > 0, timeout,
+                        what=lambda: f"{pub.topic_name} matched by the node and its status")
+        before = count(status[-1][1])
+        end = time.monotonic() + timeout
+        while count(status[-1][1]) == before:
+            if time.monotonic() > end:
+                raise TimeoutError(f"{DISTRO}: the node counted none of the probes on {pub.topic_name} in {timeout} s")
+            pub.publish(probe)
+            self.spin_for(0.1)
+        self.spin_for(0.3)
+
     def close(self) -> None:
         self.executor.shutdown()
         self.node.destroy_node()

@@ -16,6 +16,7 @@ def base_x(js) -> float:
 
 def test_namespaced_nodes_are_independent_from_ros2():
     from geometry_msgs.msg import Twist
+    from openral_msgs.msg import HalStatus
     from sensor_msgs.msg import JointState
 
     domain = next(_domains)
@@ -31,9 +32,9 @@ def test_namespaced_nodes_are_independent_from_ros2():
             peer.spin_until(lambda: {("panda_mobile_hal", "/robot1"), ("panda_mobile_hal", "/robot2")}
                             <= set(peer.node.get_node_names_and_namespaces()),
                             what=lambda: f"both nodes in the graph (saw {set(peer.node.get_node_names_and_namespaces())})")
+            status1 = peer.subscribe("/robot1/openral/hal/status", HalStatus, depth=100)
             pub = peer.publisher("/robot1/cmd_vel", Twist)
-            peer.spin_until(lambda: pub.get_subscription_count() > 0, what="robot1's cmd_vel reader")
-            peer.spin_for(1.0)  # the node must have discovered the publisher too (see test_ros2_interop)
+            peer.heard(pub, Twist(), status1, lambda s: s.cmd_vel_applied)  # a zero twist: robot1 stays put
             twist = Twist()
             twist.linear.x = 0.4
             for _ in range(10):

@@ -33,11 +33,24 @@ def position(js, name: str) -> float:
     return js.position[list(js.name).index(name)]
 
 
-def wait_subscribed(peer, pub, what: str) -> None:
-    peer.spin_until(lambda: pub.get_subscription_count() > 0, what=f"{what} matched by the node")
-    # The publisher sees the node's reader first; a sample published before the node has
-    # discovered the publisher in turn is lost (VOLATILE). rclpy cannot see that side: settle.
-    peer.spin_for(1.0)
+NAN = float("nan")
+
+
+def received(s) -> int:
+    return s.received
+
+
+def nan_probe(kind):
+    """A chunk of `kind` the node refuses NON_FINITE: counted, never applied, no trace kept."""
+    from openral_msgs.msg import (ActionChunk, BodyTwistChunk, BodyTwistRow, CartesianDeltaChunk, CartesianDeltaRow,
+                                  GripperPositionChunk, JointPositionChunk, JointRow7)
+
+    h = header(0)
+    return {JointPositionChunk: lambda: JointPositionChunk(header=h, rows7=[JointRow7(q=[NAN] * 7)]),
+            CartesianDeltaChunk: lambda: CartesianDeltaChunk(header=h, rows=[CartesianDeltaRow(delta=[NAN] * 6)]),
+            GripperPositionChunk: lambda: GripperPositionChunk(header=h, opening=[NAN]),
+            BodyTwistChunk: lambda: BodyTwistChunk(header=h, rows=[BodyTwistRow(twist=[NAN] * 6)]),
+            ActionChunk: lambda: ActionChunk(header=h, control_mode=3, n_dof=1, data=[NAN])}[kind]()
 
 
 def test_joint_states_at_tick_rate_with_the_11_names(peer_and_node):
@@ -70,21 +83,23 @@ def test_clock_poses_status_and_drops_reach_rclpy(peer_and_node):
     assert latest(clock).clock.sec * 10**9 + latest(clock).clock.nanosec > 0
 
     legacy = peer.publisher("/openral/safe_action", ActionChunk)
-    wait_subscribed(peer, legacy, "legacy ActionChunk")
+    peer.heard(legacy, nan_probe(ActionChunk), status, received)
     legacy.publish(ActionChunk(header=header(5), control_mode=3, n_dof=2, data=[0.0, 0.0]))  # WRONG_WIDTH
-    peer.spin_until(lambda: drops, what="a DropEvent")
-    e = latest(drops)
+    peer.spin_until(lambda: any(e.trace_id == 5 for _, e in drops), what="the DropEvent of trace 5")
+    e = next(e for _, e in drops if e.trace_id == 5)
     assert (e.reason_name, e.trace_id, e.expected_width, e.received_width) == ("WRONG_WIDTH", 5, 1, 2)
 
 
 def test_cmd_vel_from_rclpy_moves_the_base(peer_and_node):
     from geometry_msgs.msg import Twist
+    from openral_msgs.msg import HalStatus
     from sensor_msgs.msg import JointState
 
     peer, _ = peer_and_node
     js = peer.subscribe("/joint_states", JointState, depth=500)
+    status = peer.subscribe("/openral/hal/status", HalStatus, depth=500)
     pub = peer.publisher("/cmd_vel", Twist)
-    wait_subscribed(peer, pub, "/cmd_vel")
+    peer.heard(pub, Twist(), status, lambda s: s.cmd_vel_applied)  # a zero twist: the base stays put
     peer.spin_until(lambda: js, what="joint_states")
     x0 = position(latest(js), "base_x")
     twist = Twist()
@@ -110,8 +125,9 @@ def test_rclpy_typed_chunks_and_legacy_chunk_move_arm_gripper_and_base_exactly(p
         ("joint_position", JointPositionChunk), ("cartesian_delta", CartesianDeltaChunk),
         ("gripper_position", GripperPositionChunk), ("body_twist", BodyTwistChunk)]}
     pubs["legacy"] = peer.publisher("/openral/safe_action", ActionChunk)
-    for name, pub in pubs.items():
-        wait_subscribed(peer, pub, name)
+    for pub in pubs.values():
+        peer.heard(pub, nan_probe(pub.msg_type), status, received)
+    base = latest(status)  # the probes' NON_FINITE drops are not part of what follows
 
     def applied(trace):
         peer.spin_until(lambda: latest(status) and latest(status).last_applied_trace_id == trace,
@@ -139,7 +155,7 @@ def test_rclpy_typed_chunks_and_legacy_chunk_move_arm_gripper_and_base_exactly(p
     x0 = position(j, "base_x")
     pubs["body_twist"].publish(BodyTwistChunk(header=h, rows=[BodyTwistRow(twist=[0.5, 0, 0, 0, 0, 0])] * 10))
     s, j = applied(2)
-    assert s.traces_taken == 2 and s.partial_flushes == 0 and sum(s.dropped) == 0
+    assert s.traces_taken == 2 and s.partial_flushes == 0 and sum(s.dropped) == sum(base.dropped)
     assert list(s.last_cartesian_delta) == pytest.approx([0.3, 0, 0, 0, 0, -0.1])
     settled(["panda_gripper"], [0.031])
     peer.spin_for(0.3)
@@ -152,7 +168,7 @@ def test_rclpy_typed_chunks_and_legacy_chunk_move_arm_gripper_and_base_exactly(p
     pubs["legacy"].publish(ActionChunk(header=header(3), control_mode=3, n_dof=1, data=[0.012]))
     s, _ = applied(3)
     settled(["panda_gripper"], [0.012])
-    assert s.applied == 5 and s.received == 5
+    assert s.applied == 5 and s.received - base.received == 5
 
 
 @pytest.mark.node_args("--backend", "mujoco", "--rate", "50")
@@ -165,7 +181,7 @@ def test_rclpy_cartesian_delta_moves_the_simulated_arm(peer_and_node):
     obj = peer.subscribe("/openral/hal/object_pose", PoseStamped, depth=500)
     status = peer.subscribe("/openral/hal/status", HalStatus, depth=500)
     pub = peer.publisher("/openral/safe_action/cartesian_delta", CartesianDeltaChunk)
-    wait_subscribed(peer, pub, "cartesian_delta")
+    peer.heard(pub, nan_probe(CartesianDeltaChunk), status, received)
     peer.spin_until(lambda: ee and obj, what="ee_pose and object_pose")
     peer.spin_for(0.5)
     z0 = latest(ee).pose.position.z
