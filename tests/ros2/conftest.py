@@ -106,7 +106,11 @@ class Peer:
         end = time.monotonic() + timeout
         while count(status[-1][1]) == before:
             if time.monotonic() > end:
-                raise TimeoutError(f"{DISTRO}: the node counted none of the probes on {pub.topic_name} in {timeout} s")
+                s = status[-1][1]
+                raise TimeoutError(
+                    f"{DISTRO}: the node counted none of the probes on {pub.topic_name} in {timeout} s (received "
+                    f"{s.received}, dropped {list(s.dropped)}, cmd_vel received {s.cmd_vel_received}, "
+                    f"dropped {list(s.cmd_vel_dropped)})")
             pub.publish(probe)
             self.spin_for(0.1)
         self.spin_for(0.3)
