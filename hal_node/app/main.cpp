@@ -126,6 +126,13 @@ int run(const Flags & flags)
     if (!r.ok && config.realtime.require) throw RealtimeError("--require-rt: " + r.message);
     if (!r.ok) spdlog::warn("{} (continuing without)", r.message);
   }
+  CpuWakeupLatency cpu_wakeup;  // held until the node exits
+  if (config.realtime.cpu_dma_latency_us >= 0) {
+    const RealtimeResult r = cpu_wakeup.request(config.realtime.cpu_dma_latency_us);
+    if (!r.ok && config.realtime.require) throw RealtimeError("--require-rt: " + r.message);
+    if (r.ok) spdlog::info("{}", r.message);
+    else spdlog::warn("{} (continuing without)", r.message);
+  }
   if (config.realtime.require && !kernel_is_preempt_rt()) {
     spdlog::warn("--require-rt: kernel is not PREEMPT_RT; SCHED_FIFO still applies but latency is not bounded");
   }
@@ -242,6 +249,7 @@ int main(int argc, char ** argv)
   app.add_flag("--lock-memory", flags.realtime.lock_memory, "mlockall the process");
   app.add_option("--cpu", flags.realtime.cpu, "pin the tick thread to this CPU")->check(CLI::NonNegativeNumber);
   app.add_option("--spin-us", flags.realtime.spin_us, "busy-wait the last N us before each tick deadline (CPU for wake-up lateness; 0 = sleep only)")->check(CLI::NonNegativeNumber);
+  app.add_option("--cpu-dma-latency-us", flags.realtime.cpu_dma_latency_us, "hold /dev/cpu_dma_latency at N us while running: idle CPUs wake within N us (0 = they poll; needs root)")->check(CLI::NonNegativeNumber);
   app.add_flag("--require-rt", flags.realtime.require, "fail instead of warning when a real-time option cannot be applied");
   app.add_option("--enclave", flags.enclave, "SROS2 enclave (default /panda_mobile_hal; ROS_SECURITY_ENCLAVE_OVERRIDE wins)");
   app.add_flag("--lockstep", flags.lockstep, "sim backends: tick when the next trace is ready instead of on the wall clock");

@@ -187,6 +187,7 @@ void NodeConfig::validate()
   check(kDomain, domain, where);
   check(kDuration, duration_s, where);
   if (realtime.priority < 0 || realtime.priority > 99) fail("rt-priority", "0..99");
+  if (realtime.cpu_dma_latency_us < -1) fail("cpu-dma-latency-us", "-1 (off) or a wake-up latency >= 0 us");
   if (realtime.spin_us < 0 || std::int64_t{realtime.spin_us} * 1000 >= period_ns()) {
     fail("spin-us", "0 <= spin-us < the tick period (" + std::to_string(period_ns() / 1000) + " us)");
   }

@@ -1,10 +1,13 @@
 #include "openral_hal/node/realtime.hpp"
 
+#include <fcntl.h>
 #include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
+#include <unistd.h>
 
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 
@@ -63,6 +66,35 @@ bool kernel_is_preempt_rt()
   std::ifstream f("/sys/kernel/realtime");
   int v = 0;
   return (f >> v) && v == 1;
+}
+
+CpuWakeupLatency::~CpuWakeupLatency()
+{
+  if (fd_ >= 0) {
+    ::close(fd_);  // the kernel drops the request with its last open file
+  }
+}
+
+RealtimeResult CpuWakeupLatency::request(int max_us)
+{
+  if (max_us < 0) {
+    return {false, "CPU wake-up latency " + std::to_string(max_us) + " us: expected >= 0"};
+  }
+  const int fd = ::open("/dev/cpu_dma_latency", O_WRONLY | O_CLOEXEC);
+  if (fd < 0) {
+    return {false, std::string("/dev/cpu_dma_latency: ") + std::strerror(errno) + " (writable by root only by default)"};
+  }
+  const std::int32_t value = max_us;  // the device takes a binary s32 in µs
+  if (::write(fd, &value, sizeof value) != static_cast<ssize_t>(sizeof value)) {
+    const int err = errno;
+    ::close(fd);
+    return {false, std::string("/dev/cpu_dma_latency: write failed: ") + std::strerror(err)};
+  }
+  if (fd_ >= 0) {
+    ::close(fd_);
+  }
+  fd_ = fd;
+  return {true, "CPU wake-up latency held at " + std::to_string(max_us) + " us (/dev/cpu_dma_latency)"};
 }
 
 }  // namespace openral::hal

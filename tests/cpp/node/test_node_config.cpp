@@ -197,5 +197,21 @@ TEST(NodeConfig, a_tick_spin_must_be_shorter_than_the_period)
   }
 }
 
+TEST(NodeConfig, a_cpu_wakeup_latency_is_off_or_not_negative)
+{
+  NodeConfig c;
+  for (const int ok : {-1, 0, 100}) {
+    c.realtime.cpu_dma_latency_us = ok;
+    EXPECT_NO_THROW(c.validate()) << ok;
+  }
+  c.realtime.cpu_dma_latency_us = -2;
+  try {
+    c.validate();
+    ADD_FAILURE() << "cpu-dma-latency-us -2 accepted";
+  } catch (const ConfigError & e) {
+    EXPECT_NE(std::string(e.what()).find("'cpu-dma-latency-us'"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace openral::hal

@@ -23,6 +23,7 @@ struct RealtimeOptions
   int cpu{-1};          ///< pin the tick thread to this CPU, -1 = no pinning
   bool require{false};  ///< failing to get any of the above is an error, not a warning
   int spin_us{0};       ///< busy-wait the last spin_us [us] before each deadline, 0 = sleep only
+  int cpu_dma_latency_us{-1};  ///< hold idle CPUs to wake within this [us] (0 = poll), -1 = leave them
 };
 
 struct NodeConfig

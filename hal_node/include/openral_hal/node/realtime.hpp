@@ -26,6 +26,26 @@ RealtimeResult pin_to_cpu(int cpu);
 /// @return true if the running kernel reports PREEMPT_RT (/sys/kernel/realtime).
 bool kernel_is_preempt_rt();
 
+/// A PM QoS request on /dev/cpu_dma_latency, held while this object lives (as cyclictest holds
+/// one): every idle CPU stays in an idle state that wakes within the requested time, 0 = poll.
+/// A wake-up from deep idle (or, in a VM, from a halted vCPU) is tens of µs that every command
+/// pays twice (the reader's wake-up, then the tick's); the price is idle CPUs that burn power.
+class CpuWakeupLatency
+{
+public:
+  CpuWakeupLatency() = default;
+  CpuWakeupLatency(const CpuWakeupLatency &) = delete;
+  CpuWakeupLatency & operator=(const CpuWakeupLatency &) = delete;
+  ~CpuWakeupLatency();
+
+  /// Ask for idle states that wake within `max_us` [µs], >= 0 (needs write access to the device,
+  /// root by default). A second request replaces the first.
+  RealtimeResult request(int max_us);
+
+private:
+  int fd_{-1};
+};
+
 }  // namespace openral::hal
 
 #endif  // OPENRAL_HAL__NODE__REALTIME_HPP_
