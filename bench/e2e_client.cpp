@@ -1,6 +1,7 @@
 /// @file
 /// e2e_client: end-to-end latency of the HAL node from a C++ policy on the Cyclone C API.
-/// Writes one trace (CARTESIAN_DELTA + GRIPPER_POSITION + BODY_TWIST) every 2-3 ticks; the
+/// Writes one trace (CARTESIAN_DELTA + GRIPPER_POSITION + BODY_TWIST; with --chunks 1 the
+/// CARTESIAN_DELTA chunk alone, a single-surface policy) every 2-3 ticks; the
 /// clock stops when the rt/joint_states of the first tick that applied it arrives (the tick is
 /// found through rt/openral/hal/status: trace_id, same sim-time stamp).
 /// joint_states is taken in a listener (Cyclone's receive thread), status on a waitset.
@@ -23,7 +24,7 @@
 /// writers KEEP_LAST D instead, so they overwrite their own unacknowledged chunks: the node sees
 /// the holes in each writer's header.seq (1, 2, 3, ... per writer) and counts them SEQUENCE_GAP.
 ///
-/// Usage: e2e_client --domain N --rate HZ [--traces K [--phase stratified|random] | --flood S [--flood-rate R]
+/// Usage: e2e_client --domain N --rate HZ [--chunks 3|1] [--traces K [--phase stratified|random] | --flood S [--flood-rate R]
 ///        [--flood-depth D]]
 /// (CYCLONEDDS_URI must be set)
 
@@ -112,6 +113,7 @@ int main(int argc, char ** argv)
   double flood_rate = 0.0;
   int flood_depth = 0;
   std::string phase_mode = "stratified";
+  int chunks = 3;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
     if (a == "--domain") domain = std::strtol(argv[i + 1], nullptr, 10);
@@ -121,10 +123,11 @@ int main(int argc, char ** argv)
     else if (a == "--flood-rate") flood_rate = std::strtod(argv[i + 1], nullptr);
     else if (a == "--flood-depth") flood_depth = std::atoi(argv[i + 1]);
     else if (a == "--phase") phase_mode = argv[i + 1];
+    else if (a == "--chunks") chunks = std::atoi(argv[i + 1]);
   }
   if (domain < 0 || !(rate > 0.0) || traces < 1 || std::getenv("CYCLONEDDS_URI") == nullptr ||
-      (phase_mode != "stratified" && phase_mode != "random")) {
-    std::fprintf(stderr, "usage: e2e_client --domain N --rate HZ [--traces K] [--phase stratified|random] "
+      (phase_mode != "stratified" && phase_mode != "random") || (chunks != 1 && chunks != 3)) {
+    std::fprintf(stderr, "usage: e2e_client --domain N --rate HZ [--chunks 3|1] [--traces K] [--phase stratified|random] "
                          "(with CYCLONEDDS_URI set)\n");
     return 1;
   }
@@ -197,7 +200,7 @@ int main(int argc, char ** argv)
     openral_msgs_msg_dds__ChunkHeader_ h{};
     h.trace_id = trace;
     h.seq = ++seq;
-    h.chunk_count = 3;
+    h.chunk_count = static_cast<std::uint8_t>(chunks);
     const std::int64_t wall = std::chrono::duration_cast<std::chrono::nanoseconds>(
       std::chrono::system_clock::now().time_since_epoch()).count();
     h.stamp.sec = static_cast<std::int32_t>(wall / 1000000000LL);
@@ -219,8 +222,10 @@ int main(int argc, char ** argv)
     openral_msgs_msg_dds__GripperPositionChunk_ g{h, {1, 1, &opening, false}};
     openral_msgs_msg_dds__BodyTwistChunk_ b{h, {1, 1, &twist_row, false}};
     must_write(w_cart, &c);
-    must_write(w_grip, &g);
-    must_write(w_twist, &b);
+    if (chunks == 3) {
+      must_write(w_grip, &g);
+      must_write(w_twist, &b);
+    }
   };
   if (flood_s > 0.0) {
     const std::int64_t t0 = now_ns();

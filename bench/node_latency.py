@@ -17,11 +17,13 @@ Reproduce: bash bench/run_node_bench.sh [--secure]   (or: .venv/bin/python bench
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 import random
 import re
 import signal
 import statistics
+import struct
 import subprocess
 import sys
 import tempfile
@@ -174,6 +176,22 @@ def ddsperf_floor(seconds: int, domain: int, mode: str = "listener") -> tuple[fl
     if not med:
         raise RuntimeError("ddsperf printed no latency figures:\n" + out)
     return statistics.median(med), max(p99)
+
+
+@contextlib.contextmanager
+def cpu_dma_latency(max_us: int):
+    """Holds a PM QoS request on /dev/cpu_dma_latency (as the node's --cpu-dma-latency-us does)
+    for the block: yields True, or False where the device is not writable (not root)."""
+    try:
+        fd = os.open("/dev/cpu_dma_latency", os.O_WRONLY | os.O_CLOEXEC)
+    except OSError:
+        yield False
+        return
+    try:
+        os.write(fd, struct.pack("i", max_us))
+        yield True
+    finally:
+        os.close(fd)
 
 
 def lateness(exe: Path, domain: int, rate: int, seconds: int, extra: list[str]) -> dict:

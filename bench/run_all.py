@@ -124,14 +124,15 @@ def node_memory(build: Path, domain: int, out: Path, ticks: int) -> dict:
 SPIN_US = 60  # the tick's median wake-up lateness here is ~45 us
 
 
-def e2e_cpp(build: Path, domain: int, rate: int, traces: int, node: tuple = (), client: str = "") -> dict:
+def e2e_cpp(build: Path, domain: int, rate: int, traces: int, node: tuple = (), client: str = "", chunks: int = 3) -> dict:
     """bench/e2e_client (or `client`) against a twin node: its JSON line, with per-trace rows.
-    `node` = (executable, *extra args) replaces the build's node with its default options."""
+    `node` = (executable, *extra args) replaces the build's node with its default options;
+    `chunks` 3 = a trace of three typed chunks, 1 = one CARTESIAN_DELTA chunk."""
     exe, *extra = node or (build / "hal_node" / "panda_mobile_hal",)
     proc = node_latency.start_node(Path(exe), domain, rate, *extra)
     try:
         r = subprocess.run([client or str(build / "bench" / "e2e_client"), "--domain", str(domain), "--rate", str(rate),
-                            "--traces", str(traces)], capture_output=True, text=True, timeout=300)
+                            "--traces", str(traces), "--chunks", str(chunks)], capture_output=True, text=True, timeout=300)
         return json.loads(r.stdout.strip().splitlines()[-1])
     finally:
         node_latency.stop_node(proc)
@@ -181,6 +182,26 @@ def e2e(a, build: Path, traces: int, res: dict) -> None:
     res["e2e"]["500_spin"] = spin
     report(f"e2e 500 Hz, C++ client, node --spin-us {SPIN_US}", spin, res["e2e"][500]["goal_p50_ms"],
            res["e2e"][500]["goal_p99_ms"])
+    # Idle CPUs held to poll (the node's --cpu-dma-latency-us 0, cyclictest's default): no wake-up
+    # from a halted vCPU on either side. The goal's RTT is measured under the same hold.
+    with node_latency.cpu_dma_latency(0) as held:
+        held_rtt = node_latency.ddsperf_floor(10, a.domain + 1) if held else None
+    if held_rtt is None:
+        row("e2e, node --cpu-dma-latency-us 0", "", "", "skipped: /dev/cpu_dma_latency not writable (needs root)")
+    else:
+        res["ddsperf_rtt_cpu_dma_latency_0_us"] = {"p50": held_rtt[0], "p99": held_rtt[1]}
+        row("ddsperf round trip p50/p99, idle CPUs polling", "", f"{held_rtt[0]:.0f} / {held_rtt[1]:.0f} us",
+            "RTT of the goal of the rows below")
+        # Three typed chunks are three packets into the node's receive thread; a single-surface
+        # policy (one chunk per trace) sends one, as ddsperf does.
+        for chunks, rate in ((3, 100), (3, 500), (1, 100), (1, 500)):
+            t_ms = 1000 / rate
+            r = e2e_cpp(build, a.domain + 8, rate, cpp_traces,
+                        (build / "hal_node" / "panda_mobile_hal", "--cpu-dma-latency-us", "0"), chunks=chunks)
+            r["breakdown"] = breakdown(r.pop("rows", []), 1e9 / rate)
+            res["e2e"][f"{rate}_{chunks}chunk_cpu_dma_latency_0"] = r
+            report(f"e2e {rate} Hz, C++ client, {chunks}-chunk traces, node --cpu-dma-latency-us 0", r,
+                   t_ms / 2 + 2 * held_rtt[0] / 1e3, t_ms + 4 * held_rtt[1] / 1e3)
     print("  where the e2e time goes (bench/e2e_breakdown.py):")
     for title, b in blocks:
         print_breakdown(title, b, rtt_med)
