@@ -81,6 +81,18 @@ RealtimeResult tick_thread_realtime(const RealtimeOptions & rt)
   return {ok, notes};
 }
 
+/// Log a real-time option's outcome; a failure throws instead with --require-rt (exit 3).
+void report_realtime(const RealtimeResult & r, bool require)
+{
+  if (r.ok) {
+    spdlog::info("real-time: {}", r.message);
+  } else if (require) {
+    throw RealtimeError("--require-rt: " + r.message);
+  } else {
+    spdlog::warn("real-time: {} (continuing without)", r.message);
+  }
+}
+
 int run(const Flags & flags)
 {
   // Signals are taken synchronously by this thread only; block them before any thread (ours or
@@ -122,16 +134,11 @@ int run(const Flags & flags)
   // Real-time options are applied and verified before any DDS entity exists: a --require-rt
   // failure exits 3 without ever joining the domain or printing the banner.
   if (config.realtime.lock_memory) {
-    const RealtimeResult r = lock_memory();
-    if (!r.ok && config.realtime.require) throw RealtimeError("--require-rt: " + r.message);
-    if (!r.ok) spdlog::warn("{} (continuing without)", r.message);
+    report_realtime(lock_memory(), config.realtime.require);
   }
   CpuWakeupLatency cpu_wakeup;  // held until the node exits
   if (config.realtime.cpu_dma_latency_us >= 0) {
-    const RealtimeResult r = cpu_wakeup.request(config.realtime.cpu_dma_latency_us);
-    if (!r.ok && config.realtime.require) throw RealtimeError("--require-rt: " + r.message);
-    if (r.ok) spdlog::info("{}", r.message);
-    else spdlog::warn("{} (continuing without)", r.message);
+    report_realtime(cpu_wakeup.request(config.realtime.cpu_dma_latency_us), config.realtime.require);
   }
   if (config.realtime.require && !kernel_is_preempt_rt()) {
     spdlog::warn("--require-rt: kernel is not PREEMPT_RT; SCHED_FIFO still applies but latency is not bounded");
@@ -171,13 +178,11 @@ int run(const Flags & flags)
 
   const RealtimeResult rt = rt_future.get();
   if (!rt.message.empty()) {
-    if (rt.ok) {
-      spdlog::info("real-time: {}", rt.message);
-    } else if (config.realtime.require) {
+    try {
+      report_realtime(rt, config.realtime.require);
+    } catch (const RealtimeError &) {
       release_tick_thread();
-      throw RealtimeError("--require-rt: " + rt.message);
-    } else {
-      spdlog::warn("real-time: {} (continuing without)", rt.message);
+      throw;
     }
   }
 
