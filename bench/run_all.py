@@ -149,39 +149,49 @@ def e2e(a, build: Path, traces: int, res: dict) -> None:
         "an app thread wakes per sample, as in node and clients")
     res["e2e"] = {}
     blocks = []
+    # The C++ client stratifies its phases over the tick grid (bench/e2e_client.cpp), and takes 5x
+    # the traces, so its p50 is not a draw of a few hundred phases.
+    cpp_traces = 5 * traces
 
-    def report(label: str, r: dict, goal50: float, goal99: float) -> None:
-        """One table row for client run `r` (p50_ms, p99_ms, n, breakdown) and its breakdown block."""
+    def goals(rate: int, rtt: tuple) -> tuple[float, float]:
+        """(p50, p99) goal [ms] at `rate` for a ddsperf round trip `rtt` = (p50, p99) [us]."""
+        t_ms = 1000 / rate
+        return t_ms / 2 + 2 * rtt[0] / 1e3, t_ms + 4 * rtt[1] / 1e3
+
+    def cpp_run(domain: int, rate: int, *node_args: str, chunks: int = 3) -> dict:
+        """e2e_cpp against the build's node with `node_args`, its rows split by e2e_breakdown."""
+        node = (build / "hal_node" / "panda_mobile_hal", *node_args) if node_args else ()
+        r = e2e_cpp(build, domain, rate, cpp_traces, node, chunks=chunks)
+        r["breakdown"] = breakdown(r.pop("rows", []), 1e9 / rate)
+        return r
+
+    def report(label: str, r: dict, rate: int, rtt: tuple) -> None:
+        """One table row for client run `r` (p50_ms, p99_ms, n, breakdown), judged against the
+        goals of round trip `rtt`, and its breakdown block."""
+        goal50, goal99 = goals(rate, rtt)
         met50, met99 = r["p50_ms"] <= goal50, r["p99_ms"] <= goal99
         b = r["breakdown"]
         row(f"{label} p50/p99", f"{r['p50_ms']:.2f} / {r['p99_ms']:.2f} ms (n={r['n']})",
             f"goal {goal50:.2f} / {goal99:.2f} ms",
             ("met" if met50 and met99 else f"p50 {'met' if met50 else 'NOT met'}, p99 {'met' if met99 else 'NOT met'}")
             + (f"; lateness {b['parts']['tick wake-up lateness']['median_us']:.0f} us, beyond the phase wait "
-               f"{b['overhead_median_us']:.0f} us (2 RTT = {2 * rtt_med:.0f})" if b else ""))
-        blocks.append((label, b))
+               f"{b['overhead_median_us']:.0f} us (2 RTT = {2 * rtt[0]:.0f})" if b else ""))
+        blocks.append((label, b, rtt[0]))
 
-    # The C++ client stratifies its phases over the tick grid (bench/e2e_client.cpp), and takes 5x
-    # the traces, so its p50 is not a draw of a few hundred phases.
-    cpp_traces = 5 * traces
+    rtt = (rtt_med, rtt_p99)
     for rate in (100, 500):
-        t_ms = 1000 / rate
-        goal50, goal99 = t_ms / 2 + 2 * rtt_med / 1e3, t_ms + 4 * rtt_p99 / 1e3
-        cpp = e2e_cpp(build, a.domain + 2, rate, cpp_traces)
+        cpp = cpp_run(a.domain + 2, rate)
         py_rows: list = []
         py = node_latency.end_to_end(build / "hal_node" / "panda_mobile_hal", a.domain + 3, rate, traces, rows=py_rows)
-        py_r = {"n": len(py), "p50_ms": statistics.median(py), "p99_ms": node_latency.percentile(py, 0.99)}
-        cpp["breakdown"] = breakdown(cpp.pop("rows", []), 1e9 / rate)
-        py_r["breakdown"] = breakdown(py_rows, 1e9 / rate)
+        py_r = {"n": len(py), "p50_ms": statistics.median(py), "p99_ms": node_latency.percentile(py, 0.99),
+                "breakdown": breakdown(py_rows, 1e9 / rate)}
+        goal50, goal99 = goals(rate, rtt)
         res["e2e"][rate] = {"cpp": cpp, "python": py_r, "goal_p50_ms": goal50, "goal_p99_ms": goal99}
-        report(f"e2e {rate} Hz, C++ client", cpp, goal50, goal99)
-        report(f"e2e {rate} Hz, Python client", py_r, goal50, goal99)
+        report(f"e2e {rate} Hz, C++ client", cpp, rate, rtt)
+        report(f"e2e {rate} Hz, Python client", py_r, rate, rtt)
     # The tick's wake-up lateness spun away (--spin-us): what it buys with the policy on the same 2 cores.
-    spin = e2e_cpp(build, a.domain + 7, 500, cpp_traces, (build / "hal_node" / "panda_mobile_hal", "--spin-us", str(SPIN_US)))
-    spin["breakdown"] = breakdown(spin.pop("rows", []), 1e9 / 500)
-    res["e2e"]["500_spin"] = spin
-    report(f"e2e 500 Hz, C++ client, node --spin-us {SPIN_US}", spin, res["e2e"][500]["goal_p50_ms"],
-           res["e2e"][500]["goal_p99_ms"])
+    spin = res["e2e"]["500_spin"] = cpp_run(a.domain + 7, 500, "--spin-us", str(SPIN_US))
+    report(f"e2e 500 Hz, C++ client, node --spin-us {SPIN_US}", spin, 500, rtt)
     # Idle CPUs held to poll (the node's --cpu-dma-latency-us 0, cyclictest's default): no wake-up
     # from a halted vCPU on either side. The goal's RTT is measured under the same hold.
     with node_latency.cpu_dma_latency(0) as held:
@@ -195,16 +205,12 @@ def e2e(a, build: Path, traces: int, res: dict) -> None:
         # Three typed chunks are three packets into the node's receive thread; a single-surface
         # policy (one chunk per trace) sends one, as ddsperf does.
         for chunks, rate in ((3, 100), (3, 500), (1, 100), (1, 500)):
-            t_ms = 1000 / rate
-            r = e2e_cpp(build, a.domain + 8, rate, cpp_traces,
-                        (build / "hal_node" / "panda_mobile_hal", "--cpu-dma-latency-us", "0"), chunks=chunks)
-            r["breakdown"] = breakdown(r.pop("rows", []), 1e9 / rate)
-            res["e2e"][f"{rate}_{chunks}chunk_cpu_dma_latency_0"] = r
-            report(f"e2e {rate} Hz, C++ client, {chunks}-chunk traces, node --cpu-dma-latency-us 0", r,
-                   t_ms / 2 + 2 * held_rtt[0] / 1e3, t_ms + 4 * held_rtt[1] / 1e3)
+            r = res["e2e"][f"{rate}_{chunks}chunk_cpu_dma_latency_0"] = cpp_run(
+                a.domain + 8, rate, "--cpu-dma-latency-us", "0", chunks=chunks)
+            report(f"e2e {rate} Hz, C++ client, {chunks}-chunk traces, node --cpu-dma-latency-us 0", r, rate, held_rtt)
     print("  where the e2e time goes (bench/e2e_breakdown.py):")
-    for title, b in blocks:
-        print_breakdown(title, b, rtt_med)
+    for title, b, rtt_p50 in blocks:
+        print_breakdown(title, b, rtt_p50)
 
 
 def flood_rows(build: Path, domain: int, seconds: float, res: dict) -> None:
