@@ -47,11 +47,12 @@ def percentile(values, q):
     return s[min(len(s) - 1, int(q * len(s)))]
 
 
-def start_node(exe: Path, domain: int, rate: int, *extra: str) -> subprocess.Popen:
+def start_node(exe: Path, domain: int, rate: int, *extra: str, prefix: tuple = ()) -> subprocess.Popen:
+    """A twin node; `prefix` runs it under another command, e.g. ("taskset", "-c", "0")."""
     # The node runs as its own enclave; ROS_SECURITY_ENCLAVE_OVERRIDE would make it the client's.
     env = {k: v for k, v in os.environ.items() if k != "ROS_SECURITY_ENCLAVE_OVERRIDE"}
     return subprocess.Popen(
-        [str(exe), "--backend", "twin", "--rate", str(rate), "--domain", str(domain), *extra],
+        [*prefix, str(exe), "--backend", "twin", "--rate", str(rate), "--domain", str(domain), *extra],
         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
 
 
@@ -159,14 +160,18 @@ def security_cost(exe: Path, domain: int, traces: int) -> None:
                       f"client {cpu['client']:.1f} %", flush=True)
 
 
-def ddsperf_floor(seconds: int, domain: int, mode: str = "listener") -> tuple[float, float]:
+def ddsperf_floor(seconds: int, domain: int, mode: str = "listener", cpus: tuple = ()) -> tuple[float, float]:
     """Round-trip median/p99 [µs] from `ddsperf ping` against `ddsperf pong`. `mode` listener
     (ddsperf's default: both ends take in Cyclone's receive thread) or waitset (an application
-    thread wakes on each end, as in the node and in our clients)."""
-    pong = subprocess.Popen(["ddsperf", "-D", str(seconds + 2), "-i", str(domain), "pong", mode],
+    thread wakes on each end, as in the node and in our clients). `cpus` = (ping's, pong's)
+    pins each end to one CPU; by default the scheduler places them."""
+    pin = (lambda c: ["taskset", "-c", str(c)]) if cpus else (lambda c: [])
+    ping_cpu, pong_cpu = cpus or (None, None)
+    pong = subprocess.Popen([*pin(pong_cpu), "ddsperf", "-D", str(seconds + 2), "-i", str(domain), "pong", mode],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
-        out = subprocess.run(["ddsperf", "-D", str(seconds), "-i", str(domain), "ping", "100Hz", "size", "256", mode],
+        out = subprocess.run([*pin(ping_cpu), "ddsperf", "-D", str(seconds), "-i", str(domain), "ping", "100Hz",
+                              "size", "256", mode],
                              capture_output=True, text=True, timeout=seconds + 10).stdout
     finally:
         pong.wait(timeout=seconds + 10)

@@ -122,16 +122,19 @@ def node_memory(build: Path, domain: int, out: Path, ticks: int) -> dict:
 
 
 SPIN_US = 60  # the tick's median wake-up lateness here is ~45 us
+TICK_CORE_SPIN_US = 100  # over the ~70 us a timer wake-up from a halted vCPU takes here: no tick sleeps into it
 
 
-def e2e_cpp(build: Path, domain: int, rate: int, traces: int, node: tuple = (), client: str = "", chunks: int = 3) -> dict:
+def e2e_cpp(build: Path, domain: int, rate: int, traces: int, node: tuple = (), client: str = "", chunks: int = 3,
+            prefix: tuple = ()) -> dict:
     """bench/e2e_client (or `client`) against a twin node: its JSON line, with per-trace rows.
     `node` = (executable, *extra args) replaces the build's node with its default options;
-    `chunks` 3 = a trace of three typed chunks, 1 = one CARTESIAN_DELTA chunk."""
+    `chunks` 3 = a trace of three typed chunks, 1 = one CARTESIAN_DELTA chunk; `prefix` runs
+    both node and client under it (e.g. taskset)."""
     exe, *extra = node or (build / "hal_node" / "panda_mobile_hal",)
-    proc = node_latency.start_node(Path(exe), domain, rate, *extra)
+    proc = node_latency.start_node(Path(exe), domain, rate, *extra, prefix=prefix)
     try:
-        r = subprocess.run([client or str(build / "bench" / "e2e_client"), "--domain", str(domain), "--rate", str(rate),
+        r = subprocess.run([*prefix, client or str(build / "bench" / "e2e_client"), "--domain", str(domain), "--rate", str(rate),
                             "--traces", str(traces), "--chunks", str(chunks)], capture_output=True, text=True, timeout=300)
         return json.loads(r.stdout.strip().splitlines()[-1])
     finally:
@@ -158,10 +161,10 @@ def e2e(a, build: Path, traces: int, res: dict) -> None:
         t_ms = 1000 / rate
         return t_ms / 2 + 2 * rtt[0] / 1e3, t_ms + 4 * rtt[1] / 1e3
 
-    def cpp_run(domain: int, rate: int, *node_args: str, chunks: int = 3) -> dict:
+    def cpp_run(domain: int, rate: int, *node_args: str, chunks: int = 3, prefix: tuple = ()) -> dict:
         """e2e_cpp against the build's node with `node_args`, its rows split by e2e_breakdown."""
         node = (build / "hal_node" / "panda_mobile_hal", *node_args) if node_args else ()
-        r = e2e_cpp(build, domain, rate, cpp_traces, node, chunks=chunks)
+        r = e2e_cpp(build, domain, rate, cpp_traces, node, chunks=chunks, prefix=prefix)
         r["breakdown"] = breakdown(r.pop("rows", []), 1e9 / rate)
         return r
 
@@ -177,6 +180,22 @@ def e2e(a, build: Path, traces: int, res: dict) -> None:
             + (f"; lateness {b['parts']['tick wake-up lateness']['median_us']:.0f} us, beyond the phase wait "
                f"{b['overhead_median_us']:.0f} us (2 RTT = {2 * rtt[0]:.0f})" if b else ""))
         blocks.append((label, b, rtt[0]))
+
+    def tick_core(domain: int, held_rtt: tuple) -> None:
+        """The real-time layout (README, "Real-time deployment") on 2 CPUs: the tick alone on CPU 1,
+        spinning to its deadline; the node's DDS threads and the policy on CPU 0; idle CPUs poll."""
+        for ping_pong in ((0, 0), (0, 1)):
+            with node_latency.cpu_dma_latency(0):
+                r = node_latency.ddsperf_floor(10, domain, cpus=ping_pong)
+            res[f"ddsperf_rtt_cpu_dma_latency_0_cpus_{ping_pong[0]}{ping_pong[1]}_us"] = {"p50": r[0], "p99": r[1]}
+            row(f"ddsperf round trip p50/p99, idle CPUs polling, ping on CPU {ping_pong[0]}, pong on CPU {ping_pong[1]}",
+                "", f"{r[0]:.0f} / {r[1]:.0f} us", "context for the rows below (their goal: the unpinned RTT above)")
+        for rate in (100, 500):
+            r = res["e2e"][f"{rate}_tick_core"] = cpp_run(
+                domain, rate, "--cpu", "1", "--spin-us", str(TICK_CORE_SPIN_US), "--cpu-dma-latency-us", "0",
+                prefix=("taskset", "-c", "0"))
+            report(f"e2e {rate} Hz, C++ client, the tick alone on CPU 1 (--cpu 1 --spin-us {TICK_CORE_SPIN_US} "
+                   f"--cpu-dma-latency-us 0), node's DDS threads and client on CPU 0", r, rate, held_rtt)
 
     rtt = (rtt_med, rtt_p99)
     for rate in (100, 500):
@@ -208,6 +227,10 @@ def e2e(a, build: Path, traces: int, res: dict) -> None:
             r = res["e2e"][f"{rate}_{chunks}chunk_cpu_dma_latency_0"] = cpp_run(
                 a.domain + 8, rate, "--cpu-dma-latency-us", "0", chunks=chunks)
             report(f"e2e {rate} Hz, C++ client, {chunks}-chunk traces, node --cpu-dma-latency-us 0", r, rate, held_rtt)
+        if (os.cpu_count() or 1) >= 2:
+            tick_core(a.domain + 9, held_rtt)
+        else:
+            row("e2e, the tick on a core of its own", "", "", "skipped: needs 2 CPUs")
     print("  where the e2e time goes (bench/e2e_breakdown.py):")
     for title, b, rtt_p50 in blocks:
         print_breakdown(title, b, rtt_p50)
