@@ -165,12 +165,11 @@ def ddsperf_floor(seconds: int, domain: int, mode: str = "listener", cpus: tuple
     (ddsperf's default: both ends take in Cyclone's receive thread) or waitset (an application
     thread wakes on each end, as in the node and in our clients). `cpus` = (ping's, pong's)
     pins each end to one CPU; by default the scheduler places them."""
-    pin = (lambda c: ["taskset", "-c", str(c)]) if cpus else (lambda c: [])
-    ping_cpu, pong_cpu = cpus or (None, None)
-    pong = subprocess.Popen([*pin(pong_cpu), "ddsperf", "-D", str(seconds + 2), "-i", str(domain), "pong", mode],
+    ping_pin, pong_pin = (["taskset", "-c", str(c)] for c in cpus) if cpus else ([], [])
+    pong = subprocess.Popen([*pong_pin, "ddsperf", "-D", str(seconds + 2), "-i", str(domain), "pong", mode],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
-        out = subprocess.run([*pin(ping_cpu), "ddsperf", "-D", str(seconds), "-i", str(domain), "ping", "100Hz",
+        out = subprocess.run([*ping_pin, "ddsperf", "-D", str(seconds), "-i", str(domain), "ping", "100Hz",
                               "size", "256", mode],
                              capture_output=True, text=True, timeout=seconds + 10).stdout
     finally:

@@ -188,14 +188,14 @@ def e2e(a, build: Path, traces: int, res: dict) -> None:
             with node_latency.cpu_dma_latency(0):
                 r = node_latency.ddsperf_floor(10, domain, cpus=ping_pong)
             res[f"ddsperf_rtt_cpu_dma_latency_0_cpus_{ping_pong[0]}{ping_pong[1]}_us"] = {"p50": r[0], "p99": r[1]}
-            row(f"ddsperf round trip p50/p99, idle CPUs polling, ping on CPU {ping_pong[0]}, pong on CPU {ping_pong[1]}",
-                "", f"{r[0]:.0f} / {r[1]:.0f} us", "context for the rows below (their goal: the unpinned RTT above)")
+            row(f"ddsperf round trip p50/p99, polling, ping/pong on CPUs {ping_pong[0]}/{ping_pong[1]}",
+                "", f"{r[0]:.0f} / {r[1]:.0f} us", "context; the rows below take the unpinned RTT")
         for rate in (100, 500):
             r = res["e2e"][f"{rate}_tick_core"] = cpp_run(
                 domain, rate, "--cpu", "1", "--spin-us", str(TICK_CORE_SPIN_US), "--cpu-dma-latency-us", "0",
                 prefix=("taskset", "-c", "0"))
-            report(f"e2e {rate} Hz, C++ client, the tick alone on CPU 1 (--cpu 1 --spin-us {TICK_CORE_SPIN_US} "
-                   f"--cpu-dma-latency-us 0), node's DDS threads and client on CPU 0", r, rate, held_rtt)
+            # node: --cpu 1 --spin-us TICK_CORE_SPIN_US --cpu-dma-latency-us 0, under taskset -c 0
+            report(f"e2e {rate} Hz, C++ client, tick alone on CPU 1, rest on CPU 0", r, rate, held_rtt)
 
     rtt = (rtt_med, rtt_p99)
     for rate in (100, 500):
