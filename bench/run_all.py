@@ -123,6 +123,7 @@ def node_memory(build: Path, domain: int, out: Path, ticks: int) -> dict:
 
 SPIN_US = 60  # the tick's median wake-up lateness here is ~45 us
 TICK_CORE_SPIN_US = 100  # over the ~70 us a timer wake-up from a halted vCPU takes here: no tick sleeps into it
+TICK_CPU, REST_CPU = 1, 0  # the tick-core layout: the tick thread alone on one, the node's DDS threads and the policy on the other
 
 
 def e2e_cpp(build: Path, domain: int, rate: int, traces: int, node: tuple = (), client: str = "", chunks: int = 3,
@@ -184,18 +185,17 @@ def e2e(a, build: Path, traces: int, res: dict) -> None:
     def tick_core(domain: int, held_rtt: tuple) -> None:
         """The real-time layout (README, "Real-time deployment") on 2 CPUs: the tick alone on CPU 1,
         spinning to its deadline; the node's DDS threads and the policy on CPU 0; idle CPUs poll."""
-        for ping_pong in ((0, 0), (0, 1)):
+        for ping, pong in ((REST_CPU, REST_CPU), (REST_CPU, TICK_CPU)):
             with node_latency.cpu_dma_latency(0):
-                r = node_latency.ddsperf_floor(10, domain, cpus=ping_pong)
-            res[f"ddsperf_rtt_cpu_dma_latency_0_cpus_{ping_pong[0]}{ping_pong[1]}_us"] = {"p50": r[0], "p99": r[1]}
-            row(f"ddsperf round trip p50/p99, polling, ping/pong on CPUs {ping_pong[0]}/{ping_pong[1]}",
+                r = node_latency.ddsperf_floor(10, domain, cpus=(ping, pong))
+            res[f"ddsperf_rtt_cpu_dma_latency_0_cpus_{ping}{pong}_us"] = {"p50": r[0], "p99": r[1]}
+            row(f"ddsperf round trip p50/p99, polling, ping/pong on CPUs {ping}/{pong}",
                 "", f"{r[0]:.0f} / {r[1]:.0f} us", "context; the rows below take the unpinned RTT")
         for rate in (100, 500):
             r = res["e2e"][f"{rate}_tick_core"] = cpp_run(
-                domain, rate, "--cpu", "1", "--spin-us", str(TICK_CORE_SPIN_US), "--cpu-dma-latency-us", "0",
-                prefix=("taskset", "-c", "0"))
-            # node: --cpu 1 --spin-us TICK_CORE_SPIN_US --cpu-dma-latency-us 0, under taskset -c 0
-            report(f"e2e {rate} Hz, C++ client, tick alone on CPU 1, rest on CPU 0", r, rate, held_rtt)
+                domain, rate, "--cpu", str(TICK_CPU), "--spin-us", str(TICK_CORE_SPIN_US), "--cpu-dma-latency-us", "0",
+                prefix=("taskset", "-c", str(REST_CPU)))
+            report(f"e2e {rate} Hz, C++ client, tick alone on CPU {TICK_CPU}, rest on CPU {REST_CPU}", r, rate, held_rtt)
 
     rtt = (rtt_med, rtt_p99)
     for rate in (100, 500):
