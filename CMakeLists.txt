@@ -17,7 +17,37 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
 
-find_package(CycloneDDS 0.10 REQUIRED)
+# The DDS library (docs/design.md, "The DDS library"). bundled: the project's own Cyclone DDS
+# 0.10.5 with the patches in third_party/cyclonedds/, built by scripts/build_cyclonedds.sh at
+# configure time when its cached prefix is missing. system: a Cyclone 0.10.x found by
+# find_package (e.g. a ROS 2 install's); the node then warns at start about the fixes it lacks.
+set(OPENRAL_CYCLONEDDS bundled CACHE STRING "bundled | system")
+set_property(CACHE OPENRAL_CYCLONEDDS PROPERTY STRINGS bundled system)
+if(OPENRAL_CYCLONEDDS STREQUAL "bundled")
+  file(GLOB _openral_cdds_patches ${CMAKE_CURRENT_SOURCE_DIR}/third_party/cyclonedds/patches/*.patch)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+    ${CMAKE_CURRENT_SOURCE_DIR}/scripts/build_cyclonedds.sh ${_openral_cdds_patches})
+  execute_process(COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/build_cyclonedds.sh
+    OUTPUT_VARIABLE OPENRAL_CYCLONEDDS_PREFIX OUTPUT_STRIP_TRAILING_WHITESPACE
+    RESULT_VARIABLE _openral_cdds_rc)
+  if(NOT _openral_cdds_rc EQUAL 0)
+    message(FATAL_ERROR "OPENRAL_CYCLONEDDS=bundled: scripts/build_cyclonedds.sh failed (see above); "
+      "or configure with -DOPENRAL_CYCLONEDDS=system to use an installed Cyclone DDS 0.10")
+  endif()
+  find_package(CycloneDDS 0.10.5 EXACT REQUIRED PATHS ${OPENRAL_CYCLONEDDS_PREFIX} NO_DEFAULT_PATH)
+  foreach(_p IN LISTS _openral_cdds_patches)
+    get_filename_component(_n ${_p} NAME_WE)
+    list(APPEND OPENRAL_CYCLONEDDS_PATCHES ${_n})
+  endforeach()
+  # The bundled idlc and ddsperf come first for find_program (Python IDL types, benchmarks).
+  list(PREPEND CMAKE_PROGRAM_PATH ${OPENRAL_CYCLONEDDS_PREFIX}/bin)
+elseif(OPENRAL_CYCLONEDDS STREQUAL "system")
+  find_package(CycloneDDS 0.10 REQUIRED)
+  set(OPENRAL_CYCLONEDDS_PATCHES "")
+else()
+  message(FATAL_ERROR "OPENRAL_CYCLONEDDS is '${OPENRAL_CYCLONEDDS}': expected bundled or system")
+endif()
+message(STATUS "Cyclone DDS ${CycloneDDS_VERSION} (${OPENRAL_CYCLONEDDS}) from ${CycloneDDS_DIR}")
 find_package(mujoco 2.2 REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)

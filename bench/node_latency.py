@@ -160,16 +160,20 @@ def security_cost(exe: Path, domain: int, traces: int) -> None:
                       f"client {cpu['client']:.1f} %", flush=True)
 
 
+# The ddsperf of the Cyclone DDS the node runs on (scripts/build_cyclonedds.sh), not another one.
+DDSPERF = str(REPO / ".deps" / "cyclonedds" / "bin" / "ddsperf")
+
+
 def ddsperf_floor(seconds: int, domain: int, mode: str = "listener", cpus: tuple = ()) -> tuple[float, float]:
     """Round-trip median/p99 [µs] from `ddsperf ping` against `ddsperf pong`. `mode` listener
     (ddsperf's default: both ends take in Cyclone's receive thread) or waitset (an application
     thread wakes on each end, as in the node and in our clients). `cpus` = (ping's, pong's)
     pins each end to one CPU; by default the scheduler places them."""
     ping_pin, pong_pin = (["taskset", "-c", str(c)] for c in cpus) if cpus else ([], [])
-    pong = subprocess.Popen([*pong_pin, "ddsperf", "-D", str(seconds + 2), "-i", str(domain), "pong", mode],
+    pong = subprocess.Popen([*pong_pin, DDSPERF, "-D", str(seconds + 2), "-i", str(domain), "pong", mode],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
-        out = subprocess.run([*ping_pin, "ddsperf", "-D", str(seconds), "-i", str(domain), "ping", "100Hz",
+        out = subprocess.run([*ping_pin, DDSPERF, "-D", str(seconds), "-i", str(domain), "ping", "100Hz",
                               "size", "256", mode],
                              capture_output=True, text=True, timeout=seconds + 10).stdout
     finally:

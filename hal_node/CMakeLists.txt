@@ -16,6 +16,8 @@ add_library(openral_hal_node ${OPENRAL_NODE_SOURCES})
 target_link_libraries(openral_hal_node
   PUBLIC openral::hal_core openral::sim Threads::Threads
   PRIVATE yaml-cpp spdlog::spdlog ${CMAKE_DL_LIBS} openral::warnings)
+string(JOIN "," _openral_cdds_patch_list ${OPENRAL_CYCLONEDDS_PATCHES})
+target_compile_definitions(openral_hal_node PRIVATE OPENRAL_CYCLONEDDS_PATCHES="${_openral_cdds_patch_list}")
 add_library(openral::hal_node ALIAS openral_hal_node)
 
 add_executable(panda_mobile_hal app/main.cpp)

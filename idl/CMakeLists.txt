@@ -2,15 +2,24 @@
 file(GLOB_RECURSE OPENRAL_IDL_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/msg/*.idl)
 list(SORT OPENRAL_IDL_FILES)
 
-# NO_TYPE_INFO: registered without XTypes type information, as rmw_cyclonedds registers its
-# types. Cyclone 0.10 cannot resolve Fast DDS 3's type objects, and a reader left unresolved
-# never matches (DESIGN §8); type identity is proven by the RIHS01 hash below instead.
+# Registered without XTypes type information, as rmw_cyclonedds registers its types: Cyclone
+# 0.10 cannot resolve Fast DDS 3's type objects, and a reader left unresolved never matches
+# (DESIGN §8); type identity is proven by the RIHS01 hash below instead. The bundled library is
+# built without type discovery, so it has no type information to leave out (and its idlc no -t);
+# a system Cyclone with type discovery gets NO_TYPE_INFO.
+get_target_property(_cdds_includes CycloneDDS::ddsc INTERFACE_INCLUDE_DIRECTORIES)
+find_file(OPENRAL_CDDS_FEATURES_H dds/features.h PATHS ${_cdds_includes} NO_DEFAULT_PATH REQUIRED)
+file(STRINGS ${OPENRAL_CDDS_FEATURES_H} _cdds_type_discovery REGEX "^#define DDS_HAS_TYPE_DISCOVERY")
+set(_no_type_info)
+if(_cdds_type_discovery)
+  set(_no_type_info NO_TYPE_INFO)
+endif()
 idlc_generate(TARGET openral_msgs_idl
   FILES ${OPENRAL_IDL_FILES}
   BASE_DIR ${CMAKE_CURRENT_SOURCE_DIR}
   INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}
   WARNINGS no-implicit-extensibility
-  NO_TYPE_INFO)
+  ${_no_type_info})
 
 # REP-2011 type hashes of every wire type, computed at build time from the .msg definitions
 # (openral_msgs' own and the standard types') into a C++ header and a Python module.

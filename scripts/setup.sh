@@ -40,10 +40,9 @@ T0=$SECONDS
 
 # ---- 1. Debian packages -------------------------------------------------------------------------
 APT_PACKAGES=(
-  build-essential g++ cmake ninja-build git pkg-config
-  cyclonedds-dev cyclonedds-tools
+  build-essential g++ cmake ninja-build git pkg-config patch
   libmujoco-dev libqhull-dev libeigen3-dev
-  libssl-dev openssl libddsc0debian
+  libssl-dev openssl
   pybind11-dev libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev libgtest-dev
   clang libclang-rt-14-dev
   python3 python3-dev python3-venv python3-pip
@@ -69,37 +68,37 @@ if [[ $DO_APT == 1 ]]; then
   fi
 fi
 
-# ---- 2. Python venv -----------------------------------------------------------------------------
+# ---- 2. Cyclone DDS ------------------------------------------------------------------------------
+# The project's own build (0.10.5 + third_party/cyclonedds/patches), cached by its inputs. The
+# node, the bindings, idlc and the Python binding below all use this one prefix.
+CDDS_PREFIX="$(bash "$ROOT/scripts/build_cyclonedds.sh")"
+log "cyclonedds: $CDDS_PREFIX"
+
+# ---- 3. Python venv -----------------------------------------------------------------------------
 VENV="$ROOT/.venv"
 PY="$VENV/bin/python"
-# The PyPI cyclonedds 0.10.2 sdist is built against the system Cyclone DDS 0.10.2: it needs a
-# CYCLONEDDS_HOME laid out like an install prefix. The binding keeps using this folder at run
-# time (its idlc plugin and library lookup), so it lives inside the venv.
-CDDS_HOME="$VENV/cyclonedds-home"
-MULTIARCH="$(gcc -print-multiarch 2>/dev/null || echo x86_64-linux-gnu)"
 PY_REQUIREMENTS=(
-  "cyclonedds==0.10.2"
   "numpy" "pytest" "pytest-timeout" "hypothesis" "rosbags" "matplotlib" "mcap"
   "colcon-common-extensions"
 )
+# The binding is an sdist built against CDDS_PREFIX (its C extension links that libddsc, found
+# through RPATH; its idlc plugin matches that idlc). It records the library's path, so it is
+# rebuilt, never taken from pip's wheel cache, whenever the prefix changes.
+CDDS_PY="cyclonedds==0.10.5"
 REQ_STAMP="$VENV/.openral-requirements"
-want_stamp="$(printf '%s\n' "${PY_REQUIREMENTS[@]}")"
+want_stamp="$(printf '%s\n' "${PY_REQUIREMENTS[@]}" "$CDDS_PY" "$CDDS_PREFIX")"
 
 if [[ ! -x "$PY" ]]; then
   log "venv: creating $VENV"
   "${PYTHON:-python3}" -m venv "$VENV"
 fi
-mkdir -p "$CDDS_HOME/bin" "$CDDS_HOME/lib"
-ln -sfn /usr/include "$CDDS_HOME/include"
-ln -sfn /usr/bin/idlc "$CDDS_HOME/bin/idlc"
-ln -sfn "/usr/lib/$MULTIARCH/libddsc.so" "$CDDS_HOME/lib/libddsc.so"
-ln -sfn "/usr/lib/$MULTIARCH/libcycloneddsidl.so" "$CDDS_HOME/lib/libcycloneddsidl.so"
 if [[ ! -f "$REQ_STAMP" || "$(cat "$REQ_STAMP")" != "$want_stamp" ]]; then
-  log "venv: installing ${PY_REQUIREMENTS[*]}"
+  log "venv: installing ${PY_REQUIREMENTS[*]} $CDDS_PY"
   "$PY" -m pip install -q --upgrade pip wheel setuptools
-  # --no-binary: build cyclonedds against the system library (one C library, and its idlc
-  # plugin matches the system idlc; 11.x's plugin crashes idlc 0.10.2).
-  CYCLONEDDS_HOME="$CDDS_HOME" "$PY" -m pip install -q --no-binary cyclonedds "${PY_REQUIREMENTS[@]}"
+  "$PY" -m pip install -q "${PY_REQUIREMENTS[@]}"
+  CYCLONEDDS_HOME="$CDDS_PREFIX" LDFLAGS="-Wl,-rpath,$CDDS_PREFIX/lib" \
+    "$PY" -m pip install -q --no-binary cyclonedds --no-cache-dir --force-reinstall --no-deps "$CDDS_PY"
+  "$PY" -m pip install -q "$CDDS_PY"  # its pure-Python dependencies
   printf '%s' "$want_stamp" >"$REQ_STAMP"
 else
   log "venv: requirements up to date"
@@ -108,7 +107,7 @@ fi
 "$PY" -c "import cyclonedds.idl, cyclonedds.__idlc__, numpy, pytest, hypothesis, rosbags" \
   || { echo "setup.sh: the venv is broken; remove $VENV and re-run" >&2; exit 1; }
 
-# ---- 3. Build -----------------------------------------------------------------------------------
+# ---- 4. Build -----------------------------------------------------------------------------------
 if [[ $DO_BUILD == 1 ]]; then
   log "cmake: configuring $BUILD_DIR ${CMAKE_EXTRA}"
   # shellcheck disable=SC2086  # CMAKE_EXTRA is a list of arguments on purpose
@@ -126,7 +125,7 @@ if [[ $DO_BUILD == 1 ]]; then
     log "python: $SITE/openral.pth -> $BUILD_DIR/python"
   fi
 fi
-# ---- 4. ROS 2 peers for the interop tests (test-only venvs, pinned; cached) ------------------
+# ---- 5. ROS 2 peers for the interop tests (test-only venvs, pinned; cached) ------------------
 if [[ $DO_ROS2 == 1 ]]; then
   bash "$ROOT/scripts/setup_ros2.sh"
 fi

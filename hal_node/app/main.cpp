@@ -23,6 +23,7 @@
 #include "openral_hal/node/channels.hpp"
 #include "openral_hal/node/command_reader.hpp"
 #include "openral_hal/node/dds_graph.hpp"
+#include "openral_hal/node/dds_library.hpp"
 #include "openral_hal/node/node_config.hpp"
 #include "openral_hal/node/participant_security.hpp"
 #include "openral_hal/node/realtime.hpp"
@@ -122,6 +123,11 @@ int run(const Flags & flags)
   const ActionLayout & layout = description.layout(config.layout);
   std::unique_ptr<openral::sim::Backend> backend = make_backend(config.backend, description, config.layout, period_ns);
 
+  const DdsLibrary dds = linked_dds_library();
+  spdlog::info("DDS: {}", describe(dds));
+  for (const std::string & fix : missing_dds_fixes(dds)) {
+    spdlog::warn("DDS: this Cyclone DDS lacks a fix of the project's bundled build: {}", fix);
+  }
   if (const auto warning = config.horizon_warning()) {
     spdlog::warn("{}", *warning);
   }

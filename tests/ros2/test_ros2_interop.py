@@ -227,6 +227,9 @@ def test_the_node_is_in_the_ros2_graph_with_ros2s_own_type_hashes(peer_and_node)
 
 
 def test_the_nodes_endpoints_carry_its_node_name(peer_and_node):
+    """Every endpoint is filed under the node. On Kilted this needs the bundled Cyclone's patch
+    0001-sedp-announce-participant-guid: Fast DDS 3 takes an endpoint's participant only from
+    PID_PARTICIPANT_GUID, and without it files every endpoint under _CREATED_BY_BARE_DDS_APP_."""
     peer, _ = peer_and_node
     node = peer.node
 
@@ -236,18 +239,19 @@ def test_the_nodes_endpoints_carry_its_node_name(peer_and_node):
         return ({(i.node_name, i.node_namespace) for eps in found.values() for i in eps}
                 | {("not one endpoint", t) for t, eps in found.items() if len(eps) != 1})
 
-    try:
-        peer.spin_until(lambda: names() == {("panda_mobile_hal", "/")}, timeout=8 if DISTRO == "kilted" else 15,
-                        what=lambda: f"every endpoint under node panda_mobile_hal (saw {names()})")
-    except TimeoutError:
-        if DISTRO == "kilted" and names() == {("_CREATED_BY_BARE_DDS_APP_", "_CREATED_BY_BARE_DDS_APP_")}:
-            # Kilted's rmw_fastrtps 9.3 files a remote endpoint under its
-            # PublicationBuiltinTopicData::participant_guid, which Fast DDS 3.2 fills only from
-            # PID_PARTICIPANT_GUID; Cyclone (any version) leaves that out of SEDP (the endpoint
-            # GUID already names the participant) and Fast DDS's fallback for it
-            # (WriterProxyData/ReaderProxyData::read_from_cdr_message) sets only the legacy
-            # m_rtps_participant_key. The gid is all zeros, no participant has it: bare DDS app.
-            # Measured: a Cyclone 0.10.2 that adds PID_PARTICIPANT_GUID makes this pass. README.
-            pytest.xfail("Fast DDS 3.2 files Cyclone endpoints under no participant (no PID_PARTICIPANT_GUID)")
-        raise
-    assert DISTRO != "kilted", "Kilted now names the node's endpoints: drop the xfail above and in README"
+    peer.spin_until(lambda: names() == {("panda_mobile_hal", "/")},
+                    what=lambda: f"every endpoint under node panda_mobile_hal (saw {names()})")
+
+
+@pytest.mark.node_args("--backend", "twin", "--rate", "50", "--namespace", "/robot7")
+def test_a_namespaced_nodes_joint_states_and_cmd_vel_name_it_in_its_namespace(peer_and_node):
+    peer, _ = peer_and_node
+    node = peer.node
+
+    def owners() -> tuple:
+        return ({(i.node_name, i.node_namespace) for i in node_endpoints(node, "/robot7/joint_states", "pub")},
+                {(i.node_name, i.node_namespace) for i in node_endpoints(node, "/robot7/cmd_vel", "sub")})
+
+    want = ({("panda_mobile_hal", "/robot7")}, {("panda_mobile_hal", "/robot7")})
+    peer.spin_until(lambda: owners() == want, what=lambda: f"/robot7/joint_states and /robot7/cmd_vel under "
+                    f"panda_mobile_hal in /robot7 (saw publishers, subscriptions {owners()})")

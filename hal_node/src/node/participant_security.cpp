@@ -37,7 +37,7 @@ std::string security_plugin_dir()
   }
   throw ConfigError(
     "security: DDS Security plugins (libdds_security_{auth,ac,crypto}.so) not found in " + searched +
-    " (Debian: apt-get install libddsc0debian)");
+    " (the bundled build installs them beside libddsc: scripts/build_cyclonedds.sh)");
 }
 
 QosPtr secure_participant_qos(const EnclaveFiles & files)
