@@ -160,8 +160,9 @@ def security_cost(exe: Path, domain: int, traces: int) -> None:
                       f"client {cpu['client']:.1f} %", flush=True)
 
 
-# The ddsperf of the Cyclone DDS the node runs on (scripts/build_cyclonedds.sh), not another one.
-DDSPERF = str(REPO / ".deps" / "cyclonedds" / "bin" / "ddsperf")
+# The ddsperf of the Cyclone DDS the node runs on (scripts/build_cyclonedds.sh); OPENRAL_DDSPERF
+# names another one, e.g. a system Cyclone's for a node built with -DOPENRAL_CYCLONEDDS=system.
+DDSPERF = os.environ.get("OPENRAL_DDSPERF") or str(REPO / ".deps" / "cyclonedds" / "bin" / "ddsperf")
 
 
 def ddsperf_floor(seconds: int, domain: int, mode: str = "listener", cpus: tuple = ()) -> tuple[float, float]:

@@ -8,7 +8,7 @@ list(SORT OPENRAL_IDL_FILES)
 # built without type discovery, so it has no type information to leave out (and its idlc no -t);
 # a system Cyclone with type discovery gets NO_TYPE_INFO.
 get_target_property(_cdds_includes CycloneDDS::ddsc INTERFACE_INCLUDE_DIRECTORIES)
-find_file(OPENRAL_CDDS_FEATURES_H dds/features.h PATHS ${_cdds_includes} NO_DEFAULT_PATH REQUIRED)
+find_file(OPENRAL_CDDS_FEATURES_H dds/features.h HINTS ${_cdds_includes} REQUIRED)  # Debian: include/<arch>/
 file(STRINGS ${OPENRAL_CDDS_FEATURES_H} _cdds_type_discovery REGEX "^#define DDS_HAS_TYPE_DISCOVERY")
 set(_no_type_info)
 if(_cdds_type_discovery)
