@@ -17,7 +17,17 @@ target_link_libraries(openral_hal_node
   PUBLIC openral::hal_core openral::sim Threads::Threads
   PRIVATE yaml-cpp spdlog::spdlog ${CMAKE_DL_LIBS} openral::warnings)
 string(JOIN "," _openral_cdds_patch_list ${OPENRAL_CYCLONEDDS_PATCHES})
-target_compile_definitions(openral_hal_node PRIVATE OPENRAL_CYCLONEDDS_PATCHES="${_openral_cdds_patch_list}")
+target_compile_definitions(openral_hal_node PRIVATE
+  OPENRAL_CYCLONEDDS_PATCHES="${_openral_cdds_patch_list}" OPENRAL_VERSION="${PROJECT_VERSION}")
+# The git revision for --version, refreshed on every build (a header rewritten only on change).
+set(_openral_rev_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_custom_target(openral_git_revision
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${_openral_rev_dir}/openral_git_revision.hpp
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/git_revision.cmake
+  BYPRODUCTS ${_openral_rev_dir}/openral_git_revision.hpp
+  COMMENT "git revision for --version" VERBATIM)
+add_dependencies(openral_hal_node openral_git_revision)
+target_include_directories(openral_hal_node PRIVATE ${_openral_rev_dir})
 add_library(openral::hal_node ALIAS openral_hal_node)
 
 add_executable(panda_mobile_hal app/main.cpp)

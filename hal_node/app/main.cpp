@@ -30,6 +30,7 @@
 #include "openral_hal/node/ros_discovery.hpp"
 #include "openral_hal/node/state_publisher.hpp"
 #include "openral_hal/node/tick_loop.hpp"
+#include "openral_hal/node/version.hpp"
 
 namespace
 {
@@ -249,6 +250,7 @@ int main(int argc, char ** argv)
 {
   Flags flags;
   CLI::App app{"panda_mobile HAL node: typed DDS chunks in, one physics step per tick, ROS 2 joint states out"};
+  app.set_version_flag("--version", version_text(), "print the version, git revision and DDS library, then exit");
   app.add_option("--config", flags.config, "node config file (node.yaml)")->check(CLI::ExistingFile);
   app.add_option("--backend", flags.backend, "mujoco | twin (overrides the config)")->check(CLI::IsMember({"mujoco", "twin"}));
   app.add_option("--layout", flags.layout, "env action layout name (overrides the config)");

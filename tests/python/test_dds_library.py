@@ -92,3 +92,15 @@ def test_the_node_names_its_library_and_patches_at_start(build_dir: Path, prefix
     want = "DDS: Cyclone DDS 0.10.5 + " + " + ".join(p.stem for p in PATCHES)
     assert want in log, log
     assert "lacks a fix" not in log, log
+
+
+def test_version_names_the_node_its_revision_and_the_patched_library(build_dir: Path, prefix: Path):
+    out = subprocess.run([str(build_dir / "hal_node" / "panda_mobile_hal"), "--version"], capture_output=True,
+                         text=True, timeout=30)
+    assert out.returncode == 0, out.stderr
+    node, dds = out.stdout.strip().splitlines()
+    rev = subprocess.run(["git", "-C", str(REPO), "rev-parse", "--short=12", "HEAD"], capture_output=True,
+                         text=True).stdout.strip()
+    assert re.fullmatch(r"panda_mobile_hal \d+\.\d+\.\d+ \(git \S+\)", node), node
+    assert not rev or rev in node, (rev, node)
+    assert dds == "Cyclone DDS 0.10.5 + " + " + ".join(p.stem for p in PATCHES)
