@@ -103,6 +103,10 @@ if [[ ! -f "$REQ_STAMP" || "$(cat "$REQ_STAMP")" != "$want_stamp" ]]; then
 else
   log "venv: requirements up to date"
 fi
+# The binding loads the libddsc of CYCLONEDDS_HOME first, then any on the library path (a system
+# or ROS 2 Cyclone), and its own recorded path only last: pin CYCLONEDDS_HOME for this venv.
+SITE="$("$PY" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')"
+echo "import os; os.environ.setdefault('CYCLONEDDS_HOME', '$CDDS_PREFIX')" >"$SITE/openral_cyclonedds.pth"
 # Fail now, not in the middle of the build, if the binding or its idlc plugin is unusable.
 "$PY" -c "import cyclonedds.idl, cyclonedds.__idlc__, numpy, pytest, hypothesis, rosbags" \
   || { echo "setup.sh: the venv is broken; remove $VENV and re-run" >&2; exit 1; }
@@ -118,7 +122,6 @@ if [[ $DO_BUILD == 1 ]]; then
 
   # Make `import openral_hal` and the generated IDL types importable from the venv.
   if compgen -G "$BUILD_DIR/python/openral_hal*.so" >/dev/null; then
-    SITE="$("$PY" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')"
     echo "$BUILD_DIR/python" >"$SITE/openral.pth"
     (cd / && "$PY" -c "import openral_hal, openral_msgs.msg.dds_") \
       || { echo "setup.sh: built, but 'import openral_hal' fails" >&2; exit 1; }

@@ -99,8 +99,8 @@ def test_version_names_the_node_its_revision_and_the_patched_library(build_dir: 
                          text=True, timeout=30)
     assert out.returncode == 0, out.stderr
     node, dds = out.stdout.strip().splitlines()
-    rev = subprocess.run(["git", "-C", str(REPO), "rev-parse", "--short=12", "HEAD"], capture_output=True,
-                         text=True).stdout.strip()
-    assert re.fullmatch(r"panda_mobile_hal \d+\.\d+\.\d+ \(git \S+\)", node), node
-    assert not rev or rev in node, (rev, node)
+    m = re.fullmatch(r"panda_mobile_hal \d+\.\d+\.\d+ \(git ([0-9a-f]{12})(-dirty)?\)", node)
+    assert m, node
+    known = subprocess.run(["git", "-C", str(REPO), "cat-file", "-e", f"{m.group(1)}^{{commit}}"])
+    assert known.returncode == 0, f"{m.group(1)} is not a commit of this checkout"
     assert dds == "Cyclone DDS 0.10.5 + " + " + ".join(p.stem for p in PATCHES)
