@@ -32,7 +32,21 @@ add_library(openral::hal_node ALIAS openral_hal_node)
 
 add_executable(panda_mobile_hal app/main.cpp)
 target_link_libraries(panda_mobile_hal PRIVATE openral::hal_node CLI11::CLI11 spdlog::spdlog openral::warnings)
+# OPENRAL_INSTALL_LAYOUT (the Debian package, packaging/): the default configs are the installed
+# conffiles under /etc/openral, and libddsc is found in the package's private library directory.
+option(OPENRAL_INSTALL_LAYOUT "Build for the installed layout: /etc/openral configs, private libddsc (packaging/)" OFF)
+set(OPENRAL_PACKAGE_SYSCONFDIR /etc/openral CACHE INTERNAL "installed config directory")
+set(OPENRAL_PACKAGE_LIBDIR lib/openral-panda-mobile-hal CACHE INTERNAL "private library dir, relative to the prefix")
+if(OPENRAL_INSTALL_LAYOUT)
+  set(_openral_node_config ${OPENRAL_PACKAGE_SYSCONFDIR}/panda_mobile/node.yaml)
+  set(_openral_loopback_config ${OPENRAL_PACKAGE_SYSCONFDIR}/cyclonedds-loopback.xml)
+  set_target_properties(panda_mobile_hal PROPERTIES
+    INSTALL_RPATH ${CMAKE_INSTALL_PREFIX}/${OPENRAL_PACKAGE_LIBDIR})
+else()
+  set(_openral_node_config ${PROJECT_SOURCE_DIR}/config/panda_mobile/node.yaml)
+  set(_openral_loopback_config ${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml)
+endif()
 target_compile_definitions(panda_mobile_hal PRIVATE
-  OPENRAL_DEFAULT_NODE_CONFIG="${PROJECT_SOURCE_DIR}/config/panda_mobile/node.yaml"
-  OPENRAL_LOOPBACK_CYCLONE_CONFIG="${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml")
+  OPENRAL_DEFAULT_NODE_CONFIG="${_openral_node_config}"
+  OPENRAL_LOOPBACK_CYCLONE_CONFIG="${_openral_loopback_config}")
 install(TARGETS panda_mobile_hal RUNTIME DESTINATION bin)

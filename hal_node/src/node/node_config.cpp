@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "openral_hal/config_error.hpp"
+#include "openral_hal/node/backend_factory.hpp"
 #include "openral_hal/ros_names.hpp"
 
 namespace openral::hal
@@ -167,12 +168,29 @@ NodeConfig NodeConfig::load(const std::filesystem::path & path)
   return c;
 }
 
+NodeConfig NodeConfig::load(const std::filesystem::path & path, const NodeOverrides & overrides)
+{
+  NodeConfig c = load(path);
+  if (overrides.backend) c.backend = *overrides.backend;
+  if (overrides.layout) c.layout = *overrides.layout;
+  if (overrides.rate_hz) c.rate_hz = *overrides.rate_hz;
+  if (overrides.domain) c.domain = *overrides.domain;
+  if (overrides.node_namespace) c.node_namespace = *overrides.node_namespace;
+  c.duration_s = overrides.duration_s;
+  c.realtime = overrides.realtime;
+  c.enclave = overrides.enclave;
+  c.lockstep = overrides.lockstep;
+  c.lockstep_wait_s = overrides.lockstep_wait_s;
+  c.validate();
+  return c;
+}
+
 void NodeConfig::validate()
 {
   const auto fail = [](const std::string & field, const std::string & expected) {
     throw ConfigError("node config: field '" + field + "': expected " + expected);
   };
-  if (backend != "mujoco" && backend != "twin") fail("backend", "mujoco or twin, got '" + backend + "'");
+  if (!is_backend_name(backend)) fail("backend", backend_names_text() + ", got '" + backend + "'");
   const std::string where = "node config";
   check(kRate, rate_hz, where);
   (void)period_ns();
@@ -227,7 +245,21 @@ AccumulatorConfig NodeConfig::accumulator() const
 
 StampLimits NodeConfig::stamp_limits() const
 {
+  if (lockstep) return {};
   return {seconds_to_ns(max_command_age_s), seconds_to_ns(max_clock_skew_s)};
+}
+
+std::uint64_t NodeConfig::max_ticks() const
+{
+  if (duration_s <= 0.0) return 0;
+  const double ticks = std::llround(duration_s * 1e9 / static_cast<double>(period_ns()));
+  return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(ticks));
+}
+
+LockstepConfig NodeConfig::lockstep_waits() const
+{
+  const double max_wait = max_wait_s < 0.0 ? 1.0 / rate_hz : max_wait_s;
+  return {seconds_to_ns(lockstep_wait_s < 0.0 ? max_wait : lockstep_wait_s), seconds_to_ns(command_timeout_s)};
 }
 
 std::optional<std::string> NodeConfig::horizon_warning() const

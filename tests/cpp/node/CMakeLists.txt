@@ -7,7 +7,8 @@ add_executable(openral_node_tests
   test_realtime.cpp
   test_participant_security.cpp
   test_command_reader.cpp
-  test_dds_library.cpp)
+  test_dds_library.cpp
+  test_hal_node.cpp)
 target_link_libraries(openral_node_tests PRIVATE openral::hal_node GTest::gtest_main openral::warnings)
 target_compile_definitions(openral_node_tests PRIVATE OPENRAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(openral_node_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/cpp/support)

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "openral_hal/accumulator.hpp"
+#include "openral_hal/lockstep_gate.hpp"
 #include "openral_hal/stamp_check.hpp"
 
 namespace openral::hal
@@ -24,6 +25,21 @@ struct RealtimeOptions
   bool require{false};  ///< failing to get any of the above is an error, not a warning
   int spin_us{0};       ///< busy-wait the last spin_us [us] before each deadline, 0 = sleep only
   int cpu_dma_latency_us{-1};  ///< hold idle CPUs to wake within this [us] (0 = poll), -1 = leave them
+};
+
+/// Command-line settings over node.yaml's: an unset field keeps the file's value.
+struct NodeOverrides
+{
+  std::optional<std::string> backend;
+  std::optional<std::string> layout;
+  std::optional<double> rate_hz;
+  std::optional<std::uint32_t> domain;
+  std::optional<std::string> node_namespace;
+  double duration_s{0.0};  ///< 0 = run until SIGINT/SIGTERM
+  RealtimeOptions realtime;
+  std::string enclave;     ///< SROS2 enclave; "" = the default (ROS_SECURITY_ENCLAVE_OVERRIDE wins)
+  bool lockstep{false};
+  double lockstep_wait_s{-1.0};  ///< < 0: max_wait
 };
 
 struct NodeConfig
@@ -46,10 +62,18 @@ struct NodeConfig
   std::string node_namespace{"/"};  ///< ROS 2 namespace of the node and every topic; normalized by validate()
   bool allow_hashless_writers{false};  ///< admit command writers that announce no RIHS01 hash
   RealtimeOptions realtime;
+  std::string enclave;           ///< SROS2 enclave, "" = default (command line only)
+  bool lockstep{false};          ///< tick when a trace is ready, not on the wall clock (command line only)
+  double lockstep_wait_s{-1.0};  ///< lockstep: wall wait for a partial trace's chunks [s], < 0 = max_wait
+  /// The Cyclone config the node sets as CYCLONEDDS_URI when that is unset (the executable's
+  /// loopback-only default); never Cyclone's own default, which multicasts on every interface.
+  std::filesystem::path fallback_cyclone_config;
 
   /// Load a node.yaml: unknown keys refused, every number range-checked before it is converted.
   /// @throws ConfigError naming the file and field.
   static NodeConfig load(const std::filesystem::path & path);
+  /// load(path), then `overrides` on top, validated together. @throws ConfigError.
+  static NodeConfig load(const std::filesystem::path & path, const NodeOverrides & overrides);
   /// Check ranges after CLI overrides and normalize the namespace. @throws ConfigError
   /// naming the field.
   void validate();
@@ -57,8 +81,14 @@ struct NodeConfig
   std::int64_t period_ns() const;
   /// Seconds → ticks (rounded up, at least one) into the accumulator's config.
   AccumulatorConfig accumulator() const;
-  /// The command reader's stamp limits [ns].
+  /// The command reader's stamp limits [ns]; none in lockstep, which runs on sim time and whose
+  /// replays re-send recorded stamps.
   StampLimits stamp_limits() const;
+  /// Ticks to run: duration_s in ticks (at least one), 0 = unbounded.
+  std::uint64_t max_ticks() const;
+  /// Lockstep's wall-time waits: a partial trace's missing chunks lockstep_wait_s (default
+  /// max_wait, itself one period by default), any trace command_timeout.
+  LockstepConfig lockstep_waits() const;
   /// The start-up warning when a full-horizon chunk (kMaxHorizon rows) outlasts
   /// command_timeout, or nothing.
   std::optional<std::string> horizon_warning() const;

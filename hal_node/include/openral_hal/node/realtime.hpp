@@ -6,10 +6,18 @@
 /// and the node decides whether failing is a warning or (with --require-rt) an error.
 /// Setup only: not tick-safe.
 
+#include <stdexcept>
 #include <string>
 
 namespace openral::hal
 {
+
+/// A real-time option that --require-rt demanded and the system refused (the node exits 3).
+class RealtimeError : public std::runtime_error
+{
+public:
+  using std::runtime_error::runtime_error;
+};
 
 struct RealtimeResult
 {

@@ -1,0 +1,204 @@
+#include "openral_hal/node/hal_node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <cstdlib>
+#include <numeric>
+#include <stdexcept>
+#include <utility>
+
+#include "openral_hal/config_error.hpp"
+#include "openral_hal/node/backend_factory.hpp"
+#include "openral_hal/node/channels.hpp"
+#include "openral_hal/node/command_reader.hpp"
+#include "openral_hal/node/dds_graph.hpp"
+#include "openral_hal/node/dds_library.hpp"
+#include "openral_hal/node/participant_security.hpp"
+#include "openral_hal/node/ros_discovery.hpp"
+#include "openral_hal/node/state_publisher.hpp"
+#include "openral_hal/node/tick_loop.hpp"
+
+namespace openral::hal
+{
+namespace
+{
+
+/// The real-time options that belong to the tick thread itself, applied to the calling thread.
+RealtimeResult apply_tick_thread_realtime(const RealtimeOptions & rt)
+{
+  std::string notes;
+  bool ok = true;
+  const auto take = [&](const RealtimeResult & r) {
+    ok = ok && r.ok;
+    notes += (notes.empty() ? "" : "; ") + r.message;
+  };
+  if (rt.priority > 0) take(set_fifo_priority(rt.priority));
+  if (rt.cpu >= 0) take(pin_to_cpu(rt.cpu));
+  return {ok, notes};
+}
+
+/// Logs a real-time option's outcome; a failure throws instead with --require-rt.
+void report_realtime(const RealtimeResult & r, bool require)
+{
+  if (r.message.empty()) return;
+  if (r.ok) {
+    spdlog::info("real-time: {}", r.message);
+  } else if (require) {
+    throw RealtimeError("--require-rt: " + r.message);
+  } else {
+    spdlog::warn("real-time: {} (continuing without)", r.message);
+  }
+}
+
+void require_state(HalNode::State actual, HalNode::State wanted, const char * step)
+{
+  if (actual != wanted) throw std::logic_error(std::string("HalNode::") + step + ": called in the wrong state");
+}
+
+}  // namespace
+
+HalNode::HalNode(NodeConfig config) : config_(std::move(config)) {}
+
+HalNode::~HalNode() { shutdown(); }
+
+void HalNode::configure()
+{
+  require_state(state_, State::kUnconfigured, "configure");
+  participant_qos_ = participant_qos_from_environment(config_.enclave);
+  description_ = std::make_unique<RobotDescription>(RobotDescription::load(config_.robot_description));
+  const ActionLayout & layout = description_->layout(config_.layout);
+  backend_ = make_backend(config_.backend, *description_, config_.layout, config_.period_ns());
+
+  const DdsLibrary dds = linked_dds_library();
+  spdlog::info("DDS: {}", describe(dds));
+  for (const std::string & fix : missing_dds_fixes(dds)) {
+    spdlog::warn("DDS: this Cyclone DDS lacks a fix of the project's bundled build: {}", fix);
+  }
+  if (const auto warning = config_.horizon_warning()) {
+    spdlog::warn("{}", *warning);
+  }
+  if (std::getenv("CYCLONEDDS_URI") == nullptr) {
+    // Never let Cyclone fall back to its default (multicast on the external interface).
+    if (config_.fallback_cyclone_config.empty()) {
+      throw ConfigError("CYCLONEDDS_URI is unset and the node has no loopback-only Cyclone config to fall back to");
+    }
+    setenv("CYCLONEDDS_URI", ("file://" + config_.fallback_cyclone_config.string()).c_str(), 1);
+    spdlog::info("CYCLONEDDS_URI unset: using the loopback-only config {}", config_.fallback_cyclone_config.string());
+  }
+
+  const RealtimeOptions & rt = config_.realtime;
+  if (rt.lock_memory) report_realtime(lock_memory(), rt.require);
+  if (rt.cpu_dma_latency_us >= 0) report_realtime(cpu_wakeup_.request(rt.cpu_dma_latency_us), rt.require);
+  if (rt.require && !kernel_is_preempt_rt()) {
+    spdlog::warn("--require-rt: kernel is not PREEMPT_RT; SCHED_FIFO still applies but latency is not bounded");
+  }
+  // The tick thread's own options, tried on a thread of the same kind before the domain is joined.
+  RealtimeResult tick_rt;
+  std::thread([&] { tick_rt = apply_tick_thread_realtime(rt); }).join();
+  report_realtime(tick_rt, rt.require);
+
+  channels_ = std::make_unique<Channels>();
+  loop_ = std::make_unique<TickLoop>(*backend_, layout, config_.accumulator(), *channels_, config_.status_every_ticks);
+  loop_->set_spin_ns(std::int64_t{rt.spin_us} * 1000);
+  graph_ = std::make_unique<DdsGraph>(config_.domain, config_.command_qos_depth, config_.node_namespace,
+                                      participant_qos_.get());
+  reader_ = std::make_unique<CommandReader>(*graph_, *description_, *channels_, config_.allow_hashless_writers,
+                                            config_.stamp_limits());
+  publisher_ =
+    std::make_unique<StatePublisher>(*graph_, *description_, *channels_, backend_->name(), config_.period_ns());
+  announce_ros_node(*graph_, config_.node_name, config_.node_namespace);
+  state_ = State::kInactive;
+}
+
+void HalNode::activate()
+{
+  require_state(state_, State::kInactive, "activate");
+  if (activated_once_) throw std::logic_error("HalNode::activate: a node runs one activation; configure a new one");
+  activated_once_ = true;
+  stop_.store(false);
+  tick_done_.store(false);
+  output_thread_ = std::thread([this] { publisher_->run(); });
+  input_thread_ = std::thread([this] { reader_->run(); });
+  state_ = State::kActive;
+  const std::uint64_t max_ticks = config_.max_ticks();
+  spdlog::info(
+    "panda_mobile_hal: backend {}, layout {}, {} Hz{}, domain {}, namespace {}, {}", backend_->name(),
+    description_->layout(config_.layout).name, config_.rate_hz,
+    config_.lockstep ? " lockstep (ticks when a trace is ready; sim time only)" : "", config_.domain,
+    config_.node_namespace, max_ticks ? std::to_string(max_ticks) + " ticks" : "until signalled");
+  try {
+    start_tick_thread();
+  } catch (...) {
+    deactivate();
+    throw;
+  }
+}
+
+void HalNode::start_tick_thread()
+{
+  std::promise<RealtimeResult> applied;
+  std::future<RealtimeResult> outcome = applied.get_future();
+  tick_thread_ = std::thread([this, applied = std::move(applied)]() mutable {
+    const RealtimeResult r = apply_tick_thread_realtime(config_.realtime);
+    const bool refused = !r.ok && config_.realtime.require;
+    applied.set_value(r);
+    if (!refused && config_.lockstep) {
+      loop_->run_lockstep(stop_, config_.max_ticks(), config_.lockstep_waits());
+    } else if (!refused) {
+      loop_->run(stop_, config_.max_ticks());
+    }
+    tick_done_.store(true, std::memory_order_release);
+  });
+  const RealtimeResult r = outcome.get();
+  // configure() logged the same options' outcome; only a change of mind under --require-rt counts.
+  if (!r.ok && config_.realtime.require) throw RealtimeError("--require-rt: " + r.message);
+}
+
+void HalNode::deactivate() noexcept
+{
+  if (state_ != State::kActive) return;
+  stop_.store(true, std::memory_order_release);
+  if (tick_thread_.joinable()) tick_thread_.join();
+  reader_->stop();
+  if (input_thread_.joinable()) input_thread_.join();
+  publisher_->stop();
+  if (output_thread_.joinable()) output_thread_.join();
+  state_ = State::kInactive;
+}
+
+void HalNode::shutdown() noexcept
+{
+  if (state_ == State::kFinalized) return;
+  deactivate();
+  publisher_.reset();
+  reader_.reset();
+  graph_.reset();
+  loop_.reset();
+  channels_.reset();
+  backend_.reset();
+  description_.reset();
+  participant_qos_.reset();
+  state_ = State::kFinalized;
+}
+
+const TickRecord & HalNode::last_record() const
+{
+  if (!loop_ || state_ == State::kActive) {
+    throw std::logic_error("HalNode::last_record: only while configured and inactive");
+  }
+  return loop_->last_record();
+}
+
+void HalNode::log_summary() const
+{
+  const TickRecord & last = last_record();
+  const AccumulatorCounters & k = last.counters;
+  const std::uint64_t dropped = std::accumulate(k.dropped.begin(), k.dropped.end(), std::uint64_t{0});
+  spdlog::info(
+    "stopped after {} ticks: sim time {:.3f} s, physics steps {}, chunks received {} applied {} "
+    "pending {} dropped {}, overruns {}, conservation {}",
+    last.tick, static_cast<double>(last.snapshot.sim_time_ns) * 1e-9, last.snapshot.physics_steps,
+    k.received, k.applied, k.pending, dropped, last.timing.overruns, k.conserved() ? "ok" : "BROKEN");
+}
+
+}  // namespace openral::hal

@@ -1,0 +1,153 @@
+// HalNode: the whole node in this process, on real Cyclone DDS (a domain of the test's own) and
+// the twin backend. A policy's chunks go in, joint_states and status come out through the state
+// publisher, and every received chunk is accounted for when it stops. Plus its lifecycle rules.
+
+#include "openral_hal/node/hal_node.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <stdexcept>
+#include <thread>
+
+#include "dds_policy.hpp"
+#include "openral_hal/node/channels.hpp"
+#include "openral_msgs/msg/HalStatus.h"
+#include "sensor_msgs/msg/JointState.h"
+
+namespace openral::hal
+{
+namespace
+{
+
+constexpr double kRateHz = 100.0;
+constexpr double kSeconds = 1.0;
+
+NodeConfig twin_config(std::uint32_t domain)
+{
+  NodeOverrides o;
+  o.backend = "twin";
+  o.rate_hz = kRateHz;
+  o.domain = domain;
+  o.duration_s = kSeconds;
+  NodeConfig c = NodeConfig::load(OPENRAL_SOURCE_DIR "/config/panda_mobile/node.yaml", o);
+  c.fallback_cyclone_config = OPENRAL_SOURCE_DIR "/config/cyclonedds-loopback.xml";
+  return c;
+}
+
+/// A RELIABLE, KEEP_ALL reader of one of the node's outputs, in a participant of its own.
+class Listener
+{
+public:
+  Listener(std::uint32_t domain, const dds_topic_descriptor_t * type, const char * topic_name)
+  {
+    participant_ = dds_create_participant(domain, nullptr, nullptr);
+    const dds_entity_t topic = dds_create_topic(participant_, type, topic_name, nullptr, nullptr);
+    dds_qos_t * qos = dds_create_qos();
+    dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+    dds_qset_history(qos, DDS_HISTORY_KEEP_ALL, 0);
+    reader_ = dds_create_reader(participant_, topic, qos, nullptr);
+    dds_delete_qos(qos);
+  }
+  ~Listener() { dds_delete(participant_); }
+  Listener(const Listener &) = delete;
+  Listener & operator=(const Listener &) = delete;
+
+  /// Takes everything waiting; calls `each(sample)` per valid sample and returns how many.
+  template <typename Sample, typename Each>
+  int take(Each && each)
+  {
+    int n = 0;
+    void * samples[32] = {};
+    dds_sample_info_t infos[32];
+    for (int got; (got = dds_take(reader_, samples, infos, 32, 32)) > 0;) {
+      for (int i = 0; i < got; ++i) {
+        if (infos[i].valid_data) {
+          each(*static_cast<const Sample *>(samples[i]));
+          ++n;
+        }
+      }
+      (void)dds_return_loan(reader_, samples, got);
+    }
+    return n;
+  }
+
+private:
+  dds_entity_t participant_{0};
+  dds_entity_t reader_{0};
+};
+
+TEST(HalNode, a_policys_chunks_are_applied_and_the_state_publisher_reports_every_tick)
+{
+  const std::uint32_t domain = testing::own_domain();
+  HalNode node(twin_config(domain));
+  node.configure();
+  Listener joint_states(domain, &sensor_msgs_msg_dds__JointState__desc, "rt/joint_states");
+  Listener status(domain, &openral_msgs_msg_dds__HalStatus__desc, "rt/openral/hal/status");
+  testing::Policy policy(domain);
+  ASSERT_TRUE(policy.matched());
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // the listeners' readers match too
+
+  node.activate();
+  EXPECT_EQ(node.state(), HalNode::State::kActive);
+  std::uint64_t sent = 0;
+  int names = 0;
+  int js = 0;
+  std::uint64_t last_status_tick = 0;
+  while (!node.finished()) {
+    policy.send(++sent);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    js += joint_states.take<sensor_msgs_msg_dds__JointState_>(
+      [&](const sensor_msgs_msg_dds__JointState_ & m) { names = static_cast<int>(m.name._length); });
+    status.take<openral_msgs_msg_dds__HalStatus_>(
+      [&](const openral_msgs_msg_dds__HalStatus_ & s) { last_status_tick = s.tick; });
+  }
+  node.deactivate();  // the publisher drains what the tick left
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  js += joint_states.take<sensor_msgs_msg_dds__JointState_>([](const auto &) {});
+  status.take<openral_msgs_msg_dds__HalStatus_>(
+    [&](const openral_msgs_msg_dds__HalStatus_ & s) { last_status_tick = s.tick; });
+
+  const TickRecord & last = node.last_record();
+  const auto ticks = static_cast<std::uint64_t>(kRateHz * kSeconds);
+  EXPECT_EQ(last.tick, ticks);
+  EXPECT_EQ(last.snapshot.physics_steps, ticks);
+  EXPECT_EQ(last_status_tick, ticks) << "the final status reached the listener";
+  EXPECT_EQ(js, static_cast<int>(ticks)) << "one joint_states per tick";
+  EXPECT_EQ(names, 11);
+  EXPECT_GT(last.counters.applied, 0u);
+  EXPECT_LE(last.counters.received, sent);
+  EXPECT_TRUE(last.counters.conserved());
+}
+
+TEST(HalNode, its_steps_run_in_order_and_once)
+{
+  HalNode node(twin_config(testing::own_domain()));
+  EXPECT_THROW(node.activate(), std::logic_error);
+  EXPECT_THROW((void)node.last_record(), std::logic_error);
+  node.configure();
+  EXPECT_EQ(node.state(), HalNode::State::kInactive);
+  EXPECT_THROW(node.configure(), std::logic_error);
+  node.activate();
+  EXPECT_THROW((void)node.last_record(), std::logic_error);
+  node.deactivate();
+  node.deactivate();  // idempotent
+  EXPECT_EQ(node.state(), HalNode::State::kInactive);
+  EXPECT_THROW(node.activate(), std::logic_error);
+  node.shutdown();
+  node.shutdown();
+  EXPECT_EQ(node.state(), HalNode::State::kFinalized);
+}
+
+TEST(HalNode, a_required_real_time_option_that_fails_stops_configure_before_dds)
+{
+  NodeConfig c = twin_config(testing::own_domain());
+  c.realtime.require = true;
+  c.realtime.cpu = 100000;
+  HalNode node(std::move(c));
+  EXPECT_THROW(node.configure(), RealtimeError);
+  EXPECT_EQ(node.state(), HalNode::State::kUnconfigured);
+}
+
+}  // namespace
+}  // namespace openral::hal
