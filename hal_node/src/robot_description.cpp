@@ -10,107 +10,14 @@
 #include <sstream>
 
 #include "openral_hal/config_error.hpp"
+#include "yaml_fields.hpp"
 
 namespace openral::hal
 {
 namespace
 {
 
-struct Ctx
-{
-  const std::string & source;
-  [[noreturn]] void fail(const std::string & field, const std::string & expected) const
-  {
-    throw ConfigError(source + ": field '" + field + "': expected " + expected);
-  }
-};
-
-/// Refuse any key of the mapping `node` (at `path`) not in `known`: a misspelt key must not
-/// silently leave a limit at its default or drop a whole section.
-void only_keys(const YAML::Node & node, std::initializer_list<const char *> known, const std::string & path, const Ctx & ctx)
-{
-  if (!node.IsMap()) {
-    return;  // the caller's own check names the expected shape
-  }
-  for (const auto & kv : node) {
-    const std::string key = kv.first.IsScalar() ? kv.first.as<std::string>() : std::string("<non-scalar key>");
-    if (std::find_if(known.begin(), known.end(), [&key](const char * k) { return key == k; }) == known.end()) {
-      std::string all;
-      for (const char * k : known) all += (all.empty() ? "" : ", ") + std::string(k);
-      ctx.fail(path.empty() ? key : path + "." + key, "a known key (" + all + "); unknown key");
-    }
-  }
-}
-
-const YAML::Node require(const YAML::Node & parent, const std::string & key, const std::string & path, const Ctx & ctx)
-{
-  if (!parent.IsMap()) {
-    ctx.fail(path, "a mapping");
-  }
-  const YAML::Node node = parent[key];
-  if (!node) {
-    ctx.fail(path.empty() ? key : path + "." + key, "to be present");
-  }
-  return node;
-}
-
-double as_double(const YAML::Node & node, const std::string & field, const Ctx & ctx)
-{
-  try {
-    const double v = node.as<double>();
-    if (!std::isfinite(v)) {
-      ctx.fail(field, "a finite number");
-    }
-    return v;
-  } catch (const YAML::Exception &) {
-    ctx.fail(field, "a number");
-  }
-}
-
-std::string as_string(const YAML::Node & node, const std::string & field, const Ctx & ctx)
-{
-  if (!node.IsScalar()) {
-    ctx.fail(field, "a string");
-  }
-  return node.as<std::string>();
-}
-
-std::size_t as_size(const YAML::Node & node, const std::string & field, const Ctx & ctx)
-{
-  try {
-    const long long v = node.as<long long>();
-    if (v < 0) {
-      ctx.fail(field, "a non-negative integer");
-    }
-    return static_cast<std::size_t>(v);
-  } catch (const YAML::Exception &) {
-    ctx.fail(field, "a non-negative integer");
-  }
-}
-
-std::vector<double> as_doubles(const YAML::Node & node, const std::string & field, const Ctx & ctx)
-{
-  if (!node.IsSequence()) {
-    ctx.fail(field, "a list of numbers");
-  }
-  std::vector<double> out;
-  for (std::size_t i = 0; i < node.size(); ++i) {
-    out.push_back(as_double(node[i], field + "[" + std::to_string(i) + "]", ctx));
-  }
-  return out;
-}
-
-std::vector<std::string> as_strings(const YAML::Node & node, const std::string & field, const Ctx & ctx)
-{
-  if (!node.IsSequence()) {
-    ctx.fail(field, "a list of strings");
-  }
-  std::vector<std::string> out;
-  for (std::size_t i = 0; i < node.size(); ++i) {
-    out.push_back(as_string(node[i], field + "[" + std::to_string(i) + "]", ctx));
-  }
-  return out;
-}
+using Ctx = YamlSource;
 
 const char * const kWireJoints[kJointCount] = {
   "base_x", "base_y", "base_yaw", "panda_joint1", "panda_joint2", "panda_joint3",
@@ -292,12 +199,7 @@ RobotDescription parse_checked(
   const std::string & yaml_text, const std::filesystem::path & base_dir, const std::string & source_name)
 {
   const Ctx ctx{source_name};
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception & e) {
-    throw ConfigError(source_name + ": not valid YAML: " + e.what());
-  }
+  const YAML::Node root = parse_yaml(yaml_text, ctx);
   if (!root.IsMap()) {
     ctx.fail("<root>", "a mapping");
   }

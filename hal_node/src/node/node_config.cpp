@@ -1,26 +1,20 @@
 #include "openral_hal/node/node_config.hpp"
 
-#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <set>
 #include <sstream>
 
 #include "openral_hal/config_error.hpp"
 #include "openral_hal/node/backend_factory.hpp"
 #include "openral_hal/ros_names.hpp"
+#include "../yaml_fields.hpp"
 
 namespace openral::hal
 {
 namespace
 {
-
-const std::set<std::string> kKnownKeys = {
-  "robot_description", "backend", "layout", "rate_hz", "max_wait", "cmd_vel_timeout",
-  "command_timeout", "pending_traces", "command_qos_depth", "status_every_ticks", "domain",
-  "node_name", "namespace", "allow_hashless_writers", "max_command_age", "max_clock_skew"};
 
 /// A numeric setting's accepted range. Checked on the double the file or flag gave, before any
 /// conversion: a huge value must be refused, never wrapped through an integer cast.
@@ -60,10 +54,9 @@ void check(const Field & f, double v, const std::string & where)
   const bool ok = std::isfinite(v) && (f.lo_open ? v > f.lo : v >= f.lo) && v <= f.hi &&
                   (!f.integer || v == std::floor(v));
   if (!ok) {
-    throw ConfigError(
-      where + ": field '" + f.key + "': expected " + (f.integer ? "an integer " : "a number ") +
-      (f.lo_open ? "> " : "") + format(f.lo) + (f.lo_open ? " and <= " : "..") + format(f.hi) + " " + f.unit +
-      ", got " + format(v));
+    YamlSource{where}.fail(f.key, std::string(f.integer ? "an integer " : "a number ") + (f.lo_open ? "> " : "") +
+                                    format(f.lo) + (f.lo_open ? " and <= " : "..") + format(f.hi) + " " + f.unit +
+                                    ", got " + format(v));
   }
 }
 
@@ -78,33 +71,10 @@ void read_number(const YAML::Node & root, const Field & f, T & out, const std::s
   try {
     v = root[f.key].as<double>();
   } catch (const YAML::Exception &) {
-    throw ConfigError(file + ": field '" + f.key + "': expected a number [" + f.unit + "]");
+    YamlSource{file}.fail(f.key, std::string("a number [") + f.unit + "]");
   }
   check(f, v, file);
   out = static_cast<T>(v);
-}
-
-void read_string(const YAML::Node & root, const char * key, std::string & out, const std::string & file)
-{
-  if (!root[key]) {
-    return;
-  }
-  if (!root[key].IsScalar()) {
-    throw ConfigError(file + ": field '" + key + "': expected a string");
-  }
-  out = root[key].as<std::string>();
-}
-
-void read_bool(const YAML::Node & root, const char * key, bool & out, const std::string & file)
-{
-  if (!root[key]) {
-    return;
-  }
-  try {
-    out = root[key].as<bool>();
-  } catch (const YAML::Exception &) {
-    throw ConfigError(file + ": field '" + key + "': expected true or false");
-  }
 }
 
 std::uint32_t seconds_to_ticks(double s, std::int64_t period_ns)
@@ -124,33 +94,29 @@ std::int64_t seconds_to_ns(double s) { return static_cast<std::int64_t>(std::llr
 NodeConfig NodeConfig::load(const std::filesystem::path & path)
 {
   const std::string file = path.string();
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(file);
-  } catch (const YAML::BadFile &) {
-    throw ConfigError(file + ": cannot open node config file");
-  } catch (const YAML::Exception & e) {
-    throw ConfigError(file + ": not valid YAML: " + e.what());
-  }
+  const YamlSource src{file};
+  const YAML::Node root = load_yaml_file(file, "node config file", src);
   if (!root.IsMap()) {
     throw ConfigError(file + ": expected a mapping of settings");
   }
-  for (const auto & kv : root) {
-    const std::string key = kv.first.as<std::string>();
-    if (kKnownKeys.count(key) == 0) {
-      throw ConfigError(file + ": field '" + key + "': unknown setting");
-    }
-  }
+  only_keys(root,
+            {"robot_description", "backend", "layout", "rate_hz", "max_wait", "cmd_vel_timeout", "command_timeout",
+             "pending_traces", "command_qos_depth", "status_every_ticks", "domain", "node_name", "namespace",
+             "allow_hashless_writers", "max_command_age", "max_clock_skew"},
+            "", src);
   NodeConfig c;
+  const auto text = [&](const char * key, std::string & out) {
+    if (root[key]) out = as_string(root[key], key, src);
+  };
   std::string description;
-  read_string(root, "robot_description", description, file);
+  text("robot_description", description);
   if (description.empty()) {
-    throw ConfigError(file + ": field 'robot_description': expected a path to robot.yaml");
+    src.fail("robot_description", "a path to robot.yaml");
   }
   const std::filesystem::path d(description);
   c.robot_description = d.is_absolute() ? d : (path.parent_path() / d).lexically_normal();
-  read_string(root, "backend", c.backend, file);
-  read_string(root, "layout", c.layout, file);
+  text("backend", c.backend);
+  text("layout", c.layout);
   read_number(root, kRate, c.rate_hz, file);
   read_number(root, kMaxWait, c.max_wait_s, file);
   read_number(root, kCmdVelTimeout, c.cmd_vel_timeout_s, file);
@@ -161,9 +127,9 @@ NodeConfig NodeConfig::load(const std::filesystem::path & path)
   read_number(root, kQosDepth, c.command_qos_depth, file);
   read_number(root, kStatusEvery, c.status_every_ticks, file);
   read_number(root, kDomain, c.domain, file);
-  read_string(root, "node_name", c.node_name, file);
-  read_string(root, "namespace", c.node_namespace, file);
-  read_bool(root, "allow_hashless_writers", c.allow_hashless_writers, file);
+  text("node_name", c.node_name);
+  text("namespace", c.node_namespace);
+  if (root["allow_hashless_writers"]) c.allow_hashless_writers = as_bool(root["allow_hashless_writers"], "allow_hashless_writers", src);
   c.validate();
   return c;
 }
@@ -187,11 +153,11 @@ NodeConfig NodeConfig::load(const std::filesystem::path & path, const NodeOverri
 
 void NodeConfig::validate()
 {
-  const auto fail = [](const std::string & field, const std::string & expected) {
-    throw ConfigError("node config: field '" + field + "': expected " + expected);
+  const std::string where = "node config";
+  const auto fail = [&where](const std::string & field, const std::string & expected) {
+    YamlSource{where}.fail(field, expected);
   };
   if (!is_backend_name(backend)) fail("backend", backend_names_text() + ", got '" + backend + "'");
-  const std::string where = "node config";
   check(kRate, rate_hz, where);
   (void)period_ns();
   check(kMaxWait, max_wait_s, where);
