@@ -239,28 +239,10 @@ void bind_commands(py::module_ & m)
     .value("BODY_TWIST", hal::Mode::kBodyTwist);
   m.def("mode_name", &hal::mode_name, py::arg("mode"));
 
-  py::enum_<hal::DropReason>(m, "DropReason", "Why a chunk was refused (indexes HalStatus.dropped).")
-    .value("NON_FINITE", hal::DropReason::kNonFinite)
-    .value("OUT_OF_RANGE", hal::DropReason::kOutOfRange)
-    .value("WRONG_WIDTH", hal::DropReason::kWrongWidth)
-    .value("UNKNOWN_MODE", hal::DropReason::kUnknownMode)
-    .value("BAD_HORIZON", hal::DropReason::kBadHorizon)
-    .value("BAD_HEADER", hal::DropReason::kBadHeader)
-    .value("UNKNOWN_FRAME", hal::DropReason::kUnknownFrame)
-    .value("UNKNOWN_EE", hal::DropReason::kUnknownEe)
-    .value("NON_PLANAR_TWIST", hal::DropReason::kNonPlanarTwist)
-    .value("STALE", hal::DropReason::kStale)
-    .value("DUPLICATE", hal::DropReason::kDuplicate)
-    .value("INCONSISTENT", hal::DropReason::kInconsistent)
-    .value("OVERFLOW", hal::DropReason::kOverflow)
-    .value("SUPERSEDED", hal::DropReason::kSuperseded)
-    .value("QUEUE_FULL", hal::DropReason::kQueueFull)
-    .value("WRONG_TYPE", hal::DropReason::kWrongType)
-    .value("TOO_OLD", hal::DropReason::kTooOld)
-    .value("FROM_FUTURE", hal::DropReason::kFromFuture)
-    .value("SOURCE_CONFLICT", hal::DropReason::kSourceConflict)
-    .value("LOST_IN_TRANSIT", hal::DropReason::kLostInTransit)
-    .value("SEQUENCE_GAP", hal::DropReason::kSequenceGap);
+  py::enum_<hal::DropReason> reasons(m, "DropReason", "Why a chunk was refused (indexes HalStatus.dropped).");
+  for (const auto & c : hal::drop_event::kAll) {
+    reasons.value(c.name, static_cast<hal::DropReason>(c.value));  // DropEvent.msg's constants
+  }
   m.def("drop_reason_name", &hal::drop_reason_name, py::arg("reason"));
 
   m.attr("MODE_COUNT") = hal::kModeCount;

@@ -53,16 +53,13 @@ from openral_msgs.msg.dds_ import (  # noqa: E402
 )
 from sensor_msgs.msg.dds_ import JointState_  # noqa: E402
 from openral_type_hashes import user_data  # noqa: E402  (build-time RIHS01 hashes, idl/cmake/rihs01.py)
+from openral_drop_reasons import NAMES as DROP_REASON_NAMES  # noqa: E402  (DropEvent.msg's constants)
 
 import sros2_qos  # noqa: E402
 
 MODES = {"JOINT_POSITION": 1, "CARTESIAN_DELTA": 2, "GRIPPER_POSITION": 3, "BODY_TWIST": 4}
-DROP_REASONS = [
-    "NON_FINITE", "OUT_OF_RANGE", "WRONG_WIDTH", "UNKNOWN_MODE", "BAD_HORIZON", "BAD_HEADER",
-    "UNKNOWN_FRAME", "UNKNOWN_EE", "NON_PLANAR_TWIST", "STALE", "DUPLICATE", "INCONSISTENT",
-    "OVERFLOW", "SUPERSEDED", "QUEUE_FULL", "WRONG_TYPE", "TOO_OLD", "FROM_FUTURE",
-    "SOURCE_CONFLICT", "LOST_IN_TRANSIT", "SEQUENCE_GAP",
-]
+# By HalStatus.dropped slot.
+DROP_REASONS = [DROP_REASON_NAMES.get(i, f"REASON_{i}") for i in range(max(DROP_REASON_NAMES) + 1)]
 
 
 def _qos(depth: int, kind=None) -> Qos:

@@ -38,12 +38,25 @@ add_custom_command(
   VERBATIM)
 add_custom_target(openral_type_hashes DEPENDS ${OPENRAL_TYPE_HASH_HPP} ${OPENRAL_TYPE_HASH_PY})
 
+# The drop reasons, declared once as DropEvent.msg's constants, for C++ (DropReason) and Python.
+set(OPENRAL_DROP_REASONS_HPP ${CMAKE_CURRENT_BINARY_DIR}/openral_msgs/drop_event_constants.hpp)
+set(OPENRAL_DROP_REASONS_PY ${CMAKE_BINARY_DIR}/python/openral_drop_reasons.py)
+add_custom_command(
+  OUTPUT ${OPENRAL_DROP_REASONS_HPP} ${OPENRAL_DROP_REASONS_PY}
+  COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/msg_constants.py
+    --msg ${CMAKE_CURRENT_SOURCE_DIR}/openral_msgs/msg/DropEvent.msg
+    --cpp ${OPENRAL_DROP_REASONS_HPP} --py ${OPENRAL_DROP_REASONS_PY}
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/openral_msgs/msg/DropEvent.msg ${CMAKE_CURRENT_SOURCE_DIR}/cmake/msg_constants.py
+  COMMENT "Drop reasons from DropEvent.msg's constants"
+  VERBATIM)
+add_custom_target(openral_drop_reasons DEPENDS ${OPENRAL_DROP_REASONS_HPP} ${OPENRAL_DROP_REASONS_PY})
+
 # Compiled once into one static library (idlc_generate's target would recompile them in every
 # consumer).
 add_library(openral_msgs STATIC)
 target_link_libraries(openral_msgs PRIVATE openral_msgs_idl PUBLIC CycloneDDS::ddsc)
 target_include_directories(openral_msgs PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>)
-add_dependencies(openral_msgs openral_type_hashes)
+add_dependencies(openral_msgs openral_type_hashes openral_drop_reasons)
 add_library(openral::msgs ALIAS openral_msgs)
 
 set(OPENRAL_IDL_FILES ${OPENRAL_IDL_FILES} PARENT_SCOPE)

@@ -47,49 +47,8 @@ Refusal refusal_of(const AnyChunk & chunk, DropReason reason) noexcept
 
 const char * drop_reason_name(DropReason reason) noexcept
 {
-  switch (reason) {
-    case DropReason::kNonFinite:
-      return "NON_FINITE";
-    case DropReason::kOutOfRange:
-      return "OUT_OF_RANGE";
-    case DropReason::kWrongWidth:
-      return "WRONG_WIDTH";
-    case DropReason::kUnknownMode:
-      return "UNKNOWN_MODE";
-    case DropReason::kBadHorizon:
-      return "BAD_HORIZON";
-    case DropReason::kBadHeader:
-      return "BAD_HEADER";
-    case DropReason::kUnknownFrame:
-      return "UNKNOWN_FRAME";
-    case DropReason::kUnknownEe:
-      return "UNKNOWN_EE";
-    case DropReason::kNonPlanarTwist:
-      return "NON_PLANAR_TWIST";
-    case DropReason::kStale:
-      return "STALE";
-    case DropReason::kDuplicate:
-      return "DUPLICATE";
-    case DropReason::kInconsistent:
-      return "INCONSISTENT";
-    case DropReason::kOverflow:
-      return "OVERFLOW";
-    case DropReason::kSuperseded:
-      return "SUPERSEDED";
-    case DropReason::kQueueFull:
-      return "QUEUE_FULL";
-    case DropReason::kWrongType:
-      return "WRONG_TYPE";
-    case DropReason::kTooOld:
-      return "TOO_OLD";
-    case DropReason::kFromFuture:
-      return "FROM_FUTURE";
-    case DropReason::kSourceConflict:
-      return "SOURCE_CONFLICT";
-    case DropReason::kLostInTransit:
-      return "LOST_IN_TRANSIT";
-    case DropReason::kSequenceGap:
-      return "SEQUENCE_GAP";
+  for (const auto & c : drop_event::kAll) {
+    if (c.value == static_cast<std::uint8_t>(reason)) return c.name;
   }
   return "UNKNOWN";
 }

@@ -19,11 +19,12 @@ import pytest
 
 from conftest import child_env
 from node_process import connected_node, fresh_domain, hal_node
+from openral_drop_reasons import DUPLICATE, INCONSISTENT, SEQUENCE_GAP, STALE, SUPERSEDED
+from openral_drop_reasons import SOURCE_CONFLICT as CONFLICT
 
 pytestmark = pytest.mark.timeout(180)
 
 HERE = Path(__file__).resolve().parent
-STALE, DUPLICATE, INCONSISTENT, SUPERSEDED, CONFLICT, SEQUENCE_GAP = 9, 10, 11, 13, 18, 20
 
 
 class Policy:

@@ -3,45 +3,51 @@
 
 /// @file
 /// Why a chunk was refused. The numeric value indexes `HalStatus.dropped[]` on the wire, so
-/// values are append-only.
+/// values are append-only; DropEvent.msg declares them.
 
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <iterator>
 
 #include "openral_hal/commands.hpp"
+#include "openral_msgs/drop_event_constants.hpp"
 
 namespace openral::hal
 {
 
+namespace drop_event = openral_msgs::msg::DropEvent_Constants;
+
+/// The values and their meaning are DropEvent.msg's constants (idl/openral_msgs/msg/DropEvent.msg).
 enum class DropReason : std::uint8_t
 {
-  kNonFinite = 0,     ///< a NaN or Inf in the payload
-  kOutOfRange = 1,    ///< a value outside the robot description's limits
-  kWrongWidth = 2,    ///< row width not accepted for the mode (or several joint widths at once)
-  kUnknownMode = 3,   ///< legacy control_mode not one of the four surfaces
-  kBadHorizon = 4,    ///< zero rows, more than kMaxHorizon rows, or data not a whole number of rows
-  kBadHeader = 5,     ///< chunk_count outside 1..4, trace_id 0, or a name too long
-  kUnknownFrame = 6,  ///< frame_id not declared by the robot description
-  kUnknownEe = 7,     ///< ee_name not declared by the robot description
-  kNonPlanarTwist = 8,  ///< body twist with nonzero vz, wx or wy on a planar base
-  kStale = 9,           ///< trace_id <= the last applied trace
-  kDuplicate = 10,      ///< the same (trace, mode) twice
-  kInconsistent = 11,   ///< header fields disagree inside a trace
-  kOverflow = 12,       ///< more pending traces than capacity; the oldest goes
-  kSuperseded = 13,     ///< a newer trace was taken in the same tick
-  kQueueFull = 14,      ///< the DDS→tick queue was full
-  // Reserved for the issues in flight, so their branches agree on the wire numbering:
-  kWrongType = 15,       ///< writer's announced RIHS01 type hash differs from ours (or is absent)
-  kTooOld = 16,          ///< stamp older than max_command_age
-  kFromFuture = 17,      ///< stamp further ahead than max_clock_skew
-  kSourceConflict = 18,  ///< a second source while another one commands
-  kLostInTransit = 19,   ///< DDS reports a sample lost before the reader (SAMPLE_LOST)
-  kSequenceGap = 20,     ///< a gap in a writer's header.seq: sent, never taken (writer history overwrite)
+  kNonFinite = drop_event::NON_FINITE,
+  kOutOfRange = drop_event::OUT_OF_RANGE,
+  kWrongWidth = drop_event::WRONG_WIDTH,
+  kUnknownMode = drop_event::UNKNOWN_MODE,
+  kBadHorizon = drop_event::BAD_HORIZON,
+  kBadHeader = drop_event::BAD_HEADER,
+  kUnknownFrame = drop_event::UNKNOWN_FRAME,
+  kUnknownEe = drop_event::UNKNOWN_EE,
+  kNonPlanarTwist = drop_event::NON_PLANAR_TWIST,
+  kStale = drop_event::STALE,
+  kDuplicate = drop_event::DUPLICATE,
+  kInconsistent = drop_event::INCONSISTENT,
+  kOverflow = drop_event::OVERFLOW,
+  kSuperseded = drop_event::SUPERSEDED,
+  kQueueFull = drop_event::QUEUE_FULL,
+  kWrongType = drop_event::WRONG_TYPE,
+  kTooOld = drop_event::TOO_OLD,
+  kFromFuture = drop_event::FROM_FUTURE,
+  kSourceConflict = drop_event::SOURCE_CONFLICT,
+  kLostInTransit = drop_event::LOST_IN_TRANSIT,
+  kSequenceGap = drop_event::SEQUENCE_GAP,
 };
-inline constexpr std::size_t kDropReasonCount = 24;  ///< wire array size (room for three more)
+inline constexpr std::size_t kDropReasonCount = 24;  ///< wire array size (HalStatus.dropped)
+static_assert(std::size(drop_event::kAll) <= kDropReasonCount, "DropEvent.msg declares more reasons than HalStatus.dropped holds");
 
-/// @return stable upper-case name such as "WRONG_WIDTH". Tick-safe.
+/// @return the constant's name in DropEvent.msg, such as "WRONG_WIDTH"; "UNKNOWN" for a value it
+/// does not declare. Tick-safe.
 const char * drop_reason_name(DropReason reason) noexcept;
 
 /// A typed refusal: what was refused and why. Plain data; crosses queues by value.

@@ -1,0 +1,65 @@
+#!/usr/bin/env python3
+"""The constants of one ROS 2 .msg file (`TYPE NAME=VALUE  # doc` lines), as a C++ header and a
+Python module, as rosidl gives a message's constants to C++ and Python. The .msg is the one
+place they are written.
+
+  msg_constants.py --msg idl/openral_msgs/msg/DropEvent.msg --cpp out.hpp --py out.py
+"""
+
+from __future__ import annotations
+
+import argparse
+import re
+from pathlib import Path
+
+_CONST = re.compile(r"^(?P<type>u?int(8|16|32|64))\s+(?P<name>[A-Z][A-Z0-9_]*)=(?P<value>-?\d+)\s*(#\s*(?P<doc>.*))?$")
+_CPP_TYPE = {f"{u}int{n}": f"std::{u}int{n}_t" for u in ("", "u") for n in (8, 16, 32, 64)}
+
+
+def constants(text: str) -> list[tuple[str, str, int, str]]:
+    """(type, name, value, doc) of every integer constant, in file order."""
+    out = []
+    for line in text.splitlines():
+        m = _CONST.match(line.strip())
+        if m:
+            out.append((m["type"], m["name"], int(m["value"]), (m["doc"] or "").strip()))
+    return out
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--msg", required=True, type=Path)
+    ap.add_argument("--cpp", required=True, type=Path)
+    ap.add_argument("--py", required=True, type=Path)
+    a = ap.parse_args()
+    pkg, _, name = a.msg.resolve().parts[-3], None, a.msg.stem
+    consts = constants(a.msg.read_text(encoding="utf-8"))
+    if not consts:
+        raise SystemExit(f"{a.msg}: no constants")
+    if len({c[1] for c in consts}) != len(consts) or len({c[2] for c in consts}) != len(consts):
+        raise SystemExit(f"{a.msg}: a constant name or value appears twice")
+    source = f"{pkg}/msg/{a.msg.name}"
+    ns = f"{pkg}::msg::{name}_Constants"
+    cpp = [f"// Generated from {source} by idl/cmake/msg_constants.py: edit the .msg, not this file.",
+           "#pragma once", "", "#include <cstdint>", "", f"namespace {ns}", "{", ""]
+    for t, n, v, doc in consts:
+        cpp.append(f"inline constexpr {_CPP_TYPE[t]} {n} = {v};" + (f"  ///< {doc}" if doc else ""))
+    ctype = _CPP_TYPE[consts[0][0]]
+    cpp += ["", "struct Named", "{", f"  {ctype} value;", "  const char * name;", "};", "",
+            "/// Every constant with its name, in the .msg's order.",
+            "inline constexpr Named kAll[] = {"]
+    cpp += [f"  {{{n}, \"{n}\"}}," for _, n, _, _ in consts]
+    cpp += ["};", "", f"}}  // namespace {ns}", ""]
+    py = [f'"""Generated from {source} by idl/cmake/msg_constants.py: edit the .msg, not this file."""', ""]
+    py += [f"{n} = {v}" for _, n, v, _ in consts]
+    py += ["", "# value -> name", "NAMES = {", *[f"    {v}: \"{n}\"," for _, n, v, _ in consts], "}", ""]
+    for path, lines in ((a.cpp, cpp), (a.py, py)):
+        path.parent.mkdir(parents=True, exist_ok=True)
+        text = "\n".join(lines)
+        if not path.exists() or path.read_text() != text:
+            path.write_text(text)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
