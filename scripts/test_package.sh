@@ -217,7 +217,20 @@ import json; a = json.load(open('$WORK/unit.json'))['argv']
 print(a[a.index('--cpu') + 1] if '--cpu' in a else '')")"
 log "unit: User=$SVC_USER LimitRTPRIO=$RTPRIO LimitMEMLOCK=$MEMLOCK CPUAffinity=$CPUS"
 log "unit: ExecStart=${ARGV[*]}"
-log "unit: not applied by hand: $(u '" ".join(d["not_applied_by_hand"])')"
+# The file-system sandbox settings, where this machine allows a private mount namespace.
+PROTECT=()
+PROTECTED=()
+if [[ $SYSTEMD == no ]] && unshare --mount --propagation private true 2>/dev/null; then
+  setting() { u "d[\"settings\"].get(\"$1\", \"\")"; }
+  [[ "$(setting PrivateTmp)" == yes ]] && PROTECT+=(--tmp) && PROTECTED+=(PrivateTmp)
+  [[ "$(setting PrivateDevices)" == yes ]] && PROTECT+=(--devices) && PROTECTED+=(PrivateDevices)
+  [[ "$(setting ProtectSystem)" == strict ]] && PROTECT+=(--system-strict) && PROTECTED+=(ProtectSystem)
+  [[ "$(setting ProtectHome)" == yes ]] && PROTECT+=(--home) && PROTECTED+=(ProtectHome)
+  [[ "$(setting ProtectKernelTunables)" == yes ]] && PROTECT+=(--kernel-tunables) && PROTECTED+=(ProtectKernelTunables)
+fi
+NOT_APPLIED="$(u '" ".join(k for k in d["not_applied_by_hand"] if k not in "'"${PROTECTED[*]:-}"'".split())')"
+log "unit: applied by hand in a mount namespace: ${PROTECTED[*]:-none}"
+log "unit: not applied by hand: $NOT_APPLIED"
 [[ " ${ARGV[*]} " == *" --require-rt "* ]] || fail "the unit's command line lacks --require-rt"
 [[ " ${ARGV[*]} " == *" --namespace /$INSTANCE "* ]] || fail "the unit does not pass --namespace /$INSTANCE"
 [[ -n "$RT_PRIO_FLAG" && "$RT_PRIO_FLAG" -le "$RTPRIO" ]] || fail "--rt-priority '$RT_PRIO_FLAG' above LimitRTPRIO=$RTPRIO"
@@ -247,8 +260,10 @@ else
   fi
   AFFINITY=()
   [[ -n "$CPUS" ]] && AFFINITY=(taskset -c "$CPUS")
-  log "start ($GRANT): ${AFFINITY[*]} ${DROP[*]} ${ARGV[*]}"
-  env -i "${BASE_ENV[@]}" "${ENVV[@]}" "${LIMITS[@]}" "${AFFINITY[@]}" "${DROP[@]}" "${ARGV[@]}" \
+  SANDBOX=()
+  [[ ${#PROTECT[@]} -gt 0 ]] && SANDBOX=(unshare --mount --propagation private -- sh "$ROOT/tests/package/protect.sh" "${PROTECT[@]}" --)
+  log "start ($GRANT): ${AFFINITY[*]} ${SANDBOX[*]} ${DROP[*]} ${ARGV[*]}"
+  env -i "${BASE_ENV[@]}" "${ENVV[@]}" "${LIMITS[@]}" "${AFFINITY[@]}" "${SANDBOX[@]}" "${DROP[@]}" "${ARGV[@]}" \
     >"$WORK/node.log" 2>&1 &
   NODE_PID=$!
 fi
@@ -283,6 +298,17 @@ MAIN_CPUS="$(awk '/^Cpus_allowed_list:/ { print $2 }' "/proc/$NODE_PID/status")"
 grep -q "/usr/lib/$PKG/libddsc.so" "/proc/$NODE_PID/maps" || fail "the node did not load the private libddsc"
 [[ "$(grep -c 'libddsc\.so' "/proc/$NODE_PID/maps" | tr -d ' ')" -gt 0 ]] \
   && ! grep 'libddsc\.so' "/proc/$NODE_PID/maps" | grep -vq "/usr/lib/$PKG/" || fail "a second libddsc is mapped"
+# Proxies for two settings only systemd applies: no writable+executable mapping
+# (MemoryDenyWriteExecute=yes would refuse one) and only the socket families of
+# RestrictAddressFamilies= (ss Netid: udp/tcp = inet/inet6, u_* = unix, nl = netlink).
+if grep -qE '^[0-9a-f-]+ rwx' "/proc/$NODE_PID/maps"; then
+  fail "the node maps memory writable and executable: MemoryDenyWriteExecute=yes would refuse it"
+fi
+FAMILIES="$(ss -a -A all -p -n 2>/dev/null | awk -v p="pid=$NODE_PID," 'index($0, p) { print $1 }' | sort -u | tr '\n' ' ')"
+for f in $FAMILIES; do
+  [[ "$f" =~ ^(udp|tcp|u_str|u_dgr|u_seq|nl)$ ]] || fail "the node holds a $f socket, outside RestrictAddressFamilies="
+done
+log "no W+X mapping (MemoryDenyWriteExecute), sockets: ${FAMILIES:-none} (RestrictAddressFamilies)"
 log "running: user $SVC_USER, no_new_privs, VmLck $VMLCK_KB kB, tick thread $FIFO_TID SCHED_FIFO $FIFO_PRIO on CPU $FIFO_CPUS, process on CPUs $MAIN_CPUS, private libddsc"
 
 # A Python client on loopback sees joint_states.

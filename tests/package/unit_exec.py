@@ -150,9 +150,11 @@ def main() -> int:
     exec_start = s.get("ExecStart", [])
     if len(exec_start) != 1:
         raise ValueError(f"expected one ExecStart, got {exec_start}")
+    # What scripts/test_package.sh applies by hand: setpriv, prlimit, taskset, kill -TERM.
+    # tests/package/protect.sh adds the file-system settings where a mount namespace is allowed.
     applied = {"User", "Group", "Environment", "EnvironmentFile", "ExecStart", "LimitRTPRIO",
                "LimitMEMLOCK", "CPUAffinity", "NoNewPrivileges", "CapabilityBoundingSet",
-               "AmbientCapabilities", "KillSignal", "PrivateTmp", "ProtectHome"}
+               "AmbientCapabilities", "KillSignal"}
     print(json.dumps({
         "files": [str(f) for f in files],
         "user": s.get("User", "root"),
@@ -169,6 +171,7 @@ def main() -> int:
         "kill_signal": s.get("KillSignal", "SIGTERM"),
         "restrict_realtime": s.get("RestrictRealtime", "no"),
         "not_applied_by_hand": sorted(k for k in s if k not in applied),
+        "settings": s,
     }, indent=1))
     return 0
 
