@@ -198,6 +198,7 @@ grep -q '^ExecStartPre=.*HAL_RT_PRIORITY=100.*exit 2' "$WORK/bad-gen/openral-hal
   || fail "the generator let invalid settings through: $(cat "$WORK/bad-gen/openral-hal@.service.d/"*)"
 python3 tests/package/unit_exec.py "$UNIT_FILE" "$INSTANCE" "$WORK/generator" /etc/systemd/system >"$WORK/unit.json"
 u() { python3 -c "import json, sys; d = json.load(open('$WORK/unit.json')); v = $1; print(v if isinstance(v, str) else json.dumps(v))"; }
+setting() { u "d[\"settings\"].get(\"$1\", \"\")"; }
 SVC_USER="$(u 'd["user"]')"; SVC_GROUP="$(u 'd["group"]')"
 RTPRIO="$(u 'd["limit_rtprio"] or 0')"; MEMLOCK="$(u 'd["limit_memlock"] or ""')"
 CPUS="$(u 'd["cpu_affinity"]')"
@@ -221,15 +222,33 @@ log "unit: ExecStart=${ARGV[*]}"
 PROTECT=()
 PROTECTED=()
 if [[ $SYSTEMD == no ]] && unshare --mount --propagation private true 2>/dev/null; then
-  setting() { u "d[\"settings\"].get(\"$1\", \"\")"; }
   [[ "$(setting PrivateTmp)" == yes ]] && PROTECT+=(--tmp) && PROTECTED+=(PrivateTmp)
   [[ "$(setting PrivateDevices)" == yes ]] && PROTECT+=(--devices) && PROTECTED+=(PrivateDevices)
   [[ "$(setting ProtectSystem)" == strict ]] && PROTECT+=(--system-strict) && PROTECTED+=(ProtectSystem)
   [[ "$(setting ProtectHome)" == yes ]] && PROTECT+=(--home) && PROTECTED+=(ProtectHome)
   [[ "$(setting ProtectKernelTunables)" == yes ]] && PROTECT+=(--kernel-tunables) && PROTECTED+=(ProtectKernelTunables)
 fi
+# The seccomp settings, through libseccomp (tests/package/seccomp_exec.py).
+SECCOMP=()
+if [[ $SYSTEMD == no ]] && [[ -e /usr/lib/x86_64-linux-gnu/libseccomp.so.2 || -n "$(ldconfig -p | grep libseccomp.so.2)" ]]; then
+  SC_FILTER="$(u '" ".join(d["settings"].get("SystemCallFilter", []))')"
+  if [[ -n "$SC_FILTER" && "$SC_FILTER" != *"~"* ]]; then
+    SECCOMP=(python3 "$ROOT/tests/package/seccomp_exec.py")
+    for f in $SC_FILTER; do SECCOMP+=(--filter "$f"); done
+    SECCOMP+=(--errno "$(setting SystemCallErrorNumber)")
+    PROTECTED+=(SystemCallFilter SystemCallErrorNumber SystemCallArchitectures)
+    SC_FAMILIES="$(u '" ".join(d["settings"].get("RestrictAddressFamilies", []))')"
+    if [[ -n "$SC_FAMILIES" && "$SC_FAMILIES" != *"~"* ]]; then
+      SECCOMP+=(--families "$SC_FAMILIES"); PROTECTED+=(RestrictAddressFamilies)
+    fi
+    if [[ "$(setting MemoryDenyWriteExecute)" == yes ]]; then
+      SECCOMP+=(--mdwe); PROTECTED+=(MemoryDenyWriteExecute)
+    fi
+    SECCOMP+=(--)
+  fi
+fi
 NOT_APPLIED="$(u '" ".join(k for k in d["not_applied_by_hand"] if k not in "'"${PROTECTED[*]:-}"'".split())')"
-log "unit: applied by hand in a mount namespace: ${PROTECTED[*]:-none}"
+log "unit: applied by hand (mount namespace, seccomp): ${PROTECTED[*]:-none}"
 log "unit: not applied by hand: $NOT_APPLIED"
 [[ " ${ARGV[*]} " == *" --require-rt "* ]] || fail "the unit's command line lacks --require-rt"
 [[ " ${ARGV[*]} " == *" --namespace /$INSTANCE "* ]] || fail "the unit does not pass --namespace /$INSTANCE"
@@ -262,8 +281,8 @@ else
   [[ -n "$CPUS" ]] && AFFINITY=(taskset -c "$CPUS")
   SANDBOX=()
   [[ ${#PROTECT[@]} -gt 0 ]] && SANDBOX=(unshare --mount --propagation private -- sh "$ROOT/tests/package/protect.sh" "${PROTECT[@]}" --)
-  log "start ($GRANT): ${AFFINITY[*]} ${SANDBOX[*]} ${DROP[*]} ${ARGV[*]}"
-  env -i "${BASE_ENV[@]}" "${ENVV[@]}" "${LIMITS[@]}" "${AFFINITY[@]}" "${SANDBOX[@]}" "${DROP[@]}" "${ARGV[@]}" \
+  log "start ($GRANT): ${AFFINITY[*]} ${SANDBOX[*]} ${DROP[*]} ${SECCOMP[*]} ${ARGV[*]}"
+  env -i "${BASE_ENV[@]}" "${ENVV[@]}" "${LIMITS[@]}" "${AFFINITY[@]}" "${SANDBOX[@]}" "${DROP[@]}" "${SECCOMP[@]}" "${ARGV[@]}" \
     >"$WORK/node.log" 2>&1 &
   NODE_PID=$!
 fi
@@ -285,6 +304,9 @@ sed 's/^/    /' <<<"$RT_REPORT"
 # What the kernel says about the running node.
 [[ "$(stat -c %U "/proc/$NODE_PID")" == "$SVC_USER" ]] || fail "the node runs as $(stat -c %U "/proc/$NODE_PID")"
 grep -q '^NoNewPrivs:[[:space:]]*1' "/proc/$NODE_PID/status" || fail "the node lacks no_new_privs"
+if [[ $SYSTEMD == yes || ${#SECCOMP[@]} -gt 0 ]]; then
+  grep -q '^Seccomp:[[:space:]]*2' "/proc/$NODE_PID/status" || fail "the node runs without its seccomp filter"
+fi
 VMLCK_KB="$(awk '/^VmLck:/ { print $2 }' "/proc/$NODE_PID/status")"
 [[ "$VMLCK_KB" -gt 0 ]] || fail "no memory locked (VmLck 0)"
 FIFO="$(ps -L -o tid=,cls=,rtprio=,psr= -p "$NODE_PID" | awk '$2 == "FF"')"
@@ -309,7 +331,7 @@ for f in $FAMILIES; do
   [[ "$f" =~ ^(udp|tcp|u_str|u_dgr|u_seq|nl)$ ]] || fail "the node holds a $f socket, outside RestrictAddressFamilies="
 done
 log "no W+X mapping (MemoryDenyWriteExecute), sockets: ${FAMILIES:-none} (RestrictAddressFamilies)"
-log "running: user $SVC_USER, no_new_privs, VmLck $VMLCK_KB kB, tick thread $FIFO_TID SCHED_FIFO $FIFO_PRIO on CPU $FIFO_CPUS, process on CPUs $MAIN_CPUS, private libddsc"
+log "running: user $SVC_USER, no_new_privs, seccomp $(awk '/^Seccomp:/ { print $2 }' "/proc/$NODE_PID/status"), VmLck $VMLCK_KB kB, tick thread $FIFO_TID SCHED_FIFO $FIFO_PRIO on CPU $FIFO_CPUS, process on CPUs $MAIN_CPUS, private libddsc"
 
 # A Python client on loopback sees joint_states.
 CLIENT="$("$PY" tests/package/check_joint_states.py "$DOMAIN" "/$INSTANCE" 30 2>&1)" \
