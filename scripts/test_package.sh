@@ -262,6 +262,7 @@ if [[ $SYSTEMD == yes ]]; then
   systemctl daemon-reload
   systemctl start "$UNIT_NAME"
   NODE_PID="$(systemctl show -p MainPID --value "$UNIT_NAME")"
+  INVOCATION="$(systemctl show -p InvocationID --value "$UNIT_NAME")"  # this start's journal only
 else
   BASE_ENV=(PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin HOME=/nonexistent
     USER="$SVC_USER" LOGNAME="$SVC_USER" SHELL=/usr/sbin/nologin)
@@ -288,7 +289,7 @@ else
 fi
 
 node_log() {
-  if [[ $SYSTEMD == yes ]]; then journalctl -q -o cat -u "$UNIT_NAME" >"$WORK/node.log" 2>/dev/null || true; fi
+  if [[ $SYSTEMD == yes ]]; then journalctl -q -o cat "_SYSTEMD_INVOCATION_ID=$INVOCATION" >"$WORK/node.log" 2>/dev/null || true; fi
   cat "$WORK/node.log"
 }
 for _ in $(seq 200); do
