@@ -43,11 +43,8 @@
 
 #include "dds/dds.h"
 #include "openral_hal/node/dds_qos.hpp"
-#include "openral_msgs/msg/BodyTwistChunk.h"
-#include "openral_msgs/msg/CartesianDeltaChunk.h"
-#include "openral_msgs/msg/GripperPositionChunk.h"
-#include "openral_msgs/msg/HalStatus.h"
-#include "sensor_msgs/msg/JointState.h"
+#include "openral_hal/ros_names.hpp"
+#include "openral_msgs/topics.hpp"
 
 namespace
 {
@@ -138,6 +135,8 @@ int main(int argc, char ** argv)
     dds_qset_history(cmd_qos.get(), flood_depth > 0 ? DDS_HISTORY_KEEP_LAST : DDS_HISTORY_KEEP_ALL, flood_depth);
   }
   const openral::hal::QosPtr out_qos = openral::hal::make_qos(256);
+  namespace topics = openral::topics;
+  const auto dds_name = [](const char * ros_name) { return openral::hal::dds_topic_name("/", ros_name); };
   const auto writer = [&](const dds_topic_descriptor_t * d, const char * name) {
     const openral::hal::QosPtr q = openral::hal::with_type_hash(cmd_qos.get(), d);
     return must(dds_create_writer(dp, must(dds_create_topic(dp, d, name, nullptr, nullptr), name), q.get(), nullptr), name);
@@ -145,17 +144,17 @@ int main(int argc, char ** argv)
   const auto reader = [&](const dds_topic_descriptor_t * d, const char * name, const dds_listener_t * l) {
     return must(dds_create_reader(dp, must(dds_create_topic(dp, d, name, nullptr, nullptr), name), out_qos.get(), l), name);
   };
-  const dds_entity_t w_cart = writer(&openral_msgs_msg_dds__CartesianDeltaChunk__desc, "rt/openral/safe_action/cartesian_delta");
-  const dds_entity_t w_grip = writer(&openral_msgs_msg_dds__GripperPositionChunk__desc, "rt/openral/safe_action/gripper_position");
-  const dds_entity_t w_twist = writer(&openral_msgs_msg_dds__BodyTwistChunk__desc, "rt/openral/safe_action/body_twist");
+  const dds_entity_t w_cart = writer(&openral_msgs_msg_dds__CartesianDeltaChunk__desc, dds_name(topics::kCartesianDelta).c_str());
+  const dds_entity_t w_grip = writer(&openral_msgs_msg_dds__GripperPositionChunk__desc, dds_name(topics::kGripperPosition).c_str());
+  const dds_entity_t w_twist = writer(&openral_msgs_msg_dds__BodyTwistChunk__desc, dds_name(topics::kBodyTwist).c_str());
   // joint_states is what a latency-sensitive policy waits for: it is taken in Cyclone's receive
   // thread (listener, as ddsperf measures its RTT), saving the wake-up of an application thread.
   JsArrivals js;
   dds_listener_t * js_listener = dds_create_listener(&js);
   dds_lset_data_available(js_listener, take_joint_states);
-  const dds_entity_t r_js = reader(&sensor_msgs_msg_dds__JointState__desc, "rt/joint_states", js_listener);
+  const dds_entity_t r_js = reader(&sensor_msgs_msg_dds__JointState__desc, dds_name(topics::kJointStates).c_str(), js_listener);
   dds_delete_listener(js_listener);
-  const dds_entity_t r_st = reader(&openral_msgs_msg_dds__HalStatus__desc, "rt/openral/hal/status", nullptr);
+  const dds_entity_t r_st = reader(&openral_msgs_msg_dds__HalStatus__desc, dds_name(topics::kStatus).c_str(), nullptr);
   const dds_entity_t ws = must(dds_create_waitset(dp), "waitset");
   dds_waitset_attach(ws, dds_create_readcondition(r_st, DDS_ANY_STATE), 2);
 

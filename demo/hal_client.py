@@ -54,6 +54,7 @@ from openral_msgs.msg.dds_ import (  # noqa: E402
 from sensor_msgs.msg.dds_ import JointState_  # noqa: E402
 from openral_type_hashes import user_data  # noqa: E402  (build-time RIHS01 hashes, idl/cmake/rihs01.py)
 from openral_drop_reasons import NAMES as DROP_REASON_NAMES  # noqa: E402  (DropEvent.msg's constants)
+import openral_topics as topics  # noqa: E402  (idl/topics.json)
 
 import sros2_qos  # noqa: E402
 
@@ -149,21 +150,21 @@ class HalClient:
             self._writers.append(w)
             return w
 
-        self.joint_position = writer("openral/safe_action/joint_position", JointPositionChunk_)
-        self.cartesian_delta = writer("openral/safe_action/cartesian_delta", CartesianDeltaChunk_)
-        self.gripper_position = writer("openral/safe_action/gripper_position", GripperPositionChunk_)
-        self.body_twist = writer("openral/safe_action/body_twist", BodyTwistChunk_)
-        self.legacy = writer("openral/safe_action", ActionChunk_)
-        self.cmd_vel = writer("cmd_vel", Twist_)
+        self.joint_position = writer(topics.JOINT_POSITION, JointPositionChunk_)
+        self.cartesian_delta = writer(topics.CARTESIAN_DELTA, CartesianDeltaChunk_)
+        self.gripper_position = writer(topics.GRIPPER_POSITION, GripperPositionChunk_)
+        self.body_twist = writer(topics.BODY_TWIST, BodyTwistChunk_)
+        self.legacy = writer(topics.LEGACY, ActionChunk_)
+        self.cmd_vel = writer(topics.CMD_VEL, Twist_)
 
         def reader(name: str, kind):
             return DataReader(dp, Topic(dp, dds_topic(namespace, name), kind), qos=_qos(history, kind))
 
-        self.joint_states = reader("joint_states", JointState_)
-        self.status = reader("openral/hal/status", HalStatus_)
-        self.drops = reader("openral/hal/drops", DropEvent_)
-        self.ee_pose = reader("openral/hal/ee_pose", PoseStamped_)
-        self.object_pose = reader("openral/hal/object_pose", PoseStamped_)
+        self.joint_states = reader(topics.JOINT_STATES, JointState_)
+        self.status = reader(topics.STATUS, HalStatus_)
+        self.drops = reader(topics.DROPS, DropEvent_)
+        self.ee_pose = reader(topics.EE_POSE, PoseStamped_)
+        self.object_pose = reader(topics.OBJECT_POSE, PoseStamped_)
         # status first: the node writes a tick's other outputs before its status, so a poll
         # that takes status N then takes the rest of tick N as well.
         self.received = {

@@ -51,12 +51,24 @@ add_custom_command(
   VERBATIM)
 add_custom_target(openral_drop_reasons DEPENDS ${OPENRAL_DROP_REASONS_HPP} ${OPENRAL_DROP_REASONS_PY})
 
+# The topic table (idl/topics.json) for the node and the benchmark client (C++), the clients (Python).
+set(OPENRAL_TOPICS_HPP ${CMAKE_CURRENT_BINARY_DIR}/openral_msgs/topics.hpp)
+set(OPENRAL_TOPICS_PY ${CMAKE_BINARY_DIR}/python/openral_topics.py)
+add_custom_command(
+  OUTPUT ${OPENRAL_TOPICS_HPP} ${OPENRAL_TOPICS_PY}
+  COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/topics.py
+    --json ${CMAKE_CURRENT_SOURCE_DIR}/topics.json --cpp ${OPENRAL_TOPICS_HPP} --py ${OPENRAL_TOPICS_PY}
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/topics.json ${CMAKE_CURRENT_SOURCE_DIR}/cmake/topics.py
+  COMMENT "Topic table from idl/topics.json"
+  VERBATIM)
+add_custom_target(openral_topics DEPENDS ${OPENRAL_TOPICS_HPP} ${OPENRAL_TOPICS_PY})
+
 # Compiled once into one static library (idlc_generate's target would recompile them in every
 # consumer).
 add_library(openral_msgs STATIC)
 target_link_libraries(openral_msgs PRIVATE openral_msgs_idl PUBLIC CycloneDDS::ddsc)
 target_include_directories(openral_msgs PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>)
-add_dependencies(openral_msgs openral_type_hashes openral_drop_reasons)
+add_dependencies(openral_msgs openral_type_hashes openral_drop_reasons openral_topics)
 add_library(openral::msgs ALIAS openral_msgs)
 
 set(OPENRAL_IDL_FILES ${OPENRAL_IDL_FILES} PARENT_SCOPE)

@@ -49,12 +49,13 @@ TMP="$(mktemp -d)"
 trap 'rm -rf "$TMP"' EXIT
 
 # ---- topics (DDS names) -------------------------------------------------------------------------
+# From the node's topic table, idl/topics.json.
 P="rt/${NS:+$NS/}"
-COMMANDS=("${P}openral/safe_action/joint_position" "${P}openral/safe_action/cartesian_delta"
-  "${P}openral/safe_action/gripper_position" "${P}openral/safe_action/body_twist"
-  "${P}openral/safe_action" "${P}cmd_vel")
-OUTPUTS=("${P}joint_states" "${P}clock" "${P}openral/hal/status" "${P}openral/hal/drops"
-  "${P}openral/hal/ee_pose" "${P}openral/hal/object_pose")
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+table() { python3 "$ROOT/idl/cmake/topics.py" --json "$ROOT/idl/topics.json" --names "$1" | sed "s|^|$P|"; }
+mapfile -t COMMANDS < <(table commands)
+mapfile -t OUTPUTS < <(table outputs)
+[[ ${#COMMANDS[@]} -gt 0 && ${#OUTPUTS[@]} -gt 0 ]] || { echo "keystore.sh: cannot read idl/topics.json" >&2; exit 1; }
 GRAPH=("ros_discovery_info")
 
 # ---- CA -----------------------------------------------------------------------------------------

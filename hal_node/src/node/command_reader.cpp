@@ -20,17 +20,7 @@ constexpr int kTakeBatch = 32;
 constexpr dds_attach_t kGuardAttach = -1;  ///< a reader's statuses attach as its CommandTopic
 
 /// The mode a refused sample of `topic` is counted under (it is never decoded).
-std::uint8_t topic_mode(CommandTopic topic)
-{
-  switch (topic) {
-    case CommandTopic::kJointPosition: return static_cast<std::uint8_t>(Mode::kJointPosition);
-    case CommandTopic::kCartesianDelta: return static_cast<std::uint8_t>(Mode::kCartesianDelta);
-    case CommandTopic::kGripperPosition: return static_cast<std::uint8_t>(Mode::kGripperPosition);
-    case CommandTopic::kBodyTwist:
-    case CommandTopic::kCmdVel: return static_cast<std::uint8_t>(Mode::kBodyTwist);
-    default: return 0;
-  }
-}
+std::uint8_t topic_mode(CommandTopic topic) { return topics::kCommandTopics[static_cast<int>(topic)].mode; }
 
 /// ROS time: the clock policy stamps are made with (see stamp_check.hpp).
 std::int64_t wall_now_ns() noexcept

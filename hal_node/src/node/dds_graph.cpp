@@ -6,14 +6,8 @@
 
 #include "geometry_msgs/msg/PoseStamped.h"
 #include "openral_hal/ros_names.hpp"
-#include "geometry_msgs/msg/Twist.h"
-#include "openral_msgs/msg/ActionChunk.h"
-#include "openral_msgs/msg/BodyTwistChunk.h"
-#include "openral_msgs/msg/CartesianDeltaChunk.h"
 #include "openral_msgs/msg/DropEvent.h"
-#include "openral_msgs/msg/GripperPositionChunk.h"
 #include "openral_msgs/msg/HalStatus.h"
-#include "openral_msgs/msg/JointPositionChunk.h"
 #include "rosgraph_msgs/msg/Clock.h"
 #include "openral_hal/type_identity.hpp"
 #include "sensor_msgs/msg/JointState.h"
@@ -44,18 +38,14 @@ DdsGraph::DdsGraph(
       const std::string name = dds_topic_name(ns, relative);
       return check(dds_create_topic(participant_, d, name.c_str(), nullptr, nullptr), "topic " + name);
     };
-    const auto reader = [&](CommandTopic t, const dds_topic_descriptor_t * d, const char * name) {
-      readers_[static_cast<int>(t)] = check(dds_create_reader(participant_, topic(d, name), with_type_hash(in.get(), d).get(), nullptr), std::string("reader ") + name);
-    };
+    for (const topics::CommandTopicSpec & t : topics::kCommandTopics) {
+      readers_[static_cast<int>(t.id)] = check(
+        dds_create_reader(participant_, topic(t.descriptor, t.name), with_type_hash(in.get(), t.descriptor).get(), nullptr),
+        std::string("reader ") + t.name);
+    }
     const auto writer = [&](const dds_topic_descriptor_t * d, const char * name) {
       return check(dds_create_writer(participant_, topic(d, name), with_type_hash(out.get(), d).get(), nullptr), std::string("writer ") + name);
     };
-    reader(CommandTopic::kJointPosition, &openral_msgs_msg_dds__JointPositionChunk__desc, topics::kJointPosition);
-    reader(CommandTopic::kCartesianDelta, &openral_msgs_msg_dds__CartesianDeltaChunk__desc, topics::kCartesianDelta);
-    reader(CommandTopic::kGripperPosition, &openral_msgs_msg_dds__GripperPositionChunk__desc, topics::kGripperPosition);
-    reader(CommandTopic::kBodyTwist, &openral_msgs_msg_dds__BodyTwistChunk__desc, topics::kBodyTwist);
-    reader(CommandTopic::kLegacy, &openral_msgs_msg_dds__ActionChunk__desc, topics::kLegacy);
-    reader(CommandTopic::kCmdVel, &geometry_msgs_msg_dds__Twist__desc, topics::kCmdVel);
     joint_states = writer(&sensor_msgs_msg_dds__JointState__desc, topics::kJointStates);
     status = writer(&openral_msgs_msg_dds__HalStatus__desc, topics::kStatus);
     drops = writer(&openral_msgs_msg_dds__DropEvent__desc, topics::kDrops);

@@ -14,38 +14,15 @@
 #include <string>
 
 #include "openral_hal/node/dds_qos.hpp"
+#include "openral_msgs/topics.hpp"
 
 namespace openral::hal
 {
 
-/// Node-relative ROS topic names; dds_topic_name() places them under the namespace.
-namespace topics
-{
-inline constexpr const char * kJointPosition = "openral/safe_action/joint_position";
-inline constexpr const char * kCartesianDelta = "openral/safe_action/cartesian_delta";
-inline constexpr const char * kGripperPosition = "openral/safe_action/gripper_position";
-inline constexpr const char * kBodyTwist = "openral/safe_action/body_twist";
-inline constexpr const char * kLegacy = "openral/safe_action";
-inline constexpr const char * kCmdVel = "cmd_vel";
-inline constexpr const char * kJointStates = "joint_states";
-inline constexpr const char * kStatus = "openral/hal/status";
-inline constexpr const char * kDrops = "openral/hal/drops";
-inline constexpr const char * kEePose = "openral/hal/ee_pose";
-inline constexpr const char * kObjectPose = "openral/hal/object_pose";
-inline constexpr const char * kClock = "clock";
-}  // namespace topics
-
-/// Index of each command reader, also its waitset attach value.
-enum class CommandTopic : int
-{
-  kJointPosition,
-  kCartesianDelta,
-  kGripperPosition,
-  kBodyTwist,
-  kLegacy,
-  kCmdVel,
-  kCount,
-};
+/// The topic table (idl/topics.json): node-relative ROS names (dds_topic_name() places them under
+/// the namespace), the command readers, their types and modes.
+namespace topics = openral::topics;
+using topics::CommandTopic;
 
 class DdsGraph
 {

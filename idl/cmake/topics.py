@@ -1,0 +1,89 @@
+#!/usr/bin/env python3
+"""idl/topics.json, the node's topic table, as a C++ header and a Python module.
+
+  topics.py --json idl/topics.json --cpp out.hpp --py out.py
+  topics.py --json idl/topics.json --names commands|outputs   (one ROS name per line, for shell)
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+
+def c_type(ros_type: str) -> str:
+    """sensor_msgs/msg/JointState -> sensor_msgs_msg_dds__JointState_ (idlc's C name)."""
+    pkg, sub, name = ros_type.split("/")
+    return f"{pkg}_{sub}_dds__{name}_"
+
+
+def header(path: str) -> str:
+    """sensor_msgs/msg/JointState -> sensor_msgs/msg/JointState.h (idlc's C header)."""
+    return f"{path}.h"
+
+
+def cpp(table: dict) -> str:
+    cmds, outs = table["commands"], table["outputs"]
+    lines = ["// Generated from idl/topics.json by idl/cmake/topics.py: edit the table, not this file.",
+             "#pragma once", "", "#include <dds/dds.h>", "", "#include <cstdint>", ""]
+    lines += [f'#include "{header(t)}"' for t in sorted({e["type"] for e in cmds + outs})]
+    lines += ["", "namespace openral::topics", "{", "",
+              "/// ROS names, relative to the node's namespace.",
+              *[f'inline constexpr const char * k{e["id"]} = "{e["name"]}";  ///< {e["type"]}' for e in cmds + outs],
+              "", "/// The node's command readers, in kCommandTopics' order.",
+              "enum class CommandTopic : int", "{", *[f'  k{e["id"]},' for e in cmds], "  kCount,", "};", "",
+              "struct CommandTopicSpec", "{", "  CommandTopic id;", "  const char * name;      ///< ROS name",
+              "  const char * ros_type;  ///< e.g. openral_msgs/msg/CartesianDeltaChunk",
+              "  const dds_topic_descriptor_t * descriptor;",
+              "  std::uint8_t mode;      ///< control_mode a refused sample counts under; 0: the sample's own", "};",
+              "", "inline constexpr CommandTopicSpec kCommandTopics[] = {",
+              *[f'  {{CommandTopic::k{e["id"]}, k{e["id"]}, "{e["type"]}", &{c_type(e["type"])}_desc, {e["mode"]}}},'
+                for e in cmds],
+              "};", "static_assert(sizeof(kCommandTopics) / sizeof(kCommandTopics[0]) == "
+              "static_cast<int>(CommandTopic::kCount));", "",
+              "}  // namespace openral::topics", ""]
+    return "\n".join(lines)
+
+
+def py(table: dict) -> str:
+    def rows(entries):
+        return [f"    {json.dumps({k: v for k, v in e.items() if k != 'id'})}," for e in entries]
+    return "\n".join([
+        '"""Generated from idl/topics.json by idl/cmake/topics.py: edit the table, not this file.',
+        "", "Names are ROS names relative to the node's namespace.\"\"\"", "",
+        "COMMANDS = [", *rows(table["commands"]), "]", "OUTPUTS = [", *rows(table["outputs"]), "]", "",
+        *[f'{snake(e["id"])} = "{e["name"]}"  # {e["type"]}' for e in table["commands"] + table["outputs"]],
+        ""])
+
+
+def snake(ident: str) -> str:
+    """CartesianDelta -> CARTESIAN_DELTA."""
+    return "".join(("_" + c if c.isupper() and i else c) for i, c in enumerate(ident)).upper()
+
+
+def write(path: Path, text: str) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if not path.exists() or path.read_text() != text:
+        path.write_text(text)
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--json", required=True, type=Path)
+    ap.add_argument("--cpp", type=Path)
+    ap.add_argument("--py", type=Path)
+    ap.add_argument("--names", choices=("commands", "outputs"))
+    a = ap.parse_args()
+    table = json.loads(a.json.read_text(encoding="utf-8"))
+    if a.names:
+        print("\n".join(e["name"] for e in table[a.names]))
+    if a.cpp:
+        write(a.cpp, cpp(table))
+    if a.py:
+        write(a.py, py(table))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
