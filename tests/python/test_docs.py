@@ -19,9 +19,6 @@ OTHER_READMES = [REPO / "bench" / "README.md", REPO / "sim_backend" / "README.md
                  REPO / "sim_backend" / "tools" / "README.md"]
 PAGES = [README, *DOCS, *OTHER_READMES]
 COMMANDS = ("bash scripts/demo.sh", "bash scripts/test.sh")
-# Pages written in parallel with the ones linking them: a link to one is not broken while it is
-# missing. Remove an entry once its page is committed.
-PENDING = {REPO / "docs" / "package.md"}
 
 LINK = re.compile(r"(?<!!)\[[^\]]*\]\(([^)\s]+)\)")
 FENCE = re.compile(r"^(```|~~~).*?^\1", re.S | re.M)
@@ -74,8 +71,6 @@ def test_every_relative_link_resolves(page: Path):
         file_part, _, anchor = target.partition("#")
         dest = (page.parent / file_part).resolve() if file_part else page
         if not dest.exists():
-            if dest in PENDING:
-                continue
             broken.append(f"{target}: no such file")
         elif anchor and dest.suffix == ".md" and anchor not in anchors(dest):
             broken.append(f"{target}: no heading '#{anchor}' in {rel(dest)}")
