@@ -11,7 +11,7 @@ target_link_libraries(e2e_client PRIVATE openral::hal_core openral::warnings)
 # LD_PRELOAD heap-call counter (allocations per tick of the whole node process).
 add_library(openral_alloc_counter MODULE alloc_counter.c)
 set_target_properties(openral_alloc_counter PROPERTIES PREFIX "" OUTPUT_NAME alloc_counter)
-# Joint envelope (issue 9): velocity / position excursions, OSC step response, scripted pick.
+# Joint envelope: velocity / position excursions, OSC step response, scripted pick.
 #   cmake --build <build> --target bench_safety_envelope && <build>/bench/bench_safety_envelope
 add_executable(bench_safety_envelope bench_safety_envelope.cpp)
 target_link_libraries(bench_safety_envelope PRIVATE openral::sim mujoco::mujoco openral::warnings)  # free_space.hpp: FK
@@ -19,7 +19,7 @@ target_compile_definitions(bench_safety_envelope PRIVATE OPENRAL_SOURCE_DIR="${P
 #   cmake --build <build> --target bench_writer_check && <build>/bench/bench_writer_check [writers]
 add_executable(bench_writer_check bench_writer_check.cpp)
 target_link_libraries(bench_writer_check PRIVATE openral::hal_core openral::warnings)
-# One joint_states dds_write, timed alone (issue 12: what the e2e "dds_write" part is).
+# One joint_states dds_write, timed alone (what the e2e "dds_write" part is).
 #   cmake --build <build> --target bench_dds_write && <build>/bench/bench_dds_write DOMAIN [HZ] [N]
 add_executable(bench_dds_write bench_dds_write.cpp)
 target_link_libraries(bench_dds_write PRIVATE openral::hal_core openral::warnings)

@@ -1,4 +1,4 @@
-// What one joint_states dds_write costs, and on what (issue 12): the node's writer (JointState,
+// What one joint_states dds_write costs, and on what: the node's writer (JointState,
 // 11 names, the node's QoS) written at a tick's pace, timed around dds_write alone, against a
 // reader in a child process (or none). Loopback config via CYCLONEDDS_URI.
 //   cmake --build build --target bench_dds_write

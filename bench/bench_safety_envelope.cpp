@@ -1,4 +1,4 @@
-// The joint envelope in numbers (issue 9), MuJoCo backend at 20 Hz, through the public Backend
+// The joint envelope in numbers, MuJoCo backend at 20 Hz, through the public Backend
 // API only, so the same file measures any version of the backend ("before" and "after").
 //
 // Reproduce:
@@ -217,7 +217,7 @@ int main(int argc, char ** argv)
     if (e.past > osc.past) osc.past = e.past, osc.past_joint = e.past_joint;
   }
   print(d, "OSC delta held 10 s (+x, +z, -z, +y, +az)", osc);
-  // The property (issue 9): no joint over 1.05x its velocity limit, none outside its range.
+  // The property: no joint over 1.05x its velocity limit, none outside its range.
   constexpr double kRatioFloor = 1.05;
   double worst_ratio = 0.0;
   double worst_past = 0.0;

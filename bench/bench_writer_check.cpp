@@ -1,4 +1,4 @@
-// Per-sample cost of the per-writer record (issues 8 and 10): what CommandReader does for every
+// Per-sample cost of the per-writer record: what CommandReader does for every
 // taken sample once its writer is known — one lookup in WriterRecords, the RIHS01 admit rule,
 // and the header.seq gap check. Runs in the DDS command input (a listener on Cyclone's receive
 // thread), never on the tick thread.

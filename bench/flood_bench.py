@@ -1,4 +1,4 @@
-"""Flood benchmark (issue 10): a C++ writer floods a twin node at `--factor` x the nominal chunk
+"""Flood benchmark: a C++ writer floods a twin node at `--factor` x the nominal chunk
 rate (3 chunks per tick at `--rate-hz`) for `--seconds`, then checks the accounting against the
 writer's own count and compares tick lateness and RSS with idle nodes.
 
@@ -12,7 +12,7 @@ process; flood vs control isolates what the flood costs the flooded node's own t
 load average is printed per phase, and the flooded node's CPU time per thread (where the flood's
 work lands: Cyclone's receive thread `recvUC`, which runs the node's command listener, and the tick).
 
-Prints one row per figure and a JSON line. Floors (issue 10): writer written == node received,
+Prints one row per figure and a JSON line. Floors: writer written == node received,
 conservation exact, lateness p99 under flood <= 2x idle (both references), RSS drift <= 2 MiB.
 """
 

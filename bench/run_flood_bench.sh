@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Flood benchmark (issue 10): 60 s at 100x the nominal chunk rate; accounting against the writer's
+# Flood benchmark: 60 s at 100x the nominal chunk rate; accounting against the writer's
 # own count, tick lateness vs idle, RSS drift (bench/flood_bench.py). Loopback-only DDS.
 set -euo pipefail
 cd "$(dirname "$0")/.."

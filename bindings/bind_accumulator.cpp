@@ -59,7 +59,7 @@ void bind_accumulator(py::module_ & m)
     .def_readonly("last_applied_trace_id", &AccumulatorCounters::last_applied_trace_id)
     .def("conserved", &AccumulatorCounters::conserved);
 
-  py::class_<Accumulator>(m, "Accumulator", "Trace-id accumulator (DESIGN §5); time is the tick index.")
+  py::class_<Accumulator>(m, "Accumulator", "Trace-id accumulator (docs/design.md §5); time is the tick index.")
     .def(py::init<const AccumulatorConfig &>(), py::arg("config") = AccumulatorConfig{})
     .def("offer", &Accumulator::offer, py::arg("chunk"), "Take in a validated typed chunk this tick.")
     .def("refuse", &Accumulator::refuse, py::arg("refusal"), "Account a decoder refusal.")

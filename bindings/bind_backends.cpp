@@ -75,7 +75,7 @@ void bind_backends(py::module_ & m)
     .value("REJECTED_ACTION", StepResult::kRejectedAction)
     .value("DIVERGED", StepResult::kDiverged);
 
-  py::class_<Snapshot> snap(m, "Snapshot", "World state after a step (DESIGN §4 joint order).");
+  py::class_<Snapshot> snap(m, "Snapshot", "World state after a step (docs/design.md §4 joint order).");
   snap.def(py::init<>())
     .def_readwrite("sim_time_ns", &Snapshot::sim_time_ns)
     .def_readwrite("ticks", &Snapshot::ticks)

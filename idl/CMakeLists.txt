@@ -4,7 +4,7 @@ list(SORT OPENRAL_IDL_FILES)
 
 # Registered without XTypes type information, as rmw_cyclonedds registers its types: Cyclone
 # 0.10 cannot resolve Fast DDS 3's type objects, and a reader left unresolved never matches
-# (DESIGN §8); type identity is proven by the RIHS01 hash below instead. The bundled library is
+# (docs/design.md §8); type identity is proven by the RIHS01 hash below instead. The bundled library is
 # built without type discovery, so it has no type information to leave out (and its idlc no -t);
 # a system Cyclone with type discovery gets NO_TYPE_INFO.
 get_target_property(_cdds_includes CycloneDDS::ddsc INTERFACE_INCLUDE_DIRECTORIES)

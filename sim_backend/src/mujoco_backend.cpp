@@ -263,7 +263,7 @@ struct MujocoBackend::Impl
   }
 
   /// Set every warning counter to the sentinel (see kWarningSentinel). Tick-safe.
-  void arm_warnings() noexcept
+  void set_warning_counters_to_sentinel() noexcept
   {
     mjData * d = data.get();
     for (int w = 0; w < mjNWARNING; ++w) {
@@ -316,7 +316,7 @@ struct MujocoBackend::Impl
       result = StepResult::kRejectedAction;  // previous commands (and OSC goal) stay in force
     }
     save_state();
-    arm_warnings();
+    set_warning_counters_to_sentinel();
     // The data always holds mj_step1's results for the current state (done at reset and at the
     // end of every substep), so each substep is controller -> mj_step2 -> mj_step1: the same
     // work as mj_step, and the snapshot reads kinematics consistent with qpos.

@@ -1,4 +1,4 @@
-"""The trace-id accumulator from Python (the class the node's tick runs): DESIGN §5 rules and
+"""The trace-id accumulator from Python (the class the node's tick runs): docs/design.md §5 rules and
 conservation under random interleavings (hypothesis)."""
 
 import numpy as np

@@ -68,7 +68,7 @@ def test_any_change_of_a_field_or_a_nested_type_changes_the_hash():
         return reg.type_hash("p/msg/Chunk")
 
     base = h("float64[6] delta\n")
-    assert h("int64[6] delta\n") != base            # the same-named wrong type of issue 8
+    assert h("int64[6] delta\n") != base            # a same-named wrong type (int64 rows)
     assert h("float64[5] delta\n") != base
     assert h("float64[6] d\n") != base
     assert h("float64[6] delta\n", "Row[<=64] rows\n") != base

@@ -1,4 +1,4 @@
-"""Command sources over the wire (issue 10): restart, takeover, conflict, faults, exact accounting.
+"""Command sources over the wire: restart, takeover, conflict, faults, exact accounting.
 
 Real processes on loopback: the node, policies as separate processes (policy_process.py) that can
 be SIGKILLed, and an observing HalClient that only reads the node's outputs.

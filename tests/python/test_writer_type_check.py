@@ -1,4 +1,4 @@
-"""Over the wire: ROS 2 type identity (DESIGN §8). The node announces RIHS01 hashes on every
+"""Over the wire: ROS 2 type identity (docs/design.md §8). The node announces RIHS01 hashes on every
 endpoint and refuses command writers that do not prove our type, from raw DDS (the PyPI
 cyclonedds binding): a same-named type with int64 rows, and writers that announce no hash."""
 
@@ -93,7 +93,7 @@ def test_same_named_int64_type_and_hashless_writers_are_refused_counted_and_move
         for _ in range(2):
             hashless_vel.write(Twist_(linear=Vector3_(x=0.5, y=0, z=0), angular=Vector3_(x=0, y=0, z=0)))
         # Chunks are refused on the chunk counters (with a DropEvent each); cmd_vel, teleop, on its
-        # own counters (issue 9: outside the chunk conservation identity).
+        # own counters (outside the chunk conservation identity).
         s = client.wait_status(lambda s: s.dropped[WRONG_TYPE] == 8 and s.cmd_vel_dropped[WRONG_TYPE] == 2)
         time.sleep(0.3)
         s = client.latest_status()

@@ -138,7 +138,7 @@ def test_rclpy_typed_chunks_and_legacy_chunk_move_arm_gripper_and_base_exactly(p
         return first, latest(js)
 
     def settled(names, targets):
-        """The twin moves joints at 0.9x their velocity limit (issue 9): wait until it is there."""
+        """The twin moves joints at 0.9x their velocity limit: wait until it is there."""
         at = lambda: latest(js) and [position(latest(js), n) for n in names] == pytest.approx(targets, abs=1e-12)  # noqa: E731
         peer.spin_until(at, timeout=10.0, what=lambda: f"{names} at {targets}")
         return latest(js)

@@ -2,7 +2,7 @@
 #define OPENRAL_HAL__ACCUMULATOR_HPP_
 
 /// @file
-/// Trace-id accumulator (DESIGN §5): the typed chunks of one policy action, sharing a
+/// Trace-id accumulator (docs/design.md §5): the typed chunks of one policy action, sharing a
 /// trace_id, become one merged TickCommand; exactly one command per tick however many chunks
 /// arrived. A plain class: no DDS, no threads, no clock — time is the tick index, so every
 /// rule is deterministic and unit-testable.

@@ -2,7 +2,7 @@
 #define OPENRAL_HAL__LOCKSTEP_GATE_HPP_
 
 /// @file
-/// When a lockstep node ticks (DESIGN §10): not on the wall clock but when the next trace is
+/// When a lockstep node ticks (docs/design.md §10): not on the wall clock but when the next trace is
 /// complete, when a partial trace has waited `max_wait` of wall time since its first chunk, or,
 /// once a policy has spoken, when no trace came for `command_timeout` of wall time (then the
 /// tick runs the watchdog command). A plain class: it sees the chunks the tick drains and the

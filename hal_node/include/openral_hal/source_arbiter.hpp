@@ -2,7 +2,7 @@
 #define OPENRAL_HAL__SOURCE_ARBITER_HPP_
 
 /// @file
-/// Command-source arbitration (DESIGN §9). A source is a writer participant, named by a
+/// Command-source arbitration (docs/design.md §9). A source is a writer participant, named by a
 /// node-local id (the participant's instance handle). One source commands at a time:
 /// - the first source to send a chunk becomes active;
 /// - a chunk from another source takes over at once when the active source is gone (all its

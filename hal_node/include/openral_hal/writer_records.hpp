@@ -3,7 +3,7 @@
 
 /// @file
 /// One record per command writer, keyed by its publication handle, in the DDS command input
-/// (CommandReader's listener): the writer's RIHS01 verdict (issue 8), its source (issue 10) and
+/// (CommandReader's listener): the writer's RIHS01 verdict, its source and
 /// the last `header.seq` it sent, so each sample costs one hash lookup for all three. No DDS
 /// here: node/writer_table.hpp fills a record from one dds_get_matched_publication_data call
 /// per writer.

@@ -150,7 +150,7 @@ bool CommandReader::lost_to_full_queue() noexcept
 }
 
 template <typename Sample, typename Handler>
-void CommandReader::take_each(CommandTopic topic, Handler && handle)
+void CommandReader::take_admitted(CommandTopic topic, Handler && handle)
 {
   const dds_entity_t reader = graph_.reader(topic);
   void * samples[kTakeBatch] = {nullptr};
@@ -178,9 +178,9 @@ void CommandReader::take_each(CommandTopic topic, Handler && handle)
 }
 
 template <typename Sample>
-void CommandReader::take_all(CommandTopic topic)
+void CommandReader::take_and_decode(CommandTopic topic)
 {
-  take_each<Sample>(topic, [this, topic](const Sample & sample, WriterRecord & writer) {
+  take_admitted<Sample>(topic, [this, topic](const Sample & sample, WriterRecord & writer) {
     if (!in_sequence(topic, sample, writer) || lost_to_full_queue()) {
       return;
     }
@@ -275,22 +275,22 @@ void CommandReader::take_topic(CommandTopic topic)
 {
   switch (topic) {
     case CommandTopic::kJointPosition:
-      take_all<openral_msgs_msg_dds__JointPositionChunk_>(topic);
+      take_and_decode<openral_msgs_msg_dds__JointPositionChunk_>(topic);
       break;
     case CommandTopic::kCartesianDelta:
-      take_all<openral_msgs_msg_dds__CartesianDeltaChunk_>(topic);
+      take_and_decode<openral_msgs_msg_dds__CartesianDeltaChunk_>(topic);
       break;
     case CommandTopic::kGripperPosition:
-      take_all<openral_msgs_msg_dds__GripperPositionChunk_>(topic);
+      take_and_decode<openral_msgs_msg_dds__GripperPositionChunk_>(topic);
       break;
     case CommandTopic::kBodyTwist:
-      take_all<openral_msgs_msg_dds__BodyTwistChunk_>(topic);
+      take_and_decode<openral_msgs_msg_dds__BodyTwistChunk_>(topic);
       break;
     case CommandTopic::kLegacy:
-      take_all<openral_msgs_msg_dds__ActionChunk_>(topic);
+      take_and_decode<openral_msgs_msg_dds__ActionChunk_>(topic);
       break;
     case CommandTopic::kCmdVel:
-      take_each<geometry_msgs_msg_dds__Twist_>(topic, [this](const auto & twist, WriterRecord &) { on_cmd_vel(twist); });
+      take_admitted<geometry_msgs_msg_dds__Twist_>(topic, [this](const auto & twist, WriterRecord &) { on_cmd_vel(twist); });
       break;
     case CommandTopic::kCount:
       break;

@@ -1,5 +1,5 @@
-// TickLoop::run_lockstep: the tick thread of a lockstep node (DESIGN §10). Each tick is the
-// normal one (TickLoop::finish_tick); only what starts it differs from TickLoop::run.
+// TickLoop::run_lockstep: the tick thread of a lockstep node (docs/design.md §10). Each tick is the
+// normal one (TickLoop::resolve_step_and_record); only what starts it differs from TickLoop::run.
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -15,7 +15,7 @@ void TickLoop::run_lockstep(
   // Bounds how long a stop request waits, and how often the tick-0 state is re-sent.
   constexpr std::int64_t kSlice = 100000000;  // 100 ms
   LockstepGate gate(config);
-  bool silent = false;  // in a watchdog episode (logged once)
+  bool in_watchdog_episode = false;  // logged once per episode
   std::int64_t last_initial_ns = 0;
   while (!stop.load(std::memory_order_acquire) && (max_ticks == 0 || ticks_ < max_ticks)) {
     drain_input(&gate);
@@ -34,18 +34,18 @@ void TickLoop::run_lockstep(
     }
     if (wake == LockstepWake::kWatchdog) {
       accumulator_->trip_watchdog();
-      if (!silent) {
+      if (!in_watchdog_episode) {
         spdlog::warn(
           "lockstep: no trace for {:.3f} s of wall time: stepping with the watchdog command "
           "(base stops, arm holds) every {:.3f} s until a trace arrives",
           static_cast<double>(config.command_timeout_ns) * 1e-9, static_cast<double>(config.command_timeout_ns) * 1e-9);
       }
-      silent = true;
-    } else if (silent) {
+      in_watchdog_episode = true;
+    } else if (in_watchdog_episode) {
       spdlog::info("lockstep: traces again after the watchdog, at tick {}", ticks_);
-      silent = false;
+      in_watchdog_episode = false;
     }
-    finish_tick(now, 0);
+    resolve_step_and_record(now, 0);
     gate.ticked(accumulator_->counters().last_applied_trace_id, monotonic_now_ns());
   }
 }

@@ -70,7 +70,7 @@ StatePublisher::StatePublisher(
   }
 }
 
-void StatePublisher::publish_joint_states(TickRecord & rec)
+void StatePublisher::publish_joint_states_and_clock(TickRecord & rec)
 {
   const sim::Snapshot & s = rec.snapshot;
   sensor_msgs_msg_dds__JointState_ js{};
@@ -89,7 +89,7 @@ void StatePublisher::publish_joint_states(TickRecord & rec)
   (void)dds_write(graph_.clock, &clock);
 }
 
-void StatePublisher::publish_rest(const TickRecord & rec)
+void StatePublisher::publish_poses_and_status(const TickRecord & rec)
 {
   const sim::Snapshot & s = rec.snapshot;
   write_pose(graph_.ee_pose, s.sim_time_ns, s.ee_position, s.ee_orientation);
@@ -201,9 +201,9 @@ void StatePublisher::run()
     while (channels_.records.try_pop(*record_)) {
       // joint_states is what a policy waits for: it goes out before everything else, drop
       // events before the status that counts them.
-      publish_joint_states(*record_);
+      publish_joint_states_and_clock(*record_);
       publish_drops();
-      publish_rest(*record_);
+      publish_poses_and_status(*record_);
       ++records_published_;
       std::swap(record_, last_);
     }

@@ -52,7 +52,7 @@ void TickLoop::tick(std::int64_t lateness_ns) noexcept
 {
   const std::int64_t start = monotonic_now_ns();
   drain_input(nullptr);
-  finish_tick(start, lateness_ns);
+  resolve_step_and_record(start, lateness_ns);
 }
 
 void TickLoop::drain_input(LockstepGate * gate) noexcept
@@ -111,7 +111,7 @@ bool TickLoop::admit_source(const SourcedChunk & c) noexcept
   return false;
 }
 
-void TickLoop::finish_tick(std::int64_t start, std::int64_t lateness_ns) noexcept
+void TickLoop::resolve_step_and_record(std::int64_t start, std::int64_t lateness_ns) noexcept
 {
   Accumulator & acc = *accumulator_;
   TickPhases & phases = record_.phases;

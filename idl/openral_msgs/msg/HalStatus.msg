@@ -34,7 +34,7 @@ uint64 cmd_vel_applied          # accepted as the latest teleop twist
 uint64[24] cmd_vel_dropped      # per DropReason, cmd_vel only (not in received/dropped above)
 uint64 active_source            # the commanding source (node-local id of a writer participant), 0 = none yet
 uint64 source_takeovers         # times a new source took over from the previous one
-# Tick phases (issue 12 latency breakdown): CLOCK_MONOTONIC of the node's host [ns], 0 = not taken
+# Tick phases (latency breakdown): CLOCK_MONOTONIC of the node's host [ns], 0 = not taken
 int64 tick_deadline_ns        # when this tick was due (0 in lockstep)
 int64 tick_start_ns           # when it woke and began draining its input
 int64 input_queued_ns         # latest time a chunk drained by this tick was queued by the reader (0 = none)

@@ -18,7 +18,7 @@ namespace openral::sim
 using hal::EnvAction;
 using hal::kJointCount;
 
-/// State after a step, in DESIGN §4 joint order. Plain data, fixed size.
+/// State after a step, in docs/design.md §4 joint order. Plain data, fixed size.
 struct Snapshot
 {
   std::int64_t sim_time_ns{0};      ///< exactly ticks * period_ns (integer counter)

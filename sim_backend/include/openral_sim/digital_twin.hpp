@@ -6,7 +6,7 @@
 /// - joint targets move qpos toward them: `joints.arm` -> q[3..9], `joints.base` -> q[0..2],
 ///   each joint at most its velocity limit (× JointLimiter's velocity_scale) per tick and kept
 ///   inside its range (arm joints with the limiter's margin): the twin holds the same joint
-///   envelope as the physics (issue 9), so a jump of a target is a ramp, not a teleport;
+///   envelope as the physics, so a jump of a target is a ramp, not a teleport;
 /// - `joints.hold_arm` (watchdog) leaves the arm where it is;
 /// - the gripper slot sets the opening target q[10] travels to, at its velocity limit;
 /// - a cartesian delta is recorded as `last_cartesian_delta` and does not move the arm

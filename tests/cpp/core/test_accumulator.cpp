@@ -316,7 +316,7 @@ TEST_F(AccumulatorTest, watchdog_trips_when_commands_stop_and_clears_on_a_new_on
   EXPECT_FALSE(acc_->resolve().watchdog_tripped);
 }
 
-/// A 7-wide joint trajectory: row k moves joint1 to 0.04 k [rad] (issue 9's 1.6 rad over 40 rows).
+/// A 7-wide joint trajectory: row k moves joint1 to 0.04 k [rad] (1.6 rad over 40 rows).
 AnyChunk joint_trajectory(std::uint64_t trace, std::uint8_t count, std::size_t rows)
 {
   JointPositionChunk7 c;

@@ -1,4 +1,4 @@
-// The joint envelope (issue 9) in both backends: joint targets rate-limited to the declared
+// The joint envelope in both backends: joint targets rate-limited to the declared
 // velocities and kept inside the declared ranges, OSC saturated in joint space, the watchdog
 // hold latched at the measured position, MJCF-wider limits refused.
 

@@ -2,9 +2,9 @@
 #define OPENRAL_HAL__NODE__CHANNELS_HPP_
 
 /// @file
-/// The hand-offs between the node's three threads: DDS input → tick (InputQueue), tick → DDS
-/// output (RecordQueue, DropQueue, Doorbell). Fixed-size plain structs only; a full queue is
-/// a counted loss on the producer side.
+/// The hand-offs between the node's threads: DDS input → tick (Channels::input, cmd_vel,
+/// sources_gone), tick → DDS output (Channels::records, drops, doorbell). Fixed-size plain structs
+/// in SpscQueues only; a full queue is a counted loss on the producer side.
 
 #include <semaphore.h>
 

@@ -67,9 +67,11 @@ private:
   /// Loaned takes until the reader is empty; `handle(const Sample&, WriterRecord&)` per valid
   /// sample of an admitted writer.
   template <typename Sample, typename Handler>
-  void take_each(CommandTopic topic, Handler && handle);
+  void take_admitted(CommandTopic topic, Handler && handle);
+  /// take_admitted, then each chunk sample checked for sequence, decoded, stamp-checked and
+  /// queued for the tick (or its refusal queued).
   template <typename Sample>
-  void take_all(CommandTopic topic);
+  void take_and_decode(CommandTopic topic);
   void push(const InputEvent & event) noexcept;
   /// If the input queue is full, count the sample QUEUE_FULL now, before its decode: under a
   /// flood most samples meet a full queue, and a decode whose event is lost anyway only costs the

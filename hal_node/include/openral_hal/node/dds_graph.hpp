@@ -3,7 +3,7 @@
 
 /// @file
 /// The node's DDS entities (one participant, its topics, readers and writers) with the QoS of
-/// DESIGN §3. Topic names follow rmw_cyclonedds: the node-relative ROS names below, under the
+/// docs/design.md §3. Topic names follow rmw_cyclonedds: the node-relative ROS names below, under the
 /// node's namespace, with the `rt` prefix (`rt/<ns>/joint_states`). Setup code: throws
 /// std::runtime_error with Cyclone's message when an entity cannot be created.
 

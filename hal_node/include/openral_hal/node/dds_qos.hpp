@@ -2,7 +2,7 @@
 #define OPENRAL_HAL__NODE__DDS_QOS_HPP_
 
 /// @file
-/// The node's QoS profiles (DESIGN §3), header-only so that clients of the node (bench/
+/// The node's QoS profiles (docs/design.md §3), header-only so that clients of the node (bench/
 /// e2e_client.cpp) speak exactly the node's profile without linking the node. Setup code, not
 /// tick-safe.
 
@@ -41,7 +41,7 @@ inline QosPtr make_qos(std::int32_t depth)
 }
 
 /// Commands: KEEP_ALL bounded at `depth` samples, so a reader that falls behind makes the
-/// reliable protocol hold the writer back instead of overwriting unread samples (issue 10: no
+/// reliable protocol hold the writer back instead of overwriting unread samples (no
 /// uncounted loss). History kind does not take part in matching: every writer still matches.
 inline QosPtr make_command_qos(std::int32_t depth)
 {
@@ -52,7 +52,7 @@ inline QosPtr make_command_qos(std::int32_t depth)
 }
 
 /// `base` plus USER_DATA `typehash=RIHS01_…;` of `type`, as ROS 2 endpoints announce it (the
-/// node obeys only command writers that do, issue 8).
+/// node obeys only command writers that do).
 /// @throws std::runtime_error if the type has no build-time hash.
 inline QosPtr with_type_hash(const dds_qos_t * base, const dds_topic_descriptor_t * type)
 {

@@ -2,7 +2,7 @@
 #define OPENRAL_HAL__NODE__ROS_DISCOVERY_HPP_
 
 /// @file
-/// The node in the ROS 2 graph (DESIGN §8): what rmw publishes on `ros_discovery_info`
+/// The node in the ROS 2 graph (docs/design.md §8): what rmw publishes on `ros_discovery_info`
 /// (rmw_dds_common/msg/ParticipantEntitiesInfo): this participant's gid, one node under its
 /// name and namespace, and the gids of the node's readers and writers. ROS 2 tools map
 /// endpoints to nodes through it (rclpy get_node_names_and_namespaces, get_*_info_by_topic).

@@ -37,9 +37,9 @@ public:
 
 private:
   /// joint_states and clock of one tick; stamps the write into rec.phases.
-  void publish_joint_states(TickRecord & rec);
+  void publish_joint_states_and_clock(TickRecord & rec);
   /// Poses and (at status rate) status of one tick.
-  void publish_rest(const TickRecord & rec);
+  void publish_poses_and_status(const TickRecord & rec);
   void publish_status(const TickRecord & rec);
   void publish_drop(const DropRecord & drop);
   void log_drops(bool force);

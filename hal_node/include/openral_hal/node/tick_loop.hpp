@@ -59,7 +59,7 @@ private:
   [[nodiscard]] bool admit_source(const SourcedChunk & c) noexcept;
   /// accumulator → packer → one step → snapshot → hand-off; `start` = when the tick began.
   /// Tick-safe.
-  void finish_tick(std::int64_t start, std::int64_t lateness_ns) noexcept;
+  void resolve_step_and_record(std::int64_t start, std::int64_t lateness_ns) noexcept;
 
   sim::Backend & backend_;
   Packer packer_;

@@ -6,7 +6,7 @@
 /// CommandReader's mutex): one WriterRecord per writer (RIHS01 verdict, source, last
 /// header.seq) filled by one dds_get_matched_publication_data call, so a sample costs one hash
 /// lookup (writer_records.hpp); and which sources (writer participants,
-/// DESIGN §9) still have a matched writer. A source id is the participant's instance handle:
+/// docs/design.md §9) still have a matched writer. A source id is the participant's instance handle:
 /// node-local, never reused while the node runs, and new for a restarted policy. The
 /// arbitration itself is SourceArbiter, on the tick thread.
 
