@@ -183,7 +183,7 @@ def e2e(a, build: Path, traces: int, res: dict) -> None:
         blocks.append((label, b, rtt[0]))
 
     def tick_core(domain: int, held_rtt: tuple) -> None:
-        """The real-time layout (README, "Real-time deployment") on 2 CPUs: the tick alone on CPU 1,
+        """The real-time layout (docs/realtime.md) on 2 CPUs: the tick alone on CPU 1,
         spinning to its deadline; the node's DDS threads and the policy on CPU 0; idle CPUs poll."""
         for ping, pong in ((REST_CPU, REST_CPU), (REST_CPU, TICK_CPU)):
             with node_latency.cpu_dma_latency(0):

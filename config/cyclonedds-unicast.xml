@@ -3,8 +3,8 @@
      interface and the other side's address. Cyclone expands the variables from the environment:
        OPENRAL_DDS_INTERFACE  this host's interface towards the other (e.g. eth1)
        OPENRAL_DDS_PEER       the other host's address (e.g. 10.0.0.2)
-     Discovery and data are UDP unicast to the peer; no multicast ever. Firewall: see the README
-     ("Policy and node on two hosts"). -->
+     Discovery and data are UDP unicast to the peer; no multicast ever. Firewall: see docs/fleet.md
+     ("Two hosts"). -->
 <CycloneDDS xmlns="https://cdds.io/config">
   <Domain Id="any">
     <General>

@@ -1,4 +1,4 @@
-# The Debian package openral-panda-mobile-hal (issue 22; docs/package.md): CPack's DEB generator,
+# The Debian package openral-panda-mobile-hal (docs/package.md): CPack's DEB generator,
 # built by scripts/build_package.sh. Only with -DOPENRAL_INSTALL_LAYOUT=ON (hal_node/CMakeLists.txt),
 # which compiles the node with the /etc/openral default configs and its private-libddsc RPATH;
 # without it, `cmake --install` installs the bare executable as before.

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Install test of the Debian package (issue 22, docs/package.md), on this machine: builds the .deb
+# Install test of the Debian package (docs/package.md), on this machine: builds the .deb
 # (scripts/build_package.sh), installs it with `dpkg -i`, starts the installed node the way
 # openral-hal@pkgtest.service would, checks it, and always removes the package again (`dpkg -r`,
 # then `dpkg --purge` once the leftovers are checked), whatever failed.

@@ -14,4 +14,4 @@ status_every_ticks: 1           # publish rt/openral/hal/status every N ticks
 node_name: panda_mobile_hal     # the node's name in the ROS 2 graph (ros_discovery_info)
 namespace: /                    # ROS 2 namespace: /robot1 puts every topic under rt/robot1/...
 allow_hashless_writers: false   # true: command writers announcing no RIHS01 type hash (ROS 2 Humble,
-                                # plain DDS tools) are obeyed unchecked -- see README "Talking to it from ROS 2"
+                                # plain DDS tools) are obeyed unchecked -- see docs/ros2.md, "Type identity"

@@ -1,10 +1,9 @@
 """A same-named ROS 2 type of another definition (tests/ros2/wrong_msgs) from rclpy is refused by
 its type hash, counted WRONG_TYPE, reported in DropEvents, and moves nothing, on each distro.
 
-The wrong policy (wrong_policy.py) is the only ROS 2 participant here, and watches the node
-itself: a second Kilted participant would look up the policy's types, and Fast DDS 3 answers
-type lookups to every participant, the node's Cyclone 0.10 included, which can crash on them
-(test_ros2_type_lookup.py, README "Known limits with Kilted")."""
+The wrong policy (wrong_policy.py) is the only ROS 2 participant here and watches the node itself,
+so what it sees is the refusal alone (graphs of several Kilted participants:
+test_ros2_type_lookup.py)."""
 
 from __future__ import annotations
 
