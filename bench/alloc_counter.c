@@ -33,11 +33,31 @@ static inline void count(void)
   if (counter) __atomic_fetch_add(counter, 1, __ATOMIC_RELAXED);
 }
 
-void * malloc(size_t n) { count(); return __libc_malloc(n); }
-void * calloc(size_t n, size_t s) { count(); return __libc_calloc(n, s); }
-void * realloc(void * p, size_t n) { count(); return __libc_realloc(p, n); }
-void * memalign(size_t a, size_t n) { count(); return __libc_memalign(a, n); }
-void * aligned_alloc(size_t a, size_t n) { count(); return __libc_memalign(a, n); }
+void * malloc(size_t n)
+{
+  count();
+  return __libc_malloc(n);
+}
+void * calloc(size_t n, size_t s)
+{
+  count();
+  return __libc_calloc(n, s);
+}
+void * realloc(void * p, size_t n)
+{
+  count();
+  return __libc_realloc(p, n);
+}
+void * memalign(size_t a, size_t n)
+{
+  count();
+  return __libc_memalign(a, n);
+}
+void * aligned_alloc(size_t a, size_t n)
+{
+  count();
+  return __libc_memalign(a, n);
+}
 int posix_memalign(void ** out, size_t a, size_t n)
 {
   count();

@@ -41,7 +41,9 @@ struct Stats
 Stats stats(std::vector<double> v)
 {
   std::sort(v.begin(), v.end());
-  const auto at = [&](double q) { return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))]; };
+  const auto at = [&](double q) {
+    return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
+  };
   return {at(0.5), at(0.99)};
 }
 
@@ -61,7 +63,8 @@ struct Result
   Stats floor_held;
 };
 
-Result measure(const openral::hal::RobotDescription & desc, std::int64_t period_ns, int rounds, int ticks_per_round)
+Result measure(const openral::hal::RobotDescription & desc, std::int64_t period_ns, int rounds,
+               int ticks_per_round)
 {
   openral::sim::MujocoBackend backend(desc, "", period_ns);
   const int substeps = backend.substeps();
@@ -69,7 +72,7 @@ Result measure(const openral::hal::RobotDescription & desc, std::int64_t period_
 
   std::array<char, 1024> err{};
   std::unique_ptr<mjModel, ModelDeleter> m(
-    mj_loadXML(desc.model_path.c_str(), nullptr, err.data(), static_cast<int>(err.size())));
+      mj_loadXML(desc.model_path.c_str(), nullptr, err.data(), static_cast<int>(err.size())));
   if (!m) {
     std::fprintf(stderr, "load failed: %s\n", err.data());
     std::exit(1);
@@ -151,10 +154,12 @@ Result measure(const openral::hal::RobotDescription & desc, std::int64_t period_
 int main(int argc, char ** argv)
 {
   const int rounds = argc > 1 ? std::max(1, std::atoi(argv[1])) : 20;
-  const auto desc = openral::hal::RobotDescription::load(std::string(OPENRAL_SOURCE_DIR) + "/config/panda_mobile/robot.yaml");
+  const auto desc = openral::hal::RobotDescription::load(std::string(OPENRAL_SOURCE_DIR) +
+                                                         "/config/panda_mobile/robot.yaml");
   std::printf("MuJoCo %s, model %s\n", mj_versionString(), desc.model_path.c_str());
-  std::printf("%-7s %8s %6s | %9s %9s | %9s %9s %9s | %9s %9s %9s\n", "rate", "substeps", "ticks", "step med",
-              "step p99", "floor med", "floor p99", "overhead", "held med", "held p99", "overhead");
+  std::printf("%-7s %8s %6s | %9s %9s | %9s %9s %9s | %9s %9s %9s\n", "rate", "substeps", "ticks",
+              "step med", "step p99", "floor med", "floor p99", "overhead", "held med", "held p99",
+              "overhead");
   struct Case
   {
     const char * name;
@@ -165,15 +170,21 @@ int main(int argc, char ** argv)
   for (const Case c : {Case{"20 Hz", 50'000'000, 25, 100}, Case{"500 Hz", 2'000'000, 1, 2500}}) {
     const Result r = measure(desc, c.period_ns, rounds, c.ticks_per_round);
     const double overhead = 100.0 * (r.backend.median_us - r.floor.median_us) / r.floor.median_us;
-    const double overhead_held = 100.0 * (r.backend.median_us - r.floor_held.median_us) / r.floor_held.median_us;
-    std::printf("%-7s %8d %6d | %9.1f %9.1f | %9.1f %9.1f %8.1f%% | %9.1f %9.1f %8.1f%%\n", c.name, c.substeps,
-                rounds * c.ticks_per_round, r.backend.median_us, r.backend.p99_us, r.floor.median_us, r.floor.p99_us,
-                overhead, r.floor_held.median_us, r.floor_held.p99_us, overhead_held);
+    const double overhead_held =
+        100.0 * (r.backend.median_us - r.floor_held.median_us) / r.floor_held.median_us;
+    std::printf("%-7s %8d %6d | %9.1f %9.1f | %9.1f %9.1f %8.1f%% | %9.1f %9.1f %8.1f%%\n", c.name,
+                c.substeps, rounds * c.ticks_per_round, r.backend.median_us, r.backend.p99_us,
+                r.floor.median_us, r.floor.p99_us, overhead, r.floor_held.median_us,
+                r.floor_held.p99_us, overhead_held);
   }
-  std::printf("times in microseconds per tick; floor = bare mj_step x substeps, zero ctrl (the arm collapses);\n"
-              "held = bare mj_step with constant home gravity ctrl (same contacts as the controlled arm);\n"
-              "overhead = (median step - median floor) / median floor; target <= 15%%\n");
-  std::printf("reproduce: cmake --build build-sim -j2 --target bench_backend_step && "
-              "./build-sim/bench/bench_backend_step %d\n", rounds);
+  std::printf(
+      "times in microseconds per tick; floor = bare mj_step x substeps, zero ctrl (the arm "
+      "collapses);\n"
+      "held = bare mj_step with constant home gravity ctrl (same contacts as the controlled arm);\n"
+      "overhead = (median step - median floor) / median floor; target <= 15%%\n");
+  std::printf(
+      "reproduce: cmake --build build-sim -j2 --target bench_backend_step && "
+      "./build-sim/bench/bench_backend_step %d\n",
+      rounds);
   return 0;
 }

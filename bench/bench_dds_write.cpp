@@ -2,14 +2,15 @@
 // 11 names, the node's QoS) written at a tick's pace, timed around dds_write alone, against a
 // reader in a child process (or none). Loopback config via CYCLONEDDS_URI.
 //   cmake --build build --target bench_dds_write
-//   CYCLONEDDS_URI=file://$PWD/config/cyclonedds-loopback.xml build/bench/bench_dds_write DOMAIN [HZ] [N]
+//   CYCLONEDDS_URI=file://$PWD/config/cyclonedds-loopback.xml build/bench/bench_dds_write DOMAIN
+//   [HZ] [N]
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <csignal>
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -25,7 +26,9 @@ namespace
 
 std::int64_t now_ns()
 {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
 }
 
 constexpr const char * kTopic = "bench/joint_states";
@@ -42,7 +45,9 @@ constexpr const char * kTopic = "bench/joint_states";
     const dds_return_t n = dds_take(r, buf, info, 16, 16);
     if (n > 0) dds_return_loan(r, buf, n);
   });
-  (void)dds_create_reader(dp, dds_create_topic(dp, &sensor_msgs_msg_dds__JointState__desc, kTopic, nullptr, nullptr), q.get(), l);
+  (void)dds_create_reader(
+      dp, dds_create_topic(dp, &sensor_msgs_msg_dds__JointState__desc, kTopic, nullptr, nullptr),
+      q.get(), l);
   for (;;) pause();
 }
 
@@ -68,7 +73,8 @@ std::pair<double, double> time_writes(dds_entity_t w, const void * sample, doubl
 
 int main(int argc, char ** argv)
 {
-  if (argc == 3 && std::string(argv[2]) == "reader") run_reader(static_cast<dds_domainid_t>(std::atoi(argv[1])));
+  if (argc == 3 && std::string(argv[2]) == "reader")
+    run_reader(static_cast<dds_domainid_t>(std::atoi(argv[1])));
   if (argc < 2 || std::getenv("CYCLONEDDS_URI") == nullptr) {
     std::fprintf(stderr, "usage: bench_dds_write DOMAIN [HZ=500] [N=2000] (CYCLONEDDS_URI set)\n");
     return 1;
@@ -80,7 +86,8 @@ int main(int argc, char ** argv)
   std::array<std::string, 11> names{};
   std::array<char *, 11> name_ptrs{};
   for (std::size_t i = 0; i < names.size(); ++i) {
-    names[i] = i < 9 ? "panda_joint" + std::to_string(i + 1) : "panda_finger_joint" + std::to_string(i - 8);
+    names[i] = i < 9 ? "panda_joint" + std::to_string(i + 1)
+                     : "panda_finger_joint" + std::to_string(i - 8);
     name_ptrs[i] = names[i].data();
   }
   std::array<double, 11> x{};
@@ -91,8 +98,11 @@ int main(int argc, char ** argv)
   js.header.frame_id = frame;
 
   const dds_entity_t dp = dds_create_participant(domain, nullptr, nullptr);
-  const openral::hal::QosPtr q = openral::hal::with_type_hash(openral::hal::make_qos(10).get(), &sensor_msgs_msg_dds__JointState__desc);
-  const dds_entity_t w = dds_create_writer(dp, dds_create_topic(dp, &sensor_msgs_msg_dds__JointState__desc, kTopic, nullptr, nullptr), q.get(), nullptr);
+  const openral::hal::QosPtr q = openral::hal::with_type_hash(
+      openral::hal::make_qos(10).get(), &sensor_msgs_msg_dds__JointState__desc);
+  const dds_entity_t w = dds_create_writer(
+      dp, dds_create_topic(dp, &sensor_msgs_msg_dds__JointState__desc, kTopic, nullptr, nullptr),
+      q.get(), nullptr);
   const auto [m0, p0] = time_writes(w, &js, hz, n);
   std::printf("no reader:                 dds_write p50 %6.1f us  p99 %7.1f us\n", m0, p0);
 
@@ -105,10 +115,12 @@ int main(int argc, char ** argv)
     _exit(127);
   }
   dds_publication_matched_status_t m{};
-  while (dds_get_publication_matched_status(w, &m), m.current_count == 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  while (dds_get_publication_matched_status(w, &m), m.current_count == 0)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const auto [m1, p1] = time_writes(w, &js, hz, n);
-  std::printf("reader in another process: dds_write p50 %6.1f us  p99 %7.1f us  (%.0f Hz, n=%d)\n", m1, p1, hz, n);
+  std::printf("reader in another process: dds_write p50 %6.1f us  p99 %7.1f us  (%.0f Hz, n=%d)\n",
+              m1, p1, hz, n);
   const auto [m2, p2] = time_writes(w, &js, 1e6, n);
   std::printf("same, back to back:        dds_write p50 %6.1f us  p99 %7.1f us\n", m2, p2);
   kill(child, SIGTERM);

@@ -2,7 +2,8 @@
 // API only, so the same file measures any version of the backend ("before" and "after").
 //
 // Reproduce:
-//   cmake --build build -j2 --target bench_safety_envelope && ./build/bench/bench_safety_envelope [ticks] [seeds]
+//   cmake --build build -j2 --target bench_safety_envelope && ./build/bench/bench_safety_envelope
+//   [ticks] [seeds]
 //
 // Velocities are the per-tick snapshot's, as joint_states publishes them; "ratio" = |qd| / the
 // robot description's velocity limit, "past" = how far a joint went outside its declared range.
@@ -37,12 +38,14 @@ struct Envelope
   double past{0.0};   ///< worst excursion outside [lower, upper]
   std::size_t ratio_joint{0};
   std::size_t past_joint{0};
-  void add(const RobotDescription & d, const Snapshot & s, std::size_t first = 0, std::size_t last = 10)
+  void add(const RobotDescription & d, const Snapshot & s, std::size_t first = 0,
+           std::size_t last = 10)
   {
     for (std::size_t i = first; i <= last; ++i) {
       const double r = std::abs(s.velocity[i]) / d.joints[i].velocity;
       if (r > ratio) ratio = r, ratio_joint = i;
-      const double p = std::max(d.joints[i].lower - s.position[i], s.position[i] - d.joints[i].upper);
+      const double p =
+          std::max(d.joints[i].lower - s.position[i], s.position[i] - d.joints[i].upper);
       if (p > past) past = p, past_joint = i;
     }
   }
@@ -53,7 +56,8 @@ struct Rig
   const RobotDescription & d;
   Packer packer;
   MujocoBackend b;
-  explicit Rig(const RobotDescription & desc) : d(desc), packer(desc.layout()), b(desc, "", k20Hz) {}
+  explicit Rig(const RobotDescription & desc) : d(desc), packer(desc.layout()), b(desc, "", k20Hz)
+  {}
   Snapshot snap() const
   {
     Snapshot s;
@@ -99,7 +103,8 @@ Envelope to_limits(const RobotDescription & d)
   c.joints.arm = true;
   Envelope e;
   for (const bool upper : {true, false}) {
-    for (std::size_t i = 3; i < 10; ++i) c.joints.q[i] = upper ? d.joints[i].upper : d.joints[i].lower;
+    for (std::size_t i = 3; i < 10; ++i)
+      c.joints.q[i] = upper ? d.joints[i].upper : d.joints[i].lower;
     hold(r, c, 80, e);
   }
   return e;
@@ -118,7 +123,8 @@ Envelope osc_held(const RobotDescription & d, const std::array<double, 6> & delt
 void osc_step_response(const RobotDescription & d)
 {
   const char * names[] = {"+x", "-x", "+y", "-y", "+z", "-z"};
-  std::printf("OSC step response (20 ticks of full delta from home): along axis / worst off-axis [m]\n ");
+  std::printf(
+      "OSC step response (20 ticks of full delta from home): along axis / worst off-axis [m]\n ");
   for (int k = 0; k < 6; ++k) {
     Rig r(d);
     const Snapshot s0 = r.snap();
@@ -130,7 +136,9 @@ void osc_step_response(const RobotDescription & d)
     const Snapshot s1 = r.snap();
     double off = 0.0;
     for (int i = 0; i < 3; ++i) {
-      if (i != axis) off = std::max(off, std::abs(s1.ee_position[static_cast<std::size_t>(i)] - s0.ee_position[static_cast<std::size_t>(i)]));
+      if (i != axis)
+        off = std::max(off, std::abs(s1.ee_position[static_cast<std::size_t>(i)] -
+                                     s0.ee_position[static_cast<std::size_t>(i)]));
     }
     const auto a = static_cast<std::size_t>(axis);
     std::printf(" %s %.3f/%.3f", names[k], sign * (s1.ee_position[a] - s0.ee_position[a]), off);
@@ -147,7 +155,8 @@ void osc_step_response(const RobotDescription & d)
     r.step(TickCommand{});
     peak = std::max(peak, r.snap().ee_position[2] - z0);
   }
-  std::printf("\n  2 ticks of +z then hold: peak rise %.4f m, settled %.4f m\n", peak, r.snap().ee_position[2] - z0);
+  std::printf("\n  2 ticks of +z then hold: peak rise %.4f m, settled %.4f m\n", peak,
+              r.snap().ee_position[2] - z0);
 }
 
 void pick(const RobotDescription & d)
@@ -157,16 +166,19 @@ void pick(const RobotDescription & d)
   const double table_z = r.snap().object_position[2];
   int ticks = 0;
   double min_hold = 1e9;
-  while (script.phase() != openral::sim::PickPhase::kDone && script.phase() != openral::sim::PickPhase::kFailed &&
-         ticks < 1500) {
+  while (script.phase() != openral::sim::PickPhase::kDone &&
+         script.phase() != openral::sim::PickPhase::kFailed && ticks < 1500) {
     r.step(script.next(r.snap()));
-    if (script.phase() == openral::sim::PickPhase::kHold) min_hold = std::min(min_hold, r.snap().object_position[2] - table_z);
+    if (script.phase() == openral::sim::PickPhase::kHold)
+      min_hold = std::min(min_hold, r.snap().object_position[2] - table_z);
     ++ticks;
   }
   const Snapshot e = r.snap();
-  std::printf("scripted pick: %s after %d ticks, lift %.3f m, min lift while holding %.3f m, opening %.4f m\n",
-              openral::sim::pick_phase_name(script.phase()), ticks, e.object_position[2] - table_z, min_hold,
-              e.gripper_opening);
+  std::printf(
+      "scripted pick: %s after %d ticks, lift %.3f m, min lift while holding %.3f m, opening %.4f "
+      "m\n",
+      openral::sim::pick_phase_name(script.phase()), ticks, e.object_position[2] - table_z,
+      min_hold, e.gripper_opening);
 }
 
 /// Worst of one random-command run, per joint group.
@@ -204,14 +216,16 @@ int main(int argc, char ** argv)
 {
   const int ticks = argc > 1 ? std::max(1, std::atoi(argv[1])) : 10000;
   const int seeds = argc > 2 ? std::max(1, std::atoi(argv[2])) : 1;
-  const auto d = RobotDescription::load(std::string(OPENRAL_SOURCE_DIR) + "/config/panda_mobile/robot.yaml");
+  const auto d =
+      RobotDescription::load(std::string(OPENRAL_SOURCE_DIR) + "/config/panda_mobile/robot.yaml");
   print(d, "joint1 step +1.0 rad (JOINT_POSITION)", joint_step(d, 3, 1.0));
   print(d, "joint1 step +2.5 rad", joint_step(d, 3, 2.5));
   print(d, "all arm joints to upper, then lower limits", to_limits(d));
   Envelope osc;
-  for (const auto & delta : {std::array<double, 6>{1, 0, 0, 0, 0, 0}, std::array<double, 6>{0, 0, 1, 0, 0, 0},
-                             std::array<double, 6>{0, 0, -1, 0, 0, 0}, std::array<double, 6>{0, 1, 0, 0, 0, 0},
-                             std::array<double, 6>{0, 0, 0, 0, 0, 1}}) {
+  for (const auto & delta :
+       {std::array<double, 6>{1, 0, 0, 0, 0, 0}, std::array<double, 6>{0, 0, 1, 0, 0, 0},
+        std::array<double, 6>{0, 0, -1, 0, 0, 0}, std::array<double, 6>{0, 1, 0, 0, 0, 0},
+        std::array<double, 6>{0, 0, 0, 0, 0, 1}}) {
     const Envelope e = osc_held(d, delta);
     if (e.ratio > osc.ratio) osc.ratio = e.ratio, osc.ratio_joint = e.ratio_joint;
     if (e.past > osc.past) osc.past = e.past, osc.past_joint = e.past_joint;
@@ -222,7 +236,10 @@ int main(int argc, char ** argv)
   double worst_ratio = 0.0;
   double worst_past = 0.0;
   int failed = 0;
-  std::printf("random surfaces, %d ticks per seed: peak |qd| / limit (joint), worst excursion past a limit [rad, m]\n", ticks);
+  std::printf(
+      "random surfaces, %d ticks per seed: peak |qd| / limit (joint), worst excursion past a limit "
+      "[rad, m]\n",
+      ticks);
   for (int seed = 1; seed <= seeds; ++seed) {
     const RandomRun run = random_commands(d, ticks, static_cast<std::uint64_t>(seed));
     const double ratio = std::max({run.base.ratio, run.arm.ratio, run.gripper.ratio});
@@ -231,16 +248,21 @@ int main(int argc, char ** argv)
     failed += ok ? 0 : 1;
     worst_ratio = std::max(worst_ratio, ratio);
     worst_past = std::max(worst_past, past);
-    std::printf("  seed %2d  arm %.3fx (%s)  base %.3fx (%s)  gripper %.3fx  past %.4f  %s\n", seed, run.arm.ratio,
-                d.joints[run.arm.ratio_joint].name.c_str(), run.base.ratio, d.joints[run.base.ratio_joint].name.c_str(),
-                run.gripper.ratio, past, ok ? "ok" : "FAIL");
+    std::printf("  seed %2d  arm %.3fx (%s)  base %.3fx (%s)  gripper %.3fx  past %.4f  %s\n", seed,
+                run.arm.ratio, d.joints[run.arm.ratio_joint].name.c_str(), run.base.ratio,
+                d.joints[run.base.ratio_joint].name.c_str(), run.gripper.ratio, past,
+                ok ? "ok" : "FAIL");
   }
-  std::printf("%s: %d of %d seeds x %d ticks within %.2fx the velocity limits and inside the ranges "
-              "(worst %.3fx, %.4f past)\n", failed == 0 ? "PASS" : "FAIL", seeds - failed, seeds, ticks, kRatioFloor,
-              worst_ratio, worst_past);
+  std::printf(
+      "%s: %d of %d seeds x %d ticks within %.2fx the velocity limits and inside the ranges "
+      "(worst %.3fx, %.4f past)\n",
+      failed == 0 ? "PASS" : "FAIL", seeds - failed, seeds, ticks, kRatioFloor, worst_ratio,
+      worst_past);
   osc_step_response(d);
   pick(d);
-  std::printf("reproduce: cmake --build build -j2 --target bench_safety_envelope && "
-              "./build/bench/bench_safety_envelope %d %d\n", ticks, seeds);
+  std::printf(
+      "reproduce: cmake --build build -j2 --target bench_safety_envelope && "
+      "./build/bench/bench_safety_envelope %d %d\n",
+      ticks, seeds);
   return failed == 0 ? 0 : 1;
 }

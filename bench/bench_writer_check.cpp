@@ -46,9 +46,14 @@ int main(int argc, char ** argv)
     per_sample_ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / kSamples);
   }
   std::sort(per_sample_ns.begin(), per_sample_ns.end());
-  std::printf("writer check: %d writers, %ld samples x 5 runs: median %.1f ns/sample (min %.1f, max %.1f); admitted %ld, gaps %llu\n",
-              writers, kSamples, per_sample_ns[2], per_sample_ns[0], per_sample_ns[4], admitted_count,
-              static_cast<unsigned long long>(gaps));
-  std::printf("reproduce: cmake --build build --target bench_writer_check && ./build/bench/bench_writer_check %d\n", writers);
+  std::printf(
+      "writer check: %d writers, %ld samples x 5 runs: median %.1f ns/sample (min %.1f, max %.1f); "
+      "admitted %ld, gaps %llu\n",
+      writers, kSamples, per_sample_ns[2], per_sample_ns[0], per_sample_ns[4], admitted_count,
+      static_cast<unsigned long long>(gaps));
+  std::printf(
+      "reproduce: cmake --build build --target bench_writer_check && "
+      "./build/bench/bench_writer_check %d\n",
+      writers);
   return 0;
 }

@@ -24,7 +24,8 @@
 /// writers KEEP_LAST D instead, so they overwrite their own unacknowledged chunks: the node sees
 /// the holes in each writer's header.seq (1, 2, 3, ... per writer) and counts them SEQUENCE_GAP.
 ///
-/// Usage: e2e_client --domain N --rate HZ [--chunks 3|1] [--traces K [--phase stratified|random] | --flood S [--flood-rate R]
+/// Usage: e2e_client --domain N --rate HZ [--chunks 3|1] [--traces K [--phase stratified|random] |
+/// --flood S [--flood-rate R]
 ///        [--flood-depth D]]
 /// (CYCLONEDDS_URI must be set)
 
@@ -51,8 +52,9 @@ namespace
 
 std::int64_t now_ns()
 {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
-    .count();
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
 }
 
 dds_entity_t must(dds_entity_t e, const char * what)
@@ -93,7 +95,8 @@ void take_joint_states(dds_entity_t reader, void * arg)
   const std::lock_guard<std::mutex> lock(js.mutex);
   for (dds_return_t i = 0; i < n; ++i) {
     if (info[i].valid_data) {
-      js.by_stamp.emplace(stamp_ns(static_cast<sensor_msgs_msg_dds__JointState_ *>(buf[i])->header.stamp), t);
+      js.by_stamp.emplace(
+          stamp_ns(static_cast<sensor_msgs_msg_dds__JointState_ *>(buf[i])->header.stamp), t);
     }
   }
   if (n > 0) dds_return_loan(reader, buf, n);
@@ -113,55 +116,81 @@ int main(int argc, char ** argv)
   int chunks = 3;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
-    if (a == "--domain") domain = std::strtol(argv[i + 1], nullptr, 10);
-    else if (a == "--rate") rate = std::strtod(argv[i + 1], nullptr);
-    else if (a == "--traces") traces = std::atoi(argv[i + 1]);
-    else if (a == "--flood") flood_s = std::strtod(argv[i + 1], nullptr);
-    else if (a == "--flood-rate") flood_rate = std::strtod(argv[i + 1], nullptr);
-    else if (a == "--flood-depth") flood_depth = std::atoi(argv[i + 1]);
-    else if (a == "--phase") phase_mode = argv[i + 1];
-    else if (a == "--chunks") chunks = std::atoi(argv[i + 1]);
+    if (a == "--domain")
+      domain = std::strtol(argv[i + 1], nullptr, 10);
+    else if (a == "--rate")
+      rate = std::strtod(argv[i + 1], nullptr);
+    else if (a == "--traces")
+      traces = std::atoi(argv[i + 1]);
+    else if (a == "--flood")
+      flood_s = std::strtod(argv[i + 1], nullptr);
+    else if (a == "--flood-rate")
+      flood_rate = std::strtod(argv[i + 1], nullptr);
+    else if (a == "--flood-depth")
+      flood_depth = std::atoi(argv[i + 1]);
+    else if (a == "--phase")
+      phase_mode = argv[i + 1];
+    else if (a == "--chunks")
+      chunks = std::atoi(argv[i + 1]);
   }
   if (domain < 0 || !(rate > 0.0) || traces < 1 || std::getenv("CYCLONEDDS_URI") == nullptr ||
       (phase_mode != "stratified" && phase_mode != "random") || (chunks != 1 && chunks != 3)) {
-    std::fprintf(stderr, "usage: e2e_client --domain N --rate HZ [--chunks 3|1] [--traces K] [--phase stratified|random] "
-                         "(with CYCLONEDDS_URI set)\n");
+    std::fprintf(stderr,
+                 "usage: e2e_client --domain N --rate HZ [--chunks 3|1] [--traces K] [--phase "
+                 "stratified|random] "
+                 "(with CYCLONEDDS_URI set)\n");
     return 1;
   }
-  const dds_entity_t dp = must(dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr), "participant");
-  // The node's own profiles: KEEP_LAST 16 like a ROS 2 policy; a flood writer is KEEP_ALL (see top).
+  const dds_entity_t dp = must(
+      dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr), "participant");
+  // The node's own profiles: KEEP_LAST 16 like a ROS 2 policy; a flood writer is KEEP_ALL (see
+  // top).
   const openral::hal::QosPtr cmd_qos = openral::hal::make_qos(16);
   if (flood_s > 0.0) {
-    dds_qset_history(cmd_qos.get(), flood_depth > 0 ? DDS_HISTORY_KEEP_LAST : DDS_HISTORY_KEEP_ALL, flood_depth);
+    dds_qset_history(cmd_qos.get(), flood_depth > 0 ? DDS_HISTORY_KEEP_LAST : DDS_HISTORY_KEEP_ALL,
+                     flood_depth);
   }
   const openral::hal::QosPtr out_qos = openral::hal::make_qos(256);
   namespace topics = openral::topics;
-  const auto dds_name = [](const char * ros_name) { return openral::hal::dds_topic_name("/", ros_name); };
+  const auto dds_name = [](const char * ros_name) {
+    return openral::hal::dds_topic_name("/", ros_name);
+  };
   const auto writer = [&](const dds_topic_descriptor_t * d, const char * name) {
     const openral::hal::QosPtr q = openral::hal::with_type_hash(cmd_qos.get(), d);
-    return must(dds_create_writer(dp, must(dds_create_topic(dp, d, name, nullptr, nullptr), name), q.get(), nullptr), name);
+    return must(dds_create_writer(dp, must(dds_create_topic(dp, d, name, nullptr, nullptr), name),
+                                  q.get(), nullptr),
+                name);
   };
-  const auto reader = [&](const dds_topic_descriptor_t * d, const char * name, const dds_listener_t * l) {
-    return must(dds_create_reader(dp, must(dds_create_topic(dp, d, name, nullptr, nullptr), name), out_qos.get(), l), name);
+  const auto reader = [&](const dds_topic_descriptor_t * d, const char * name,
+                          const dds_listener_t * l) {
+    return must(dds_create_reader(dp, must(dds_create_topic(dp, d, name, nullptr, nullptr), name),
+                                  out_qos.get(), l),
+                name);
   };
-  const dds_entity_t w_cart = writer(&openral_msgs_msg_dds__CartesianDeltaChunk__desc, dds_name(topics::kCartesianDelta).c_str());
-  const dds_entity_t w_grip = writer(&openral_msgs_msg_dds__GripperPositionChunk__desc, dds_name(topics::kGripperPosition).c_str());
-  const dds_entity_t w_twist = writer(&openral_msgs_msg_dds__BodyTwistChunk__desc, dds_name(topics::kBodyTwist).c_str());
+  const dds_entity_t w_cart = writer(&openral_msgs_msg_dds__CartesianDeltaChunk__desc,
+                                     dds_name(topics::kCartesianDelta).c_str());
+  const dds_entity_t w_grip = writer(&openral_msgs_msg_dds__GripperPositionChunk__desc,
+                                     dds_name(topics::kGripperPosition).c_str());
+  const dds_entity_t w_twist =
+      writer(&openral_msgs_msg_dds__BodyTwistChunk__desc, dds_name(topics::kBodyTwist).c_str());
   // joint_states is what a latency-sensitive policy waits for: it is taken in Cyclone's receive
   // thread (listener, as ddsperf measures its RTT), saving the wake-up of an application thread.
   JsArrivals js;
   dds_listener_t * js_listener = dds_create_listener(&js);
   dds_lset_data_available(js_listener, take_joint_states);
-  const dds_entity_t r_js = reader(&sensor_msgs_msg_dds__JointState__desc, dds_name(topics::kJointStates).c_str(), js_listener);
+  const dds_entity_t r_js = reader(&sensor_msgs_msg_dds__JointState__desc,
+                                   dds_name(topics::kJointStates).c_str(), js_listener);
   dds_delete_listener(js_listener);
-  const dds_entity_t r_st = reader(&openral_msgs_msg_dds__HalStatus__desc, dds_name(topics::kStatus).c_str(), nullptr);
+  const dds_entity_t r_st =
+      reader(&openral_msgs_msg_dds__HalStatus__desc, dds_name(topics::kStatus).c_str(), nullptr);
   const dds_entity_t ws = must(dds_create_waitset(dp), "waitset");
   dds_waitset_attach(ws, dds_create_readcondition(r_st, DDS_ANY_STATE), 2);
 
   // Wait for the node: every writer matched and its status flowing.
   for (const dds_entity_t w : {w_cart, w_grip, w_twist}) {
     dds_publication_matched_status_t m{};
-    for (int i = 0; i < 1500 && (dds_get_publication_matched_status(w, &m), m.current_count == 0); ++i) {
+    for (int i = 0; i < 1500 && (dds_get_publication_matched_status(w, &m), m.current_count == 0);
+         ++i) {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
   }
@@ -177,8 +206,10 @@ int main(int argc, char ** argv)
     for (dds_return_t i = 0; i < n; ++i) {
       const auto * s = static_cast<openral_msgs_msg_dds__HalStatus_ *>(buf[i]);
       if (!info[i].valid_data) continue;
-      ticks[s->tick] = TickSeen{s->sim_time_ns, {s->tick_deadline_ns, s->tick_start_ns, s->input_queued_ns,
-        s->step_start_ns, s->step_end_ns, s->record_queued_ns, s->joint_states_write_ns, s->joint_states_written_ns}};
+      ticks[s->tick] = TickSeen{s->sim_time_ns,
+                                {s->tick_deadline_ns, s->tick_start_ns, s->input_queued_ns,
+                                 s->step_start_ns, s->step_end_ns, s->record_queued_ns,
+                                 s->joint_states_write_ns, s->joint_states_written_ns}};
       if (s->trace_id != 0) first_tick.emplace(s->trace_id, s->tick);
     }
     if (n > 0) dds_return_loan(r_st, buf, n);
@@ -201,7 +232,8 @@ int main(int argc, char ** argv)
     h.seq = ++seq;
     h.chunk_count = static_cast<std::uint8_t>(chunks);
     const std::int64_t wall = std::chrono::duration_cast<std::chrono::nanoseconds>(
-      std::chrono::system_clock::now().time_since_epoch()).count();
+                                  std::chrono::system_clock::now().time_since_epoch())
+                                  .count();
     h.stamp.sec = static_cast<std::int32_t>(wall / 1000000000LL);
     h.stamp.nanosec = static_cast<std::uint32_t>(wall % 1000000000LL);
     h.frame_id = frame;
@@ -234,22 +266,27 @@ int main(int argc, char ** argv)
     while (now_ns() < stop) {
       write_trace(base + ++k);
       if (trace_period_ns > 0.0) {
-        const std::int64_t next = t0 + static_cast<std::int64_t>(static_cast<double>(k) * trace_period_ns);
-        if (next - now_ns() > 200000) std::this_thread::sleep_for(std::chrono::nanoseconds(next - now_ns()));
+        const std::int64_t next =
+            t0 + static_cast<std::int64_t>(static_cast<double>(k) * trace_period_ns);
+        if (next - now_ns() > 200000)
+          std::this_thread::sleep_for(std::chrono::nanoseconds(next - now_ns()));
       }
     }
     const double s = static_cast<double>(now_ns() - t0) * 1e-9;
     for (const dds_entity_t w : {w_cart, w_grip, w_twist}) (void)dds_wait_for_acks(w, DDS_SECS(30));
-    std::printf("{\"written\": %llu, \"written_per_s\": %.1f}\n", static_cast<unsigned long long>(written),
-                static_cast<double>(written) / s);
+    std::printf("{\"written\": %llu, \"written_per_s\": %.1f}\n",
+                static_cast<unsigned long long>(written), static_cast<double>(written) / s);
     dds_delete(dp);
     return 0;
   }
   take_all();
-  const std::int64_t grid = ticks.empty() ? 0 : ticks.rbegin()->second.phases[0];  // a tick deadline
+  const std::int64_t grid =
+      ticks.empty() ? 0 : ticks.rbegin()->second.phases[0];  // a tick deadline
   if (phase_mode == "stratified" && grid == 0) {
-    std::fprintf(stderr, "e2e_client: no tick deadline in the node's status (none yet, or a lockstep node): "
-                         "nothing to stratify on; use --phase random\n");
+    std::fprintf(
+        stderr,
+        "e2e_client: no tick deadline in the node's status (none yet, or a lockstep node): "
+        "nothing to stratify on; use --phase random\n");
     return 1;
   }
   const std::int64_t period = std::llround(period_ns);  // as the node rounds it
@@ -294,15 +331,19 @@ int main(int argc, char ** argv)
     const auto js = js_arrival.find(seen->second.stamp_ns);
     if (js == js_arrival.end()) continue;
     ms.push_back(static_cast<double>(js->second - sent) / 1e6);
-    rows += (rows.empty() ? "[" : ", [") + std::to_string(sent) + ", " + std::to_string(js->second) + ", " +
-            std::to_string(before->second.phases[1]);
+    rows += (rows.empty() ? "[" : ", [") + std::to_string(sent) + ", " +
+            std::to_string(js->second) + ", " + std::to_string(before->second.phases[1]);
     for (const std::int64_t p : seen->second.phases) rows += ", " + std::to_string(p);
     rows += "]";
   }
   std::sort(ms.begin(), ms.end());
-  const auto q = [&](double p) { return ms.empty() ? -1.0 : ms[std::min(ms.size() - 1, static_cast<std::size_t>(p * ms.size()))]; };
-  std::printf("{\"n\": %zu, \"sent\": %d, \"p50_ms\": %.4f, \"p99_ms\": %.4f, \"max_ms\": %.4f, \"rows\": [%s]}\n",
-              ms.size(), traces, q(0.5), q(0.99), ms.empty() ? -1.0 : ms.back(), rows.c_str());
+  const auto q = [&](double p) {
+    return ms.empty() ? -1.0 : ms[std::min(ms.size() - 1, static_cast<std::size_t>(p * ms.size()))];
+  };
+  std::printf(
+      "{\"n\": %zu, \"sent\": %d, \"p50_ms\": %.4f, \"p99_ms\": %.4f, \"max_ms\": %.4f, \"rows\": "
+      "[%s]}\n",
+      ms.size(), traces, q(0.5), q(0.99), ms.empty() ? -1.0 : ms.back(), rows.c_str());
   dds_delete(dp);
   return ms.empty() ? 2 : 0;
 }

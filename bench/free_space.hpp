@@ -28,7 +28,8 @@ class FreeSpace
 {
 public:
   explicit FreeSpace(const hal::RobotDescription & d)
-  : model_(load(d.model_path.string()), mj_deleteModel), data_(mj_makeData(model_.get()), mj_deleteData)
+      : model_(load(d.model_path.string()), mj_deleteModel),
+        data_(mj_makeData(model_.get()), mj_deleteData)
   {
     for (std::size_t i = 0; i < kBody; ++i) {
       const int j = mj_name2id(model_.get(), mjOBJ_JOINT, d.joints[i].name.c_str());
@@ -50,7 +51,8 @@ public:
                   const std::array<double, hal::kJointCount> & speed)
   {
     double duration = 0.0;
-    for (std::size_t i = 0; i < kBody; ++i) duration = std::max(duration, std::abs(target[i] - s.position[i]) / speed[i]);
+    for (std::size_t i = 0; i < kBody; ++i)
+      duration = std::max(duration, std::abs(target[i] - s.position[i]) / speed[i]);
     for (double t = 0.0;; t += 0.02) {
       for (std::size_t i = 0; i < kBody; ++i) {
         const double step = speed[i] * std::min(t, duration);
@@ -74,9 +76,9 @@ public:
 private:
   static constexpr std::size_t kBody = 10;
   static constexpr std::array<const char *, 3> kHand{"hand_palm", "left_pad", "right_pad"};
-  static constexpr double kClearance = 0.06;      ///< [m] above the table top, whatever x, y
-  static constexpr double kObjectRadius = 0.3;    ///< [m] horizontal keep-out around the kettle
-  static constexpr double kObjectHeight = 0.30;   ///< [m] above its origin (handle top +0.13)
+  static constexpr double kClearance = 0.06;     ///< [m] above the table top, whatever x, y
+  static constexpr double kObjectRadius = 0.3;   ///< [m] horizontal keep-out around the kettle
+  static constexpr double kObjectHeight = 0.30;  ///< [m] above its origin (handle top +0.13)
 
   static mjModel * load(const std::string & path)
   {
@@ -93,7 +95,9 @@ private:
       const double * p = data_->geom_xpos + 3 * g;
       const double low = p[2] - model_->geom_rbound[g];
       if (low < table_top_ + kClearance) return false;
-      if (std::hypot(p[0] - object[0], p[1] - object[1]) < kObjectRadius && low < object[2] + kObjectHeight) return false;
+      if (std::hypot(p[0] - object[0], p[1] - object[1]) < kObjectRadius &&
+          low < object[2] + kObjectHeight)
+        return false;
     }
     return true;
   }

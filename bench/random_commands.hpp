@@ -79,7 +79,10 @@ private:
   static constexpr double kReady[7] = {0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785};  ///< [rad]
   static constexpr double kBox[3] = {0.25, 0.25, 0.2};  ///< hand excursion from its start [m]
 
-  double uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng_); }
+  double uniform(double lo, double hi)
+  {
+    return std::uniform_real_distribution<double>(lo, hi)(rng_);
+  }
 
   /// A 7-wide (surface 0) or 10-wide (surface 1) joint target into `t`.
   void draw_joints(hal::JointTarget & t, const sim::Snapshot & s)
@@ -95,7 +98,9 @@ private:
       // pose, so the arm is not commanded through its own base or the table: contact
       // impulses are physics, not a command the envelope can shape.
       const bool free_joint = i == 3 || i == 7 || i == 9;
-      const double lo = i < 3 ? -0.5 : free_joint ? j.lower : std::max(j.lower, kReady[i - 3] - 1.2);
+      const double lo = i < 3        ? -0.5
+                        : free_joint ? j.lower
+                                     : std::max(j.lower, kReady[i - 3] - 1.2);
       const double hi = i < 3 ? 0.5 : free_joint ? j.upper : std::min(j.upper, kReady[i - 3] + 1.2);
       t.q[i] = rng_() % 4 == 0 ? (rng_() % 2 ? lo : hi) : uniform(lo, hi);
     }
@@ -135,7 +140,10 @@ private:
       case 3:  // base twist
         cmd_.joints.base = false;
         cmd_.base_twist.twist = {uniform(-d_.max_linear_speed, d_.max_linear_speed),
-                                 uniform(-d_.max_linear_speed, d_.max_linear_speed), 0.0, 0.0, 0.0,
+                                 uniform(-d_.max_linear_speed, d_.max_linear_speed),
+                                 0.0,
+                                 0.0,
+                                 0.0,
                                  uniform(-d_.max_angular_speed, d_.max_angular_speed)};
         break;
       case 4:  // gripper

@@ -23,11 +23,13 @@ using sim::Snapshot;
 using sim::StepResult;
 
 template <std::size_t N>
-void array_property(py::class_<Snapshot> & cls, const char * name, std::array<double, N> Snapshot::*field, const char * doc)
+void array_property(py::class_<Snapshot> & cls, const char * name,
+                    std::array<double, N> Snapshot::*field, const char * doc)
 {
   cls.def_property(
-    name, [field](py::object self) { return view((self.cast<Snapshot &>().*field).data(), N, self); },
-    [field, name](Snapshot & s, const DoubleArray & v) { assign<N>(s.*field, v, name); }, doc);
+      name,
+      [field](py::object self) { return view((self.cast<Snapshot &>().*field).data(), N, self); },
+      [field, name](Snapshot & s, const DoubleArray & v) { assign<N>(s.*field, v, name); }, doc);
 }
 
 /// Step with an EnvAction; a refused action raises ValueError after the backend has held the
@@ -36,9 +38,10 @@ StepResult step_checked(Backend & b, const hal::EnvAction & action)
 {
   const StepResult r = b.step(action);
   if (r == StepResult::kRejectedAction) {
-    throw py::value_error(
-      std::string(b.name()) + " backend refused the env action (" + std::to_string(action.size) +
-      " values; wrong length for the layout or not finite): world held, time advanced one period");
+    throw py::value_error(std::string(b.name()) + " backend refused the env action (" +
+                          std::to_string(action.size) +
+                          " values; wrong length for the layout or not finite): world held, time "
+                          "advanced one period");
   }
   return r;
 }
@@ -46,9 +49,9 @@ StepResult step_checked(Backend & b, const hal::EnvAction & action)
 StepResult step_values(Backend & b, const DoubleArray & values, const hal::JointTarget * joints)
 {
   if (values.ndim() != 1 || static_cast<std::size_t>(values.size()) > hal::kMaxEnvSlots) {
-    throw py::value_error(
-      "env action: expected a 1-D array of at most " + std::to_string(hal::kMaxEnvSlots) +
-      " values, got shape " + shape_str(values));
+    throw py::value_error("env action: expected a 1-D array of at most " +
+                          std::to_string(hal::kMaxEnvSlots) + " values, got shape " +
+                          shape_str(values));
   }
   hal::EnvAction a;
   a.size = static_cast<std::size_t>(values.size());
@@ -71,17 +74,18 @@ Snapshot snapshot_of(const Backend & b)
 void bind_backends(py::module_ & m)
 {
   py::enum_<StepResult>(m, "StepResult")
-    .value("OK", StepResult::kOk)
-    .value("REJECTED_ACTION", StepResult::kRejectedAction)
-    .value("DIVERGED", StepResult::kDiverged);
+      .value("OK", StepResult::kOk)
+      .value("REJECTED_ACTION", StepResult::kRejectedAction)
+      .value("DIVERGED", StepResult::kDiverged);
 
-  py::class_<Snapshot> snap(m, "Snapshot", "World state after a step (docs/design.md §4 joint order).");
+  py::class_<Snapshot> snap(m, "Snapshot",
+                            "World state after a step (docs/design.md §4 joint order).");
   snap.def(py::init<>())
-    .def_readwrite("sim_time_ns", &Snapshot::sim_time_ns)
-    .def_readwrite("ticks", &Snapshot::ticks)
-    .def_readwrite("physics_steps", &Snapshot::physics_steps)
-    .def_readwrite("gripper_opening", &Snapshot::gripper_opening)
-    .def_readwrite("has_object", &Snapshot::has_object);
+      .def_readwrite("sim_time_ns", &Snapshot::sim_time_ns)
+      .def_readwrite("ticks", &Snapshot::ticks)
+      .def_readwrite("physics_steps", &Snapshot::physics_steps)
+      .def_readwrite("gripper_opening", &Snapshot::gripper_opening)
+      .def_readwrite("has_object", &Snapshot::has_object);
   array_property(snap, "position", &Snapshot::position, "[m]/[rad], 11 joints");
   array_property(snap, "velocity", &Snapshot::velocity, "[m/s]/[rad/s]");
   array_property(snap, "effort", &Snapshot::effort, "[N]/[N·m]");
@@ -89,60 +93,67 @@ void bind_backends(py::module_ & m)
   array_property(snap, "ee_orientation", &Snapshot::ee_orientation, "quaternion x, y, z, w");
   array_property(snap, "base_pose", &Snapshot::base_pose, "x [m], y [m], yaw [rad]");
   array_property(snap, "object_position", &Snapshot::object_position, "world [m]");
-  array_property(snap, "object_orientation", &Snapshot::object_orientation, "quaternion x, y, z, w");
+  array_property(snap, "object_orientation", &Snapshot::object_orientation,
+                 "quaternion x, y, z, w");
   array_property(snap, "last_cartesian_delta", &Snapshot::last_cartesian_delta, "normalized");
 
   py::class_<Backend>(m, "Backend", "One step per tick: step(action) advances exactly one period.")
-    .def(
-      "step", [](Backend & b, const DoubleArray & v) { return step_values(b, v, nullptr); }, py::arg("action"),
-      "Step with a packed env action (numpy). Raises ValueError if the backend refuses it.")
-    .def(
-      "step", [](Backend & b, const DoubleArray & v, const hal::JointTarget & j) { return step_values(b, v, &j); },
-      py::arg("action"), py::arg("joints"))
-    .def("step", &step_checked, py::arg("action"), "Step with an EnvAction from Packer.pack().")
-    .def("snapshot", &snapshot_of)
-    .def_property_readonly("period_ns", &Backend::period_ns)
-    .def_property_readonly("name", &Backend::name);
+      .def(
+          "step", [](Backend & b, const DoubleArray & v) { return step_values(b, v, nullptr); },
+          py::arg("action"),
+          "Step with a packed env action (numpy). Raises ValueError if the backend refuses it.")
+      .def(
+          "step",
+          [](Backend & b, const DoubleArray & v, const hal::JointTarget & j) {
+            return step_values(b, v, &j);
+          },
+          py::arg("action"), py::arg("joints"))
+      .def("step", &step_checked, py::arg("action"), "Step with an EnvAction from Packer.pack().")
+      .def("snapshot", &snapshot_of)
+      .def_property_readonly("period_ns", &Backend::period_ns)
+      .def_property_readonly("name", &Backend::name);
 
   py::class_<sim::MujocoBackend, Backend>(m, "MujocoBackend", "MuJoCo 2.2 physics backend.")
-    .def(
-      py::init([](const hal::RobotDescription & d, const std::string & layout, std::int64_t period_ns) {
-        return std::make_unique<sim::MujocoBackend>(d, layout, period_ns);
-      }),
-      py::arg("description"), py::arg("layout") = "", py::arg("period_ns") = 50000000);
+      .def(py::init([](const hal::RobotDescription & d, const std::string & layout,
+                       std::int64_t period_ns) {
+             return std::make_unique<sim::MujocoBackend>(d, layout, period_ns);
+           }),
+           py::arg("description"), py::arg("layout") = "", py::arg("period_ns") = 50000000);
 
   py::class_<sim::DigitalTwin, Backend>(m, "DigitalTwin", "Kinematic digital twin (ADR-0028c).")
-    .def(
-      py::init([](const hal::RobotDescription & d, const std::string & layout, std::int64_t period_ns) {
-        return std::make_unique<sim::DigitalTwin>(d, layout, period_ns);
-      }),
-      py::arg("description"), py::arg("layout") = "", py::arg("period_ns") = 50000000);
+      .def(py::init([](const hal::RobotDescription & d, const std::string & layout,
+                       std::int64_t period_ns) {
+             return std::make_unique<sim::DigitalTwin>(d, layout, period_ns);
+           }),
+           py::arg("description"), py::arg("layout") = "", py::arg("period_ns") = 50000000);
 
   py::enum_<sim::PickPhase>(m, "PickPhase")
-    .value("DRIVE", sim::PickPhase::kDrive)
-    .value("ALIGN", sim::PickPhase::kAlign)
-    .value("DESCEND", sim::PickPhase::kDescend)
-    .value("CLOSE", sim::PickPhase::kClose)
-    .value("LIFT", sim::PickPhase::kLift)
-    .value("HOLD", sim::PickPhase::kHold)
-    .value("DONE", sim::PickPhase::kDone)
-    .value("FAILED", sim::PickPhase::kFailed);
+      .value("DRIVE", sim::PickPhase::kDrive)
+      .value("ALIGN", sim::PickPhase::kAlign)
+      .value("DESCEND", sim::PickPhase::kDescend)
+      .value("CLOSE", sim::PickPhase::kClose)
+      .value("LIFT", sim::PickPhase::kLift)
+      .value("HOLD", sim::PickPhase::kHold)
+      .value("DONE", sim::PickPhase::kDone)
+      .value("FAILED", sim::PickPhase::kFailed);
 
   py::class_<sim::PickScriptParams>(m, "PickScriptParams", "Phases and gains of the scripted pick.")
-    .def(py::init<>())
-    .def_readwrite("reach", &sim::PickScriptParams::reach)
-    .def_readwrite("v_base", &sim::PickScriptParams::v_base)
-    .def_readwrite("hover", &sim::PickScriptParams::hover)
-    .def_readwrite("lift", &sim::PickScriptParams::lift)
-    .def_readwrite("close_ticks", &sim::PickScriptParams::close_ticks)
-    .def_readwrite("hold_ticks", &sim::PickScriptParams::hold_ticks)
-    .def_readwrite("phase_timeout", &sim::PickScriptParams::phase_timeout);
+      .def(py::init<>())
+      .def_readwrite("reach", &sim::PickScriptParams::reach)
+      .def_readwrite("v_base", &sim::PickScriptParams::v_base)
+      .def_readwrite("hover", &sim::PickScriptParams::hover)
+      .def_readwrite("lift", &sim::PickScriptParams::lift)
+      .def_readwrite("close_ticks", &sim::PickScriptParams::close_ticks)
+      .def_readwrite("hold_ticks", &sim::PickScriptParams::hold_ticks)
+      .def_readwrite("phase_timeout", &sim::PickScriptParams::phase_timeout);
 
-  py::class_<sim::ScriptedPick>(m, "ScriptedPick", "Closed-loop scripted pick driven by snapshots only.")
-    .def(py::init<const sim::PickScriptParams &>(), py::arg("params") = sim::PickScriptParams{})
-    .def("next", &sim::ScriptedPick::next, py::arg("snapshot"), "Advance one tick: the TickCommand to send.")
-    .def_property_readonly("phase", &sim::ScriptedPick::phase)
-    .def_property_readonly("grasp_point", &sim::ScriptedPick::grasp_point);
+  py::class_<sim::ScriptedPick>(m, "ScriptedPick",
+                                "Closed-loop scripted pick driven by snapshots only.")
+      .def(py::init<const sim::PickScriptParams &>(), py::arg("params") = sim::PickScriptParams{})
+      .def("next", &sim::ScriptedPick::next, py::arg("snapshot"),
+           "Advance one tick: the TickCommand to send.")
+      .def_property_readonly("phase", &sim::ScriptedPick::phase)
+      .def_property_readonly("grasp_point", &sim::ScriptedPick::grasp_point);
 }
 
 }  // namespace openral::bindings

@@ -39,8 +39,8 @@ using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecas
 /// @return a writable numpy view of `n` doubles at `data`, keeping `owner` alive.
 inline py::array_t<double> view(double * data, std::size_t n, py::handle owner)
 {
-  return py::array_t<double>(
-    {static_cast<py::ssize_t>(n)}, {static_cast<py::ssize_t>(sizeof(double))}, data, owner);
+  return py::array_t<double>({static_cast<py::ssize_t>(n)},
+                             {static_cast<py::ssize_t>(sizeof(double))}, data, owner);
 }
 
 /// @return "(a, b)" for error messages.
@@ -58,9 +58,8 @@ template <std::size_t N>
 void assign(std::array<double, N> & dst, const DoubleArray & src, const char * what)
 {
   if (src.ndim() != 1 || static_cast<std::size_t>(src.size()) != N) {
-    throw py::value_error(
-      std::string(what) + ": expected " + std::to_string(N) + " values, got shape " +
-      shape_str(src));
+    throw py::value_error(std::string(what) + ": expected " + std::to_string(N) +
+                          " values, got shape " + shape_str(src));
   }
   std::memcpy(dst.data(), src.data(), N * sizeof(double));
 }
@@ -74,9 +73,8 @@ inline std::string to_string(const hal::Name & n)
 inline hal::Name to_name(const std::string & s, const char * what)
 {
   if (s.size() > hal::kMaxNameLength || s.find('\0') != std::string::npos) {
-    throw py::value_error(
-      std::string(what) + ": at most " + std::to_string(hal::kMaxNameLength) +
-      " characters without NUL, got " + std::to_string(s.size()));
+    throw py::value_error(std::string(what) + ": at most " + std::to_string(hal::kMaxNameLength) +
+                          " characters without NUL, got " + std::to_string(s.size()));
   }
   hal::Name n;
   std::memcpy(n.text.data(), s.data(), s.size());

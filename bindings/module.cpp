@@ -10,8 +10,8 @@ PYBIND11_MODULE(openral_hal, m)
 {
   namespace b = openral::bindings;
   m.doc() =
-    "panda_mobile HAL from Python: typed commands, robot description, packer, decoder, "
-    "accumulator and both backends (the same C++ code the node runs).";
+      "panda_mobile HAL from Python: typed commands, robot description, packer, decoder, "
+      "accumulator and both backends (the same C++ code the node runs).";
   b::bind_commands(m);
   b::bind_description(m);
   b::bind_packer(m);

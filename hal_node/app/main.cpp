@@ -1,8 +1,8 @@
 // panda_mobile_hal: the HAL node executable. Parses flags, builds one HalNode, runs it until
 // SIGINT/SIGTERM or --duration.
 
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include <pthread.h>
 #include <signal.h>
@@ -56,26 +56,50 @@ int main(int argc, char ** argv)
   std::string config_file = OPENRAL_DEFAULT_NODE_CONFIG;
   NodeOverrides o;
   std::string log_level{"info"};
-  CLI::App app{"panda_mobile HAL node: typed DDS chunks in, one physics step per tick, ROS 2 joint states out"};
-  app.set_version_flag("--version", version_text(), "print the version, git revision and DDS library, then exit");
+  CLI::App app{
+      "panda_mobile HAL node: typed DDS chunks in, one physics step per tick, ROS 2 joint states "
+      "out"};
+  app.set_version_flag("--version", version_text(),
+                       "print the version, git revision and DDS library, then exit");
   app.add_option("--config", config_file, "node config file (node.yaml)")->check(CLI::ExistingFile);
   app.add_option("--backend", o.backend, backend_names_text() + " (overrides the config)")
-    ->check(CLI::IsMember(std::vector<std::string>(kBackendNames.begin(), kBackendNames.end())));
+      ->check(CLI::IsMember(std::vector<std::string>(kBackendNames.begin(), kBackendNames.end())));
   app.add_option("--layout", o.layout, "env action layout name (overrides the config)");
-  app.add_option("--rate", o.rate_hz, "tick rate [Hz] (overrides the config)")->check(CLI::Range(0.1, 10000.0));
-  app.add_option("--domain", o.domain, "DDS domain id (overrides the config)")->check(CLI::Range(0, 230));
-  app.add_option("--namespace", o.node_namespace, "ROS 2 namespace of every topic, e.g. /robot1 (overrides the config)");
-  app.add_option("--duration", o.duration_s, "stop after this many seconds of ticks (0 = until signalled)")->check(CLI::NonNegativeNumber);
-  app.add_option("--rt-priority", o.realtime.priority, "SCHED_FIFO priority for the tick thread (1..99)")->check(CLI::Range(1, 99));
+  app.add_option("--rate", o.rate_hz, "tick rate [Hz] (overrides the config)")
+      ->check(CLI::Range(0.1, 10000.0));
+  app.add_option("--domain", o.domain, "DDS domain id (overrides the config)")
+      ->check(CLI::Range(0, 230));
+  app.add_option("--namespace", o.node_namespace,
+                 "ROS 2 namespace of every topic, e.g. /robot1 (overrides the config)");
+  app.add_option("--duration", o.duration_s,
+                 "stop after this many seconds of ticks (0 = until signalled)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--rt-priority", o.realtime.priority,
+                 "SCHED_FIFO priority for the tick thread (1..99)")
+      ->check(CLI::Range(1, 99));
   app.add_flag("--lock-memory", o.realtime.lock_memory, "mlockall the process");
-  app.add_option("--cpu", o.realtime.cpu, "pin the tick thread to this CPU")->check(CLI::NonNegativeNumber);
-  app.add_option("--spin-us", o.realtime.spin_us, "busy-wait the last N us before each tick deadline (CPU for wake-up lateness; 0 = sleep only)")->check(CLI::NonNegativeNumber);
-  app.add_option("--cpu-dma-latency-us", o.realtime.cpu_dma_latency_us, "hold /dev/cpu_dma_latency at N us while running: idle CPUs wake within N us (0 = they poll; needs root)")->check(CLI::NonNegativeNumber);
-  app.add_flag("--require-rt", o.realtime.require, "fail instead of warning when a real-time option cannot be applied");
-  app.add_option("--enclave", o.enclave, "SROS2 enclave (default /panda_mobile_hal; ROS_SECURITY_ENCLAVE_OVERRIDE wins)");
-  app.add_flag("--lockstep", o.lockstep, "sim backends: tick when the next trace is ready instead of on the wall clock");
-  app.add_option("--lockstep-wait", o.lockstep_wait_s, "lockstep: wall time [s] a partial trace waits for its missing chunks (default max_wait)")->check(CLI::NonNegativeNumber);
-  app.add_option("--log-level", log_level, "trace|debug|info|warn|error")->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
+  app.add_option("--cpu", o.realtime.cpu, "pin the tick thread to this CPU")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--spin-us", o.realtime.spin_us,
+                 "busy-wait the last N us before each tick deadline (CPU for wake-up lateness; 0 = "
+                 "sleep only)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--cpu-dma-latency-us", o.realtime.cpu_dma_latency_us,
+                 "hold /dev/cpu_dma_latency at N us while running: idle CPUs wake within N us (0 = "
+                 "they poll; needs root)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_flag("--require-rt", o.realtime.require,
+               "fail instead of warning when a real-time option cannot be applied");
+  app.add_option("--enclave", o.enclave,
+                 "SROS2 enclave (default /panda_mobile_hal; ROS_SECURITY_ENCLAVE_OVERRIDE wins)");
+  app.add_flag("--lockstep", o.lockstep,
+               "sim backends: tick when the next trace is ready instead of on the wall clock");
+  app.add_option(
+         "--lockstep-wait", o.lockstep_wait_s,
+         "lockstep: wall time [s] a partial trace waits for its missing chunks (default max_wait)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--log-level", log_level, "trace|debug|info|warn|error")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
   CLI11_PARSE(app, argc, argv);
   spdlog::set_level(spdlog::level::from_str(log_level));
   try {

@@ -21,9 +21,9 @@ constexpr std::uint8_t bit(Mode mode) noexcept
 void AccumulatorConfig::validate() const
 {
   if (pending_capacity < 1 || pending_capacity > kMaxPendingTraces) {
-    throw ConfigError(
-      "accumulator: field 'pending_capacity': expected 1.." + std::to_string(kMaxPendingTraces) +
-      ", got " + std::to_string(pending_capacity));
+    throw ConfigError("accumulator: field 'pending_capacity': expected 1.." +
+                      std::to_string(kMaxPendingTraces) + ", got " +
+                      std::to_string(pending_capacity));
   }
   if (command_timeout_ticks < 1) {
     throw ConfigError("accumulator: field 'command_timeout': expected at least one tick");
@@ -32,7 +32,8 @@ void AccumulatorConfig::validate() const
 
 bool AccumulatorCounters::conserved() const noexcept
 {
-  const std::uint64_t dropped_total = std::accumulate(dropped.begin(), dropped.end(), std::uint64_t{0});
+  const std::uint64_t dropped_total =
+      std::accumulate(dropped.begin(), dropped.end(), std::uint64_t{0});
   return received == applied + pending + dropped_total;
 }
 
@@ -50,10 +51,7 @@ std::size_t Accumulator::Trace::present() const noexcept
   return n;
 }
 
-Accumulator::Accumulator(const AccumulatorConfig & config) : config_(config)
-{
-  config_.validate();
-}
+Accumulator::Accumulator(const AccumulatorConfig & config) : config_(config) { config_.validate(); }
 
 void Accumulator::drop(DropReason reason, const Refusal & what) noexcept
 {
@@ -210,7 +208,7 @@ void Accumulator::take(std::size_t slot) noexcept
 
   const auto has = [&t](Mode m) { return (t.modes & bit(m)) != 0; };
   const std::size_t joint_width =
-    has(Mode::kJointPosition) ? chunk_width(t.chunks[mode_index(Mode::kJointPosition)]) : 0;
+      has(Mode::kJointPosition) ? chunk_width(t.chunks[mode_index(Mode::kJointPosition)]) : 0;
   if (joint_width > 0) {
     joints_.arm = true;
     if (joint_width >= 10) {
@@ -240,34 +238,36 @@ void Accumulator::take(std::size_t slot) noexcept
 void Accumulator::apply_rows(TickCommand & cmd) noexcept
 {
   const std::uint64_t k = tick_ - active_since_;
-  const auto held_row = [k](std::size_t horizon) { return std::min<std::uint64_t>(k, horizon - 1); };
+  const auto held_row = [k](std::size_t horizon) {
+    return std::min<std::uint64_t>(k, horizon - 1);
+  };
   for (std::size_t m = 0; m < kModeCount; ++m) {
     if (((active_.modes >> m) & 1U) == 0) {
       continue;
     }
     std::visit(
-      [&](const auto & c) {
-        using Row = typename std::decay_t<decltype(c)>::RowType;
-        if constexpr (std::is_same_v<Row, CartesianDelta>) {
-          if (k < c.horizon) cmd.cartesian = c.rows[k];
-        } else if constexpr (std::is_same_v<Row, BodyTwist>) {
-          if (k < c.horizon) cmd.base_twist = c.rows[k];
-        } else if constexpr (std::is_same_v<Row, GripperPosition>) {
-          gripper_opening_ = c.rows[held_row(c.horizon)].opening;
-          gripper_commanded_ = true;
-        } else {
-          const auto & q = c.rows[held_row(c.horizon)].q;
-          const std::size_t first = q.size() == 7 ? 3 : 0;
-          for (std::size_t i = 0; i < q.size(); ++i) {
-            joints_.q[first + i] = q[i];
-          }
-          if (q.size() == kJointCount) {
-            gripper_opening_ = q[kJointCount - 1];
+        [&](const auto & c) {
+          using Row = typename std::decay_t<decltype(c)>::RowType;
+          if constexpr (std::is_same_v<Row, CartesianDelta>) {
+            if (k < c.horizon) cmd.cartesian = c.rows[k];
+          } else if constexpr (std::is_same_v<Row, BodyTwist>) {
+            if (k < c.horizon) cmd.base_twist = c.rows[k];
+          } else if constexpr (std::is_same_v<Row, GripperPosition>) {
+            gripper_opening_ = c.rows[held_row(c.horizon)].opening;
             gripper_commanded_ = true;
+          } else {
+            const auto & q = c.rows[held_row(c.horizon)].q;
+            const std::size_t first = q.size() == 7 ? 3 : 0;
+            for (std::size_t i = 0; i < q.size(); ++i) {
+              joints_.q[first + i] = q[i];
+            }
+            if (q.size() == kJointCount) {
+              gripper_opening_ = q[kJointCount - 1];
+              gripper_commanded_ = true;
+            }
           }
-        }
-      },
-      active_.chunks[m]);
+        },
+        active_.chunks[m]);
   }
 }
 
@@ -328,7 +328,8 @@ TickCommand Accumulator::resolve() noexcept
 bool Accumulator::watchdog_expired() const noexcept
 {
   // trip_watchdog() (lockstep's wall-clock silence) holds until the next trace is taken.
-  return !ever_commanded_ || watchdog_forced_ || tick_ - last_command_tick_ >= config_.command_timeout_ticks;
+  return !ever_commanded_ || watchdog_forced_ ||
+         tick_ - last_command_tick_ >= config_.command_timeout_ticks;
 }
 
 void Accumulator::retire_for_watchdog() noexcept

@@ -6,7 +6,8 @@
 namespace openral::hal
 {
 
-NextDeadline next_deadline(std::int64_t deadline_ns, std::int64_t now_ns, std::int64_t period_ns) noexcept
+NextDeadline next_deadline(std::int64_t deadline_ns, std::int64_t now_ns,
+                           std::int64_t period_ns) noexcept
 {
   NextDeadline next{deadline_ns + period_ns, 0};
   if (now_ns >= next.deadline_ns) {
@@ -51,9 +52,8 @@ void sleep_then_spin_until_ns(std::int64_t t_ns, std::int64_t spin_ns) noexcept
 }
 
 DeadlineTimer::DeadlineTimer(std::int64_t period_ns, std::int64_t start_ns) noexcept
-: period_ns_(period_ns), deadline_ns_(start_ns + period_ns)
-{
-}
+    : period_ns_(period_ns), deadline_ns_(start_ns + period_ns)
+{}
 
 std::int64_t DeadlineTimer::wait() noexcept
 {

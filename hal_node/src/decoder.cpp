@@ -18,8 +18,8 @@ constexpr std::size_t kArmFirstJoint = 3;               // panda_joint1
 constexpr std::uint32_t kJointExpectedWidth = 11;
 
 /// The refusal every decode path fills up front; only `reason` is decided later.
-Refusal make_refusal(
-  std::uint64_t trace_id, std::uint8_t mode, std::size_t expected, std::size_t received) noexcept
+Refusal make_refusal(std::uint64_t trace_id, std::uint8_t mode, std::size_t expected,
+                     std::size_t received) noexcept
 {
   Refusal r;
   r.trace_id = trace_id;
@@ -103,9 +103,8 @@ bool horizon_ok(const Seq & seq) noexcept
 
 /// Copy `horizon` rows of `Chunk<Row>::kWidth` values into the chunk held by `out`.
 template <typename Row, typename RowAt>
-void emplace_chunk(
-  const openral_msgs_msg_dds__ChunkHeader_ & header, std::size_t horizon, RowAt row_at,
-  AnyChunk & out) noexcept
+void emplace_chunk(const openral_msgs_msg_dds__ChunkHeader_ & header, std::size_t horizon,
+                   RowAt row_at, AnyChunk & out) noexcept
 {
   auto & c = out.emplace<Chunk<Row>>();
   copy_header(header, c.header);
@@ -135,18 +134,18 @@ const double * row_values(const BodyTwist & r) noexcept { return r.twist.data();
 }  // namespace
 
 Decoder::Decoder(const RobotDescription & description)
-: max_linear_speed_(description.max_linear_speed),
-  max_angular_speed_(description.max_angular_speed),
-  max_cartesian_delta_(description.max_cartesian_delta),
-  frames_(description.frames),
-  end_effectors_(description.end_effectors),
-  twist_frames_(description.body_twist_frames),
-  delta_frames_(description.cartesian_delta_frames)
+    : max_linear_speed_(description.max_linear_speed),
+      max_angular_speed_(description.max_angular_speed),
+      max_cartesian_delta_(description.max_cartesian_delta),
+      frames_(description.frames),
+      end_effectors_(description.end_effectors),
+      twist_frames_(description.body_twist_frames),
+      delta_frames_(description.cartesian_delta_frames)
 {
   if (description.joints.size() != kJointCount) {
-    throw ConfigError(
-      "robot description '" + description.name + "': decoder needs " +
-      std::to_string(kJointCount) + " joints, got " + std::to_string(description.joints.size()));
+    throw ConfigError("robot description '" + description.name + "': decoder needs " +
+                      std::to_string(kJointCount) + " joints, got " +
+                      std::to_string(description.joints.size()));
   }
   for (std::size_t i = 0; i < kJointCount; ++i) {
     lower_[i] = description.joints[i].lower;
@@ -154,9 +153,8 @@ Decoder::Decoder(const RobotDescription & description)
   }
 }
 
-bool Decoder::check_header(
-  std::uint64_t trace_id, std::uint8_t chunk_count, const char * frame_id, const char * ee_name,
-  Refusal & why) const noexcept
+bool Decoder::check_header(std::uint64_t trace_id, std::uint8_t chunk_count, const char * frame_id,
+                           const char * ee_name, Refusal & why) const noexcept
 {
   frame_id = or_empty(frame_id);
   ee_name = or_empty(ee_name);
@@ -164,8 +162,7 @@ bool Decoder::check_header(
     return fail(why, DropReason::kBadHeader);
   }
   if (bounded_length(frame_id, kMaxNameLength) > kMaxNameLength ||
-      bounded_length(ee_name, kMaxNameLength) > kMaxNameLength)
-  {
+      bounded_length(ee_name, kMaxNameLength) > kMaxNameLength) {
     return fail(why, DropReason::kBadHeader);
   }
   if (!is_known(frames_, frame_id)) {
@@ -173,10 +170,11 @@ bool Decoder::check_header(
   }
   // A declared frame the surface is not executed in is refused, never reinterpreted.
   const std::vector<std::string> * surface_frames =
-    why.mode == static_cast<std::uint8_t>(Mode::kBodyTwist)        ? &twist_frames_
-    : why.mode == static_cast<std::uint8_t>(Mode::kCartesianDelta) ? &delta_frames_
-                                                                   : nullptr;
-  if (surface_frames != nullptr && !surface_frames->empty() && !is_known(*surface_frames, frame_id)) {
+      why.mode == static_cast<std::uint8_t>(Mode::kBodyTwist)        ? &twist_frames_
+      : why.mode == static_cast<std::uint8_t>(Mode::kCartesianDelta) ? &delta_frames_
+                                                                     : nullptr;
+  if (surface_frames != nullptr && !surface_frames->empty() &&
+      !is_known(*surface_frames, frame_id)) {
     return fail(why, DropReason::kUnknownFrame);
   }
   if (!is_known(end_effectors_, ee_name)) {
@@ -185,7 +183,8 @@ bool Decoder::check_header(
   return true;
 }
 
-bool Decoder::check_wire_header(const openral_msgs_msg_dds__ChunkHeader_ & h, Refusal & why) const noexcept
+bool Decoder::check_wire_header(const openral_msgs_msg_dds__ChunkHeader_ & h,
+                                Refusal & why) const noexcept
 {
   // A non-normalized stamp would let two different stamps alias and slip past INCONSISTENT.
   if (h.stamp.nanosec >= 1'000'000'000U) {
@@ -195,8 +194,8 @@ bool Decoder::check_wire_header(const openral_msgs_msg_dds__ChunkHeader_ & h, Re
 }
 
 template <typename RowAt>
-bool Decoder::check_rows(
-  Mode mode, std::size_t width, std::size_t horizon, RowAt row_at, Refusal & why) const noexcept
+bool Decoder::check_rows(Mode mode, std::size_t width, std::size_t horizon, RowAt row_at,
+                         Refusal & why) const noexcept
 {
   // 1. finiteness over the whole chunk: a NaN anywhere is NON_FINITE, whatever else is wrong.
   for (std::size_t k = 0; k < horizon; ++k) {
@@ -251,22 +250,20 @@ bool Decoder::check_rows(
 bool Decoder::check_twist(const BodyTwist & twist, Refusal & why) const noexcept
 {
   return check_rows(
-    Mode::kBodyTwist, BodyTwistChunk::kWidth, 1, [&twist](std::size_t) { return twist.twist.data(); }, why);
+      Mode::kBodyTwist, BodyTwistChunk::kWidth, 1,
+      [&twist](std::size_t) { return twist.twist.data(); }, why);
 }
 
-bool Decoder::decode(
-  const openral_msgs_msg_dds__JointPositionChunk_ & in, AnyChunk & out,
-  Refusal & why) const noexcept
+bool Decoder::decode(const openral_msgs_msg_dds__JointPositionChunk_ & in, AnyChunk & out,
+                     Refusal & why) const noexcept
 {
   const std::size_t present = (in.rows7._length > 0 ? 7U : 0U) +
                               (in.rows10._length > 0 ? 10U : 0U) +
                               (in.rows11._length > 0 ? 11U : 0U);
   const bool one_width = present == 7 || present == 10 || present == 11;
-  Refusal r = make_refusal(
-    in.header.trace_id, static_cast<std::uint8_t>(Mode::kJointPosition),
-    one_width ? present : kJointExpectedWidth, present);
-  if (!check_wire_header(in.header, r))
-  {
+  Refusal r = make_refusal(in.header.trace_id, static_cast<std::uint8_t>(Mode::kJointPosition),
+                           one_width ? present : kJointExpectedWidth, present);
+  if (!check_wire_header(in.header, r)) {
     return refuse(why, r, r.reason);
   }
   if (!one_width) {
@@ -293,15 +290,12 @@ bool Decoder::decode(
   return decode_rows(in.rows11, JointPositions11{});
 }
 
-bool Decoder::decode(
-  const openral_msgs_msg_dds__CartesianDeltaChunk_ & in, AnyChunk & out,
-  Refusal & why) const noexcept
+bool Decoder::decode(const openral_msgs_msg_dds__CartesianDeltaChunk_ & in, AnyChunk & out,
+                     Refusal & why) const noexcept
 {
-  Refusal r = make_refusal(
-    in.header.trace_id, static_cast<std::uint8_t>(Mode::kCartesianDelta),
-    CartesianDeltaChunk::kWidth, CartesianDeltaChunk::kWidth);
-  if (!check_wire_header(in.header, r))
-  {
+  Refusal r = make_refusal(in.header.trace_id, static_cast<std::uint8_t>(Mode::kCartesianDelta),
+                           CartesianDeltaChunk::kWidth, CartesianDeltaChunk::kWidth);
+  if (!check_wire_header(in.header, r)) {
     return refuse(why, r, r.reason);
   }
   if (!horizon_ok(in.rows)) {
@@ -315,38 +309,32 @@ bool Decoder::decode(
   return true;
 }
 
-bool Decoder::decode(
-  const openral_msgs_msg_dds__GripperPositionChunk_ & in, AnyChunk & out,
-  Refusal & why) const noexcept
+bool Decoder::decode(const openral_msgs_msg_dds__GripperPositionChunk_ & in, AnyChunk & out,
+                     Refusal & why) const noexcept
 {
-  Refusal r = make_refusal(
-    in.header.trace_id, static_cast<std::uint8_t>(Mode::kGripperPosition),
-    GripperPositionChunk::kWidth, GripperPositionChunk::kWidth);
-  if (!check_wire_header(in.header, r))
-  {
+  Refusal r = make_refusal(in.header.trace_id, static_cast<std::uint8_t>(Mode::kGripperPosition),
+                           GripperPositionChunk::kWidth, GripperPositionChunk::kWidth);
+  if (!check_wire_header(in.header, r)) {
     return refuse(why, r, r.reason);
   }
   if (!horizon_ok(in.opening)) {
     return refuse(why, r, DropReason::kBadHorizon);
   }
   const auto row_at = [&in](std::size_t k) -> const double * { return &in.opening._buffer[k]; };
-  if (!check_rows(
-        Mode::kGripperPosition, GripperPositionChunk::kWidth, in.opening._length, row_at, r))
-  {
+  if (!check_rows(Mode::kGripperPosition, GripperPositionChunk::kWidth, in.opening._length, row_at,
+                  r)) {
     return refuse(why, r, r.reason);
   }
   emplace_chunk<GripperPosition>(in.header, in.opening._length, row_at, out);
   return true;
 }
 
-bool Decoder::decode(
-  const openral_msgs_msg_dds__BodyTwistChunk_ & in, AnyChunk & out, Refusal & why) const noexcept
+bool Decoder::decode(const openral_msgs_msg_dds__BodyTwistChunk_ & in, AnyChunk & out,
+                     Refusal & why) const noexcept
 {
-  Refusal r = make_refusal(
-    in.header.trace_id, static_cast<std::uint8_t>(Mode::kBodyTwist), BodyTwistChunk::kWidth,
-    BodyTwistChunk::kWidth);
-  if (!check_wire_header(in.header, r))
-  {
+  Refusal r = make_refusal(in.header.trace_id, static_cast<std::uint8_t>(Mode::kBodyTwist),
+                           BodyTwistChunk::kWidth, BodyTwistChunk::kWidth);
+  if (!check_wire_header(in.header, r)) {
     return refuse(why, r, r.reason);
   }
   if (!horizon_ok(in.rows)) {
@@ -360,13 +348,12 @@ bool Decoder::decode(
   return true;
 }
 
-bool Decoder::decode(
-  const openral_msgs_msg_dds__ActionChunk_ & in, AnyChunk & out, Refusal & why) const noexcept
+bool Decoder::decode(const openral_msgs_msg_dds__ActionChunk_ & in, AnyChunk & out,
+                     Refusal & why) const noexcept
 {
   const std::size_t n = in.n_dof;
   Refusal r = make_refusal(in.header.trace_id, in.control_mode, 0, n);
-  if (!check_wire_header(in.header, r))
-  {
+  if (!check_wire_header(in.header, r)) {
     return refuse(why, r, r.reason);
   }
   // ADR-0028c per-mode width: 6 cartesian / twist, 1 gripper, 7 | 10 | 11 joints.
@@ -432,29 +419,27 @@ bool Decoder::decode(
 bool Decoder::validate(const AnyChunk & chunk, Refusal & why) const noexcept
 {
   return std::visit(
-    [&](const auto & c) -> bool {
-      using C = std::decay_t<decltype(c)>;
-      Refusal r = make_refusal(
-        c.header.trace_id, static_cast<std::uint8_t>(C::kMode), C::kWidth, C::kWidth);
-      if (!terminated(c.header.frame_id) || !terminated(c.header.ee_name)) {
-        return refuse(why, r, DropReason::kBadHeader);
-      }
-      if (!check_header(
-            c.header.trace_id, c.header.chunk_count, c.header.frame_id.text.data(),
-            c.header.ee_name.text.data(), r))
-      {
-        return refuse(why, r, r.reason);
-      }
-      if (c.horizon < 1 || c.horizon > kMaxHorizon) {
-        return refuse(why, r, DropReason::kBadHorizon);
-      }
-      const auto row_at = [&c](std::size_t k) -> const double * { return row_values(c.rows[k]); };
-      if (!check_rows(C::kMode, C::kWidth, c.horizon, row_at, r)) {
-        return refuse(why, r, r.reason);
-      }
-      return true;
-    },
-    chunk);
+      [&](const auto & c) -> bool {
+        using C = std::decay_t<decltype(c)>;
+        Refusal r = make_refusal(c.header.trace_id, static_cast<std::uint8_t>(C::kMode), C::kWidth,
+                                 C::kWidth);
+        if (!terminated(c.header.frame_id) || !terminated(c.header.ee_name)) {
+          return refuse(why, r, DropReason::kBadHeader);
+        }
+        if (!check_header(c.header.trace_id, c.header.chunk_count, c.header.frame_id.text.data(),
+                          c.header.ee_name.text.data(), r)) {
+          return refuse(why, r, r.reason);
+        }
+        if (c.horizon < 1 || c.horizon > kMaxHorizon) {
+          return refuse(why, r, DropReason::kBadHorizon);
+        }
+        const auto row_at = [&c](std::size_t k) -> const double * { return row_values(c.rows[k]); };
+        if (!check_rows(C::kMode, C::kWidth, c.horizon, row_at, r)) {
+          return refuse(why, r, r.reason);
+        }
+        return true;
+      },
+      chunk);
 }
 
 }  // namespace openral::hal

@@ -26,7 +26,8 @@ LockstepWake LockstepGate::decide(std::int64_t now_ns) const noexcept
 {
   if (pending_id_ != 0) {
     if (std::bitset<8>(modes_).count() >= chunk_count_) return LockstepWake::kTrace;
-    return now_ns >= first_chunk_ns_ + config_.max_wait_ns ? LockstepWake::kMaxWait : LockstepWake::kWait;
+    return now_ns >= first_chunk_ns_ + config_.max_wait_ns ? LockstepWake::kMaxWait
+                                                           : LockstepWake::kWait;
   }
   return now_ns >= next_expiry_ns() ? LockstepWake::kWatchdog : LockstepWake::kWait;
 }

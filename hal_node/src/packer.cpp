@@ -11,9 +11,8 @@ namespace openral::hal
 Packer::Packer(const ActionLayout & layout) : size_(layout.size)
 {
   if (layout.size > kMaxEnvSlots) {
-    throw ConfigError(
-      "layout '" + layout.name + "': size " + std::to_string(layout.size) + " exceeds " +
-      std::to_string(kMaxEnvSlots) + " slots");
+    throw ConfigError("layout '" + layout.name + "': size " + std::to_string(layout.size) +
+                      " exceeds " + std::to_string(kMaxEnvSlots) + " slots");
   }
   // A layout built in code (not by RobotDescription::parse) is checked here too: every table
   // access below must stay inside `layout` and `slots_`.
@@ -29,15 +28,14 @@ Packer::Packer(const ActionLayout & layout) : size_(layout.size)
   }
   for (const auto & slice : layout.slices) {
     const std::size_t w = slice.width();
-    const std::size_t source_width = slice.source == SliceSource::kGripper ? 1
+    const std::size_t source_width = slice.source == SliceSource::kGripper    ? 1
                                      : slice.source == SliceSource::kConstant ? 0
-                                                                                : 6;
+                                                                              : 6;
     if (slice.start > size_ || w > size_ - slice.start) {
       fail("slice '" + slice.name + "' runs past slot " + std::to_string(size_ - 1));
     }
     if (slice.scale.size() != w || slice.offset.size() != w ||
-        (source_width != 0 && slice.fields.size() != w))
-    {
+        (source_width != 0 && slice.fields.size() != w)) {
       fail("slice '" + slice.name + "' needs one field, scale and offset per default");
     }
     for (std::size_t k = 0; source_width != 0 && k < w; ++k) {
@@ -53,7 +51,8 @@ Packer::Packer(const ActionLayout & layout) : size_(layout.size)
       s.scale = slice.scale[k];
       s.offset = slice.offset[k];
       if (s.source != SliceSource::kConstant && s.scale == 0.0) {
-        throw ConfigError("layout '" + layout.name + "': slice '" + slice.name + "' scale must be nonzero");
+        throw ConfigError("layout '" + layout.name + "': slice '" + slice.name +
+                          "' scale must be nonzero");
       }
     }
   }
@@ -103,7 +102,8 @@ bool Packer::unpack(const EnvAction & action, UnpackedAction & out) const noexce
   UnpackedAction u;
   for (std::size_t i = 0; i < size_; ++i) {
     const Slot & s = slots_[i];
-    const double v = s.source == SliceSource::kConstant ? 0.0 : (action.values[i] - s.offset) / s.scale;
+    const double v =
+        s.source == SliceSource::kConstant ? 0.0 : (action.values[i] - s.offset) / s.scale;
     switch (s.source) {
       case SliceSource::kBodyTwist:
         u.base_twist.twist[s.field] = v;

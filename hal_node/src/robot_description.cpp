@@ -3,9 +3,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <initializer_list>
 #include <cmath>
 #include <fstream>
+#include <initializer_list>
 #include <set>
 #include <sstream>
 
@@ -20,8 +20,8 @@ namespace
 using Ctx = YamlSource;
 
 const char * const kWireJoints[kJointCount] = {
-  "base_x", "base_y", "base_yaw", "panda_joint1", "panda_joint2", "panda_joint3",
-  "panda_joint4", "panda_joint5", "panda_joint6", "panda_joint7", "panda_gripper"};
+    "base_x",       "base_y",       "base_yaw",     "panda_joint1", "panda_joint2", "panda_joint3",
+    "panda_joint4", "panda_joint5", "panda_joint6", "panda_joint7", "panda_gripper"};
 
 std::vector<JointSpec> parse_joints(const YAML::Node & node, const Ctx & ctx)
 {
@@ -38,7 +38,8 @@ std::vector<JointSpec> parse_joints(const YAML::Node & node, const Ctx & ctx)
     JointSpec j;
     j.name = as_string(require(node[i], "name", f, ctx), f + ".name", ctx);
     if (j.name != kWireJoints[i]) {
-      ctx.fail(f + ".name", std::string("'") + kWireJoints[i] + "' (wire order), got '" + j.name + "'");
+      ctx.fail(f + ".name",
+               std::string("'") + kWireJoints[i] + "' (wire order), got '" + j.name + "'");
     }
     j.lower = as_double(require(node[i], "lower", f, ctx), f + ".lower", ctx);
     j.upper = as_double(require(node[i], "upper", f, ctx), f + ".upper", ctx);
@@ -87,7 +88,8 @@ LayoutSlice parse_slice(const YAML::Node & node, const std::string & f, const Ct
   only_keys(node, {"name", "source", "start", "fields", "scale", "offset", "default"}, f, ctx);
   LayoutSlice s;
   s.name = as_string(require(node, "name", f, ctx), f + ".name", ctx);
-  s.source = parse_source(as_string(require(node, "source", f, ctx), f + ".source", ctx), f + ".source", ctx);
+  s.source = parse_source(as_string(require(node, "source", f, ctx), f + ".source", ctx),
+                          f + ".source", ctx);
   s.start = as_size(require(node, "start", f, ctx), f + ".start", ctx);
   std::size_t width = 0;
   if (s.source == SliceSource::kConstant) {
@@ -111,18 +113,23 @@ LayoutSlice parse_slice(const YAML::Node & node, const std::string & f, const Ct
       if (k == names.size()) {
         std::string all;
         for (const auto & n : names) all += (all.empty() ? "" : ", ") + n;
-        ctx.fail(f + ".fields[" + std::to_string(i) + "]", "one of " + all + "; got '" + fields[i] + "'");
+        ctx.fail(f + ".fields[" + std::to_string(i) + "]",
+                 "one of " + all + "; got '" + fields[i] + "'");
       }
       s.fields.push_back(k);
     }
     width = fields.size();
-    s.defaults = node["default"] ? as_doubles(node["default"], f + ".default", ctx) : std::vector<double>(width, 0.0);
+    s.defaults = node["default"] ? as_doubles(node["default"], f + ".default", ctx)
+                                 : std::vector<double>(width, 0.0);
   }
-  s.scale = node["scale"] ? as_doubles(node["scale"], f + ".scale", ctx) : std::vector<double>(width, 1.0);
-  s.offset = node["offset"] ? as_doubles(node["offset"], f + ".offset", ctx) : std::vector<double>(width, 0.0);
+  s.scale = node["scale"] ? as_doubles(node["scale"], f + ".scale", ctx)
+                          : std::vector<double>(width, 1.0);
+  s.offset = node["offset"] ? as_doubles(node["offset"], f + ".offset", ctx)
+                            : std::vector<double>(width, 0.0);
   const auto check_width = [&](const std::vector<double> & v, const char * key) {
     if (v.size() != width) {
-      ctx.fail(f + "." + key, std::to_string(width) + " values (one per field), got " + std::to_string(v.size()));
+      ctx.fail(f + "." + key,
+               std::to_string(width) + " values (one per field), got " + std::to_string(v.size()));
     }
   };
   check_width(s.defaults, "default");
@@ -160,7 +167,8 @@ ActionLayout parse_layout(const std::string & name, const YAML::Node & node, con
     for (std::size_t k = 0; k < s.width(); ++k) {
       const std::size_t slot = s.start + k;
       if (!owner[slot].empty()) {
-        ctx.fail(sf + ".start", "slot " + std::to_string(slot) + " free, but slice '" + owner[slot] + "' has it");
+        ctx.fail(sf + ".start",
+                 "slot " + std::to_string(slot) + " free, but slice '" + owner[slot] + "' has it");
       }
       owner[slot] = s.name;
       layout.defaults[slot] = s.defaults[k];
@@ -195,18 +203,19 @@ RobotDescription RobotDescription::load(const std::filesystem::path & path)
 
 namespace
 {
-RobotDescription parse_checked(
-  const std::string & yaml_text, const std::filesystem::path & base_dir, const std::string & source_name)
+RobotDescription parse_checked(const std::string & yaml_text,
+                               const std::filesystem::path & base_dir,
+                               const std::string & source_name)
 {
   const Ctx ctx{source_name};
   const YAML::Node root = parse_yaml(yaml_text, ctx);
   if (!root.IsMap()) {
     ctx.fail("<root>", "a mapping");
   }
-  only_keys(
-    root, {"name", "model", "joints", "frames", "command_frames", "end_effectors", "command_limits", "controller",
-           "default_layout", "layouts"},
-    "", ctx);
+  only_keys(root,
+            {"name", "model", "joints", "frames", "command_frames", "end_effectors",
+             "command_limits", "controller", "default_layout", "layouts"},
+            "", ctx);
   RobotDescription d;
   d.name = as_string(require(root, "name", "", ctx), "name", ctx);
   const std::filesystem::path model = as_string(require(root, "model", "", ctx), "model", ctx);
@@ -217,19 +226,22 @@ RobotDescription parse_checked(
   const auto check_name = [&](const std::string & n, const std::string & f) {
     if (n.size() > 32) ctx.fail(f, "a name of at most 32 characters");
   };
-  for (std::size_t i = 0; i < d.frames.size(); ++i) check_name(d.frames[i], "frames[" + std::to_string(i) + "]");
-  for (std::size_t i = 0; i < d.end_effectors.size(); ++i) check_name(d.end_effectors[i], "end_effectors[" + std::to_string(i) + "]");
+  for (std::size_t i = 0; i < d.frames.size(); ++i)
+    check_name(d.frames[i], "frames[" + std::to_string(i) + "]");
+  for (std::size_t i = 0; i < d.end_effectors.size(); ++i)
+    check_name(d.end_effectors[i], "end_effectors[" + std::to_string(i) + "]");
 
   if (const YAML::Node cf = root["command_frames"]) {
     if (!cf.IsMap()) {
-      ctx.fail("command_frames", "a mapping of surface (body_twist, cartesian_delta) to frame names");
+      ctx.fail("command_frames",
+               "a mapping of surface (body_twist, cartesian_delta) to frame names");
     }
     for (const auto & kv : cf) {
       const std::string surface = kv.first.as<std::string>();
       const std::string f = "command_frames." + surface;
-      std::vector<std::string> * out = surface == "body_twist" ? &d.body_twist_frames
-                                      : surface == "cartesian_delta" ? &d.cartesian_delta_frames
-                                      : nullptr;
+      std::vector<std::string> * out = surface == "body_twist"        ? &d.body_twist_frames
+                                       : surface == "cartesian_delta" ? &d.cartesian_delta_frames
+                                                                      : nullptr;
       if (out == nullptr) {
         ctx.fail(f, "body_twist or cartesian_delta as the surface");
       }
@@ -240,7 +252,8 @@ RobotDescription parse_checked(
       }
       for (std::size_t i = 0; i < out->size(); ++i) {
         if (std::find(d.frames.begin(), d.frames.end(), (*out)[i]) == d.frames.end()) {
-          ctx.fail(f + "[" + std::to_string(i) + "]", "a name listed under 'frames', got '" + (*out)[i] + "'");
+          ctx.fail(f + "[" + std::to_string(i) + "]",
+                   "a name listed under 'frames', got '" + (*out)[i] + "'");
         }
       }
     }
@@ -249,7 +262,8 @@ RobotDescription parse_checked(
     if (!lim.IsMap()) {
       ctx.fail("command_limits", "a mapping");
     }
-    only_keys(lim, {"max_linear_speed", "max_angular_speed", "max_cartesian_delta"}, "command_limits", ctx);
+    only_keys(lim, {"max_linear_speed", "max_angular_speed", "max_cartesian_delta"},
+              "command_limits", ctx);
     const auto positive = [&](const char * key, double & out) {
       if (lim[key]) {
         out = as_double(lim[key], std::string("command_limits.") + key, ctx);
@@ -264,9 +278,10 @@ RobotDescription parse_checked(
     if (!c.IsMap()) {
       ctx.fail("controller", "a mapping");
     }
-    only_keys(
-      c, {"kp", "damping_ratio", "kp_null", "output_max", "joint_kp", "joint_damping_ratio", "base_kp"}, "controller",
-      ctx);
+    only_keys(c,
+              {"kp", "damping_ratio", "kp_null", "output_max", "joint_kp", "joint_damping_ratio",
+               "base_kp"},
+              "controller", ctx);
     const auto read = [&](const char * key, double & out) {
       if (c[key]) {
         out = as_double(c[key], std::string("controller.") + key, ctx);
@@ -301,15 +316,17 @@ RobotDescription parse_checked(
   }
   d.default_layout = as_string(require(root, "default_layout", "", ctx), "default_layout", ctx);
   if (d.layouts.count(d.default_layout) == 0) {
-    ctx.fail("default_layout", "the name of a layout under 'layouts', got '" + d.default_layout + "'");
+    ctx.fail("default_layout",
+             "the name of a layout under 'layouts', got '" + d.default_layout + "'");
   }
   return d;
 }
 
 }  // namespace
 
-RobotDescription RobotDescription::parse(
-  const std::string & yaml_text, const std::filesystem::path & base_dir, const std::string & source_name)
+RobotDescription RobotDescription::parse(const std::string & yaml_text,
+                                         const std::filesystem::path & base_dir,
+                                         const std::string & source_name)
 {
   try {
     return parse_checked(yaml_text, base_dir, source_name);

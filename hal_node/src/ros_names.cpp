@@ -17,8 +17,8 @@ bool token_char(char c, bool first)
 
 [[noreturn]] void fail(std::string_view field, std::string_view value, std::string_view why)
 {
-  throw ConfigError(
-    "node config: field '" + std::string(field) + "': " + std::string(why) + ", got '" + std::string(value) + "'");
+  throw ConfigError("node config: field '" + std::string(field) + "': " + std::string(why) +
+                    ", got '" + std::string(value) + "'");
 }
 
 }  // namespace
@@ -40,9 +40,10 @@ std::string normalize_namespace(std::string_view ns, std::string_view field)
       continue;
     }
     if (!token_char(c, token_start)) {
-      fail(field, ns, token_start && std::isdigit(static_cast<unsigned char>(c))
-        ? "expected tokens not starting with a digit"
-        : "expected only letters, digits, '_' and '/'");
+      fail(field, ns,
+           token_start && std::isdigit(static_cast<unsigned char>(c))
+               ? "expected tokens not starting with a digit"
+               : "expected only letters, digits, '_' and '/'");
     }
     token_start = false;
   }
@@ -53,7 +54,8 @@ void validate_node_name(std::string_view name, std::string_view field)
 {
   if (name.empty()) fail(field, name, "expected a non-empty node name");
   if (name.size() > 255) fail(field, name, "expected at most 255 characters");
-  if (name.find("__") != std::string_view::npos) fail(field, name, "expected no '__' (reserved by ROS 2)");
+  if (name.find("__") != std::string_view::npos)
+    fail(field, name, "expected no '__' (reserved by ROS 2)");
   for (std::size_t i = 0; i < name.size(); ++i) {
     if (!token_char(name[i], i == 0)) {
       fail(field, name, "expected [A-Za-z_][A-Za-z0-9_]* (no '/', no leading digit)");

@@ -3,7 +3,8 @@
 namespace openral::hal
 {
 
-SourceVerdict SourceArbiter::offer(std::uint64_t source, std::uint64_t tick, std::uint64_t outgoing_last_trace) noexcept
+SourceVerdict SourceArbiter::offer(std::uint64_t source, std::uint64_t tick,
+                                   std::uint64_t outgoing_last_trace) noexcept
 {
   if (has_active_ && source == active_) {
     last_seen_tick_ = tick;

@@ -89,7 +89,8 @@ Key private_key(const std::string & path)
   // No password callback: OpenSSL's default would prompt on the terminal for an encrypted key.
   const auto no_password = [](char *, int, int, void *) { return 0; };
   Key key(PEM_read_bio_PrivateKey(bio.get(), nullptr, no_password, nullptr));
-  if (!key) fail(path, "not an unencrypted PEM private key (" + describe(take_openssl_error()) + ")");
+  if (!key)
+    fail(path, "not an unencrypted PEM private key (" + describe(take_openssl_error()) + ")");
   return key;
 }
 
@@ -137,7 +138,8 @@ std::time_t utc(const std::string & iso, const std::string & tag, const std::str
   return timegm(&tm);
 }
 
-void check_grant_validity(const std::string & permissions, const std::string & path, std::time_t now)
+void check_grant_validity(const std::string & permissions, const std::string & path,
+                          std::time_t now)
 {
   const std::string not_before = element(permissions, "not_before", path);
   const std::string not_after = element(permissions, "not_after", path);
@@ -147,11 +149,14 @@ void check_grant_validity(const std::string & permissions, const std::string & p
 
 void check_enclave_name(const std::string & enclave)
 {
-  const bool ok = !enclave.empty() && enclave.front() == '/' && enclave.find("//") == std::string::npos &&
-    (enclave.size() == 1 || enclave.back() != '/') &&
-    enclave.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_/") == std::string::npos;
+  const bool ok =
+      !enclave.empty() && enclave.front() == '/' && enclave.find("//") == std::string::npos &&
+      (enclave.size() == 1 || enclave.back() != '/') &&
+      enclave.find_first_not_of(
+          "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_/") == std::string::npos;
   if (!ok) {
-    throw ConfigError("security: enclave '" + enclave + "' is not an absolute ROS name (expected e.g. /panda_mobile_hal)");
+    throw ConfigError("security: enclave '" + enclave +
+                      "' is not an absolute ROS name (expected e.g. /panda_mobile_hal)");
   }
 }
 
@@ -163,7 +168,8 @@ std::string variable(const char * name)
 
 }  // namespace
 
-SecuritySettings SecuritySettings::from_environment(const std::string & enclave_option, const std::string & default_enclave)
+SecuritySettings SecuritySettings::from_environment(const std::string & enclave_option,
+                                                    const std::string & default_enclave)
 {
   SecuritySettings s;
   const std::string enable = variable("ROS_SECURITY_ENABLE");
@@ -178,30 +184,37 @@ SecuritySettings SecuritySettings::from_environment(const std::string & enclave_
   s.strategy = strategy == "Enforce" ? SecurityStrategy::kEnforce : SecurityStrategy::kPermissive;
   s.keystore = variable("ROS_SECURITY_KEYSTORE");
   const std::string override_enclave = variable("ROS_SECURITY_ENCLAVE_OVERRIDE");
-  s.enclave = !override_enclave.empty() ? override_enclave : !enclave_option.empty() ? enclave_option : default_enclave;
+  s.enclave = !override_enclave.empty() ? override_enclave
+              : !enclave_option.empty() ? enclave_option
+                                        : default_enclave;
   check_enclave_name(s.enclave);
   return s;
 }
 
 EnclaveFiles EnclaveFiles::in_keystore(const std::string & keystore, const std::string & enclave)
 {
-  const std::string dir = (fs::absolute(keystore) / "enclaves").string() + (enclave == "/" ? "" : enclave) + "/";
-  return {dir + "identity_ca.cert.pem", dir + "cert.pem",        dir + "key.pem",
+  const std::string dir =
+      (fs::absolute(keystore) / "enclaves").string() + (enclave == "/" ? "" : enclave) + "/";
+  return {dir + "identity_ca.cert.pem",    dir + "cert.pem",       dir + "key.pem",
           dir + "permissions_ca.cert.pem", dir + "governance.p7s", dir + "permissions.p7s"};
 }
 
-std::optional<EnclaveFiles> checked_enclave(const SecuritySettings & settings, std::string & warning, std::time_t now)
+std::optional<EnclaveFiles> checked_enclave(const SecuritySettings & settings,
+                                            std::string & warning, std::time_t now)
 {
   if (!settings.enabled) return std::nullopt;
   const auto missing = [&](const std::string & what) -> std::optional<EnclaveFiles> {
-    if (settings.strategy == SecurityStrategy::kEnforce) throw ConfigError("security: " + what + " (ROS_SECURITY_STRATEGY=Enforce)");
+    if (settings.strategy == SecurityStrategy::kEnforce)
+      throw ConfigError("security: " + what + " (ROS_SECURITY_STRATEGY=Enforce)");
     warning = what + ": running WITHOUT DDS Security (ROS_SECURITY_STRATEGY=Permissive)";
     return std::nullopt;
   };
   if (settings.keystore.empty()) return missing("ROS_SECURITY_KEYSTORE is not set");
-  if (!fs::is_directory(settings.keystore)) return missing(settings.keystore + ": keystore directory missing");
+  if (!fs::is_directory(settings.keystore))
+    return missing(settings.keystore + ": keystore directory missing");
   const EnclaveFiles f = EnclaveFiles::in_keystore(settings.keystore, settings.enclave);
-  for (const std::string * p : {&f.identity_ca, &f.certificate, &f.private_key, &f.permissions_ca, &f.governance, &f.permissions}) {
+  for (const std::string * p : {&f.identity_ca, &f.certificate, &f.private_key, &f.permissions_ca,
+                                &f.governance, &f.permissions}) {
     if (!fs::exists(*p)) return missing(*p + ": missing");
   }
 
@@ -218,7 +231,8 @@ std::optional<EnclaveFiles> checked_enclave(const SecuritySettings & settings, s
   }
   const Cert permissions_ca = certificate(f.permissions_ca, now);
   signed_document(f.governance, permissions_ca.get(), f.permissions_ca);
-  check_grant_validity(signed_document(f.permissions, permissions_ca.get(), f.permissions_ca), f.permissions, now);
+  check_grant_validity(signed_document(f.permissions, permissions_ca.get(), f.permissions_ca),
+                       f.permissions, now);
   return f;
 }
 

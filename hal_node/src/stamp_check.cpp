@@ -3,7 +3,8 @@
 namespace openral::hal
 {
 
-std::optional<DropReason> check_stamp(std::int64_t stamp_ns, std::int64_t now_ns, const StampLimits & limits) noexcept
+std::optional<DropReason> check_stamp(std::int64_t stamp_ns, std::int64_t now_ns,
+                                      const StampLimits & limits) noexcept
 {
   // Stamps are int32 seconds (|stamp| < 2.2e18 ns) and now is a 21st-century wall clock, so
   // the difference stays far inside int64.

@@ -36,7 +36,8 @@ void TimingHistogram::add(std::int64_t ns) noexcept
 std::int64_t TimingHistogram::quantile(double q) const noexcept
 {
   if (count_ == 0) return 0;
-  const auto target = static_cast<std::uint64_t>(std::ceil(std::clamp(q, 0.0, 1.0) * static_cast<double>(count_)));
+  const auto target =
+      static_cast<std::uint64_t>(std::ceil(std::clamp(q, 0.0, 1.0) * static_cast<double>(count_)));
   std::uint64_t seen = 0;
   for (std::size_t b = 0; b < kBins; ++b) {
     seen += bins_[b];

@@ -42,7 +42,8 @@ bool admitted(WriterVerdict v, bool allow_hashless) noexcept
   return v == WriterVerdict::kAccepted || (v == WriterVerdict::kNoHash && allow_hashless);
 }
 
-WriterVerdict judge_writer(std::string_view ours, std::optional<std::string_view> announced) noexcept
+WriterVerdict judge_writer(std::string_view ours,
+                           std::optional<std::string_view> announced) noexcept
 {
   if (!announced) {
     return WriterVerdict::kNoHash;

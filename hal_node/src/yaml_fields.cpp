@@ -33,14 +33,17 @@ YAML::Node load_yaml_file(const std::string & path, const char * what, const Yam
   }
 }
 
-void only_keys(const YAML::Node & node, std::initializer_list<const char *> known, const std::string & path, const YamlSource & ctx)
+void only_keys(const YAML::Node & node, std::initializer_list<const char *> known,
+               const std::string & path, const YamlSource & ctx)
 {
   if (!node.IsMap()) {
     return;  // the caller's own check names the expected shape
   }
   for (const auto & kv : node) {
-    const std::string key = kv.first.IsScalar() ? kv.first.as<std::string>() : std::string("<non-scalar key>");
-    if (std::find_if(known.begin(), known.end(), [&key](const char * k) { return key == k; }) == known.end()) {
+    const std::string key =
+        kv.first.IsScalar() ? kv.first.as<std::string>() : std::string("<non-scalar key>");
+    if (std::find_if(known.begin(), known.end(), [&key](const char * k) { return key == k; }) ==
+        known.end()) {
       std::string all;
       for (const char * k : known) all += (all.empty() ? "" : ", ") + std::string(k);
       ctx.fail(path.empty() ? key : path + "." + key, "a known key (" + all + "); unknown key");
@@ -48,7 +51,8 @@ void only_keys(const YAML::Node & node, std::initializer_list<const char *> know
   }
 }
 
-YAML::Node require(const YAML::Node & parent, const std::string & key, const std::string & path, const YamlSource & ctx)
+YAML::Node require(const YAML::Node & parent, const std::string & key, const std::string & path,
+                   const YamlSource & ctx)
 {
   if (!parent.IsMap()) {
     ctx.fail(path, "a mapping");
@@ -103,7 +107,8 @@ bool as_bool(const YAML::Node & node, const std::string & field, const YamlSourc
   }
 }
 
-std::vector<double> as_doubles(const YAML::Node & node, const std::string & field, const YamlSource & ctx)
+std::vector<double> as_doubles(const YAML::Node & node, const std::string & field,
+                               const YamlSource & ctx)
 {
   if (!node.IsSequence()) {
     ctx.fail(field, "a list of numbers");
@@ -115,7 +120,8 @@ std::vector<double> as_doubles(const YAML::Node & node, const std::string & fiel
   return out;
 }
 
-std::vector<std::string> as_strings(const YAML::Node & node, const std::string & field, const YamlSource & ctx)
+std::vector<std::string> as_strings(const YAML::Node & node, const std::string & field,
+                                    const YamlSource & ctx)
 {
   if (!node.IsSequence()) {
     ctx.fail(field, "a list of strings");

@@ -30,18 +30,21 @@ YAML::Node load_yaml_file(const std::string & path, const char * what, const Yam
 
 /// Refuses any key of the mapping `node` (at `path`) not in `known`: a misspelt key must not
 /// silently leave a setting at its default or drop a whole section.
-void only_keys(const YAML::Node & node, std::initializer_list<const char *> known, const std::string & path,
-               const YamlSource & src);
+void only_keys(const YAML::Node & node, std::initializer_list<const char *> known,
+               const std::string & path, const YamlSource & src);
 /// parent[key], which must be there.
 YAML::Node require(const YAML::Node & parent, const std::string & key, const std::string & path,
                    const YamlSource & src);
 
-double as_double(const YAML::Node & node, const std::string & field, const YamlSource & src);  ///< finite
+double as_double(const YAML::Node & node, const std::string & field,
+                 const YamlSource & src);  ///< finite
 std::string as_string(const YAML::Node & node, const std::string & field, const YamlSource & src);
 std::size_t as_size(const YAML::Node & node, const std::string & field, const YamlSource & src);
 bool as_bool(const YAML::Node & node, const std::string & field, const YamlSource & src);
-std::vector<double> as_doubles(const YAML::Node & node, const std::string & field, const YamlSource & src);
-std::vector<std::string> as_strings(const YAML::Node & node, const std::string & field, const YamlSource & src);
+std::vector<double> as_doubles(const YAML::Node & node, const std::string & field,
+                               const YamlSource & src);
+std::vector<std::string> as_strings(const YAML::Node & node, const std::string & field,
+                                    const YamlSource & src);
 
 }  // namespace openral::hal
 

@@ -5,7 +5,8 @@
 namespace openral::sim::detail
 {
 
-void ArmDynamics::update(const mjModel * m, const mjData * d, const ModelMap & map, const Eigen::Vector3d & f_base) noexcept
+void ArmDynamics::update(const mjModel * m, const mjData * d, const ModelMap & map,
+                         const Eigen::Vector3d & f_base) noexcept
 {
   // Which base dof (0..2) `j` is, or -1.
   const auto base_index = [&map](int j) {
@@ -65,8 +66,8 @@ double actuator_force(const mjModel * m, const mjData * d, int a) noexcept
     ctrl = std::clamp(ctrl, m->actuator_ctrlrange[2 * a], m->actuator_ctrlrange[2 * a + 1]);
   }
   const mjtNum * bias = m->actuator_biasprm + a * mjNBIAS;
-  double force = m->actuator_gainprm[a * mjNGAIN] * ctrl + bias[0] + bias[1] * d->actuator_length[a] +
-                 bias[2] * d->actuator_velocity[a];
+  double force = m->actuator_gainprm[a * mjNGAIN] * ctrl + bias[0] +
+                 bias[1] * d->actuator_length[a] + bias[2] * d->actuator_velocity[a];
   if (m->actuator_forcelimited[a]) {
     force = std::clamp(force, m->actuator_forcerange[2 * a], m->actuator_forcerange[2 * a + 1]);
   }

@@ -23,7 +23,8 @@ struct ArmDynamics
   Vec7 q{Vec7::Zero()};     ///< arm joint positions [rad]
   Vec7 qd{Vec7::Zero()};    ///< arm joint velocities [rad/s]
   Vec7 bias{Vec7::Zero()};  ///< qfrc_bias (gravity + Coriolis) [N·m]
-  Mat7 mass{Mat7::Identity()};  ///< the arm's joint-space inertia on the driven base (with armature)
+  Mat7 mass{
+      Mat7::Identity()};  ///< the arm's joint-space inertia on the driven base (with armature)
   Eigen::LLT<Mat7> mass_llt{7};  ///< its Cholesky factor
 
   /// Gather the arm's and the base's blocks of d->qM (sparse, ancestor rows) and qfrc_bias, and
@@ -35,7 +36,8 @@ struct ArmDynamics
   /// (base-relative) past the joint-space saturation, to 1.07x its velocity limit; every arm
   /// controller works in this one coupled model. Requires mj_step1 (or mj_forward) on `d`.
   /// Tick-safe: fixed-size Eigen, no allocation.
-  void update(const mjModel * m, const mjData * d, const ModelMap & map, const Eigen::Vector3d & f_base) noexcept;
+  void update(const mjModel * m, const mjData * d, const ModelMap & map,
+              const Eigen::Vector3d & f_base) noexcept;
 };
 
 /// The generalized force joint actuator `a` (fixed gain, affine bias: motor, position,

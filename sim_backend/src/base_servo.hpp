@@ -18,13 +18,13 @@ struct BaseLimits
 
 /// Rotate a base-frame twist (vx, vy, wz) into world slide velocities, clamped to `limits`
 /// (the linear part keeps its direction). Tick-safe.
-std::array<double, 3> base_twist_to_world(
-  double yaw, const std::array<double, 3> & twist, const BaseLimits & limits) noexcept;
+std::array<double, 3> base_twist_to_world(double yaw, const std::array<double, 3> & twist,
+                                          const BaseLimits & limits) noexcept;
 
 /// Proportional pose servo: world velocity = kp (target - pose), clamped as above. Tick-safe.
-std::array<double, 3> base_pose_servo(
-  const std::array<double, 3> & pose, const std::array<double, 3> & target, double kp,
-  const BaseLimits & limits) noexcept;
+std::array<double, 3> base_pose_servo(const std::array<double, 3> & pose,
+                                      const std::array<double, 3> & target, double kp,
+                                      const BaseLimits & limits) noexcept;
 
 }  // namespace openral::sim::detail
 

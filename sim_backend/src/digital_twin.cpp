@@ -22,23 +22,21 @@ constexpr std::size_t kGripper = 10;
 std::int64_t checked_period(std::int64_t period_ns)
 {
   if (period_ns <= 0) {
-    throw hal::ConfigError(
-      "digital twin: tick period must be > 0 ns, got " + std::to_string(period_ns));
+    throw hal::ConfigError("digital twin: tick period must be > 0 ns, got " +
+                           std::to_string(period_ns));
   }
   return period_ns;
 }
 }  // namespace
 
-DigitalTwin::DigitalTwin(
-  const hal::RobotDescription & description, const std::string & layout_name,
-  std::int64_t period_ns, const std::array<double, kJointCount> & initial)
-: packer_(description.layout(layout_name)),
-  period_ns_(checked_period(period_ns)),
-  period_s_(static_cast<double>(period_ns) * 1e-9),
-  limiter_(description),
-  q_(initial)
-{
-}
+DigitalTwin::DigitalTwin(const hal::RobotDescription & description, const std::string & layout_name,
+                         std::int64_t period_ns, const std::array<double, kJointCount> & initial)
+    : packer_(description.layout(layout_name)),
+      period_ns_(checked_period(period_ns)),
+      period_s_(static_cast<double>(period_ns) * 1e-9),
+      limiter_(description),
+      q_(initial)
+{}
 
 StepResult DigitalTwin::step(const EnvAction & action) noexcept
 {
@@ -72,12 +70,13 @@ StepResult DigitalTwin::step(const EnvAction & action) noexcept
     // velocity limit (vx = vy = 1 at 45°): scale the linear part down together.
     const double cy = std::cos(q_[kBaseYaw]);
     const double sy = std::sin(q_[kBaseYaw]);
-    const double over = std::max(
-      {1.0, std::abs(cy * twist_[0] - sy * twist_[1]) / limiter_.velocity_cap(kBaseX),
-       std::abs(sy * twist_[0] + cy * twist_[1]) / limiter_.velocity_cap(kBaseY)});
+    const double over =
+        std::max({1.0, std::abs(cy * twist_[0] - sy * twist_[1]) / limiter_.velocity_cap(kBaseX),
+                  std::abs(sy * twist_[0] + cy * twist_[1]) / limiter_.velocity_cap(kBaseY)});
     const double vx = twist_[0] / over;
     const double vy = twist_[1] / over;
-    const double wz = std::clamp(twist_[2], -limiter_.velocity_cap(kBaseYaw), limiter_.velocity_cap(kBaseYaw));
+    const double wz =
+        std::clamp(twist_[2], -limiter_.velocity_cap(kBaseYaw), limiter_.velocity_cap(kBaseYaw));
     const double theta = wz * period_s_;
     double dx = vx * period_s_;
     double dy = vy * period_s_;

@@ -26,9 +26,9 @@ double feasible_scale(const Vec7 & base, const Vec7 & delta, const ModelMap & ma
 
 }  // namespace
 
-bool saturate_in_joint_space(
-  const ArmDynamics & dyn, const JointLimiter & limiter, double dt, const ModelMap & map,
-  std::array<double, kArmJoints> & tau, bool bound_always) noexcept
+bool saturate_in_joint_space(const ArmDynamics & dyn, const JointLimiter & limiter, double dt,
+                             const ModelMap & map, std::array<double, kArmJoints> & tau,
+                             bool bound_always) noexcept
 {
   const Eigen::Map<const Vec7> t(tau.data());
   const Vec7 a = dyn.mass_llt.solve(t - dyn.bias);
@@ -37,7 +37,8 @@ bool saturate_in_joint_space(
   Vec7 free = Vec7::Zero();  // the controller's accelerations of the others, within ±a_max
   bool active = false;
   for (int k = 0; k < kArmJoints; ++k) {
-    const auto [lo, hi] = limiter.acceleration_bounds(static_cast<std::size_t>(kBaseJoints + k), dyn.q[k], dyn.qd[k], dt);
+    const auto [lo, hi] = limiter.acceleration_bounds(static_cast<std::size_t>(kBaseJoints + k),
+                                                      dyn.q[k], dyn.qd[k], dt);
     if (a[k] < lo || a[k] > hi) {
       held[k] = std::clamp(a[k], lo, hi);
       active = true;

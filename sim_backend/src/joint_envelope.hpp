@@ -22,9 +22,9 @@ namespace openral::sim::detail
 /// active (the joint PD: its reference may reverse anywhere; the OSC is left exactly as it is
 /// away from the bounds, so its tracking does not change). @return true if any bound was
 /// active. Tick-safe (fixed-size Eigen only).
-bool saturate_in_joint_space(
-  const ArmDynamics & dyn, const JointLimiter & limiter, double dt, const ModelMap & map,
-  std::array<double, kArmJoints> & tau, bool bound_always) noexcept;
+bool saturate_in_joint_space(const ArmDynamics & dyn, const JointLimiter & limiter, double dt,
+                             const ModelMap & map, std::array<double, kArmJoints> & tau,
+                             bool bound_always) noexcept;
 
 }  // namespace openral::sim::detail
 

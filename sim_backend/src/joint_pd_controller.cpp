@@ -5,9 +5,9 @@
 namespace openral::sim::detail
 {
 
-void joint_pd_torques(
-  const ArmDynamics & dyn, const std::array<double, kArmJoints> & target, const JointPdGains & gains,
-  const ModelMap & map, std::array<double, kArmJoints> & tau) noexcept
+void joint_pd_torques(const ArmDynamics & dyn, const std::array<double, kArmJoints> & target,
+                      const JointPdGains & gains, const ModelMap & map,
+                      std::array<double, kArmJoints> & tau) noexcept
 {
   const Eigen::Map<const Vec7> q_star(target.data());
   const Vec7 out = dyn.mass * (gains.kp * (q_star - dyn.q) - gains.kd * dyn.qd) + dyn.bias;

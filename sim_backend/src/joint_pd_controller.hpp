@@ -21,9 +21,9 @@ struct JointPdGains
 };
 
 /// Arm torques toward `target` [rad] into `tau`. Requires `dyn.update` this substep. Tick-safe.
-void joint_pd_torques(
-  const ArmDynamics & dyn, const std::array<double, kArmJoints> & target, const JointPdGains & gains,
-  const ModelMap & map, std::array<double, kArmJoints> & tau) noexcept;
+void joint_pd_torques(const ArmDynamics & dyn, const std::array<double, kArmJoints> & target,
+                      const JointPdGains & gains, const ModelMap & map,
+                      std::array<double, kArmJoints> & tau) noexcept;
 
 }  // namespace openral::sim::detail
 

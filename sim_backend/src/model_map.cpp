@@ -17,7 +17,8 @@ namespace
 }
 
 /// The single joint-transmission actuator on joint `jid`.
-int actuator_on_joint(const mjModel * m, int jid, const std::string & joint, const std::filesystem::path & path)
+int actuator_on_joint(const mjModel * m, int jid, const std::string & joint,
+                      const std::filesystem::path & path)
 {
   int found = -1;
   for (int a = 0; a < m->nu; ++a) {
@@ -36,13 +37,12 @@ int actuator_on_joint(const mjModel * m, int jid, const std::string & joint, con
 
 }  // namespace
 
-ModelMap resolve_model(
-  const mjModel * m, const hal::RobotDescription & description, const MujocoOptions & options,
-  const std::filesystem::path & path)
+ModelMap resolve_model(const mjModel * m, const hal::RobotDescription & description,
+                       const MujocoOptions & options, const std::filesystem::path & path)
 {
   if (description.joints.size() != hal::kJointCount) {
     fail(path, "robot description 'joints' must list " + std::to_string(hal::kJointCount) +
-                 " joints, got " + std::to_string(description.joints.size()));
+                   " joints, got " + std::to_string(description.joints.size()));
   }
   ModelMap map;
   map.arm_index_of_dof.assign(static_cast<std::size_t>(m->nv), -1);
@@ -50,7 +50,8 @@ ModelMap resolve_model(
     const hal::JointSpec & spec = description.joints[static_cast<std::size_t>(i)];
     const int jid = mj_name2id(m, mjOBJ_JOINT, spec.name.c_str());
     if (jid < 0) {
-      fail(path, "no joint '" + spec.name + "' (robot description joints[" + std::to_string(i) + "])");
+      fail(path,
+           "no joint '" + spec.name + "' (robot description joints[" + std::to_string(i) + "])");
     }
     const int type = m->jnt_type[jid];
     if (type != mjJNT_SLIDE && type != mjJNT_HINGE) {
@@ -58,9 +59,10 @@ ModelMap resolve_model(
     }
     if (m->jnt_limited[jid] &&
         (spec.lower < m->jnt_range[2 * jid] || spec.upper > m->jnt_range[2 * jid + 1])) {
-      fail(path, "robot description field 'joints[" + std::to_string(i) + "]': expected lower/upper inside the " +
-                   "MJCF range [" + std::to_string(m->jnt_range[2 * jid]) + ", " +
-                   std::to_string(m->jnt_range[2 * jid + 1]) + "] of joint '" + spec.name + "'");
+      fail(path, "robot description field 'joints[" + std::to_string(i) +
+                     "]': expected lower/upper inside the " + "MJCF range [" +
+                     std::to_string(m->jnt_range[2 * jid]) + ", " +
+                     std::to_string(m->jnt_range[2 * jid + 1]) + "] of joint '" + spec.name + "'");
     }
     map.qpos[static_cast<std::size_t>(i)] = m->jnt_qposadr[jid];
     map.dof[static_cast<std::size_t>(i)] = m->jnt_dofadr[jid];
@@ -91,7 +93,8 @@ ModelMap resolve_model(
   const std::string & gripper = description.joints[hal::kJointCount - 1].name;
   const int tid = mj_name2id(m, mjOBJ_TENDON, gripper.c_str());
   if (tid < 0 || m->tendon_num[tid] != 2) {
-    fail(path, "no fixed tendon '" + gripper + "' over exactly two finger joints (robot description joints[10])");
+    fail(path, "no fixed tendon '" + gripper +
+                   "' over exactly two finger joints (robot description joints[10])");
   }
   double finger_lo = 0.0;
   double finger_hi = 0.0;
@@ -119,8 +122,10 @@ ModelMap resolve_model(
 
   const hal::JointSpec & g = description.joints[hal::kJointCount - 1];
   if (g.lower < finger_lo || g.upper > finger_hi) {
-    fail(path, "robot description field 'joints[10]': expected lower/upper inside the fingers' summed MJCF range [" +
-                 std::to_string(finger_lo) + ", " + std::to_string(finger_hi) + "]");
+    fail(path,
+         "robot description field 'joints[10]': expected lower/upper inside the fingers' summed "
+         "MJCF range [" +
+             std::to_string(finger_lo) + ", " + std::to_string(finger_hi) + "]");
   }
 
   map.ee_site = mj_name2id(m, mjOBJ_SITE, options.ee_site.c_str());

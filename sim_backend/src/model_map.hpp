@@ -19,7 +19,8 @@ namespace openral::sim::detail
 
 inline constexpr int kBaseJoints = 3;
 inline constexpr int kArmJoints = 7;
-inline constexpr int kBodyJoints = kBaseJoints + kArmJoints;  ///< wire joints 0..9 (not the gripper)
+inline constexpr int kBodyJoints =
+    kBaseJoints + kArmJoints;  ///< wire joints 0..9 (not the gripper)
 
 struct ModelMap
 {
@@ -31,7 +32,8 @@ struct ModelMap
   std::array<int, 2> finger_actuator{};
   std::array<double, 2> finger_ctrl_lo{};
   std::array<double, 2> finger_ctrl_hi{};
-  std::array<double, kArmJoints> torque_lo{};  ///< arm torque limits [N·m] (ctrlrange ∩ description)
+  std::array<double, kArmJoints>
+      torque_lo{};  ///< arm torque limits [N·m] (ctrlrange ∩ description)
   std::array<double, kArmJoints> torque_hi{};
   std::vector<int> arm_index_of_dof;  ///< nv entries: 0..6 for arm dofs, -1 otherwise (read-only)
   int ee_site{-1};
@@ -42,9 +44,8 @@ struct ModelMap
 
 /// Resolve every name. @throws hal::ConfigError naming `path` and the missing / malformed item.
 /// Not tick-safe (setup).
-ModelMap resolve_model(
-  const mjModel * m, const hal::RobotDescription & description, const MujocoOptions & options,
-  const std::filesystem::path & path);
+ModelMap resolve_model(const mjModel * m, const hal::RobotDescription & description,
+                       const MujocoOptions & options, const std::filesystem::path & path);
 
 }  // namespace openral::sim::detail
 

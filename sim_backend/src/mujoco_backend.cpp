@@ -41,14 +41,14 @@ int substeps_for(const mjModel * m, std::int64_t period_ns, const std::filesyste
   const double ts_ns_real = m->opt.timestep * 1e9;
   const auto ts_ns = static_cast<std::int64_t>(std::llround(ts_ns_real));
   if (ts_ns <= 0 || std::abs(ts_ns_real - static_cast<double>(ts_ns)) > 1e-6) {
-    throw hal::ConfigError(
-      "MuJoCo model '" + path.string() + "': option timestep " + std::to_string(m->opt.timestep) +
-      " s is not a whole number of nanoseconds");
+    throw hal::ConfigError("MuJoCo model '" + path.string() + "': option timestep " +
+                           std::to_string(m->opt.timestep) +
+                           " s is not a whole number of nanoseconds");
   }
   if (period_ns <= 0 || period_ns % ts_ns != 0) {
-    throw hal::ConfigError(
-      "tick period " + std::to_string(period_ns) + " ns is not a positive integer multiple of " +
-      "the timestep " + std::to_string(ts_ns) + " ns of MuJoCo model '" + path.string() + "'");
+    throw hal::ConfigError("tick period " + std::to_string(period_ns) +
+                           " ns is not a positive integer multiple of " + "the timestep " +
+                           std::to_string(ts_ns) + " ns of MuJoCo model '" + path.string() + "'");
   }
   return static_cast<int>(period_ns / ts_ns);
 }
@@ -81,8 +81,8 @@ struct MujocoBackend::Impl
   /// mode or a watchdog hold.
   std::array<double, kArmJoints> arm_reference{};
   bool reference_live{false};
-  bool holding{false};  ///< in a watchdog hold, arm_target latched at its start
-  double gripper_reference{0.08};  ///< rate-limited opening target [m]
+  bool holding{false};                ///< in a watchdog hold, arm_target latched at its start
+  double gripper_reference{0.08};     ///< rate-limited opening target [m]
   std::array<double, 3> base_ctrl{};  ///< ramped world velocity commands [m/s, m/s, rad/s]
   bool base_pose_mode{false};
   std::array<double, 3> base_target{};
@@ -103,34 +103,36 @@ struct MujocoBackend::Impl
 
   Impl(const hal::RobotDescription & description, const std::string & layout_name,
        std::int64_t period, const MujocoOptions & options, detail::ModelPtr loaded)
-  : path(description.model_path),
-    model(std::move(loaded)),
-    data(detail::make_data(model.get(), path)),
-    packer(description.layout(layout_name)),
-    map(detail::resolve_model(model.get(), description, options, path)),
-    period_ns(period),
-    substeps(substeps_for(model.get(), period, path)),
-    base_limits{description.max_linear_speed, description.max_angular_speed},
-    base_kp(description.gains.base_kp),
-    joint_gains{description.gains.joint_kp,
-                2.0 * description.gains.joint_damping_ratio * std::sqrt(description.gains.joint_kp)},
-    limiter(description),
-    substep_s(model->opt.timestep),
-    posture(home_posture(model.get(), map)),
-    osc(model.get(), map, description.gains, posture),
-    saved_qpos(static_cast<std::size_t>(model->nq)),
-    saved_qvel(static_cast<std::size_t>(model->nv)),
-    saved_act(static_cast<std::size_t>(model->na)),
-    saved_warmstart(static_cast<std::size_t>(model->nv))
+      : path(description.model_path),
+        model(std::move(loaded)),
+        data(detail::make_data(model.get(), path)),
+        packer(description.layout(layout_name)),
+        map(detail::resolve_model(model.get(), description, options, path)),
+        period_ns(period),
+        substeps(substeps_for(model.get(), period, path)),
+        base_limits{description.max_linear_speed, description.max_angular_speed},
+        base_kp(description.gains.base_kp),
+        joint_gains{description.gains.joint_kp, 2.0 * description.gains.joint_damping_ratio *
+                                                    std::sqrt(description.gains.joint_kp)},
+        limiter(description),
+        substep_s(model->opt.timestep),
+        posture(home_posture(model.get(), map)),
+        osc(model.get(), map, description.gains, posture),
+        saved_qpos(static_cast<std::size_t>(model->nq)),
+        saved_qvel(static_cast<std::size_t>(model->nv)),
+        saved_act(static_cast<std::size_t>(model->na)),
+        saved_warmstart(static_cast<std::size_t>(model->nv))
   {
     reset();
   }
 
   /// Arm posture of the home keyframe (or qpos0). Setup.
-  static std::array<double, kArmJoints> home_posture(const mjModel * m, const detail::ModelMap & map)
+  static std::array<double, kArmJoints> home_posture(const mjModel * m,
+                                                     const detail::ModelMap & map)
   {
-    const double * q = map.home_key >= 0 ? m->key_qpos + static_cast<std::ptrdiff_t>(map.home_key) * m->nq
-                                         : m->qpos0;
+    const double * q = map.home_key >= 0
+                           ? m->key_qpos + static_cast<std::ptrdiff_t>(map.home_key) * m->nq
+                           : m->qpos0;
     std::array<double, kArmJoints> p{};
     for (int k = 0; k < kArmJoints; ++k) {
       p[static_cast<std::size_t>(k)] = q[map.qpos[static_cast<std::size_t>(kBaseJoints + k)]];
@@ -159,7 +161,8 @@ struct MujocoBackend::Impl
     gripper_opening = d->qpos[map.finger_qpos[0]] + d->qpos[map.finger_qpos[1]];
     gripper_reference = gripper_opening;
     for (int k = 0; k < kArmJoints; ++k) {
-      arm_target[static_cast<std::size_t>(k)] = d->qpos[map.qpos[static_cast<std::size_t>(kBaseJoints + k)]];
+      arm_target[static_cast<std::size_t>(k)] =
+          d->qpos[map.qpos[static_cast<std::size_t>(kBaseJoints + k)]];
     }
     osc.set_goal(m, d, map, last_delta);
     time_ns = 0;
@@ -212,13 +215,17 @@ struct MujocoBackend::Impl
     mjData * d = data.get();
     // The base first: its servo forces this substep are known, and the arm controllers below
     // work in the model of an arm on that driven base (ArmDynamics::update).
-    const std::array<double, 3> pose{d->qpos[map.qpos[0]], d->qpos[map.qpos[1]], d->qpos[map.qpos[2]]};
-    std::array<double, 3> v = base_pose_mode ? detail::base_pose_servo(pose, base_target, base_kp, base_limits)
-                                             : detail::base_twist_to_world(pose[2], base_twist, base_limits);
+    const std::array<double, 3> pose{d->qpos[map.qpos[0]], d->qpos[map.qpos[1]],
+                                     d->qpos[map.qpos[2]]};
+    std::array<double, 3> v = base_pose_mode
+                                  ? detail::base_pose_servo(pose, base_target, base_kp, base_limits)
+                                  : detail::base_twist_to_world(pose[2], base_twist, base_limits);
     // A base-frame twist inside the command limits can still exceed a slide's own velocity
     // limit once rotated (vx = vy = 1 at 45°): scale the linear part down together.
-    const double over = std::max({1.0, std::abs(v[0]) / limiter.velocity_cap(0), std::abs(v[1]) / limiter.velocity_cap(1)});
-    v = {v[0] / over, v[1] / over, std::clamp(v[2], -limiter.velocity_cap(2), limiter.velocity_cap(2))};
+    const double over = std::max(
+        {1.0, std::abs(v[0]) / limiter.velocity_cap(0), std::abs(v[1]) / limiter.velocity_cap(1)});
+    v = {v[0] / over, v[1] / over,
+         std::clamp(v[2], -limiter.velocity_cap(2), limiter.velocity_cap(2))};
     Eigen::Vector3d f_base;
     for (std::size_t i = 0; i < 3; ++i) {
       base_ctrl[i] = limiter.ramp_base(base_ctrl[i], v[i], substep_s);
@@ -231,7 +238,8 @@ struct MujocoBackend::Impl
       for (std::size_t k = 0; k < kArmJoints; ++k) {
         const std::size_t w = kBaseJoints + k;
         const double q = dyn.q[static_cast<int>(k)];
-        arm_reference[k] = limiter.step_toward(w, reference_live ? arm_reference[k] : q, arm_target[k], substep_s);
+        arm_reference[k] =
+            limiter.step_toward(w, reference_live ? arm_reference[k] : q, arm_target[k], substep_s);
       }
       reference_live = true;
       detail::joint_pd_torques(dyn, arm_reference, joint_gains, map, tau);
@@ -247,8 +255,9 @@ struct MujocoBackend::Impl
     for (std::size_t f = 0; f < 2; ++f) {
       // A position servo aimed exactly at a finger's joint stop settles ~0.2 mm into the soft
       // stop: aim kFingerStopMargin short of it (an object still stops the fingers first).
-      d->ctrl[map.finger_actuator[f]] = std::clamp(
-        0.5 * gripper_reference, map.finger_ctrl_lo[f] + kFingerStopMargin, map.finger_ctrl_hi[f] - kFingerStopMargin);
+      d->ctrl[map.finger_actuator[f]] =
+          std::clamp(0.5 * gripper_reference, map.finger_ctrl_lo[f] + kFingerStopMargin,
+                     map.finger_ctrl_hi[f] - kFingerStopMargin);
     }
   }
 
@@ -354,7 +363,8 @@ struct MujocoBackend::Impl
     out.position[g] = d->qpos[map.finger_qpos[0]] + d->qpos[map.finger_qpos[1]];
     out.velocity[g] = d->qvel[map.finger_dof[0]] + d->qvel[map.finger_dof[1]];
     // Force conjugate to the opening with symmetric fingers: the mean finger force.
-    out.effort[g] = 0.5 * (d->actuator_force[map.finger_actuator[0]] + d->actuator_force[map.finger_actuator[1]]);
+    out.effort[g] = 0.5 * (d->actuator_force[map.finger_actuator[0]] +
+                           d->actuator_force[map.finger_actuator[1]]);
     out.gripper_opening = out.position[g];
     out.base_pose = {out.position[0], out.position[1], out.position[2]};
     const int site = map.ee_site;
@@ -374,17 +384,17 @@ struct MujocoBackend::Impl
   }
 };
 
-MujocoBackend::MujocoBackend(
-  const hal::RobotDescription & description, const std::string & layout_name, std::int64_t period_ns,
-  const MujocoOptions & options)
-: impl_(std::make_unique<Impl>(
-    description, layout_name, period_ns, options, detail::load_model(description.model_path)))
-{
-}
+MujocoBackend::MujocoBackend(const hal::RobotDescription & description,
+                             const std::string & layout_name, std::int64_t period_ns,
+                             const MujocoOptions & options)
+    : impl_(std::make_unique<Impl>(description, layout_name, period_ns, options,
+                                   detail::load_model(description.model_path)))
+{}
 
 MujocoBackend::~MujocoBackend() = default;
 
-void check_description_against_model(const hal::RobotDescription & description, const MujocoOptions & options)
+void check_description_against_model(const hal::RobotDescription & description,
+                                     const MujocoOptions & options)
 {
   const detail::ModelPtr model = detail::load_model(description.model_path);
   (void)detail::resolve_model(model.get(), description, options, description.model_path);

@@ -22,7 +22,8 @@ using Vec6 = Eigen::Matrix<double, 6, 1>;
 /// (pivot ratio >= 1e-4, i.e. condition <= 1e8), otherwise an eigenvalue pseudo-inverse that
 /// drops eigenvalues below 1e-2 of the largest (mjctrl's pinv rcond). Tick-safe (fixed size).
 template <int N>
-Eigen::Matrix<double, N, 1> spd_solve(const Eigen::Matrix<double, N, N> & a, const Eigen::Matrix<double, N, 1> & b) noexcept
+Eigen::Matrix<double, N, 1> spd_solve(const Eigen::Matrix<double, N, N> & a,
+                                      const Eigen::Matrix<double, N, 1> & b) noexcept
 {
   using Mat = Eigen::Matrix<double, N, N>;
   const Eigen::LLT<Mat> llt(a);
@@ -56,22 +57,21 @@ Eigen::Matrix3d axis_angle_matrix(const Eigen::Vector3d & v) noexcept
 
 }  // namespace
 
-OscController::OscController(
-  const mjModel * m, const ModelMap & /*map*/, const hal::ControllerGains & gains,
-  const std::array<double, kArmJoints> & posture)
-: kp_(gains.kp),
-  kd_(2.0 * gains.damping_ratio * std::sqrt(gains.kp)),
-  kp_null_(gains.kp_null),
-  kd_null_(2.0 * std::sqrt(gains.kp_null)),
-  output_max_(gains.output_max),
-  posture_(Eigen::Map<const Vec7>(posture.data())),
-  jacp_(static_cast<std::size_t>(3 * m->nv), 0.0),
-  jacr_(static_cast<std::size_t>(3 * m->nv), 0.0)
-{
-}
+OscController::OscController(const mjModel * m, const ModelMap & /*map*/,
+                             const hal::ControllerGains & gains,
+                             const std::array<double, kArmJoints> & posture)
+    : kp_(gains.kp),
+      kd_(2.0 * gains.damping_ratio * std::sqrt(gains.kp)),
+      kp_null_(gains.kp_null),
+      kd_null_(2.0 * std::sqrt(gains.kp_null)),
+      output_max_(gains.output_max),
+      posture_(Eigen::Map<const Vec7>(posture.data())),
+      jacp_(static_cast<std::size_t>(3 * m->nv), 0.0),
+      jacr_(static_cast<std::size_t>(3 * m->nv), 0.0)
+{}
 
-void OscController::set_goal(
-  const mjModel * /*m*/, const mjData * d, const ModelMap & map, const std::array<double, 6> & delta) noexcept
+void OscController::set_goal(const mjModel * /*m*/, const mjData * d, const ModelMap & map,
+                             const std::array<double, 6> & delta) noexcept
 {
   const Eigen::Map<const RowMat3> mount_r(d->xmat + 9 * map.mount_body);
   const Eigen::Map<const Eigen::Vector3d> mount_p(d->xpos + 3 * map.mount_body);
@@ -89,9 +89,8 @@ void OscController::set_goal(
   goal_r_ = axis_angle_matrix(dr) * (mount_r.transpose() * ee_r);
 }
 
-void OscController::compute(
-  const mjModel * m, const mjData * d, const ModelMap & map, const ArmDynamics & dyn,
-  std::array<double, kArmJoints> & tau) noexcept
+void OscController::compute(const mjModel * m, const mjData * d, const ModelMap & map,
+                            const ArmDynamics & dyn, std::array<double, kArmJoints> & tau) noexcept
 {
   const Eigen::Map<const RowMat3> mount_r(d->xmat + 9 * map.mount_body);
   const Eigen::Map<const Eigen::Vector3d> mount_p(d->xpos + 3 * map.mount_body);
@@ -113,8 +112,9 @@ void OscController::compute(
   const Eigen::Vector3d goal_p = mount_r * goal_p_ + mount_p;
   const Eigen::Matrix3d goal_r = mount_r * goal_r_;
   const Eigen::Vector3d e_p = goal_p - ee_p;
-  const Eigen::Vector3d e_o = 0.5 * (ee_r.col(0).cross(goal_r.col(0)) + ee_r.col(1).cross(goal_r.col(1)) +
-                                     ee_r.col(2).cross(goal_r.col(2)));
+  const Eigen::Vector3d e_o =
+      0.5 * (ee_r.col(0).cross(goal_r.col(0)) + ee_r.col(1).cross(goal_r.col(1)) +
+             ee_r.col(2).cross(goal_r.col(2)));
   const Vec6 twist = jac * dyn.qd;
   const Eigen::Vector3d force = kp_ * e_p - kd_ * twist.head<3>();
   const Eigen::Vector3d moment = kp_ * e_o - kd_ * twist.tail<3>();

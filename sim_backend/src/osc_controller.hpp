@@ -35,19 +35,18 @@ class OscController
 public:
   /// @param posture  nullspace target (the reset posture) [rad]
   /// Allocates the Jacobian scratch (2 x 3 x nv). Not tick-safe (setup).
-  OscController(
-    const mjModel * m, const ModelMap & map, const hal::ControllerGains & gains,
-    const std::array<double, kArmJoints> & posture);
+  OscController(const mjModel * m, const ModelMap & map, const hal::ControllerGains & gains,
+                const std::array<double, kArmJoints> & posture);
 
   /// Goal = current EE pose moved by `delta` (normalized, clipped to [-1, 1]) in the arm-mount
   /// frame. Call once per tick after mj_step1. Tick-safe.
-  void set_goal(const mjModel * m, const mjData * d, const ModelMap & map, const std::array<double, 6> & delta) noexcept;
+  void set_goal(const mjModel * m, const mjData * d, const ModelMap & map,
+                const std::array<double, 6> & delta) noexcept;
 
   /// Arm torques for the current substep into `tau` (7). Requires mj_step1 and `dyn.update`.
   /// Tick-safe: fixed-size Eigen and the preallocated Jacobian buffers only.
-  void compute(
-    const mjModel * m, const mjData * d, const ModelMap & map, const ArmDynamics & dyn,
-    std::array<double, kArmJoints> & tau) noexcept;
+  void compute(const mjModel * m, const mjData * d, const ModelMap & map, const ArmDynamics & dyn,
+               std::array<double, kArmJoints> & tau) noexcept;
 
   /// The held goal in the arm-mount frame (tests / diagnostics). Tick-safe.
   const Eigen::Vector3d & goal_position_mount() const noexcept { return goal_p_; }
@@ -59,9 +58,9 @@ private:
   double kd_null_;
   std::array<double, 6> output_max_;
   Vec7 posture_;
-  Eigen::Vector3d goal_p_{Eigen::Vector3d::Zero()};     ///< arm-mount frame
+  Eigen::Vector3d goal_p_{Eigen::Vector3d::Zero()};      ///< arm-mount frame
   Eigen::Matrix3d goal_r_{Eigen::Matrix3d::Identity()};  ///< arm-mount frame
-  std::vector<double> jacp_;  ///< 3 x nv, allocated once
+  std::vector<double> jacp_;                             ///< 3 x nv, allocated once
   std::vector<double> jacr_;
 };
 

@@ -83,7 +83,8 @@ hal::TickCommand ScriptedPick::next(const Snapshot & s) noexcept
 
   switch (phase_) {
     case PickPhase::kDrive: {
-      const double ahead = std::cos(yaw) * (handle.x() - s.base_pose[0]) + std::sin(yaw) * (handle.y() - s.base_pose[1]);
+      const double ahead = std::cos(yaw) * (handle.x() - s.base_pose[0]) +
+                           std::sin(yaw) * (handle.y() - s.base_pose[1]);
       const double err = ahead - p_.reach;
       cmd.base_twist.twist[0] = std::clamp(p_.k_base * err, 0.0, p_.v_base);
       if (std::abs(err) < p_.base_tol) {
@@ -133,9 +134,11 @@ hal::TickCommand ScriptedPick::next(const Snapshot & s) noexcept
   }
 
   // World errors -> arm-mount (base-yaw) frame -> normalized OSC delta.
-  const Eigen::Matrix3d base_r = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d base_r =
+      Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   const Eigen::Vector3d e_pos = base_r.transpose() * (target - ee);
-  const Eigen::AngleAxisd e_rot_aa(to_quat(hold_orientation_) * to_quat(s.ee_orientation).conjugate());
+  const Eigen::AngleAxisd e_rot_aa(to_quat(hold_orientation_) *
+                                   to_quat(s.ee_orientation).conjugate());
   Eigen::Vector3d e_rot = e_rot_aa.angle() * e_rot_aa.axis();
   if (e_rot_aa.angle() > M_PI) {
     e_rot = (e_rot_aa.angle() - 2.0 * M_PI) * e_rot_aa.axis();
@@ -144,7 +147,8 @@ hal::TickCommand ScriptedPick::next(const Snapshot & s) noexcept
   for (int i = 0; i < 3; ++i) {
     const auto ui = static_cast<std::size_t>(i);
     cmd.cartesian.delta[ui] = std::clamp(p_.k_pos * e_pos[i] / 0.05, -p_.max_delta, p_.max_delta);
-    cmd.cartesian.delta[ui + 3] = std::clamp(p_.k_rot * e_rot[i] / 0.5, -p_.max_delta, p_.max_delta);
+    cmd.cartesian.delta[ui + 3] =
+        std::clamp(p_.k_rot * e_rot[i] / 0.5, -p_.max_delta, p_.max_delta);
   }
   return cmd;
 }

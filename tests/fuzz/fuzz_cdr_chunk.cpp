@@ -1,7 +1,8 @@
 // libFuzzer target: raw XCDR1 bytes of one command type -> Cyclone's own deserializer
 // (dds_stream_normalize_data validates, dds_stream_read builds the sample: what a reader's
-// serdata does) -> the node's Decoder. Built once per type (OPENRAL_FUZZ_TYPE, tests/fuzz/CMakeLists.txt).
-// Input: the 4-byte encapsulation header (CDR_BE 00 00 / CDR_LE 00 01, then options) and the body.
+// serdata does) -> the node's Decoder. Built once per type (OPENRAL_FUZZ_TYPE,
+// tests/fuzz/CMakeLists.txt). Input: the 4-byte encapsulation header (CDR_BE 00 00 / CDR_LE 00 01,
+// then options) and the body.
 #include <dds/dds.h>
 #include <dds/ddsi/ddsi_cdrstream.h>
 #include <dds/ddsi/q_protocol.h>  // CDR_ENC_VERSION_1
@@ -23,7 +24,8 @@
 #define OPENRAL_CAT2(a, b) a##b
 #define OPENRAL_CAT(a, b) OPENRAL_CAT2(a, b)
 using Sample = OPENRAL_CAT(openral_msgs_msg_dds__, OPENRAL_CAT(OPENRAL_FUZZ_TYPE, _));
-static const dds_topic_descriptor_t & kDesc = OPENRAL_CAT(openral_msgs_msg_dds__, OPENRAL_CAT(OPENRAL_FUZZ_TYPE, __desc));
+static const dds_topic_descriptor_t & kDesc =
+    OPENRAL_CAT(openral_msgs_msg_dds__, OPENRAL_CAT(OPENRAL_FUZZ_TYPE, __desc));
 
 namespace
 {
@@ -31,7 +33,7 @@ namespace
 const openral::hal::Decoder & decoder()
 {
   static const openral::hal::RobotDescription description =
-    openral::hal::RobotDescription::load(OPENRAL_SOURCE_DIR "/config/panda_mobile/robot.yaml");
+      openral::hal::RobotDescription::load(OPENRAL_SOURCE_DIR "/config/panda_mobile/robot.yaml");
   static const openral::hal::Decoder d(description);
   return d;
 }
@@ -50,8 +52,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t * data, std::size_t siz
   std::vector<char> body(n + 1);
   std::memcpy(body.data(), data + 4, n);
   std::uint32_t off = 0;
-  static const bool trace = std::getenv("OPENRAL_FUZZ_TRACE") != nullptr;  // what happened to each input
-  if (dds_stream_normalize_data(body.data(), &off, n, bswap, CDR_ENC_VERSION_1, kDesc.m_ops) == nullptr) {
+  static const bool trace =
+      std::getenv("OPENRAL_FUZZ_TRACE") != nullptr;  // what happened to each input
+  if (dds_stream_normalize_data(body.data(), &off, n, bswap, CDR_ENC_VERSION_1, kDesc.m_ops) ==
+      nullptr) {
     if (trace) std::fprintf(stderr, "cyclone refused\n");
     return 0;  // Cyclone refuses it: the sample is never delivered
   }
@@ -64,7 +68,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t * data, std::size_t siz
   openral::hal::AnyChunk chunk;
   openral::hal::Refusal why;
   const bool accepted = decoder().decode(sample, chunk, why);
-  if (trace) std::fprintf(stderr, "decoder %s %s\n", accepted ? "accepted" : "refused", openral::hal::drop_reason_name(why.reason));
+  if (trace)
+    std::fprintf(stderr, "decoder %s %s\n", accepted ? "accepted" : "refused",
+                 openral::hal::drop_reason_name(why.reason));
   if (accepted) {
     // An accepted chunk must be what the accumulator can hold.
     const std::size_t rows = std::visit([](const auto & c) { return c.horizon; }, chunk);

@@ -12,7 +12,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t * data, std::size_t siz
 {
   const std::string text(reinterpret_cast<const char *>(data), size);
   try {
-    (void)openral::hal::RobotDescription::parse(text, OPENRAL_SOURCE_DIR "/config/panda_mobile", "fuzz");
+    (void)openral::hal::RobotDescription::parse(text, OPENRAL_SOURCE_DIR "/config/panda_mobile",
+                                                "fuzz");
   } catch (const openral::hal::ConfigError &) {
   }
   return 0;

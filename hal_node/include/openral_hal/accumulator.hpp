@@ -52,7 +52,7 @@ inline constexpr std::size_t kMaxDropEventsPerTick = 128;
 
 struct AccumulatorConfig
 {
-  std::uint32_t max_wait_ticks{1};         ///< partial traces wait at most this long
+  std::uint32_t max_wait_ticks{1};  ///< partial traces wait at most this long
   std::uint32_t cmd_vel_timeout_ticks{10};
   std::uint32_t command_timeout_ticks{20};
   std::size_t pending_capacity{8};  ///< 1..kMaxPendingTraces
@@ -66,7 +66,7 @@ struct CmdVelCounters
 {
   std::uint64_t received{0};  ///< taken from DDS (accepted, refused, or lost to a full queue)
   std::uint64_t applied{0};
-  DropCounters dropped{};     ///< NON_FINITE, OUT_OF_RANGE, NON_PLANAR_TWIST, QUEUE_FULL
+  DropCounters dropped{};  ///< NON_FINITE, OUT_OF_RANGE, NON_PLANAR_TWIST, QUEUE_FULL
 
   /// @return true when received == applied + Σ dropped. Tick-safe.
   bool conserved() const noexcept;

@@ -30,10 +30,7 @@ inline constexpr std::size_t kMaxNameLength = 32;
 /// @return stable upper-case name, e.g. "CARTESIAN_DELTA". Tick-safe.
 const char * mode_name(Mode mode) noexcept;
 /// @return 0..3 index of a mode. Tick-safe.
-constexpr std::size_t mode_index(Mode mode) noexcept
-{
-  return static_cast<std::size_t>(mode) - 1;
-}
+constexpr std::size_t mode_index(Mode mode) noexcept { return static_cast<std::size_t>(mode) - 1; }
 
 /// Arm joint targets: panda_joint1..7 [rad].
 struct JointPositions7
@@ -145,9 +142,8 @@ using GripperPositionChunk = Chunk<GripperPosition>;
 using BodyTwistChunk = Chunk<BodyTwist>;
 
 /// Any decoded, validated chunk. Plain data, no heap: safe to copy through a wait-free queue.
-using AnyChunk = std::variant<
-  JointPositionChunk7, JointPositionChunk10, JointPositionChunk11, CartesianDeltaChunk,
-  GripperPositionChunk, BodyTwistChunk>;
+using AnyChunk = std::variant<JointPositionChunk7, JointPositionChunk10, JointPositionChunk11,
+                              CartesianDeltaChunk, GripperPositionChunk, BodyTwistChunk>;
 
 /// @return the mode of whichever chunk `chunk` holds. Tick-safe.
 Mode chunk_mode(const AnyChunk & chunk) noexcept;

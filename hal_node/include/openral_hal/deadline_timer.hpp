@@ -20,7 +20,8 @@ struct NextDeadline
 
 /// Pure scheduling rule: the next deadline is `deadline + period`, or if `now` is already past
 /// it, the first deadline on the period grid after `now`. Tick-safe.
-NextDeadline next_deadline(std::int64_t deadline_ns, std::int64_t now_ns, std::int64_t period_ns) noexcept;
+NextDeadline next_deadline(std::int64_t deadline_ns, std::int64_t now_ns,
+                           std::int64_t period_ns) noexcept;
 
 /// @return CLOCK_MONOTONIC now [ns]. Tick-safe.
 std::int64_t monotonic_now_ns() noexcept;

@@ -52,17 +52,17 @@ public:
 
   /// Decode one per-mode sample. @return true and fill `out`, or false and fill `why`.
   /// Every decode_* and validate() is noexcept and allocation-free (safe on any thread).
-  [[nodiscard]] bool decode(
-    const openral_msgs_msg_dds__JointPositionChunk_ & in, AnyChunk & out, Refusal & why) const noexcept;
-  [[nodiscard]] bool decode(
-    const openral_msgs_msg_dds__CartesianDeltaChunk_ & in, AnyChunk & out, Refusal & why) const noexcept;
-  [[nodiscard]] bool decode(
-    const openral_msgs_msg_dds__GripperPositionChunk_ & in, AnyChunk & out, Refusal & why) const noexcept;
-  [[nodiscard]] bool decode(
-    const openral_msgs_msg_dds__BodyTwistChunk_ & in, AnyChunk & out, Refusal & why) const noexcept;
+  [[nodiscard]] bool decode(const openral_msgs_msg_dds__JointPositionChunk_ & in, AnyChunk & out,
+                            Refusal & why) const noexcept;
+  [[nodiscard]] bool decode(const openral_msgs_msg_dds__CartesianDeltaChunk_ & in, AnyChunk & out,
+                            Refusal & why) const noexcept;
+  [[nodiscard]] bool decode(const openral_msgs_msg_dds__GripperPositionChunk_ & in, AnyChunk & out,
+                            Refusal & why) const noexcept;
+  [[nodiscard]] bool decode(const openral_msgs_msg_dds__BodyTwistChunk_ & in, AnyChunk & out,
+                            Refusal & why) const noexcept;
   /// Legacy flat chunk: control_mode + n_dof + data (horizon * n_dof values, row-major).
-  [[nodiscard]] bool decode(
-    const openral_msgs_msg_dds__ActionChunk_ & in, AnyChunk & out, Refusal & why) const noexcept;
+  [[nodiscard]] bool decode(const openral_msgs_msg_dds__ActionChunk_ & in, AnyChunk & out,
+                            Refusal & why) const noexcept;
 
   /// Check one body twist (teleop rt/cmd_vel) by the BODY_TWIST row rules: finite, planar,
   /// inside the speed limits. Fills only `why.reason` on refusal. Tick-safe.
@@ -74,16 +74,16 @@ public:
 
 private:
   /// Header rules shared by the wire and typed paths; `frame_id` / `ee_name` may be null (= "").
-  bool check_header(
-    std::uint64_t trace_id, std::uint8_t chunk_count, const char * frame_id, const char * ee_name,
-    Refusal & why) const noexcept;
+  bool check_header(std::uint64_t trace_id, std::uint8_t chunk_count, const char * frame_id,
+                    const char * ee_name, Refusal & why) const noexcept;
   /// Value rules for `horizon` rows of `width` values of `mode`: all finite, then planar
   /// (body twist), then inside the description's ranges. `row_at(k)` returns a pointer to the
   /// `width` contiguous values of row k. Defined (and only instantiated) in decoder.cpp.
-  bool check_wire_header(const openral_msgs_msg_dds__ChunkHeader_ & header, Refusal & why) const noexcept;
+  bool check_wire_header(const openral_msgs_msg_dds__ChunkHeader_ & header,
+                         Refusal & why) const noexcept;
   template <typename RowAt>
-  bool check_rows(
-    Mode mode, std::size_t width, std::size_t horizon, RowAt row_at, Refusal & why) const noexcept;
+  bool check_rows(Mode mode, std::size_t width, std::size_t horizon, RowAt row_at,
+                  Refusal & why) const noexcept;
 
   std::array<double, kJointCount> lower_{};
   std::array<double, kJointCount> upper_{};

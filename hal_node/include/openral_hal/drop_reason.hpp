@@ -44,7 +44,8 @@ enum class DropReason : std::uint8_t
   kSequenceGap = drop_event::SEQUENCE_GAP,
 };
 inline constexpr std::size_t kDropReasonCount = 24;  ///< wire array size (HalStatus.dropped)
-static_assert(std::size(drop_event::kAll) <= kDropReasonCount, "DropEvent.msg declares more reasons than HalStatus.dropped holds");
+static_assert(std::size(drop_event::kAll) <= kDropReasonCount,
+              "DropEvent.msg declares more reasons than HalStatus.dropped holds");
 
 /// @return the constant's name in DropEvent.msg, such as "WRONG_WIDTH"; "UNKNOWN" for a value it
 /// does not declare. Tick-safe.

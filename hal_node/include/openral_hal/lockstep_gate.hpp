@@ -2,8 +2,8 @@
 #define OPENRAL_HAL__LOCKSTEP_GATE_HPP_
 
 /// @file
-/// When a lockstep node ticks (docs/design.md §10): not on the wall clock but when the next trace is
-/// complete, when a partial trace has waited `max_wait` of wall time since its first chunk, or,
+/// When a lockstep node ticks (docs/design.md §10): not on the wall clock but when the next trace
+/// is complete, when a partial trace has waited `max_wait` of wall time since its first chunk, or,
 /// once a policy has spoken, when no trace came for `command_timeout` of wall time (then the
 /// tick runs the watchdog command). A plain class: it sees the chunks the tick drains and the
 /// wall clock as arguments, and only says *whether* to tick; what a tick does is the
@@ -23,7 +23,7 @@ namespace openral::hal
 
 struct LockstepConfig
 {
-  std::int64_t max_wait_ns{50000000};          ///< wall time a partial trace may wait
+  std::int64_t max_wait_ns{50000000};           ///< wall time a partial trace may wait
   std::int64_t command_timeout_ns{1000000000};  ///< wall silence before a watchdog tick
 };
 
@@ -61,9 +61,9 @@ private:
   std::uint64_t last_applied_{0};
   std::uint64_t pending_id_{0};  ///< newest trace seen and not yet applied; 0 = none
   std::uint8_t chunk_count_{0};
-  std::uint8_t modes_{0};        ///< bit per mode_index
+  std::uint8_t modes_{0};  ///< bit per mode_index
   std::int64_t first_chunk_ns_{0};
-  bool armed_{false};            ///< a trace has been applied: the watchdog runs
+  bool armed_{false};  ///< a trace has been applied: the watchdog runs
   std::int64_t last_tick_ns_{0};
 };
 

@@ -17,9 +17,9 @@ namespace openral::hal
 /// Command-unit view of an env action, as a backend needs it.
 struct UnpackedAction
 {
-  CartesianDelta cartesian;  ///< normalized OSC delta
-  BodyTwist base_twist;      ///< [m/s], [rad/s], base frame
-  bool has_gripper{false};   ///< the layout has a gripper slice
+  CartesianDelta cartesian;     ///< normalized OSC delta
+  BodyTwist base_twist;         ///< [m/s], [rad/s], base frame
+  bool has_gripper{false};      ///< the layout has a gripper slice
   double gripper_opening{0.0};  ///< [m]
 };
 

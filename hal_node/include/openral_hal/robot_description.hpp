@@ -63,13 +63,13 @@ struct ActionLayout
 /// Operational-space and servo gains; defaults are robosuite 1.5's OSC_POSE values.
 struct ControllerGains
 {
-  double kp{150.0};                 ///< task stiffness [1/s²]
-  double damping_ratio{1.0};        ///< kd = 2 ζ √kp
-  double kp_null{10.0};             ///< nullspace posture stiffness [1/s²]
+  double kp{150.0};           ///< task stiffness [1/s²]
+  double damping_ratio{1.0};  ///< kd = 2 ζ √kp
+  double kp_null{10.0};       ///< nullspace posture stiffness [1/s²]
   std::array<double, 6> output_max{0.05, 0.05, 0.05, 0.5, 0.5, 0.5};  ///< [m], [rad] per tick
-  double joint_kp{100.0};           ///< JOINT_POSITION PD stiffness [1/s²]
+  double joint_kp{100.0};  ///< JOINT_POSITION PD stiffness [1/s²]
   double joint_damping_ratio{1.0};
-  double base_kp{2.0};              ///< base position servo for 10/11-wide joint targets [1/s]
+  double base_kp{2.0};  ///< base position servo for 10/11-wide joint targets [1/s]
 };
 
 struct RobotDescription
@@ -83,8 +83,8 @@ struct RobotDescription
   /// them). A twist stamped "world" must not be run as if it were in the base frame.
   std::vector<std::string> body_twist_frames;
   std::vector<std::string> cartesian_delta_frames;
-  double max_linear_speed{1.0};   ///< |vx|, |vy| limit [m/s]
-  double max_angular_speed{1.5};  ///< |wz| limit [rad/s]
+  double max_linear_speed{1.0};     ///< |vx|, |vy| limit [m/s]
+  double max_angular_speed{1.5};    ///< |wz| limit [rad/s]
   double max_cartesian_delta{1.0};  ///< normalized OSC delta bound
   ControllerGains gains;
   std::map<std::string, ActionLayout> layouts;
@@ -93,9 +93,9 @@ struct RobotDescription
   /// Load and validate a description file. @throws ConfigError naming the path and field.
   static RobotDescription load(const std::filesystem::path & path);
   /// Parse YAML text; relative paths resolve against `base_dir`. @throws ConfigError.
-  static RobotDescription parse(
-    const std::string & yaml_text, const std::filesystem::path & base_dir,
-    const std::string & source_name = "<string>");
+  static RobotDescription parse(const std::string & yaml_text,
+                                const std::filesystem::path & base_dir,
+                                const std::string & source_name = "<string>");
 
   /// @return the named layout ("" = default). @throws ConfigError if unknown.
   const ActionLayout & layout(const std::string & layout_name = "") const;

@@ -34,12 +34,15 @@ public:
   static constexpr std::size_t kRememberedSources = 8;
 
   /// `command_timeout_ticks` >= 1 (AccumulatorConfig validates it). Tick-safe.
-  explicit SourceArbiter(std::uint32_t command_timeout_ticks) noexcept : timeout_(command_timeout_ticks) {}
+  explicit SourceArbiter(std::uint32_t command_timeout_ticks) noexcept
+      : timeout_(command_timeout_ticks)
+  {}
 
   /// A chunk from `source` arrives at tick `tick`. On kTakeover the caller tells the accumulator
   /// to restart trace order at resumed_trace_id(); `outgoing_last_trace` is the accumulator's
   /// last applied trace id, remembered for the source that is losing control. Tick-safe.
-  [[nodiscard]] SourceVerdict offer(std::uint64_t source, std::uint64_t tick, std::uint64_t outgoing_last_trace) noexcept;
+  [[nodiscard]] SourceVerdict offer(std::uint64_t source, std::uint64_t tick,
+                                    std::uint64_t outgoing_last_trace) noexcept;
 
   /// All writers of `source` are gone: the next chunk of any other source takes over at once.
   /// Tick-safe.
@@ -48,7 +51,10 @@ public:
   /// Last applied trace of the source that just took over (0 if unknown). Tick-safe.
   std::uint64_t resumed_trace_id() const noexcept { return resumed_; }
   std::uint64_t active() const noexcept { return active_; }  ///< 0 before any chunk
-  std::uint64_t takeovers() const noexcept { return takeovers_; }  ///< changes of active source after the first
+  std::uint64_t takeovers() const noexcept
+  {
+    return takeovers_;
+  }  ///< changes of active source after the first
 
 private:
   void remember(std::uint64_t source, std::uint64_t last_trace) noexcept;

@@ -33,7 +33,8 @@ struct SecuritySettings
   /// ROS_SECURITY_ENABLE must be "true", "false" or unset and ROS_SECURITY_STRATEGY "Enforce",
   /// "Permissive" or unset: anything else is refused rather than silently read as "off".
   /// @throws ConfigError naming the variable.
-  static SecuritySettings from_environment(const std::string & enclave_option, const std::string & default_enclave);
+  static SecuritySettings from_environment(const std::string & enclave_option,
+                                           const std::string & default_enclave);
 };
 
 /// The files of one enclave, as absolute paths (SROS2: <keystore>/enclaves/<name>/...).
@@ -58,7 +59,8 @@ struct EnclaveFiles
 /// CA, key.pem is cert.pem's key, both S/MIME documents verify (not tampered) and are signed by
 /// the permissions CA, and the permissions' validity covers `now`.
 /// @throws ConfigError "security: <file>: <reason>".
-std::optional<EnclaveFiles> checked_enclave(const SecuritySettings & settings, std::string & warning, std::time_t now);
+std::optional<EnclaveFiles> checked_enclave(const SecuritySettings & settings,
+                                            std::string & warning, std::time_t now);
 
 }  // namespace openral::hal
 

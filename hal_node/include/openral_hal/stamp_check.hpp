@@ -25,7 +25,8 @@ struct StampLimits
 
 /// @return TOO_OLD, FROM_FUTURE or nothing for a stamp seen at `now_ns` (both ns since the
 /// Unix epoch). Tick-safe.
-std::optional<DropReason> check_stamp(std::int64_t stamp_ns, std::int64_t now_ns, const StampLimits & limits) noexcept;
+std::optional<DropReason> check_stamp(std::int64_t stamp_ns, std::int64_t now_ns,
+                                      const StampLimits & limits) noexcept;
 
 }  // namespace openral::hal
 

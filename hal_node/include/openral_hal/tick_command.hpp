@@ -31,11 +31,11 @@ struct JointTarget
 /// What the accumulator resolved for one tick, after hold / zero rules.
 struct TickCommand
 {
-  std::uint64_t trace_id{0};     ///< trace whose rows drive this tick, 0 = none
-  CartesianDelta cartesian;      ///< zero = hold pose
-  BodyTwist base_twist;          ///< zero = stop (cmd_vel lands here while it overrides)
+  std::uint64_t trace_id{0};      ///< trace whose rows drive this tick, 0 = none
+  CartesianDelta cartesian;       ///< zero = hold pose
+  BodyTwist base_twist;           ///< zero = stop (cmd_vel lands here while it overrides)
   bool gripper_commanded{false};  ///< false: the layout default applies
-  double gripper_opening{0.0};   ///< [m], held from the last gripper row
+  double gripper_opening{0.0};    ///< [m], held from the last gripper row
   JointTarget joints;
   bool watchdog_tripped{false};
 };

@@ -25,10 +25,10 @@ public:
   void reset() noexcept;
 
 private:
-  static constexpr std::int64_t kFineNs = 1000;       // 1 µs
-  static constexpr std::size_t kFineBins = 2000;      // up to 2 ms
-  static constexpr std::int64_t kCoarseNs = 100000;   // 100 µs
-  static constexpr std::size_t kCoarseBins = 980;     // 2 ms .. 100 ms
+  static constexpr std::int64_t kFineNs = 1000;      // 1 µs
+  static constexpr std::size_t kFineBins = 2000;     // up to 2 ms
+  static constexpr std::int64_t kCoarseNs = 100000;  // 100 µs
+  static constexpr std::size_t kCoarseBins = 980;    // 2 ms .. 100 ms
   static constexpr std::size_t kBins = kFineBins + kCoarseBins + 1;
   static std::size_t bin_of(std::int64_t ns) noexcept;
   static std::int64_t upper_edge(std::size_t bin) noexcept;

@@ -39,7 +39,8 @@ enum class WriterVerdict : std::uint8_t
 [[nodiscard]] bool admitted(WriterVerdict v, bool allow_hashless) noexcept;
 
 /// Verdict on a writer of a topic whose type hash is `ours`.
-[[nodiscard]] WriterVerdict judge_writer(std::string_view ours, std::optional<std::string_view> announced) noexcept;
+[[nodiscard]] WriterVerdict judge_writer(std::string_view ours,
+                                         std::optional<std::string_view> announced) noexcept;
 
 }  // namespace openral::hal
 

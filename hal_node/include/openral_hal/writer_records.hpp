@@ -40,7 +40,7 @@ struct SeqCheck
 struct WriterRecord
 {
   WriterVerdict verdict{WriterVerdict::kNoHash};
-  std::uint64_t source{0};  ///< the writer's participant (SourceArbiter's source id)
+  std::uint64_t source{0};    ///< the writer's participant (SourceArbiter's source id)
   std::uint64_t last_seq{0};  ///< 0: none seen yet
   std::uint64_t missed{0};    ///< all its gaps so far (for the log)
 

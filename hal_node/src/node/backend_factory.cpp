@@ -19,14 +19,17 @@ std::string backend_names_text()
 {
   std::string out;
   for (std::size_t i = 0; i < kBackendNames.size(); ++i) {
-    out += (i == 0 ? "" : i + 1 == kBackendNames.size() ? " or " : ", ") + std::string(kBackendNames[i]);
+    out += (i == 0                          ? ""
+            : i + 1 == kBackendNames.size() ? " or "
+                                            : ", ") +
+           std::string(kBackendNames[i]);
   }
   return out;
 }
 
-std::unique_ptr<sim::Backend> make_backend(
-  const std::string & name, const RobotDescription & description, const std::string & layout,
-  std::int64_t period_ns)
+std::unique_ptr<sim::Backend> make_backend(const std::string & name,
+                                           const RobotDescription & description,
+                                           const std::string & layout, std::int64_t period_ns)
 {
   if (name == kBackendNames[0]) {
     return std::make_unique<sim::MujocoBackend>(description, layout, period_ns);

@@ -20,7 +20,10 @@ constexpr int kTakeBatch = 32;
 constexpr dds_attach_t kGuardAttach = -1;  ///< a reader's statuses attach as its CommandTopic
 
 /// The mode a refused sample of `topic` is counted under (it is never decoded).
-std::uint8_t topic_mode(CommandTopic topic) { return topics::kCommandTopics[static_cast<int>(topic)].mode; }
+std::uint8_t topic_mode(CommandTopic topic)
+{
+  return topics::kCommandTopics[static_cast<int>(topic)].mode;
+}
 
 /// ROS time: the clock policy stamps are made with (see stamp_check.hpp).
 std::int64_t wall_now_ns() noexcept
@@ -32,15 +35,15 @@ std::int64_t wall_now_ns() noexcept
 
 }  // namespace
 
-CommandReader::CommandReader(
-  const DdsGraph & graph, const RobotDescription & description, Channels & channels, bool allow_hashless_writers,
-  const StampLimits & stamps)
-: graph_(graph),
-  decoder_(description),
-  stamps_(stamps),
-  channels_(channels),
-  event_(std::make_unique<InputEvent>()),
-  writers_(graph, allow_hashless_writers)
+CommandReader::CommandReader(const DdsGraph & graph, const RobotDescription & description,
+                             Channels & channels, bool allow_hashless_writers,
+                             const StampLimits & stamps)
+    : graph_(graph),
+      decoder_(description),
+      stamps_(stamps),
+      channels_(channels),
+      event_(std::make_unique<InputEvent>()),
+      writers_(graph, allow_hashless_writers)
 {
   waitset_ = dds_create_waitset(graph.participant());
   guard_ = dds_create_guardcondition(graph.participant());
@@ -62,13 +65,17 @@ void CommandReader::attach_statuses()
   }
   for (int t = 0; t < static_cast<int>(CommandTopic::kCount); ++t) {
     const dds_entity_t reader = graph_.reader(static_cast<CommandTopic>(t));
-    // Reader-history loss is impossible (KEEP_ALL, DdsGraph); what DDS still reports lost is counted.
+    // Reader-history loss is impossible (KEEP_ALL, DdsGraph); what DDS still reports lost is
+    // counted.
     std::uint32_t mask = 0;
-    if (dds_get_status_mask(reader, &mask) < 0 || dds_set_status_mask(reader, mask | DDS_SAMPLE_LOST_STATUS) < 0) {
-      throw std::runtime_error("DDS: cannot enable SAMPLE_LOST on command reader " + std::to_string(t));
+    if (dds_get_status_mask(reader, &mask) < 0 ||
+        dds_set_status_mask(reader, mask | DDS_SAMPLE_LOST_STATUS) < 0) {
+      throw std::runtime_error("DDS: cannot enable SAMPLE_LOST on command reader " +
+                               std::to_string(t));
     }
     if (dds_waitset_attach(waitset_, reader, t) < 0) {
-      throw std::runtime_error("DDS: cannot attach the match status of command reader " + std::to_string(t));
+      throw std::runtime_error("DDS: cannot attach the match status of command reader " +
+                               std::to_string(t));
     }
   }
   if (dds_waitset_attach(waitset_, guard_, kGuardAttach) < 0) {
@@ -86,11 +93,13 @@ void CommandReader::install_listeners()
     arg.self.store(this, std::memory_order_release);
     const ListenerPtr listener(dds_create_listener(&arg), &dds_delete_listener);
     if (!listener) {
-      throw std::runtime_error("DDS: cannot create the listener of command reader " + std::to_string(t));
+      throw std::runtime_error("DDS: cannot create the listener of command reader " +
+                               std::to_string(t));
     }
     dds_lset_data_available(listener.get(), &CommandReader::on_data_available);
     if (dds_set_listener(graph_.reader(topic), listener.get()) < 0) {
-      throw std::runtime_error("DDS: cannot set the listener of command reader " + std::to_string(t));
+      throw std::runtime_error("DDS: cannot set the listener of command reader " +
+                               std::to_string(t));
     }
   }
   // A sample that arrived before its listener was set raises no callback of its own.
@@ -110,7 +119,8 @@ CommandReader::~CommandReader()
 void CommandReader::stop() noexcept
 {
   for (int t = 0; t < static_cast<int>(CommandTopic::kCount); ++t) {
-    (void)dds_set_listener(graph_.reader(static_cast<CommandTopic>(t)), nullptr);  // waits out a call
+    (void)dds_set_listener(graph_.reader(static_cast<CommandTopic>(t)),
+                           nullptr);  // waits out a call
   }
   (void)listener_calls_.load(std::memory_order_acquire);
   stop_.store(true, std::memory_order_release);
@@ -189,7 +199,8 @@ void CommandReader::take_and_decode(CommandTopic topic)
     const AnyChunk & chunk = sourced.chunk;
     if (!decoder_.decode(sample, sourced.chunk, why)) {
       push(InputEvent{why});
-    } else if (const auto late = check_stamp(chunk_header(chunk).stamp_ns, wall_now_ns(), stamps_)) {
+    } else if (const auto late =
+                   check_stamp(chunk_header(chunk).stamp_ns, wall_now_ns(), stamps_)) {
       push(InputEvent{refusal_of(chunk, *late)});
     } else {
       sourced.source = writer.source;
@@ -211,13 +222,15 @@ bool CommandReader::in_sequence(CommandTopic topic, const Sample & sample, Write
       channels_.sequence_gaps.fetch_add(seq.missed, std::memory_order_acq_rel);
       if (writer.missed == seq.missed) {  // its first gap: one line per writer, not one per gap
         spdlog::warn(
-          "{}: a writer of source {:#x} skipped {} chunk(s) before seq {} (overwritten in its own history?); counted "
-          "SEQUENCE_GAP, later gaps of this writer silently",
-          writers_.topic_name(topic), writer.source, seq.missed, sample.header.seq);
+            "{}: a writer of source {:#x} skipped {} chunk(s) before seq {} (overwritten in its "
+            "own history?); counted "
+            "SEQUENCE_GAP, later gaps of this writer silently",
+            writers_.topic_name(topic), writer.source, seq.missed, sample.header.seq);
       }
       return true;
     case SeqStep::kRestart:
-      spdlog::info("{}: a writer of source {:#x} restarted its count at seq {}", writers_.topic_name(topic), writer.source, sample.header.seq);
+      spdlog::info("{}: a writer of source {:#x} restarted its count at seq {}",
+                   writers_.topic_name(topic), writer.source, sample.header.seq);
       return true;
     case SeqStep::kDuplicate:
       break;
@@ -259,13 +272,20 @@ void CommandReader::on_source_status(CommandTopic topic)
 {
   dds_sample_lost_status_t lost{};
   if (dds_get_sample_lost_status(graph_.reader(topic), &lost) == 0 && lost.total_count_change > 0) {
-    channels_.lost_in_transit.fetch_add(static_cast<std::uint64_t>(lost.total_count_change), std::memory_order_acq_rel);
-    spdlog::warn("{}: DDS reports {} sample(s) lost in transit; counted LOST_IN_TRANSIT", writers_.topic_name(topic), lost.total_count_change);
+    channels_.lost_in_transit.fetch_add(static_cast<std::uint64_t>(lost.total_count_change),
+                                        std::memory_order_acq_rel);
+    spdlog::warn("{}: DDS reports {} sample(s) lost in transit; counted LOST_IN_TRANSIT",
+                 writers_.topic_name(topic), lost.total_count_change);
   }
   writers_.on_status(topic, [this](std::uint64_t source) {
-    spdlog::info("command source {:#x}: all its writers are gone; another source may take over at once", source);
+    spdlog::info(
+        "command source {:#x}: all its writers are gone; another source may take over at once",
+        source);
     if (!channels_.sources_gone.try_push(source)) {
-      spdlog::warn("command source {:#x}: the tick is behind on gone sources; a takeover waits for command_timeout", source);
+      spdlog::warn(
+          "command source {:#x}: the tick is behind on gone sources; a takeover waits for "
+          "command_timeout",
+          source);
     }
   });
   channels_.input_doorbell.ring();
@@ -290,7 +310,8 @@ void CommandReader::take_topic(CommandTopic topic)
       take_and_decode<openral_msgs_msg_dds__ActionChunk_>(topic);
       break;
     case CommandTopic::kCmdVel:
-      take_admitted<geometry_msgs_msg_dds__Twist_>(topic, [this](const auto & twist, WriterRecord &) { on_cmd_vel(twist); });
+      take_admitted<geometry_msgs_msg_dds__Twist_>(
+          topic, [this](const auto & twist, WriterRecord &) { on_cmd_vel(twist); });
       break;
     case CommandTopic::kCount:
       break;
@@ -299,7 +320,8 @@ void CommandReader::take_topic(CommandTopic topic)
 
 void CommandReader::run()
 {
-  pthread_setname_np(pthread_self(), "hal_status");  // so per-thread CPU (top -H, flood bench) names it
+  pthread_setname_np(pthread_self(),
+                     "hal_status");  // so per-thread CPU (top -H, flood bench) names it
   constexpr std::size_t kAttached = static_cast<std::size_t>(CommandTopic::kCount) + 1;
   dds_attach_t triggered[kAttached];
   while (!stop_.load(std::memory_order_acquire)) {

@@ -6,10 +6,10 @@
 
 #include "geometry_msgs/msg/PoseStamped.h"
 #include "openral_hal/ros_names.hpp"
+#include "openral_hal/type_identity.hpp"
 #include "openral_msgs/msg/DropEvent.h"
 #include "openral_msgs/msg/HalStatus.h"
 #include "rosgraph_msgs/msg/Clock.h"
-#include "openral_hal/type_identity.hpp"
 #include "sensor_msgs/msg/JointState.h"
 
 namespace openral::hal
@@ -27,24 +27,29 @@ dds_entity_t check(dds_entity_t e, const std::string & what)
 
 }  // namespace
 
-DdsGraph::DdsGraph(
-  std::uint32_t domain, std::uint32_t command_depth, const std::string & ns, const dds_qos_t * participant_qos)
+DdsGraph::DdsGraph(std::uint32_t domain, std::uint32_t command_depth, const std::string & ns,
+                   const dds_qos_t * participant_qos)
 {
-  participant_ = check(dds_create_participant(domain, participant_qos, nullptr), "participant on domain " + std::to_string(domain));
+  participant_ = check(dds_create_participant(domain, participant_qos, nullptr),
+                       "participant on domain " + std::to_string(domain));
   try {
     const QosPtr in = make_command_qos(static_cast<std::int32_t>(command_depth));
     const QosPtr out = make_qos(10);
     const auto topic = [&](const dds_topic_descriptor_t * d, const char * relative) {
       const std::string name = dds_topic_name(ns, relative);
-      return check(dds_create_topic(participant_, d, name.c_str(), nullptr, nullptr), "topic " + name);
+      return check(dds_create_topic(participant_, d, name.c_str(), nullptr, nullptr),
+                   "topic " + name);
     };
     for (const topics::CommandTopicSpec & t : topics::kCommandTopics) {
-      readers_[static_cast<int>(t.id)] = check(
-        dds_create_reader(participant_, topic(t.descriptor, t.name), with_type_hash(in.get(), t.descriptor).get(), nullptr),
-        std::string("reader ") + t.name);
+      readers_[static_cast<int>(t.id)] =
+          check(dds_create_reader(participant_, topic(t.descriptor, t.name),
+                                  with_type_hash(in.get(), t.descriptor).get(), nullptr),
+                std::string("reader ") + t.name);
     }
     const auto writer = [&](const dds_topic_descriptor_t * d, const char * name) {
-      return check(dds_create_writer(participant_, topic(d, name), with_type_hash(out.get(), d).get(), nullptr), std::string("writer ") + name);
+      return check(dds_create_writer(participant_, topic(d, name),
+                                     with_type_hash(out.get(), d).get(), nullptr),
+                   std::string("writer ") + name);
     };
     joint_states = writer(&sensor_msgs_msg_dds__JointState__desc, topics::kJointStates);
     status = writer(&openral_msgs_msg_dds__HalStatus__desc, topics::kStatus);
@@ -58,9 +63,6 @@ DdsGraph::DdsGraph(
   }
 }
 
-DdsGraph::~DdsGraph()
-{
-  dds_delete(participant_);
-}
+DdsGraph::~DdsGraph() { dds_delete(participant_); }
 
 }  // namespace openral::hal

@@ -44,15 +44,17 @@ DdsLibrary linked_dds_library()
 std::vector<std::string> missing_dds_fixes(const DdsLibrary & lib)
 {
   std::vector<std::string> missing;
-  if (std::find(lib.patches.begin(), lib.patches.end(), kParticipantGuidPatch) == lib.patches.end()) {
-    missing.emplace_back(
-      "endpoints carry no PID_PARTICIPANT_GUID (patch " + std::string(kParticipantGuidPatch) +
-      "): ROS 2 Kilted names this node's endpoints _CREATED_BY_BARE_DDS_APP_");
+  if (std::find(lib.patches.begin(), lib.patches.end(), kParticipantGuidPatch) ==
+      lib.patches.end()) {
+    missing.emplace_back("endpoints carry no PID_PARTICIPANT_GUID (patch " +
+                         std::string(kParticipantGuidPatch) +
+                         "): ROS 2 Kilted names this node's endpoints _CREATED_BY_BARE_DDS_APP_");
   }
   if (lib.type_discovery) {
     missing.emplace_back(
-      "built with type discovery (the bundled build has ENABLE_TYPE_DISCOVERY=OFF): Fast DDS 3 "
-      "TypeLookup replies with int8/uint8 members crash Cyclone 0.10 in a graph of several Kilted nodes");
+        "built with type discovery (the bundled build has ENABLE_TYPE_DISCOVERY=OFF): Fast DDS 3 "
+        "TypeLookup replies with int8/uint8 members crash Cyclone 0.10 in a graph of several "
+        "Kilted nodes");
   }
   return missing;
 }

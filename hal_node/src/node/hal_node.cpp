@@ -52,7 +52,8 @@ void report_realtime(const RealtimeResult & r, bool require)
 
 void require_state(HalNode::State actual, HalNode::State wanted, const char * step)
 {
-  if (actual != wanted) throw std::logic_error(std::string("HalNode::") + step + ": called in the wrong state");
+  if (actual != wanted)
+    throw std::logic_error(std::string("HalNode::") + step + ": called in the wrong state");
 }
 
 }  // namespace
@@ -65,7 +66,8 @@ void HalNode::configure()
 {
   require_state(state_, State::kUnconfigured, "configure");
   participant_qos_ = participant_qos_from_environment(config_.enclave);
-  description_ = std::make_unique<RobotDescription>(RobotDescription::load(config_.robot_description));
+  description_ =
+      std::make_unique<RobotDescription>(RobotDescription::load(config_.robot_description));
   const ActionLayout & layout = description_->layout(config_.layout);
   backend_ = make_backend(config_.backend, *description_, config_.layout, config_.period_ns());
 
@@ -80,17 +82,23 @@ void HalNode::configure()
   if (std::getenv("CYCLONEDDS_URI") == nullptr) {
     // Never let Cyclone fall back to its default (multicast on the external interface).
     if (config_.fallback_cyclone_config.empty()) {
-      throw ConfigError("CYCLONEDDS_URI is unset and the node has no loopback-only Cyclone config to fall back to");
+      throw ConfigError(
+          "CYCLONEDDS_URI is unset and the node has no loopback-only Cyclone config to fall back "
+          "to");
     }
     setenv("CYCLONEDDS_URI", ("file://" + config_.fallback_cyclone_config.string()).c_str(), 1);
-    spdlog::info("CYCLONEDDS_URI unset: using the loopback-only config {}", config_.fallback_cyclone_config.string());
+    spdlog::info("CYCLONEDDS_URI unset: using the loopback-only config {}",
+                 config_.fallback_cyclone_config.string());
   }
 
   const RealtimeOptions & rt = config_.realtime;
   if (rt.lock_memory) report_realtime(lock_memory(), rt.require);
-  if (rt.cpu_dma_latency_us >= 0) report_realtime(cpu_wakeup_.request(rt.cpu_dma_latency_us), rt.require);
+  if (rt.cpu_dma_latency_us >= 0)
+    report_realtime(cpu_wakeup_.request(rt.cpu_dma_latency_us), rt.require);
   if (rt.require && !kernel_is_preempt_rt()) {
-    spdlog::warn("--require-rt: kernel is not PREEMPT_RT; SCHED_FIFO still applies but latency is not bounded");
+    spdlog::warn(
+        "--require-rt: kernel is not PREEMPT_RT; SCHED_FIFO still applies but latency is not "
+        "bounded");
   }
   // The tick thread's own options, tried on a thread of the same kind before the domain is joined.
   RealtimeResult tick_rt;
@@ -98,14 +106,15 @@ void HalNode::configure()
   report_realtime(tick_rt, rt.require);
 
   channels_ = std::make_unique<Channels>();
-  loop_ = std::make_unique<TickLoop>(*backend_, layout, config_.accumulator(), *channels_, config_.status_every_ticks);
+  loop_ = std::make_unique<TickLoop>(*backend_, layout, config_.accumulator(), *channels_,
+                                     config_.status_every_ticks);
   loop_->set_spin_ns(std::int64_t{rt.spin_us} * 1000);
-  graph_ = std::make_unique<DdsGraph>(config_.domain, config_.command_qos_depth, config_.node_namespace,
-                                      participant_qos_.get());
-  reader_ = std::make_unique<CommandReader>(*graph_, *description_, *channels_, config_.allow_hashless_writers,
-                                            config_.stamp_limits());
-  publisher_ =
-    std::make_unique<StatePublisher>(*graph_, *description_, *channels_, backend_->name(), config_.period_ns());
+  graph_ = std::make_unique<DdsGraph>(config_.domain, config_.command_qos_depth,
+                                      config_.node_namespace, participant_qos_.get());
+  reader_ = std::make_unique<CommandReader>(*graph_, *description_, *channels_,
+                                            config_.allow_hashless_writers, config_.stamp_limits());
+  publisher_ = std::make_unique<StatePublisher>(*graph_, *description_, *channels_,
+                                                backend_->name(), config_.period_ns());
   announce_ros_node(*graph_, config_.node_name, config_.node_namespace);
   state_ = State::kInactive;
 }
@@ -113,7 +122,8 @@ void HalNode::configure()
 void HalNode::activate()
 {
   require_state(state_, State::kInactive, "activate");
-  if (activated_once_) throw std::logic_error("HalNode::activate: a node runs one activation; configure a new one");
+  if (activated_once_)
+    throw std::logic_error("HalNode::activate: a node runs one activation; configure a new one");
   activated_once_ = true;
   stop_.store(false);
   tick_done_.store(false);
@@ -121,11 +131,11 @@ void HalNode::activate()
   input_thread_ = std::thread([this] { reader_->run(); });
   state_ = State::kActive;
   const std::uint64_t max_ticks = config_.max_ticks();
-  spdlog::info(
-    "panda_mobile_hal: backend {}, layout {}, {} Hz{}, domain {}, namespace {}, {}", backend_->name(),
-    description_->layout(config_.layout).name, config_.rate_hz,
-    config_.lockstep ? " lockstep (ticks when a trace is ready; sim time only)" : "", config_.domain,
-    config_.node_namespace, max_ticks ? std::to_string(max_ticks) + " ticks" : "until signalled");
+  spdlog::info("panda_mobile_hal: backend {}, layout {}, {} Hz{}, domain {}, namespace {}, {}",
+               backend_->name(), description_->layout(config_.layout).name, config_.rate_hz,
+               config_.lockstep ? " lockstep (ticks when a trace is ready; sim time only)" : "",
+               config_.domain, config_.node_namespace,
+               max_ticks ? std::to_string(max_ticks) + " ticks" : "until signalled");
   try {
     start_tick_thread();
   } catch (...) {
@@ -193,12 +203,14 @@ void HalNode::log_summary() const
 {
   const TickRecord & last = last_record();
   const AccumulatorCounters & k = last.counters;
-  const std::uint64_t dropped = std::accumulate(k.dropped.begin(), k.dropped.end(), std::uint64_t{0});
+  const std::uint64_t dropped =
+      std::accumulate(k.dropped.begin(), k.dropped.end(), std::uint64_t{0});
   spdlog::info(
-    "stopped after {} ticks: sim time {:.3f} s, physics steps {}, chunks received {} applied {} "
-    "pending {} dropped {}, overruns {}, conservation {}",
-    last.tick, static_cast<double>(last.snapshot.sim_time_ns) * 1e-9, last.snapshot.physics_steps,
-    k.received, k.applied, k.pending, dropped, last.timing.overruns, k.conserved() ? "ok" : "BROKEN");
+      "stopped after {} ticks: sim time {:.3f} s, physics steps {}, chunks received {} applied {} "
+      "pending {} dropped {}, overruns {}, conservation {}",
+      last.tick, static_cast<double>(last.snapshot.sim_time_ns) * 1e-9, last.snapshot.physics_steps,
+      k.received, k.applied, k.pending, dropped, last.timing.overruns,
+      k.conserved() ? "ok" : "BROKEN");
 }
 
 }  // namespace openral::hal

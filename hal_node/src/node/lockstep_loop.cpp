@@ -9,8 +9,8 @@
 namespace openral::hal
 {
 
-void TickLoop::run_lockstep(
-  const std::atomic<bool> & stop, std::uint64_t max_ticks, const LockstepConfig & config) noexcept
+void TickLoop::run_lockstep(const std::atomic<bool> & stop, std::uint64_t max_ticks,
+                            const LockstepConfig & config) noexcept
 {
   // Bounds how long a stop request waits, and how often the tick-0 state is re-sent.
   constexpr std::int64_t kSlice = 100000000;  // 100 ms
@@ -36,9 +36,10 @@ void TickLoop::run_lockstep(
       accumulator_->trip_watchdog();
       if (!in_watchdog_episode) {
         spdlog::warn(
-          "lockstep: no trace for {:.3f} s of wall time: stepping with the watchdog command "
-          "(base stops, arm holds) every {:.3f} s until a trace arrives",
-          static_cast<double>(config.command_timeout_ns) * 1e-9, static_cast<double>(config.command_timeout_ns) * 1e-9);
+            "lockstep: no trace for {:.3f} s of wall time: stepping with the watchdog command "
+            "(base stops, arm holds) every {:.3f} s until a trace arrives",
+            static_cast<double>(config.command_timeout_ns) * 1e-9,
+            static_cast<double>(config.command_timeout_ns) * 1e-9);
       }
       in_watchdog_episode = true;
     } else if (in_watchdog_episode) {

@@ -1,15 +1,14 @@
 #include "openral_hal/node/node_config.hpp"
 
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
 
+#include "../yaml_fields.hpp"
 #include "openral_hal/config_error.hpp"
 #include "openral_hal/node/backend_factory.hpp"
 #include "openral_hal/ros_names.hpp"
-#include "../yaml_fields.hpp"
 
 namespace openral::hal
 {
@@ -35,7 +34,8 @@ constexpr Field kCmdVelTimeout{"cmd_vel_timeout", 0.0, 60.0, true, false, "s"};
 constexpr Field kCommandTimeout{"command_timeout", 0.0, 60.0, true, false, "s"};
 constexpr Field kMaxCommandAge{"max_command_age", 0.0, 3600.0, false, false, "s (0 = off)"};
 constexpr Field kMaxClockSkew{"max_clock_skew", 0.0, 3600.0, false, false, "s (0 = off)"};
-constexpr Field kPendingTraces{"pending_traces", 1.0, static_cast<double>(kMaxPendingTraces), false, true, "traces"};
+constexpr Field kPendingTraces{
+    "pending_traces", 1.0, static_cast<double>(kMaxPendingTraces), false, true, "traces"};
 constexpr Field kQosDepth{"command_qos_depth", 4.0, 1024.0, false, true, "samples"};
 constexpr Field kStatusEvery{"status_every_ticks", 1.0, 1e6, false, true, "ticks"};
 constexpr Field kDomain{"domain", 0.0, 230.0, false, true, "(DDS domain id)"};
@@ -54,9 +54,10 @@ void check(const Field & f, double v, const std::string & where)
   const bool ok = std::isfinite(v) && (f.lo_open ? v > f.lo : v >= f.lo) && v <= f.hi &&
                   (!f.integer || v == std::floor(v));
   if (!ok) {
-    YamlSource{where}.fail(f.key, std::string(f.integer ? "an integer " : "a number ") + (f.lo_open ? "> " : "") +
-                                    format(f.lo) + (f.lo_open ? " and <= " : "..") + format(f.hi) + " " + f.unit +
-                                    ", got " + format(v));
+    YamlSource{where}.fail(f.key, std::string(f.integer ? "an integer " : "a number ") +
+                                      (f.lo_open ? "> " : "") + format(f.lo) +
+                                      (f.lo_open ? " and <= " : "..") + format(f.hi) + " " +
+                                      f.unit + ", got " + format(v));
   }
 }
 
@@ -82,7 +83,8 @@ std::uint32_t seconds_to_ticks(double s, std::int64_t period_ns)
   // The ranges above bound s * rate by 6e5; the check only guards a future range change.
   const double ticks = std::max(1.0, std::ceil(s * 1e9 / static_cast<double>(period_ns) - 1e-9));
   if (!(ticks <= static_cast<double>(std::numeric_limits<std::uint32_t>::max()))) {
-    throw ConfigError("node config: a timeout of " + format(s) + " s is more ticks than uint32 holds");
+    throw ConfigError("node config: a timeout of " + format(s) +
+                      " s is more ticks than uint32 holds");
   }
   return static_cast<std::uint32_t>(ticks);
 }
@@ -99,11 +101,12 @@ NodeConfig NodeConfig::load(const std::filesystem::path & path)
   if (!root.IsMap()) {
     throw ConfigError(file + ": expected a mapping of settings");
   }
-  only_keys(root,
-            {"robot_description", "backend", "layout", "rate_hz", "max_wait", "cmd_vel_timeout", "command_timeout",
-             "pending_traces", "command_qos_depth", "status_every_ticks", "domain", "node_name", "namespace",
-             "allow_hashless_writers", "max_command_age", "max_clock_skew"},
-            "", src);
+  only_keys(
+      root,
+      {"robot_description", "backend", "layout", "rate_hz", "max_wait", "cmd_vel_timeout",
+       "command_timeout", "pending_traces", "command_qos_depth", "status_every_ticks", "domain",
+       "node_name", "namespace", "allow_hashless_writers", "max_command_age", "max_clock_skew"},
+      "", src);
   NodeConfig c;
   const auto text = [&](const char * key, std::string & out) {
     if (root[key]) out = as_string(root[key], key, src);
@@ -129,7 +132,9 @@ NodeConfig NodeConfig::load(const std::filesystem::path & path)
   read_number(root, kDomain, c.domain, file);
   text("node_name", c.node_name);
   text("namespace", c.node_namespace);
-  if (root["allow_hashless_writers"]) c.allow_hashless_writers = as_bool(root["allow_hashless_writers"], "allow_hashless_writers", src);
+  if (root["allow_hashless_writers"])
+    c.allow_hashless_writers =
+        as_bool(root["allow_hashless_writers"], "allow_hashless_writers", src);
   c.validate();
   return c;
 }
@@ -171,9 +176,11 @@ void NodeConfig::validate()
   check(kDomain, domain, where);
   check(kDuration, duration_s, where);
   if (realtime.priority < 0 || realtime.priority > 99) fail("rt-priority", "0..99");
-  if (realtime.cpu_dma_latency_us < -1) fail("cpu-dma-latency-us", "-1 (off) or a wake-up latency >= 0 us");
+  if (realtime.cpu_dma_latency_us < -1)
+    fail("cpu-dma-latency-us", "-1 (off) or a wake-up latency >= 0 us");
   if (realtime.spin_us < 0 || std::int64_t{realtime.spin_us} * 1000 >= period_ns()) {
-    fail("spin-us", "0 <= spin-us < the tick period (" + std::to_string(period_ns() / 1000) + " us)");
+    fail("spin-us",
+         "0 <= spin-us < the tick period (" + std::to_string(period_ns() / 1000) + " us)");
   }
   validate_node_name(node_name);
   node_namespace = normalize_namespace(node_namespace);
@@ -185,8 +192,9 @@ std::int64_t NodeConfig::period_ns() const
   const double rounded = std::round(ns);
   if (std::abs(ns - rounded) > 1e-6) {
     throw ConfigError(
-      "node config: field 'rate_hz': expected a rate whose period is a whole number of "
-      "nanoseconds, got " + std::to_string(rate_hz));
+        "node config: field 'rate_hz': expected a rate whose period is a whole number of "
+        "nanoseconds, got " +
+        std::to_string(rate_hz));
   }
   return static_cast<std::int64_t>(rounded);
 }
@@ -225,7 +233,8 @@ std::uint64_t NodeConfig::max_ticks() const
 LockstepConfig NodeConfig::lockstep_waits() const
 {
   const double max_wait = max_wait_s < 0.0 ? 1.0 / rate_hz : max_wait_s;
-  return {seconds_to_ns(lockstep_wait_s < 0.0 ? max_wait : lockstep_wait_s), seconds_to_ns(command_timeout_s)};
+  return {seconds_to_ns(lockstep_wait_s < 0.0 ? max_wait : lockstep_wait_s),
+          seconds_to_ns(command_timeout_s)};
 }
 
 std::optional<std::string> NodeConfig::horizon_warning() const

@@ -18,7 +18,7 @@ RealtimeResult lock_memory(std::size_t stack_bytes)
 {
   if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
     return {false, std::string("mlockall failed: ") + std::strerror(errno) +
-                     " (needs CAP_IPC_LOCK or a memlock ulimit)"};
+                       " (needs CAP_IPC_LOCK or a memlock ulimit)"};
   }
   // Touch the stack now so the first deep call in the tick does not page-fault.
   volatile char * probe = static_cast<volatile char *>(alloca(stack_bytes));
@@ -34,14 +34,14 @@ RealtimeResult set_fifo_priority(int priority)
   const int hi = sched_get_priority_max(SCHED_FIFO);
   if (priority < lo || priority > hi) {
     return {false, "SCHED_FIFO priority " + std::to_string(priority) + " outside " +
-                     std::to_string(lo) + ".." + std::to_string(hi)};
+                       std::to_string(lo) + ".." + std::to_string(hi)};
   }
   sched_param param{};
   param.sched_priority = priority;
   const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param);
   if (rc != 0) {
     return {false, std::string("SCHED_FIFO failed: ") + std::strerror(rc) +
-                     " (needs CAP_SYS_NICE or an rtprio ulimit)"};
+                       " (needs CAP_SYS_NICE or an rtprio ulimit)"};
   }
   return {true, "SCHED_FIFO priority " + std::to_string(priority)};
 }
@@ -82,7 +82,8 @@ RealtimeResult CpuWakeupLatency::request(int max_us)
   }
   const int fd = ::open("/dev/cpu_dma_latency", O_WRONLY | O_CLOEXEC);
   if (fd < 0) {
-    return {false, std::string("/dev/cpu_dma_latency: ") + std::strerror(errno) + " (writable by root only by default)"};
+    return {false, std::string("/dev/cpu_dma_latency: ") + std::strerror(errno) +
+                       " (writable by root only by default)"};
   }
   const std::int32_t value = max_us;  // the device takes a binary s32 in µs
   if (::write(fd, &value, sizeof value) != static_cast<ssize_t>(sizeof value)) {
@@ -94,7 +95,8 @@ RealtimeResult CpuWakeupLatency::request(int max_us)
     ::close(fd_);
   }
   fd_ = fd;
-  return {true, "CPU wake-up latency held at " + std::to_string(max_us) + " us (/dev/cpu_dma_latency)"};
+  return {true,
+          "CPU wake-up latency held at " + std::to_string(max_us) + " us (/dev/cpu_dma_latency)"};
 }
 
 }  // namespace openral::hal

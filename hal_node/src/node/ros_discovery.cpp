@@ -36,7 +36,8 @@ void copy_name(char * dst, std::size_t capacity, const std::string & src, const 
 
 }  // namespace
 
-void announce_ros_node(const DdsGraph & graph, const std::string & node_name, const std::string & node_namespace)
+void announce_ros_node(const DdsGraph & graph, const std::string & node_name,
+                       const std::string & node_namespace)
 {
   const dds_entity_t participant = graph.participant();
   // rmw_dds_common's profile for this topic: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1, no `rt/`.
@@ -47,10 +48,15 @@ void announce_ros_node(const DdsGraph & graph, const std::string & node_name, co
   const dds_data_representation_id_t xcdr1 = DDS_DATA_REPRESENTATION_XCDR1;
   dds_qset_data_representation(base.get(), 1, &xcdr1);
   const dds_topic_descriptor_t * type = &rmw_dds_common_msg_dds__ParticipantEntitiesInfo__desc;
-  const dds_entity_t topic = dds_create_topic(participant, type, "ros_discovery_info", nullptr, nullptr);
-  const dds_entity_t writer = topic < 0 ? topic : dds_create_writer(participant, topic, with_type_hash(base.get(), type).get(), nullptr);
+  const dds_entity_t topic =
+      dds_create_topic(participant, type, "ros_discovery_info", nullptr, nullptr);
+  const dds_entity_t writer =
+      topic < 0
+          ? topic
+          : dds_create_writer(participant, topic, with_type_hash(base.get(), type).get(), nullptr);
   if (writer < 0) {
-    throw std::runtime_error(std::string("DDS: cannot create the ros_discovery_info writer: ") + dds_strretcode(writer));
+    throw std::runtime_error(std::string("DDS: cannot create the ros_discovery_info writer: ") +
+                             dds_strretcode(writer));
   }
 
   std::vector<Gid> readers;
@@ -58,7 +64,8 @@ void announce_ros_node(const DdsGraph & graph, const std::string & node_name, co
     readers.push_back(gid_of(graph.reader(static_cast<CommandTopic>(t))));
   }
   std::vector<Gid> writers;
-  for (dds_entity_t w : {graph.joint_states, graph.status, graph.drops, graph.ee_pose, graph.object_pose, graph.clock}) {
+  for (dds_entity_t w : {graph.joint_states, graph.status, graph.drops, graph.ee_pose,
+                         graph.object_pose, graph.clock}) {
     writers.push_back(gid_of(w));
   }
 
@@ -66,9 +73,11 @@ void announce_ros_node(const DdsGraph & graph, const std::string & node_name, co
   copy_name(node.node_namespace, sizeof(node.node_namespace), node_namespace, "the node namespace");
   copy_name(node.node_name, sizeof(node.node_name), node_name, "the node name");
   node.reader_gid_seq._buffer = readers.data();
-  node.reader_gid_seq._length = node.reader_gid_seq._maximum = static_cast<std::uint32_t>(readers.size());
+  node.reader_gid_seq._length = node.reader_gid_seq._maximum =
+      static_cast<std::uint32_t>(readers.size());
   node.writer_gid_seq._buffer = writers.data();
-  node.writer_gid_seq._length = node.writer_gid_seq._maximum = static_cast<std::uint32_t>(writers.size());
+  node.writer_gid_seq._length = node.writer_gid_seq._maximum =
+      static_cast<std::uint32_t>(writers.size());
 
   rmw_dds_common_msg_dds__ParticipantEntitiesInfo_ info{};
   info.gid = gid_of(participant);
@@ -76,7 +85,8 @@ void announce_ros_node(const DdsGraph & graph, const std::string & node_name, co
   info.node_entities_info_seq._length = info.node_entities_info_seq._maximum = 1;
   const dds_return_t rc = dds_write(writer, &info);
   if (rc < 0) {
-    throw std::runtime_error(std::string("DDS: cannot write ros_discovery_info: ") + dds_strretcode(rc));
+    throw std::runtime_error(std::string("DDS: cannot write ros_discovery_info: ") +
+                             dds_strretcode(rc));
   }
 }
 

@@ -43,7 +43,8 @@ std_msgs_msg_dds__Header_ header_at(std::int64_t ns, char * frame_id)
   return h;
 }
 
-void write_pose(dds_entity_t writer, std::int64_t stamp_ns, const std::array<double, 3> & p, const std::array<double, 4> & q)
+void write_pose(dds_entity_t writer, std::int64_t stamp_ns, const std::array<double, 3> & p,
+                const std::array<double, 4> & q)
 {
   geometry_msgs_msg_dds__PoseStamped_ m{};
   m.header = header_at(stamp_ns, kWorld);
@@ -54,15 +55,15 @@ void write_pose(dds_entity_t writer, std::int64_t stamp_ns, const std::array<dou
 
 }  // namespace
 
-StatePublisher::StatePublisher(
-  const DdsGraph & graph, const RobotDescription & description, Channels & channels,
-  std::string backend_name, std::int64_t period_ns)
-: graph_(graph),
-  channels_(channels),
-  backend_(std::move(backend_name)),
-  period_ns_(period_ns),
-  record_(std::make_unique<TickRecord>()),
-  last_(std::make_unique<TickRecord>())
+StatePublisher::StatePublisher(const DdsGraph & graph, const RobotDescription & description,
+                               Channels & channels, std::string backend_name,
+                               std::int64_t period_ns)
+    : graph_(graph),
+      channels_(channels),
+      backend_(std::move(backend_name)),
+      period_ns_(period_ns),
+      record_(std::make_unique<TickRecord>()),
+      last_(std::make_unique<TickRecord>())
 {
   for (std::size_t i = 0; i < kJointCount; ++i) {
     names_[i] = description.joints[i].name;
@@ -181,9 +182,9 @@ void StatePublisher::log_drops(bool force)
     if (t.pending == 0 || (!force && now - t.last_log < std::chrono::seconds(1))) {
       continue;
     }
-    spdlog::warn(
-      "dropped {} chunk(s): {} (last trace {}, expected width {}, received {})", t.pending,
-      drop_reason_name(static_cast<DropReason>(i)), t.last_trace, t.expected, t.received);
+    spdlog::warn("dropped {} chunk(s): {} (last trace {}, expected width {}, received {})",
+                 t.pending, drop_reason_name(static_cast<DropReason>(i)), t.last_trace, t.expected,
+                 t.received);
     t.pending = 0;
     t.last_log = now;
   }

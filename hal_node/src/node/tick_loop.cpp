@@ -33,17 +33,17 @@ std::uint64_t growth(const std::atomic<std::uint64_t> & counter, std::uint64_t &
 
 }  // namespace
 
-TickLoop::TickLoop(
-  sim::Backend & backend, const ActionLayout & layout, const AccumulatorConfig & config,
-  Channels & channels, std::uint32_t status_every_ticks)
-: backend_(backend),
-  packer_(layout),
-  channels_(channels),
-  status_every_(status_every_ticks == 0 ? 1 : status_every_ticks),
-  accumulator_(std::make_unique<Accumulator>(config)),
-  arbiter_(config.command_timeout_ticks),
-  event_(std::make_unique<InputEvent>()),
-  timer_(backend.period_ns(), 0)
+TickLoop::TickLoop(sim::Backend & backend, const ActionLayout & layout,
+                   const AccumulatorConfig & config, Channels & channels,
+                   std::uint32_t status_every_ticks)
+    : backend_(backend),
+      packer_(layout),
+      channels_(channels),
+      status_every_(status_every_ticks == 0 ? 1 : status_every_ticks),
+      accumulator_(std::make_unique<Accumulator>(config)),
+      arbiter_(config.command_timeout_ticks),
+      event_(std::make_unique<InputEvent>()),
+      timer_(backend.period_ns(), 0)
 {
   backend_.snapshot(record_.snapshot);
 }
@@ -68,16 +68,15 @@ void TickLoop::drain_input(LockstepGate * gate) noexcept
   }
   const std::int64_t now = gate ? monotonic_now_ns() : 0;
   for (std::size_t n = 0; n < kMaxEventsPerTick && channels_.input.try_pop(*event_); ++n) {
-    std::visit(
-      Overloaded{
-        [&](const SourcedChunk & c) {
-          if (!admit_source(c)) return;
-          if (gate) gate->observe(c.chunk, now);
-          acc.offer(c.chunk);
-          record_.phases.input_queued_ns = std::max(record_.phases.input_queued_ns, c.queued_ns);
-        },
-        [&acc](const Refusal & r) { acc.refuse(r); }},
-      *event_);
+    std::visit(Overloaded{[&](const SourcedChunk & c) {
+                            if (!admit_source(c)) return;
+                            if (gate) gate->observe(c.chunk, now);
+                            acc.offer(c.chunk);
+                            record_.phases.input_queued_ns =
+                                std::max(record_.phases.input_queued_ns, c.queued_ns);
+                          },
+                          [&acc](const Refusal & r) { acc.refuse(r); }},
+               *event_);
   }
   acc.cmd_vel_lost_to_full_queue(growth(channels_.cmd_vel_lost, cmd_vel_lost_seen_));
   CmdVel teleop;
@@ -182,7 +181,8 @@ void TickLoop::run(const std::atomic<bool> & stop, std::uint64_t max_ticks) noex
   (void)prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
   timer_.restart(monotonic_now_ns());
   while (!stop.load(std::memory_order_acquire) && (max_ticks == 0 || ticks_ < max_ticks)) {
-    while (timer_.deadline_ns() - monotonic_now_ns() > kStopSlice && !stop.load(std::memory_order_acquire)) {
+    while (timer_.deadline_ns() - monotonic_now_ns() > kStopSlice &&
+           !stop.load(std::memory_order_acquire)) {
       sleep_until_ns(monotonic_now_ns() + kStopSlice);
     }
     if (stop.load(std::memory_order_acquire)) {

@@ -8,8 +8,8 @@ namespace openral::hal
 
 std::string version_text()
 {
-  return std::string("panda_mobile_hal ") + OPENRAL_VERSION + " (git " + OPENRAL_GIT_REVISION + ")\n" +
-         describe(linked_dds_library());
+  return std::string("panda_mobile_hal ") + OPENRAL_VERSION + " (git " + OPENRAL_GIT_REVISION +
+         ")\n" + describe(linked_dds_library());
 }
 
 }  // namespace openral::hal

@@ -11,7 +11,10 @@ namespace
 
 struct EndpointDeleter
 {
-  void operator()(dds_builtintopic_endpoint_t * e) const noexcept { dds_builtintopic_free_endpoint(e); }
+  void operator()(dds_builtintopic_endpoint_t * e) const noexcept
+  {
+    dds_builtintopic_free_endpoint(e);
+  }
 };
 
 }  // namespace
@@ -23,14 +26,16 @@ WriterTable::WriterTable(const DdsGraph & graph, bool allow_hashless)
   }
 }
 
-std::optional<WriterRecord> WriterTable::look_up(CommandTopic topic, dds_instance_handle_t publication)
+std::optional<WriterRecord> WriterTable::look_up(CommandTopic topic,
+                                                 dds_instance_handle_t publication)
 {
   const WriterGate & gate = gates_[static_cast<std::size_t>(topic)];
   const std::unique_ptr<dds_builtintopic_endpoint_t, EndpointDeleter> writer(
-    dds_get_matched_publication_data(gate.reader(), publication));
+      dds_get_matched_publication_data(gate.reader(), publication));
   if (!writer) {
     spdlog::warn(
-      "{}: a sample of writer {:#x}, which is no longer matched: refused, its type is unproven", gate.topic(), publication);
+        "{}: a sample of writer {:#x}, which is no longer matched: refused, its type is unproven",
+        gate.topic(), publication);
     return std::nullopt;
   }
   WriterRecord r;
@@ -39,8 +44,9 @@ std::optional<WriterRecord> WriterTable::look_up(CommandTopic topic, dds_instanc
   if (topic != CommandTopic::kCmdVel && alive_.insert(r.source).second) {
     const auto & g = writer->participant_key.v;
     spdlog::info(
-      "command source {:#x} is participant {:02x}{:02x}{:02x}{:02x}:{:02x}{:02x}{:02x}{:02x}:{:02x}{:02x}{:02x}{:02x}",
-      r.source, g[0], g[1], g[2], g[3], g[4], g[5], g[6], g[7], g[8], g[9], g[10], g[11]);
+        "command source {:#x} is participant "
+        "{:02x}{:02x}{:02x}{:02x}:{:02x}{:02x}{:02x}{:02x}:{:02x}{:02x}{:02x}{:02x}",
+        r.source, g[0], g[1], g[2], g[3], g[4], g[5], g[6], g[7], g[8], g[9], g[10], g[11]);
   }
   return r;
 }

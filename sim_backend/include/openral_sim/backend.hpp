@@ -21,20 +21,20 @@ using hal::kJointCount;
 /// State after a step, in docs/design.md §4 joint order. Plain data, fixed size.
 struct Snapshot
 {
-  std::int64_t sim_time_ns{0};      ///< exactly ticks * period_ns (integer counter)
-  std::uint64_t ticks{0};           ///< step() calls that advanced time
-  std::uint64_t physics_steps{0};   ///< one per tick (MuJoCo substeps are not counted here)
-  std::array<double, kJointCount> position{};  ///< [m] / [rad]; gripper = opening [m]
-  std::array<double, kJointCount> velocity{};  ///< [m/s] / [rad/s]; gripper = opening rate
-  std::array<double, kJointCount> effort{};    ///< [N] / [N·m] applied by the actuators
-  std::array<double, 3> ee_position{};         ///< grasp point, world frame [m]
+  std::int64_t sim_time_ns{0};     ///< exactly ticks * period_ns (integer counter)
+  std::uint64_t ticks{0};          ///< step() calls that advanced time
+  std::uint64_t physics_steps{0};  ///< one per tick (MuJoCo substeps are not counted here)
+  std::array<double, kJointCount> position{};        ///< [m] / [rad]; gripper = opening [m]
+  std::array<double, kJointCount> velocity{};        ///< [m/s] / [rad/s]; gripper = opening rate
+  std::array<double, kJointCount> effort{};          ///< [N] / [N·m] applied by the actuators
+  std::array<double, 3> ee_position{};               ///< grasp point, world frame [m]
   std::array<double, 4> ee_orientation{0, 0, 0, 1};  ///< quaternion x, y, z, w (ROS order)
-  std::array<double, 3> base_pose{};           ///< x [m], y [m], yaw [rad] in the world
-  double gripper_opening{0.0};                 ///< [m]
+  std::array<double, 3> base_pose{};                 ///< x [m], y [m], yaw [rad] in the world
+  double gripper_opening{0.0};                       ///< [m]
   bool has_object{false};
-  std::array<double, 3> object_position{};     ///< the graspable object's world position [m]
+  std::array<double, 3> object_position{};  ///< the graspable object's world position [m]
   std::array<double, 4> object_orientation{0, 0, 0, 1};  ///< quaternion x, y, z, w
-  std::array<double, 6> last_cartesian_delta{};  ///< last commanded OSC delta (normalized)
+  std::array<double, 6> last_cartesian_delta{};          ///< last commanded OSC delta (normalized)
 };
 
 /// Result of one step. The step never throws; a refused action leaves the commands of the
@@ -42,7 +42,8 @@ struct Snapshot
 enum class StepResult : std::uint8_t
 {
   kOk,
-  kRejectedAction,  ///< wrong size or non-finite value: ignored, previous commands held, time advanced
+  kRejectedAction,  ///< wrong size or non-finite value: ignored, previous commands held, time
+                    ///< advanced
   kDiverged,        ///< physics produced NaN/Inf: state reset to the last good one, time advanced
 };
 

@@ -27,9 +27,17 @@ namespace openral::sim
 {
 
 /// Initial twin state: base at the origin, arm in Franka's ready pose, hand open.
-inline constexpr std::array<double, kJointCount> kTwinHomePosition{
-  0.0, 0.0, 0.0, 0.0, -0.785398163397448, 0.0, -2.356194490192345, 0.0, 1.570796326794897,
-  0.785398163397448, 0.08};
+inline constexpr std::array<double, kJointCount> kTwinHomePosition{0.0,
+                                                                   0.0,
+                                                                   0.0,
+                                                                   0.0,
+                                                                   -0.785398163397448,
+                                                                   0.0,
+                                                                   -2.356194490192345,
+                                                                   0.0,
+                                                                   1.570796326794897,
+                                                                   0.785398163397448,
+                                                                   0.08};
 
 class DigitalTwin final : public Backend
 {
@@ -39,9 +47,9 @@ public:
   /// @param initial      initial qpos in wire order
   /// @throws hal::ConfigError for an unknown layout or a non-positive period.
   /// @note Not tick-safe (setup).
-  DigitalTwin(
-    const hal::RobotDescription & description, const std::string & layout_name,
-    std::int64_t period_ns, const std::array<double, kJointCount> & initial = kTwinHomePosition);
+  DigitalTwin(const hal::RobotDescription & description, const std::string & layout_name,
+              std::int64_t period_ns,
+              const std::array<double, kJointCount> & initial = kTwinHomePosition);
 
   /// Apply the ADR rules above. Wrong size / non-finite -> kRejectedAction: nothing is written,
   /// the previous base twist keeps integrating, time advances.

@@ -29,10 +29,10 @@ namespace openral::sim
 
 struct JointLimiterParams
 {
-  double arm_margin{0.02};       ///< [rad] kept clear of each arm joint's position limits
-  double velocity_scale{0.9};   ///< commanded velocity ceiling as a fraction of the limit
+  double arm_margin{0.02};         ///< [rad] kept clear of each arm joint's position limits
+  double velocity_scale{0.9};      ///< commanded velocity ceiling as a fraction of the limit
   double brake_acceleration{5.0};  ///< [rad/s²] deceleration the barrier plans with
-  double barrier_gain{20.0};     ///< [1/s] k: velocity ceiling = k d close to the limit
+  double barrier_gain{20.0};       ///< [1/s] k: velocity ceiling = k d close to the limit
   /// [rad/s²] |a| bound on the joints the barrier leaves free once one is at a bound, and on
   /// every joint under the joint PD (libfranka's kMaxJointAcceleration is 7.5..20 for the real
   /// arm), see joint_envelope.hpp.
@@ -60,7 +60,8 @@ public:
   /// [lo, hi] accelerations [rad/s²] for joint `i` at position `q`, velocity `qd` that keep
   /// the velocity after the next integration step `dt` (Euler: qd' = qd + a dt) under its
   /// ceiling. lo <= hi always. Tick-safe.
-  std::pair<double, double> acceleration_bounds(std::size_t i, double q, double qd, double dt) const noexcept;
+  std::pair<double, double> acceleration_bounds(std::size_t i, double q, double qd,
+                                                double dt) const noexcept;
 
   /// Velocity limit of joint `i` [rad/s] or [m/s]. Tick-safe.
   double velocity(std::size_t i) const noexcept { return velocity_[i]; }

@@ -20,7 +20,7 @@ namespace openral::sim
 /// Names the backend looks up in the MJCF besides the description's joints.
 struct MujocoOptions
 {
-  std::string ee_site{"grip_site"};          ///< grasp point site (the OSC controls this)
+  std::string ee_site{"grip_site"};           ///< grasp point site (the OSC controls this)
   std::string arm_mount_body{"panda_link0"};  ///< OSC delta frame; moves with the base
   std::string object_body{"kettle"};          ///< graspable object (optional: "" or absent = none)
   std::string home_key{"home"};               ///< keyframe for the initial state and OSC posture
@@ -39,9 +39,8 @@ public:
   /// @throws hal::ConfigError naming the path and MuJoCo's error for a missing/broken model,
   ///         the field for a non-integer period / timestep ratio, or a missing joint/actuator.
   /// @note Not tick-safe (setup).
-  MujocoBackend(
-    const hal::RobotDescription & description, const std::string & layout_name,
-    std::int64_t period_ns, const MujocoOptions & options = MujocoOptions{});
+  MujocoBackend(const hal::RobotDescription & description, const std::string & layout_name,
+                std::int64_t period_ns, const MujocoOptions & options = MujocoOptions{});
   /// Frees the model and data. Not tick-safe.
   ~MujocoBackend() override;
   MujocoBackend(const MujocoBackend &) = delete;
@@ -83,7 +82,8 @@ private:
 /// robot.yaml's [lower, upper] inside the MJCF joint ranges) without building a backend: the
 /// digital twin holds the same limits as the physics, so it is held to the same model.
 /// @throws hal::ConfigError naming the field. Not tick-safe (setup).
-void check_description_against_model(const hal::RobotDescription & description, const MujocoOptions & options = {});
+void check_description_against_model(const hal::RobotDescription & description,
+                                     const MujocoOptions & options = {});
 
 }  // namespace openral::sim
 

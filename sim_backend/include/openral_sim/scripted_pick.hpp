@@ -46,24 +46,24 @@ const char * pick_phase_name(PickPhase phase) noexcept;
 struct PickScriptParams
 {
   std::array<double, 3> handle_offset{0.0, 0.0, 0.12};  ///< handle centre in the object frame [m]
-  double reach{0.55};        ///< handle distance ahead of the base origin to stop at [m]
-  double k_base{1.5};        ///< drive gain [1/s]
-  double v_base{0.3};        ///< drive speed cap [m/s]
-  double base_tol{0.01};     ///< [m]
-  double hover{0.10};        ///< pre-grasp height above the handle [m]
-  double grasp_dz{0.0};      ///< grasp point relative to the handle centre [m]
-  double lift{0.15};         ///< lift height [m]
-  double k_pos{1.0};         ///< EE position gain (1 = whole error as this tick's goal)
-  double k_rot{1.0};         ///< EE orientation gain
-  double max_delta{0.5};     ///< normalized delta cap per axis
-  double align_tol{0.01};    ///< [m]
+  double reach{0.55};         ///< handle distance ahead of the base origin to stop at [m]
+  double k_base{1.5};         ///< drive gain [1/s]
+  double v_base{0.3};         ///< drive speed cap [m/s]
+  double base_tol{0.01};      ///< [m]
+  double hover{0.10};         ///< pre-grasp height above the handle [m]
+  double grasp_dz{0.0};       ///< grasp point relative to the handle centre [m]
+  double lift{0.15};          ///< lift height [m]
+  double k_pos{1.0};          ///< EE position gain (1 = whole error as this tick's goal)
+  double k_rot{1.0};          ///< EE orientation gain
+  double max_delta{0.5};      ///< normalized delta cap per axis
+  double align_tol{0.01};     ///< [m]
   double descend_tol{0.005};  ///< [m]
-  double lift_tol{0.01};     ///< [m]
-  int close_ticks{12};       ///< ticks with the gripper commanded closed before lifting
-  int hold_ticks{40};        ///< ticks holding the lifted object
-  int phase_timeout{200};    ///< ticks before a phase gives up
-  double open_width{0.08};   ///< [m]
-  double closed_width{0.0};  ///< [m]
+  double lift_tol{0.01};      ///< [m]
+  int close_ticks{12};        ///< ticks with the gripper commanded closed before lifting
+  int hold_ticks{40};         ///< ticks holding the lifted object
+  int phase_timeout{200};     ///< ticks before a phase gives up
+  double open_width{0.08};    ///< [m]
+  double closed_width{0.0};   ///< [m]
 };
 
 class ScriptedPick

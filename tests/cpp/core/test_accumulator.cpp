@@ -346,8 +346,8 @@ TEST_F(AccumulatorTest, watchdog_retires_a_running_joint_trajectory_and_the_arm_
     const TickCommand cmd = acc_->resolve();
     ASSERT_TRUE(cmd.watchdog_tripped) << k;
     EXPECT_EQ(cmd.trace_id, 0u);
-    EXPECT_TRUE(cmd.joints.hold_arm);             // the backend holds the MEASURED position
-    EXPECT_DOUBLE_EQ(cmd.joints.q[3], 0.04 * 19);  // the target does not move on either
+    EXPECT_TRUE(cmd.joints.hold_arm);                   // the backend holds the MEASURED position
+    EXPECT_DOUBLE_EQ(cmd.joints.q[3], 0.04 * 19);       // the target does not move on either
     EXPECT_DOUBLE_EQ(cmd.gripper_opening, 0.002 * 19);  // the gripper holds
     EXPECT_DOUBLE_EQ(cmd.base_twist.twist[0], 0.0);
   }
@@ -383,7 +383,8 @@ TEST_F(AccumulatorTest, zero_cmd_vel_after_a_trip_revives_nothing_and_drives_onl
   EXPECT_TRUE(teleop.joints.hold_arm);
 }
 
-TEST_F(AccumulatorTest, only_a_new_policy_trace_clears_the_watchdog_and_only_an_arm_surface_ends_the_hold)
+TEST_F(AccumulatorTest,
+       only_a_new_policy_trace_clears_the_watchdog_and_only_an_arm_surface_ends_the_hold)
 {
   AccumulatorConfig c;
   c.command_timeout_ticks = 3;
@@ -436,7 +437,8 @@ TEST_F(AccumulatorTest, watchdog_releases_a_base_pose_target_so_the_base_stops)
   ASSERT_TRUE(tripped.watchdog_tripped);
   EXPECT_FALSE(tripped.joints.base);
   EXPECT_TRUE(tripped.joints.arm);  // the arm holds its joint targets
-  acc_->offer(cartesian_chunk(2, 1, {0.0}));  // a new arm-only command must not revive the old target
+  acc_->offer(
+      cartesian_chunk(2, 1, {0.0}));  // a new arm-only command must not revive the old target
   EXPECT_FALSE(acc_->resolve().joints.base);
 }
 
@@ -459,7 +461,7 @@ TEST_F(AccumulatorTest, decoder_refusals_and_queue_losses_are_counted_as_receive
   r.trace_id = 9;
   acc_->refuse(r);
   acc_->lost_to_full_queue(2);
-  const auto& k = acc_->counters();
+  const auto & k = acc_->counters();
   EXPECT_EQ(k.received, 3u);
   EXPECT_EQ(k.dropped[static_cast<std::size_t>(DropReason::kWrongWidth)], 1u);
   EXPECT_EQ(k.dropped[static_cast<std::size_t>(DropReason::kQueueFull)], 2u);
@@ -507,10 +509,18 @@ TEST_F(AccumulatorTest, conservation_holds_under_random_interleavings)
         const std::uint64_t trace = 1 + static_cast<std::uint64_t>(tick) + rng() % 6;
         const auto count = static_cast<std::uint8_t>(1 + rng() % 4);
         switch (rng() % 4) {
-          case 0: acc_->offer(cartesian_chunk(trace, count, {0.1})); break;
-          case 1: acc_->offer(twist_chunk(trace, count, {0.1})); break;
-          case 2: acc_->offer(gripper_chunk(trace, count, {0.01})); break;
-          default: acc_->offer(joint_chunk<JointPositionChunk10>(trace, count, 0.1)); break;
+          case 0:
+            acc_->offer(cartesian_chunk(trace, count, {0.1}));
+            break;
+          case 1:
+            acc_->offer(twist_chunk(trace, count, {0.1}));
+            break;
+          case 2:
+            acc_->offer(gripper_chunk(trace, count, {0.01}));
+            break;
+          default:
+            acc_->offer(joint_chunk<JointPositionChunk10>(trace, count, 0.1));
+            break;
         }
         ++offered;
         ASSERT_TRUE(acc_->counters().conserved());

@@ -6,11 +6,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <optional>
-#include <iterator>
 #include <cstdint>
 #include <cstdio>
+#include <iterator>
 #include <limits>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <utility>
@@ -34,8 +34,8 @@ using WireLegacy = openral_msgs_msg_dds__ActionChunk_;
 constexpr std::size_t kCapacity = kMaxHorizon + 8;  // room for an oversized chunk
 
 // A posture inside every limit of config/panda_mobile/robot.yaml, in wire order.
-constexpr std::array<double, 11> kHome11 = {0.5, -0.25, 0.1, 0.0, -0.3, 0.0, -2.0,
-                                            0.0, 1.8,   0.7, 0.04};
+constexpr std::array<double, 11> kHome11 = {0.5,  -0.25, 0.1, 0.0, -0.3, 0.0,
+                                            -2.0, 0.0,   1.8, 0.7, 0.04};
 constexpr std::array<double, 6> kCartesian = {0.1, -0.2, 0.3, -0.4, 0.5, -0.6};
 constexpr std::array<double, 6> kTwist = {0.4, -0.3, 0.0, 0.0, 0.0, 0.9};
 constexpr double kOpening = 0.03;
@@ -43,13 +43,12 @@ constexpr double kOpening = 0.03;
 const RobotDescription & shipped_description()
 {
   static const RobotDescription d =
-    RobotDescription::load(std::string(OPENRAL_SOURCE_DIR) + "/config/panda_mobile/robot.yaml");
+      RobotDescription::load(std::string(OPENRAL_SOURCE_DIR) + "/config/panda_mobile/robot.yaml");
   return d;
 }
 
-WireHeader make_header(
-  std::uint64_t trace_id = 42, std::uint8_t chunk_count = 3, const char * frame_id = "",
-  const char * ee_name = "")
+WireHeader make_header(std::uint64_t trace_id = 42, std::uint8_t chunk_count = 3,
+                       const char * frame_id = "", const char * ee_name = "")
 {
   WireHeader h{};
   h.trace_id = trace_id;
@@ -105,16 +104,16 @@ const double * values_of(const BodyTwist & r) { return r.twist.data(); }
 std::vector<double> flatten(const AnyChunk & chunk)
 {
   return std::visit(
-    [](const auto & c) {
-      using C = std::decay_t<decltype(c)>;
-      std::vector<double> v;
-      for (std::size_t k = 0; k < c.horizon; ++k) {
-        const double * row = values_of(c.rows[k]);
-        v.insert(v.end(), row, row + C::kWidth);
-      }
-      return v;
-    },
-    chunk);
+      [](const auto & c) {
+        using C = std::decay_t<decltype(c)>;
+        std::vector<double> v;
+        for (std::size_t k = 0; k < c.horizon; ++k) {
+          const double * row = values_of(c.rows[k]);
+          v.insert(v.end(), row, row + C::kWidth);
+        }
+        return v;
+      },
+      chunk);
 }
 
 /// Hand-built wire samples that own their row storage.
@@ -442,7 +441,8 @@ TEST_F(DecoderTest, undeclared_frame_id_is_refused_as_unknown_frame)
 TEST_F(DecoderTest, declared_frame_a_surface_is_not_executed_in_is_refused_as_unknown_frame)
 {
   TwistWire twist;
-  twist.msg.header.frame_id = const_cast<char *>("world");  // declared, but the base runs twists in base_link
+  twist.msg.header.frame_id =
+      const_cast<char *>("world");  // declared, but the base runs twists in base_link
   expect_refused(twist.msg, DropReason::kUnknownFrame);
   twist.msg.header.frame_id = const_cast<char *>("base_link");
   AnyChunk out;
@@ -808,12 +808,12 @@ TEST_P(NonFiniteSweep, any_slot_of_any_legacy_mode_is_refused_as_non_finite)
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-  QuietSignalingInfinite, NonFiniteSweep,
-  ::testing::Values(
-    std::numeric_limits<double>::quiet_NaN(), -std::numeric_limits<double>::quiet_NaN(),
-    std::numeric_limits<double>::signaling_NaN(), std::numeric_limits<double>::infinity(),
-    -std::numeric_limits<double>::infinity()));
+INSTANTIATE_TEST_SUITE_P(QuietSignalingInfinite, NonFiniteSweep,
+                         ::testing::Values(std::numeric_limits<double>::quiet_NaN(),
+                                           -std::numeric_limits<double>::quiet_NaN(),
+                                           std::numeric_limits<double>::signaling_NaN(),
+                                           std::numeric_limits<double>::infinity(),
+                                           -std::numeric_limits<double>::infinity()));
 
 // ---------------------------------------------------------------- legacy flat ActionChunk_
 
@@ -887,13 +887,14 @@ TEST_P(LegacyRightWidth, legacy_header_is_validated_like_the_typed_paths)
   expect_refused(w.msg, DropReason::kUnknownEe);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-  EveryMode, LegacyRightWidth,
-  ::testing::Values(
-    LegacyCase{1, 7, 0, "joint_position_7"}, LegacyCase{1, 10, 1, "joint_position_10"},
-    LegacyCase{1, 11, 2, "joint_position_11"}, LegacyCase{2, 6, 3, "cartesian_delta"},
-    LegacyCase{3, 1, 4, "gripper_position"}, LegacyCase{4, 6, 5, "body_twist"}),
-  [](const auto & info) { return std::string(info.param.name); });
+INSTANTIATE_TEST_SUITE_P(EveryMode, LegacyRightWidth,
+                         ::testing::Values(LegacyCase{1, 7, 0, "joint_position_7"},
+                                           LegacyCase{1, 10, 1, "joint_position_10"},
+                                           LegacyCase{1, 11, 2, "joint_position_11"},
+                                           LegacyCase{2, 6, 3, "cartesian_delta"},
+                                           LegacyCase{3, 1, 4, "gripper_position"},
+                                           LegacyCase{4, 6, 5, "body_twist"}),
+                         [](const auto & info) { return std::string(info.param.name); });
 
 struct WrongWidthCase
 {
@@ -925,13 +926,12 @@ TEST_P(LegacyWrongWidth, wrong_n_dof_is_refused_with_both_widths_and_never_resha
 }
 
 INSTANTIATE_TEST_SUITE_P(
-  EveryMode, LegacyWrongWidth,
-  ::testing::Values(
-    WrongWidthCase{1, 11, {0, 1, 2, 3, 6, 8, 9, 12, 66}, "joint_position"},
-    WrongWidthCase{2, 6, {0, 1, 3, 7, 11}, "cartesian_delta"},
-    WrongWidthCase{3, 1, {0, 2, 3, 6}, "gripper_position"},
-    WrongWidthCase{4, 6, {0, 1, 3, 7, 11}, "body_twist"}),
-  [](const auto & info) { return std::string(info.param.name); });
+    EveryMode, LegacyWrongWidth,
+    ::testing::Values(WrongWidthCase{1, 11, {0, 1, 2, 3, 6, 8, 9, 12, 66}, "joint_position"},
+                      WrongWidthCase{2, 6, {0, 1, 3, 7, 11}, "cartesian_delta"},
+                      WrongWidthCase{3, 1, {0, 2, 3, 6}, "gripper_position"},
+                      WrongWidthCase{4, 6, {0, 1, 3, 7, 11}, "body_twist"}),
+    [](const auto & info) { return std::string(info.param.name); });
 
 TEST_F(DecoderTest, legacy_control_mode_outside_1_to_4_is_refused_as_unknown_mode)
 {
@@ -1082,12 +1082,14 @@ namespace
 
 TEST(DecoderCheckTwist, teleop_twist_follows_the_body_twist_row_rules)
 {
-  const Decoder decoder(RobotDescription::load(OPENRAL_SOURCE_DIR "/config/panda_mobile/robot.yaml"));
+  const Decoder decoder(
+      RobotDescription::load(OPENRAL_SOURCE_DIR "/config/panda_mobile/robot.yaml"));
   const auto reason_of = [&decoder](std::array<double, 6> v) {
     BodyTwist t;
     t.twist = v;
     Refusal why;
-    return decoder.check_twist(t, why) ? std::optional<DropReason>{} : std::optional<DropReason>{why.reason};
+    return decoder.check_twist(t, why) ? std::optional<DropReason>{}
+                                       : std::optional<DropReason>{why.reason};
   };
   EXPECT_EQ(reason_of({0.5, -0.2, 0, 0, 0, 1.0}), std::nullopt);
   EXPECT_EQ(reason_of({std::nan(""), 0, 0, 0, 0, 0}), DropReason::kNonFinite);

@@ -35,7 +35,8 @@ TEST_F(LockstepGateTest, waits_for_ever_before_the_first_trace_and_ticks_when_on
   EXPECT_EQ(gate_.decide(13 * kMs), LockstepWake::kWait);
 }
 
-TEST_F(LockstepGateTest, a_partial_trace_flushes_after_max_wait_of_wall_time_and_stays_open_until_applied)
+TEST_F(LockstepGateTest,
+       a_partial_trace_flushes_after_max_wait_of_wall_time_and_stays_open_until_applied)
 {
   gate_.observe(cartesian_chunk(4, 2, {0.1}), 100 * kMs);
   EXPECT_EQ(gate_.next_expiry_ns(), 150 * kMs);
@@ -71,7 +72,8 @@ TEST_F(LockstepGateTest, a_newer_trace_takes_over_and_its_own_first_chunk_starts
   EXPECT_EQ(gate_.decide(80 * kMs), LockstepWake::kMaxWait);
 }
 
-TEST_F(LockstepGateTest, after_a_trace_silence_of_command_timeout_means_one_watchdog_tick_per_timeout)
+TEST_F(LockstepGateTest,
+       after_a_trace_silence_of_command_timeout_means_one_watchdog_tick_per_timeout)
 {
   gate_.observe(twist_chunk(1, 1, {0.1}), 0);
   gate_.ticked(1, 0);

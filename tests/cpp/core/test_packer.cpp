@@ -19,7 +19,7 @@ namespace
 const RobotDescription & shipped_description()
 {
   static const RobotDescription d =
-    RobotDescription::load(std::string(OPENRAL_SOURCE_DIR) + "/config/panda_mobile/robot.yaml");
+      RobotDescription::load(std::string(OPENRAL_SOURCE_DIR) + "/config/panda_mobile/robot.yaml");
   return d;
 }
 
@@ -261,7 +261,8 @@ TEST(PackerUnpack, unpack_refuses_a_wrong_size_and_leaves_output_untouched)
   packer.pack(full_command(), action);
   UnpackedAction u;
   u.gripper_opening = 7.0;
-  for (const std::size_t size : {std::size_t{0}, std::size_t{9}, std::size_t{11}, std::size_t{12}}) {
+  for (const std::size_t size :
+       {std::size_t{0}, std::size_t{9}, std::size_t{11}, std::size_t{12}}) {
     action.size = size;
     EXPECT_FALSE(packer.unpack(action, u)) << "size " << size;
     EXPECT_EQ(u.gripper_opening, 7.0);
@@ -273,8 +274,7 @@ TEST(PackerUnpack, unpack_refuses_non_finite_slots_and_joint_targets)
   const Packer packer(shipped_description().layout("robosuite_panda_omron"));
   for (const double bad :
        {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::signaling_NaN(),
-        std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()})
-  {
+        std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()}) {
     for (std::size_t i = 0; i < packer.size(); ++i) {
       EnvAction action;
       packer.pack(full_command(), action);
@@ -325,8 +325,8 @@ TEST(PackerLayout, a_layout_built_in_code_is_packed_as_declared)
   EnvAction out;
   packer.pack(full_command(), out);
   ASSERT_EQ(out.size, 3u);
-  EXPECT_DOUBLE_EQ(out.values[0], 0.5);          // 10 * 0.05
-  EXPECT_EQ(out.values[1], 9.0);                 // no slice: layout default
+  EXPECT_DOUBLE_EQ(out.values[0], 0.5);  // 10 * 0.05
+  EXPECT_EQ(out.values[1], 9.0);         // no slice: layout default
   EXPECT_DOUBLE_EQ(out.values[2], 2.0 * 0.75 + 0.25);
 }
 

@@ -15,7 +15,7 @@ namespace
 {
 
 const std::string kShippedPath =
-  std::string(OPENRAL_SOURCE_DIR) + "/config/panda_mobile/robot.yaml";
+    std::string(OPENRAL_SOURCE_DIR) + "/config/panda_mobile/robot.yaml";
 
 /// A small valid description; each malformed case below edits one line of it.
 const char * const kValid = R"(
@@ -80,7 +80,7 @@ TEST(ShippedDescription, loads_eleven_joints_in_wire_order)
 {
   const RobotDescription d = RobotDescription::load(kShippedPath);
   EXPECT_EQ(d.name, "panda_mobile");
-  const char * const order[] = {"base_x",       "base_y",       "base_yaw",    "panda_joint1",
+  const char * const order[] = {"base_x",       "base_y",       "base_yaw",     "panda_joint1",
                                 "panda_joint2", "panda_joint3", "panda_joint4", "panda_joint5",
                                 "panda_joint6", "panda_joint7", "panda_gripper"};
   ASSERT_EQ(d.joints.size(), kJointCount);
@@ -129,8 +129,8 @@ TEST(ShippedDescription, resolves_the_model_path_relative_to_the_file)
 {
   const RobotDescription d = RobotDescription::load(kShippedPath);
   const std::filesystem::path expected =
-    (std::filesystem::path(OPENRAL_SOURCE_DIR) / "sim_backend/models/panda_mobile.xml")
-      .lexically_normal();
+      (std::filesystem::path(OPENRAL_SOURCE_DIR) / "sim_backend/models/panda_mobile.xml")
+          .lexically_normal();
   EXPECT_EQ(d.model_path, expected);
 }
 
@@ -198,12 +198,14 @@ TEST(RobotDescriptionParse, misspelt_section_is_refused_not_dropped)
 
 TEST(RobotDescriptionParse, misspelt_joint_key_is_refused)
 {
-  expect_refused(edit("velocity: 2.175, effort: 87}", "velocity: 2.175, efort: 87}"), {"joints[3].efort"});
+  expect_refused(edit("velocity: 2.175, effort: 87}", "velocity: 2.175, efort: 87}"),
+                 {"joints[3].efort"});
 }
 
 TEST(RobotDescriptionParse, misspelt_slice_key_is_refused)
 {
-  expect_refused(edit("default: [0.08]}", "defaults: [0.08]}"), {"slices[2].defaults", "unknown key"});
+  expect_refused(edit("default: [0.08]}", "defaults: [0.08]}"),
+                 {"slices[2].defaults", "unknown key"});
 }
 
 TEST(RobotDescriptionParse, empty_command_frame_list_is_refused)
@@ -214,15 +216,20 @@ TEST(RobotDescriptionParse, empty_command_frame_list_is_refused)
 
 TEST(RobotDescriptionParse, non_positive_velocity_and_effort_are_refused)
 {
-  expect_refused(edit("velocity: 2.175, effort: 87}", "velocity: -2.175, effort: 87}"), {"joints[3].velocity", "positive"});
-  expect_refused(edit("velocity: 2.61,  effort: 12}", "velocity: 2.61,  effort: -12}"), {"joints[7].effort", "positive"});
-  expect_refused(edit("velocity: 1.0, effort: 1500}", "velocity: 1.0, effort: 0}"), {"joints[0].effort", "positive"});
-  expect_refused(edit("velocity: 1.0, effort: 1500}", "velocity: 0, effort: 1500}"), {"joints[0].velocity", "positive"});
+  expect_refused(edit("velocity: 2.175, effort: 87}", "velocity: -2.175, effort: 87}"),
+                 {"joints[3].velocity", "positive"});
+  expect_refused(edit("velocity: 2.61,  effort: 12}", "velocity: 2.61,  effort: -12}"),
+                 {"joints[7].effort", "positive"});
+  expect_refused(edit("velocity: 1.0, effort: 1500}", "velocity: 1.0, effort: 0}"),
+                 {"joints[0].effort", "positive"});
+  expect_refused(edit("velocity: 1.0, effort: 1500}", "velocity: 0, effort: 1500}"),
+                 {"joints[0].velocity", "positive"});
 }
 
 TEST(RobotDescriptionParse, empty_frame_list_means_the_default_frame_only)
 {
-  const RobotDescription d = RobotDescription::parse(edit("frames: [base_link, world]", "frames: []"), "/base", "t.yaml");
+  const RobotDescription d =
+      RobotDescription::parse(edit("frames: [base_link, world]", "frames: []"), "/base", "t.yaml");
   EXPECT_TRUE(d.frames.empty());  // the decoder then accepts frame_id "" alone
 }
 
@@ -237,17 +244,18 @@ TEST(RobotDescriptionParse, missing_joint_field_is_named_with_its_index)
 {
   expect_refused(edit("upper: 1.7628, velocity: 2.175, ", "upper: 1.7628, "),
                  {"joints[4].velocity"});
-  expect_refused(edit("{name: base_y,        lower: -10.0,", "{name: base_y,"), {"joints[1].lower"});
+  expect_refused(edit("{name: base_y,        lower: -10.0,", "{name: base_y,"),
+                 {"joints[1].lower"});
 }
 
 TEST(RobotDescriptionParse, command_frames_must_be_declared_frames_of_a_known_surface)
 {
-  expect_refused(
-    edit("frames: [base_link, world]", "frames: [base_link, world]\ncommand_frames: {body_twist: [odom]}"),
-    {"command_frames.body_twist[0]", "'odom'"});
-  expect_refused(
-    edit("frames: [base_link, world]", "frames: [base_link, world]\ncommand_frames: {gripper: [world]}"),
-    {"command_frames.gripper"});
+  expect_refused(edit("frames: [base_link, world]",
+                      "frames: [base_link, world]\ncommand_frames: {body_twist: [odom]}"),
+                 {"command_frames.body_twist[0]", "'odom'"});
+  expect_refused(edit("frames: [base_link, world]",
+                      "frames: [base_link, world]\ncommand_frames: {gripper: [world]}"),
+                 {"command_frames.gripper"});
 }
 
 TEST(RobotDescriptionLoad, shipped_file_names_the_frames_each_surface_runs_in)
@@ -280,9 +288,10 @@ TEST(RobotDescriptionParse, wrong_joint_order_is_named)
 TEST(RobotDescriptionParse, wrong_joint_count_is_named)
 {
   expect_refused(
-    edit("  - {name: panda_gripper, lower: 0.0,     upper: 0.08,   velocity: 0.2,   effort: 70}\n",
-         ""),
-    {"'joints'", "11 joints", "got 10"});
+      edit(
+          "  - {name: panda_gripper, lower: 0.0,     upper: 0.08,   velocity: 0.2,   effort: 70}\n",
+          ""),
+      {"'joints'", "11 joints", "got 10"});
 }
 
 TEST(RobotDescriptionParse, inverted_joint_limits_are_named)
@@ -338,9 +347,9 @@ TEST(RobotDescriptionParse, bad_default_layout_is_named)
 
 TEST(RobotDescriptionParse, overlong_frame_name_is_named)
 {
-  expect_refused(edit("frames: [base_link, world]",
-                      "frames: [base_link, " + std::string(33, 'w') + "]"),
-                 {"frames[1]"});
+  expect_refused(
+      edit("frames: [base_link, world]", "frames: [base_link, " + std::string(33, 'w') + "]"),
+      {"frames[1]"});
 }
 
 TEST(RobotDescriptionParse, text_that_is_not_yaml_is_refused)
@@ -362,12 +371,14 @@ TEST(RobotDescriptionParse, optional_sections_that_are_not_mappings_are_named)
 
 TEST(RobotDescriptionParse, entries_that_are_not_mappings_are_named)
 {
-  expect_refused(edit("  - {name: base_y,        lower: -10.0,   upper: 10.0,   velocity: 1.0, effort: 1500}",
-                      "  - base_y"),
-                 {"joints[1]", "mapping"});
-  expect_refused(edit("      - {name: base,    source: body_twist,      start: 0, fields: [vx, vy, wz]}",
-                      "      - base"),
-                 {"layouts.main.slices[0]", "mapping"});
+  expect_refused(
+      edit("  - {name: base_y,        lower: -10.0,   upper: 10.0,   velocity: 1.0, effort: 1500}",
+           "  - base_y"),
+      {"joints[1]", "mapping"});
+  expect_refused(
+      edit("      - {name: base,    source: body_twist,      start: 0, fields: [vx, vy, wz]}",
+           "      - base"),
+      {"layouts.main.slices[0]", "mapping"});
   expect_refused(edit("  main:\n    size: 10", "  main: 10\n  other:\n    size: 10"),
                  {"layouts.main", "mapping"});
 }

@@ -56,7 +56,8 @@ TEST(RosNames, DdsTopicNamesFollowRmwCyclonedds)
 {
   EXPECT_EQ(dds_topic_name("/", "joint_states"), "rt/joint_states");
   EXPECT_EQ(dds_topic_name("/robot1", "joint_states"), "rt/robot1/joint_states");
-  EXPECT_EQ(dds_topic_name("/fleet/r2", "openral/safe_action/body_twist"), "rt/fleet/r2/openral/safe_action/body_twist");
+  EXPECT_EQ(dds_topic_name("/fleet/r2", "openral/safe_action/body_twist"),
+            "rt/fleet/r2/openral/safe_action/body_twist");
 }
 
 }  // namespace

@@ -32,7 +32,8 @@ TEST(SourceArbiter, second_live_source_is_refused_until_the_first_is_silent_for_
   EXPECT_EQ(arb.offer(kB, 10 + kTimeout, 5), SourceVerdict::kTakeover);
   EXPECT_EQ(arb.active(), kB);
   EXPECT_EQ(arb.takeovers(), 1u);
-  EXPECT_EQ(arb.offer(kA, 10 + kTimeout + 1, 0), SourceVerdict::kConflict);  // now A is the intruder
+  EXPECT_EQ(arb.offer(kA, 10 + kTimeout + 1, 0),
+            SourceVerdict::kConflict);  // now A is the intruder
 }
 
 TEST(SourceArbiter, a_gone_source_is_replaced_at_once)
@@ -52,9 +53,9 @@ TEST(SourceArbiter, trace_order_is_remembered_per_source)
   SourceArbiter arb(kTimeout);
   ASSERT_EQ(arb.offer(kA, 0, 0), SourceVerdict::kTakeover);
   ASSERT_EQ(arb.offer(kB, 100, 70), SourceVerdict::kTakeover);  // A applied up to 70
-  EXPECT_EQ(arb.resumed_trace_id(), 0u);                         // B starts fresh
-  ASSERT_EQ(arb.offer(kA, 200, 9), SourceVerdict::kTakeover);    // B applied up to 9
-  EXPECT_EQ(arb.resumed_trace_id(), 70u);                        // A cannot replay 1..70
+  EXPECT_EQ(arb.resumed_trace_id(), 0u);                        // B starts fresh
+  ASSERT_EQ(arb.offer(kA, 200, 9), SourceVerdict::kTakeover);   // B applied up to 9
+  EXPECT_EQ(arb.resumed_trace_id(), 70u);                       // A cannot replay 1..70
   ASSERT_EQ(arb.offer(kB, 300, 80), SourceVerdict::kTakeover);
   EXPECT_EQ(arb.resumed_trace_id(), 9u);
   EXPECT_EQ(arb.takeovers(), 3u);

@@ -27,19 +27,22 @@ protected:
   {
     root_ = fs::temp_directory_path() / ("openral-sros2-" + std::to_string(::getpid()));
     fs::remove_all(root_);
-    const std::string cmd = "bash " OPENRAL_SOURCE_DIR "/scripts/keystore.sh " + (root_ / "ks").string() + " >/dev/null";
+    const std::string cmd = "bash " OPENRAL_SOURCE_DIR "/scripts/keystore.sh " +
+                            (root_ / "ks").string() + " >/dev/null";
     ASSERT_EQ(std::system(cmd.c_str()), 0);
   }
   static void TearDownTestSuite() { fs::remove_all(root_); }
 
   void SetUp() override
   {
-    for (const char * v : {"ROS_SECURITY_ENABLE", "ROS_SECURITY_STRATEGY", "ROS_SECURITY_KEYSTORE", "ROS_SECURITY_ENCLAVE_OVERRIDE"}) {
+    for (const char * v : {"ROS_SECURITY_ENABLE", "ROS_SECURITY_STRATEGY", "ROS_SECURITY_KEYSTORE",
+                           "ROS_SECURITY_ENCLAVE_OVERRIDE"}) {
       unsetenv(v);
     }
   }
 
-  static SecuritySettings enforced(const fs::path & keystore, const std::string & enclave = "/panda_mobile_hal")
+  static SecuritySettings enforced(const fs::path & keystore,
+                                   const std::string & enclave = "/panda_mobile_hal")
   {
     return {true, SecurityStrategy::kEnforce, keystore.string(), enclave};
   }
@@ -72,7 +75,8 @@ TEST_F(Sros2Security, EnvironmentFollowsRclPrecedenceForTheEnclave)
   EXPECT_EQ(s.enclave, "/panda_mobile_hal");
   EXPECT_EQ(SecuritySettings::from_environment("/option", "/panda_mobile_hal").enclave, "/option");
   setenv("ROS_SECURITY_ENCLAVE_OVERRIDE", "/override", 1);
-  EXPECT_EQ(SecuritySettings::from_environment("/option", "/panda_mobile_hal").enclave, "/override");
+  EXPECT_EQ(SecuritySettings::from_environment("/option", "/panda_mobile_hal").enclave,
+            "/override");
 }
 
 TEST_F(Sros2Security, AmbiguousValuesAreRefusedNotReadAsOff)
@@ -91,7 +95,8 @@ TEST_F(Sros2Security, AmbiguousValuesAreRefusedNotReadAsOff)
 TEST_F(Sros2Security, GoodEnclaveIsAcceptedWithItsSixFiles)
 {
   std::string warning;
-  const auto files = checked_enclave(enforced(root_ / "ks", "/teleop"), warning, std::time(nullptr));
+  const auto files =
+      checked_enclave(enforced(root_ / "ks", "/teleop"), warning, std::time(nullptr));
   ASSERT_TRUE(files.has_value());
   EXPECT_EQ(files->certificate, (root_ / "ks/enclaves/teleop/cert.pem").string());
   EXPECT_TRUE(warning.empty());
@@ -100,7 +105,8 @@ TEST_F(Sros2Security, GoodEnclaveIsAcceptedWithItsSixFiles)
 TEST_F(Sros2Security, MissingFilesStopEnforceAndWarnUnderPermissive)
 {
   const fs::path ks = root_ / "ks";
-  EXPECT_NE(refusal(enforced(ks, "/nobody")).find("enclaves/nobody/identity_ca.cert.pem: missing"), std::string::npos);
+  EXPECT_NE(refusal(enforced(ks, "/nobody")).find("enclaves/nobody/identity_ca.cert.pem: missing"),
+            std::string::npos);
   SecuritySettings permissive = enforced(root_ / "nowhere");
   permissive.strategy = SecurityStrategy::kPermissive;
   std::string warning;
@@ -125,13 +131,17 @@ TEST_F(Sros2Security, AnExpiredGrantIsRefusedEvenWhenProperlySigned)
   const fs::path ks = root_ / "expired-grant";
   fs::copy(root_ / "ks", ks, fs::copy_options::recursive | fs::copy_options::copy_symlinks);
   const fs::path dir = ks / "enclaves/observer";
-  const std::string cmd = "sed -i 's|<not_after>[^<]*</not_after>|<not_after>2020-01-01T00:00:00</not_after>|' " +
-    (dir / "permissions.xml").string() + " && openssl smime -sign -text -in " + (dir / "permissions.xml").string() +
-    " -out " + (dir / "permissions.p7s").string() + " -signer " + (ks / "public/permissions_ca.cert.pem").string() +
-    " -inkey " + (ks / "private/permissions_ca.key.pem").string();
+  const std::string cmd =
+      "sed -i 's|<not_after>[^<]*</not_after>|<not_after>2020-01-01T00:00:00</not_after>|' " +
+      (dir / "permissions.xml").string() + " && openssl smime -sign -text -in " +
+      (dir / "permissions.xml").string() + " -out " + (dir / "permissions.p7s").string() +
+      " -signer " + (ks / "public/permissions_ca.cert.pem").string() + " -inkey " +
+      (ks / "private/permissions_ca.key.pem").string();
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   const std::string why = refusal(enforced(ks, "/observer"));
-  EXPECT_NE(why.find("observer/permissions.p7s: grant expired on 2020-01-01T00:00:00"), std::string::npos) << why;
+  EXPECT_NE(why.find("observer/permissions.p7s: grant expired on 2020-01-01T00:00:00"),
+            std::string::npos)
+      << why;
 }
 
 TEST_F(Sros2Security, TamperedAndForeignFilesAreNamedWithTheReason)
@@ -147,15 +157,19 @@ TEST_F(Sros2Security, TamperedAndForeignFilesAreNamedWithTheReason)
   std::string s = text.str();
   s.replace(s.find("rt/cmd_vel"), 10, "rt/cmd_vek");
   std::ofstream(dir / "permissions.p7s") << s;
-  EXPECT_NE(refusal(enforced(ks, "/policy")).find("permissions.p7s: signature does not match the content"), std::string::npos);
+  EXPECT_NE(refusal(enforced(ks, "/policy"))
+                .find("permissions.p7s: signature does not match the content"),
+            std::string::npos);
 
   // Another enclave's key next to this enclave's certificate.
   fs::copy_file(dir / "../teleop/key.pem", dir / "key.pem", fs::copy_options::overwrite_existing);
-  EXPECT_NE(refusal(enforced(ks, "/policy")).find("key.pem: not the private key of"), std::string::npos);
+  EXPECT_NE(refusal(enforced(ks, "/policy")).find("key.pem: not the private key of"),
+            std::string::npos);
 
   // A certificate that is not a certificate.
   std::ofstream(dir / "cert.pem") << "garbage";
-  EXPECT_NE(refusal(enforced(ks, "/policy")).find("cert.pem: not a PEM X.509 certificate"), std::string::npos);
+  EXPECT_NE(refusal(enforced(ks, "/policy")).find("cert.pem: not a PEM X.509 certificate"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -30,7 +30,8 @@ TEST(StampCheck, a_zero_limit_turns_that_side_off_for_sim_time)
 {
   EXPECT_FALSE(check_stamp(0, kNow, StampLimits{0, 50'000'000}));
   EXPECT_FALSE(check_stamp(kNow + 3'600'000'000'000, kNow, StampLimits{500'000'000, 0}));
-  EXPECT_EQ(check_stamp(kNow + 3'600'000'000'000, kNow, StampLimits{0, 1}), DropReason::kFromFuture);
+  EXPECT_EQ(check_stamp(kNow + 3'600'000'000'000, kNow, StampLimits{0, 1}),
+            DropReason::kFromFuture);
 }
 
 }  // namespace

@@ -7,16 +7,19 @@ namespace openral::hal
 namespace
 {
 
-constexpr std::string_view kJointState = "RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e";
-constexpr std::string_view kTwist = "RIHS01_9c45bf16fe0983d80e3cfe750d6835843d265a9a6c46bd2e609fcddde6fb8d2a";
+constexpr std::string_view kJointState =
+    "RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e";
+constexpr std::string_view kTwist =
+    "RIHS01_9c45bf16fe0983d80e3cfe750d6835843d265a9a6c46bd2e609fcddde6fb8d2a";
 
 TEST(TypeIdentity, BuildTimeHashesOfStandardTypesAreRos2s)
 {
   EXPECT_EQ(rihs01_of("sensor_msgs::msg::dds_::JointState_"), kJointState);
   EXPECT_EQ(rihs01_of("geometry_msgs::msg::dds_::Twist_"), kTwist);
   EXPECT_FALSE(rihs01_of("sensor_msgs::msg::dds_::Imu_"));
-  for (const char * t : {"openral_msgs::msg::dds_::CartesianDeltaChunk_", "openral_msgs::msg::dds_::ActionChunk_",
-                         "rmw_dds_common::msg::dds_::ParticipantEntitiesInfo_"}) {
+  for (const char * t :
+       {"openral_msgs::msg::dds_::CartesianDeltaChunk_", "openral_msgs::msg::dds_::ActionChunk_",
+        "rmw_dds_common::msg::dds_::ParticipantEntitiesInfo_"}) {
     const auto h = rihs01_of(t);
     ASSERT_TRUE(h) << t;
     EXPECT_EQ(h->size(), 7u + 64u) << t;

@@ -19,7 +19,10 @@ TEST(WriterRecords, EachWriterIsLookedUpOnceAndFailedLookUpsAreRetried)
 {
   WriterRecords table;
   int calls = 0;
-  const auto wrong = [&] { ++calls; return record(WriterVerdict::kWrongHash, 70); };
+  const auto wrong = [&] {
+    ++calls;
+    return record(WriterVerdict::kWrongHash, 70);
+  };
   for (int i = 0; i < 3; ++i) {
     const WriterRecord * r = table.find(7, wrong);
     ASSERT_NE(r, nullptr);
@@ -27,11 +30,15 @@ TEST(WriterRecords, EachWriterIsLookedUpOnceAndFailedLookUpsAreRetried)
     EXPECT_EQ(r->source, 70u);
   }
   EXPECT_EQ(calls, 1);
-  EXPECT_EQ(table.find(8, [] { return record(WriterVerdict::kAccepted, 80); })->verdict, WriterVerdict::kAccepted);
+  EXPECT_EQ(table.find(8, [] { return record(WriterVerdict::kAccepted, 80); })->verdict,
+            WriterVerdict::kAccepted);
   EXPECT_EQ(table.find(7, wrong)->source, 70u);
   EXPECT_EQ(calls, 1);
 
-  const auto gone = [&] { ++calls; return std::optional<WriterRecord>(); };
+  const auto gone = [&] {
+    ++calls;
+    return std::optional<WriterRecord>();
+  };
   EXPECT_EQ(table.find(9, gone), nullptr);
   EXPECT_FALSE(table.known(9));
   EXPECT_EQ(table.find(9, gone), nullptr);
@@ -57,7 +64,8 @@ TEST(WriterRecords, SequenceStateLivesInTheRecordAcrossLookUps)
   const SeqCheck c = table.find(5, ok)->next(4);
   EXPECT_EQ(c.step, SeqStep::kGap);
   EXPECT_EQ(c.missed, 2u);
-  EXPECT_EQ(table.find(6, ok)->next(4).step, SeqStep::kInOrder) << "another writer has its own count";
+  EXPECT_EQ(table.find(6, ok)->next(4).step, SeqStep::kInOrder)
+      << "another writer has its own count";
 }
 
 TEST(WriterSequence, ConsecutiveNumbersAreInOrderAndTheFirstIsTheBaseline)

@@ -28,8 +28,8 @@ public:
   std::int64_t period_ns() const noexcept override { return period_ns_; }
   const char * name() const noexcept override { return "fake"; }
 
-  std::vector<EnvAction> actions;          ///< every action step() received
-  std::vector<sim::StepResult> results;    ///< cycled through; empty = always kOk
+  std::vector<EnvAction> actions;        ///< every action step() received
+  std::vector<sim::StepResult> results;  ///< cycled through; empty = always kOk
 
 private:
   std::int64_t period_ns_;

@@ -23,7 +23,8 @@ namespace
 {
 
 /// The trace id of the next chunk in the input queue, waiting up to `timeout`; 0 if none came.
-std::uint64_t next_trace(Channels & channels, std::chrono::milliseconds timeout = std::chrono::milliseconds(5000))
+std::uint64_t next_trace(Channels & channels,
+                         std::chrono::milliseconds timeout = std::chrono::milliseconds(5000))
 {
   const auto end = std::chrono::steady_clock::now() + timeout;
   auto event = std::make_unique<InputEvent>();
@@ -70,7 +71,8 @@ TEST_F(CommandReaderTest, a_chunk_already_in_the_reader_when_the_listeners_go_in
   testing::Policy policy(domain());
   ASSERT_TRUE(policy.matched());
   policy.send(7);
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // delivered into the reader's history
+  std::this_thread::sleep_for(
+      std::chrono::milliseconds(200));  // delivered into the reader's history
   const auto reader = start_reader();
   EXPECT_EQ(next_trace(*channels_), 7u);
 }

@@ -98,15 +98,17 @@ TEST(HalNode, a_policys_chunks_are_applied_and_the_state_publisher_reports_every
     policy.send(++sent);
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     js += joint_states.take<sensor_msgs_msg_dds__JointState_>(
-      [&](const sensor_msgs_msg_dds__JointState_ & m) { names = static_cast<int>(m.name._length); });
+        [&](const sensor_msgs_msg_dds__JointState_ & m) {
+          names = static_cast<int>(m.name._length);
+        });
     status.take<openral_msgs_msg_dds__HalStatus_>(
-      [&](const openral_msgs_msg_dds__HalStatus_ & s) { last_status_tick = s.tick; });
+        [&](const openral_msgs_msg_dds__HalStatus_ & s) { last_status_tick = s.tick; });
   }
   node.deactivate();  // the publisher drains what the tick left
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   js += joint_states.take<sensor_msgs_msg_dds__JointState_>([](const auto &) {});
   status.take<openral_msgs_msg_dds__HalStatus_>(
-    [&](const openral_msgs_msg_dds__HalStatus_ & s) { last_status_tick = s.tick; });
+      [&](const openral_msgs_msg_dds__HalStatus_ & s) { last_status_tick = s.tick; });
 
   const TickRecord & last = node.last_record();
   const auto ticks = static_cast<std::uint64_t>(kRateHz * kSeconds);

@@ -26,9 +26,10 @@ class LockstepLoopTest : public ::testing::Test
 protected:
   RobotDescription description_ = testing::shipped_description();
   std::unique_ptr<Channels> channels_ = std::make_unique<Channels>();
-  std::unique_ptr<sim::Backend> backend_ = std::make_unique<sim::DigitalTwin>(description_, "", kPeriod);
-  std::unique_ptr<TickLoop> loop_ = std::make_unique<TickLoop>(
-    *backend_, description_.layout(), AccumulatorConfig{}, *channels_);
+  std::unique_ptr<sim::Backend> backend_ =
+      std::make_unique<sim::DigitalTwin>(description_, "", kPeriod);
+  std::unique_ptr<TickLoop> loop_ =
+      std::make_unique<TickLoop>(*backend_, description_.layout(), AccumulatorConfig{}, *channels_);
   std::atomic<bool> stop_{false};
 
   void push(const InputEvent & e)
@@ -53,9 +54,12 @@ protected:
   std::uint64_t records_{0};
 };
 
-TEST_F(LockstepLoopTest, one_tick_per_complete_trace_none_while_waiting_and_a_watchdog_tick_after_silence)
+TEST_F(LockstepLoopTest,
+       one_tick_per_complete_trace_none_while_waiting_and_a_watchdog_tick_after_silence)
 {
-  std::thread runner([this] { loop_->run_lockstep(stop_, 0, LockstepConfig{500 * kMs, 1000 * kMs}); });
+  std::thread runner([this] {
+    loop_->run_lockstep(stop_, 0, LockstepConfig{500 * kMs, 1000 * kMs});
+  });
   std::this_thread::sleep_for(std::chrono::milliseconds(150));  // three wall-clock periods
   ASSERT_TRUE(wait_tick(0));  // the initial state is re-sent until a trace comes...
   while (channels_->records.try_pop(seen_)) {
@@ -85,7 +89,9 @@ TEST_F(LockstepLoopTest, one_tick_per_complete_trace_none_while_waiting_and_a_wa
 
 TEST_F(LockstepLoopTest, max_ticks_ends_the_loop)
 {
-  std::thread runner([this] { loop_->run_lockstep(stop_, 2, LockstepConfig{20 * kMs, 1000 * kMs}); });
+  std::thread runner([this] {
+    loop_->run_lockstep(stop_, 2, LockstepConfig{20 * kMs, 1000 * kMs});
+  });
   push(twist_chunk(1, 1, {0.2}));
   ASSERT_TRUE(wait_tick(1));
   push(twist_chunk(2, 1, {0.2}));

@@ -15,7 +15,8 @@ namespace
 
 std::filesystem::path write_config(const std::string & name, const std::string & text)
 {
-  const auto path = std::filesystem::temp_directory_path() / ("openral_node_config_" + name + ".yaml");
+  const auto path =
+      std::filesystem::temp_directory_path() / ("openral_node_config_" + name + ".yaml");
   std::ofstream(path) << text;
   return path;
 }
@@ -50,8 +51,10 @@ TEST(NodeConfig, ros_identity_defaults_and_overrides)
   EXPECT_EQ(c.node_name, "panda_mobile_hal");
   EXPECT_EQ(c.node_namespace, "/");
   EXPECT_FALSE(c.allow_hashless_writers);
-  const NodeConfig d = NodeConfig::load(write_config(
-    "ros_identity", "robot_description: r.yaml\nnode_name: hal2\nnamespace: /robots/r_2\nallow_hashless_writers: true\n"));
+  const NodeConfig d =
+      NodeConfig::load(write_config("ros_identity",
+                                    "robot_description: r.yaml\nnode_name: hal2\nnamespace: "
+                                    "/robots/r_2\nallow_hashless_writers: true\n"));
   EXPECT_EQ(d.node_name, "hal2");
   EXPECT_EQ(d.node_namespace, "/robots/r_2");
   EXPECT_TRUE(d.allow_hashless_writers);
@@ -60,40 +63,54 @@ TEST(NodeConfig, ros_identity_defaults_and_overrides)
 TEST(NodeConfig, bad_ros_names_are_refused_by_field)
 {
   for (const char * bad : {"2hal", "hal-node", "a__b", "''"}) {
-    EXPECT_NE(error_of(std::string("robot_description: r.yaml\nnode_name: ") + bad + "\n").find("'node_name'"), std::string::npos) << bad;
+    EXPECT_NE(error_of(std::string("robot_description: r.yaml\nnode_name: ") + bad + "\n")
+                  .find("'node_name'"),
+              std::string::npos)
+        << bad;
   }
   for (const char * bad : {"/robots/", "//a", "/a b", "/1a"}) {
-    EXPECT_NE(error_of(std::string("robot_description: r.yaml\nnamespace: \"") + bad + "\"\n").find("'namespace'"), std::string::npos) << bad;
+    EXPECT_NE(error_of(std::string("robot_description: r.yaml\nnamespace: \"") + bad + "\"\n")
+                  .find("'namespace'"),
+              std::string::npos)
+        << bad;
   }
-  EXPECT_NE(error_of("robot_description: r.yaml\nallow_hashless_writers: maybe\n").find("'allow_hashless_writers'"), std::string::npos);
+  EXPECT_NE(error_of("robot_description: r.yaml\nallow_hashless_writers: maybe\n")
+                .find("'allow_hashless_writers'"),
+            std::string::npos);
 }
 
 TEST(NodeConfig, unknown_setting_is_refused_by_name)
 {
-  EXPECT_NE(error_of("robot_description: r.yaml\nrate_hzz: 20\n").find("'rate_hzz'"), std::string::npos);
+  EXPECT_NE(error_of("robot_description: r.yaml\nrate_hzz: 20\n").find("'rate_hzz'"),
+            std::string::npos);
 }
 
 TEST(NodeConfig, namespace_is_normalized_and_an_invalid_one_names_the_field)
 {
   const auto path = write_config("namespace_ok", "robot_description: r.yaml\nnamespace: robot1\n");
   EXPECT_EQ(NodeConfig::load(path).node_namespace, "/robot1");
-  EXPECT_NE(error_of("robot_description: r.yaml\nnamespace: /robot-1\n").find("'namespace'"), std::string::npos);
-  EXPECT_NE(error_of("robot_description: r.yaml\nnamespace: /r1/\n").find("'namespace'"), std::string::npos);
+  EXPECT_NE(error_of("robot_description: r.yaml\nnamespace: /robot-1\n").find("'namespace'"),
+            std::string::npos);
+  EXPECT_NE(error_of("robot_description: r.yaml\nnamespace: /r1/\n").find("'namespace'"),
+            std::string::npos);
 }
 
 TEST(NodeConfig, wrong_type_names_the_field)
 {
-  EXPECT_NE(error_of("robot_description: r.yaml\nrate_hz: fast\n").find("'rate_hz'"), std::string::npos);
+  EXPECT_NE(error_of("robot_description: r.yaml\nrate_hz: fast\n").find("'rate_hz'"),
+            std::string::npos);
 }
 
 TEST(NodeConfig, unknown_backend_names_the_field)
 {
-  EXPECT_NE(error_of("robot_description: r.yaml\nbackend: gazebo\n").find("'backend'"), std::string::npos);
+  EXPECT_NE(error_of("robot_description: r.yaml\nbackend: gazebo\n").find("'backend'"),
+            std::string::npos);
 }
 
 TEST(NodeConfig, rate_without_whole_nanosecond_period_is_refused)
 {
-  EXPECT_NE(error_of("robot_description: r.yaml\nrate_hz: 3\n").find("'rate_hz'"), std::string::npos);
+  EXPECT_NE(error_of("robot_description: r.yaml\nrate_hz: 3\n").find("'rate_hz'"),
+            std::string::npos);
 }
 
 TEST(NodeConfig, missing_robot_description_is_refused)
@@ -127,20 +144,25 @@ TEST_P(NodeConfigRange, out_of_range_value_is_refused_naming_the_field)
 {
   const BadNumber b = GetParam();
   const std::string msg = error_of(std::string("robot_description: r.yaml\n") + b.line + "\n");
-  EXPECT_NE(msg.find(std::string("'") + b.field + "'"), std::string::npos) << b.line << " -> " << msg;
+  EXPECT_NE(msg.find(std::string("'") + b.field + "'"), std::string::npos)
+      << b.line << " -> " << msg;
 }
 
 INSTANTIATE_TEST_SUITE_P(
-  Issue9, NodeConfigRange,
-  ::testing::Values(
-    BadNumber{"command_timeout: 214748364.85", "command_timeout"},  // wrapped to ~0 ticks before
-    BadNumber{"cmd_vel_timeout: 1e12", "cmd_vel_timeout"},          // cmd_vel never active before
-    BadNumber{"max_wait: 1e20", "max_wait"},                        // flushed every partial before
-    BadNumber{"command_timeout: .inf", "command_timeout"}, BadNumber{"rate_hz: .nan", "rate_hz"},
-    BadNumber{"pending_traces: 2.5", "pending_traces"}, BadNumber{"pending_traces: 99", "pending_traces"},
-    BadNumber{"command_qos_depth: -1", "command_qos_depth"}, BadNumber{"command_qos_depth: 4294967300", "command_qos_depth"},
-    BadNumber{"domain: -3", "domain"}, BadNumber{"status_every_ticks: 0", "status_every_ticks"},
-    BadNumber{"max_command_age: -1", "max_command_age"}, BadNumber{"max_clock_skew: 1e9", "max_clock_skew"}));
+    Issue9, NodeConfigRange,
+    ::testing::Values(
+        BadNumber{"command_timeout: 214748364.85",
+                  "command_timeout"},                           // wrapped to ~0 ticks before
+        BadNumber{"cmd_vel_timeout: 1e12", "cmd_vel_timeout"},  // cmd_vel never active before
+        BadNumber{"max_wait: 1e20", "max_wait"},                // flushed every partial before
+        BadNumber{"command_timeout: .inf", "command_timeout"},
+        BadNumber{"rate_hz: .nan", "rate_hz"}, BadNumber{"pending_traces: 2.5", "pending_traces"},
+        BadNumber{"pending_traces: 99", "pending_traces"},
+        BadNumber{"command_qos_depth: -1", "command_qos_depth"},
+        BadNumber{"command_qos_depth: 4294967300", "command_qos_depth"},
+        BadNumber{"domain: -3", "domain"}, BadNumber{"status_every_ticks: 0", "status_every_ticks"},
+        BadNumber{"max_command_age: -1", "max_command_age"},
+        BadNumber{"max_clock_skew: 1e9", "max_clock_skew"}));
 
 TEST(NodeConfig, stamp_limits_are_in_nanoseconds_and_zero_is_off)
 {

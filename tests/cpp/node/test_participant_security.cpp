@@ -26,7 +26,8 @@ std::string prop(const dds_qos_t * qos, const char * name)
 TEST(ParticipantSecurity, PluginsAreFoundNextToTheLoadedLibddsc)
 {
   const std::string dir = security_plugin_dir();
-  for (const char * lib : {"libdds_security_auth.so", "libdds_security_ac.so", "libdds_security_crypto.so"}) {
+  for (const char * lib :
+       {"libdds_security_auth.so", "libdds_security_ac.so", "libdds_security_crypto.so"}) {
     EXPECT_TRUE(std::filesystem::exists(dir + "/" + lib)) << dir << "/" << lib;
   }
 }
@@ -34,12 +35,16 @@ TEST(ParticipantSecurity, PluginsAreFoundNextToTheLoadedLibddsc)
 TEST(ParticipantSecurity, QosNamesThePluginsAndTheEnclaveFiles)
 {
   const QosPtr qos = secure_participant_qos(EnclaveFiles::in_keystore("/ks", "/policy"));
-  EXPECT_EQ(prop(qos.get(), "dds.sec.auth.identity_certificate"), "file:/ks/enclaves/policy/cert.pem");
+  EXPECT_EQ(prop(qos.get(), "dds.sec.auth.identity_certificate"),
+            "file:/ks/enclaves/policy/cert.pem");
   EXPECT_EQ(prop(qos.get(), "dds.sec.auth.private_key"), "file:/ks/enclaves/policy/key.pem");
-  EXPECT_EQ(prop(qos.get(), "dds.sec.access.governance"), "file:/ks/enclaves/policy/governance.p7s");
-  EXPECT_EQ(prop(qos.get(), "dds.sec.access.permissions"), "file:/ks/enclaves/policy/permissions.p7s");
+  EXPECT_EQ(prop(qos.get(), "dds.sec.access.governance"),
+            "file:/ks/enclaves/policy/governance.p7s");
+  EXPECT_EQ(prop(qos.get(), "dds.sec.access.permissions"),
+            "file:/ks/enclaves/policy/permissions.p7s");
   EXPECT_EQ(prop(qos.get(), "dds.sec.crypto.library.init"), "init_crypto");
-  EXPECT_EQ(prop(qos.get(), "dds.sec.access.library.path"), security_plugin_dir() + "/libdds_security_ac.so");
+  EXPECT_EQ(prop(qos.get(), "dds.sec.access.library.path"),
+            security_plugin_dir() + "/libdds_security_ac.so");
 }
 
 TEST(ParticipantSecurity, DisabledSecurityMeansAPlainParticipant)

@@ -8,10 +8,10 @@
 #include <cstdlib>
 #include <memory>
 
+#include "hal_fixtures.hpp"
 #include "openral_hal/node/tick_loop.hpp"
 #include "openral_sim/digital_twin.hpp"
 #include "openral_sim/mujoco_backend.hpp"
-#include "hal_fixtures.hpp"
 
 #if defined(__SANITIZE_ADDRESS__)
 #define OPENRAL_COUNT_ALLOCATIONS 0  // ASan owns malloc; the test is skipped there
@@ -21,7 +21,7 @@
 
 namespace
 {
-std::atomic<bool> g_counting{false};  // NOLINT: the interposed malloc can only see a global
+std::atomic<bool> g_counting{false};          // NOLINT: the interposed malloc can only see a global
 std::atomic<std::uint64_t> g_allocations{0};  // NOLINT
 }  // namespace
 

@@ -4,10 +4,10 @@
 
 #include <memory>
 
-#include "openral_sim/digital_twin.hpp"
-#include "openral_sim/mujoco_backend.hpp"
 #include "fake_backend.hpp"
 #include "hal_fixtures.hpp"
+#include "openral_sim/digital_twin.hpp"
+#include "openral_sim/mujoco_backend.hpp"
 
 namespace openral::hal
 {
@@ -25,9 +25,10 @@ class TickLoopTest : public ::testing::Test
 protected:
   RobotDescription description_ = testing::shipped_description();
   std::unique_ptr<Channels> channels_ = std::make_unique<Channels>();
-  std::unique_ptr<sim::Backend> backend_ = std::make_unique<sim::DigitalTwin>(description_, "", kPeriod);
-  std::unique_ptr<TickLoop> loop_ = std::make_unique<TickLoop>(
-    *backend_, description_.layout(), AccumulatorConfig{}, *channels_);
+  std::unique_ptr<sim::Backend> backend_ =
+      std::make_unique<sim::DigitalTwin>(description_, "", kPeriod);
+  std::unique_ptr<TickLoop> loop_ =
+      std::make_unique<TickLoop>(*backend_, description_.layout(), AccumulatorConfig{}, *channels_);
 
   void push(const InputEvent & e) { ASSERT_TRUE(channels_->input.try_push(e)); }
   sim::Snapshot snapshot() const
@@ -93,8 +94,8 @@ TEST_F(TickLoopTest, refusals_reach_the_drop_queue_and_stay_conserved)
   std::vector<DropReason> reasons;
   DropRecord d;
   while (channels_->drops.try_pop(d)) reasons.push_back(d.refusal.reason);
-  EXPECT_EQ(
-    reasons, (std::vector<DropReason>{DropReason::kQueueFull, DropReason::kQueueFull, DropReason::kStale, DropReason::kWrongWidth}));
+  EXPECT_EQ(reasons, (std::vector<DropReason>{DropReason::kQueueFull, DropReason::kQueueFull,
+                                              DropReason::kStale, DropReason::kWrongWidth}));
   const AccumulatorCounters & k = loop_->last_record().counters;
   EXPECT_EQ(k.received, 5u);
   EXPECT_TRUE(k.conserved());
@@ -106,7 +107,8 @@ TEST_F(TickLoopTest, mujoco_backend_also_steps_exactly_once_per_tick)
   auto channels = std::make_unique<Channels>();
   TickLoop loop(*mujoco, description_.layout(), AccumulatorConfig{}, *channels);
   for (int tick = 1; tick <= 10; ++tick) {
-    ASSERT_TRUE(channels->input.try_push(cartesian_chunk(static_cast<std::uint64_t>(tick), 2, {0.3})));
+    ASSERT_TRUE(
+        channels->input.try_push(cartesian_chunk(static_cast<std::uint64_t>(tick), 2, {0.3})));
     ASSERT_TRUE(channels->input.try_push(twist_chunk(static_cast<std::uint64_t>(tick), 2, {0.1})));
     loop.tick(0);
     sim::Snapshot s;
@@ -137,18 +139,19 @@ TEST(TickLoopWithFake, the_backend_gets_the_merged_trace_packed_by_the_configure
   ASSERT_EQ(fake.actions.size(), 1u);
   const EnvAction & a = fake.actions[0];
   ASSERT_EQ(a.size, 12u);
-  EXPECT_DOUBLE_EQ(a.values[0], 0.5);   // arm dx
-  EXPECT_DOUBLE_EQ(a.values[6], 0.0);   // torso
-  EXPECT_DOUBLE_EQ(a.values[7], 0.5);   // base forward
-  EXPECT_DOUBLE_EQ(a.values[10], 1.0);  // gripper 0 m -> +1 closed
-  EXPECT_DOUBLE_EQ(a.values[11], -1.0); // mode flag
+  EXPECT_DOUBLE_EQ(a.values[0], 0.5);    // arm dx
+  EXPECT_DOUBLE_EQ(a.values[6], 0.0);    // torso
+  EXPECT_DOUBLE_EQ(a.values[7], 0.5);    // base forward
+  EXPECT_DOUBLE_EQ(a.values[10], 1.0);   // gripper 0 m -> +1 closed
+  EXPECT_DOUBLE_EQ(a.values[11], -1.0);  // mode flag
 }
 
 TEST(TickLoopWithFake, refused_and_diverged_steps_are_counted_in_the_record)
 {
   const RobotDescription d = testing::shipped_description();
   testing::FakeBackend fake(kPeriod);
-  fake.results = {sim::StepResult::kOk, sim::StepResult::kRejectedAction, sim::StepResult::kDiverged};
+  fake.results = {sim::StepResult::kOk, sim::StepResult::kRejectedAction,
+                  sim::StepResult::kDiverged};
   auto channels = std::make_unique<Channels>();
   TickLoop loop(fake, d.layout(), AccumulatorConfig{}, *channels);
   for (int i = 0; i < 6; ++i) loop.tick(0);

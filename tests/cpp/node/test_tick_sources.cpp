@@ -24,11 +24,16 @@ class TickSourcesTest : public ::testing::Test
 protected:
   RobotDescription description_ = testing::shipped_description();
   std::unique_ptr<Channels> channels_ = std::make_unique<Channels>();
-  std::unique_ptr<sim::Backend> backend_ = std::make_unique<sim::DigitalTwin>(description_, "", kPeriod);
+  std::unique_ptr<sim::Backend> backend_ =
+      std::make_unique<sim::DigitalTwin>(description_, "", kPeriod);
   AccumulatorConfig config_{};  // command_timeout 20 ticks
-  std::unique_ptr<TickLoop> loop_ = std::make_unique<TickLoop>(*backend_, description_.layout(), config_, *channels_);
+  std::unique_ptr<TickLoop> loop_ =
+      std::make_unique<TickLoop>(*backend_, description_.layout(), config_, *channels_);
 
-  void push(const AnyChunk & c, std::uint64_t source) { ASSERT_TRUE(channels_->input.try_push(SourcedChunk{c, source})); }
+  void push(const AnyChunk & c, std::uint64_t source)
+  {
+    ASSERT_TRUE(channels_->input.try_push(SourcedChunk{c, source}));
+  }
   const TickRecord & tick()
   {
     loop_->tick(0);
@@ -55,7 +60,8 @@ TEST_F(TickSourcesTest, a_second_live_source_is_refused_and_never_mixes_into_a_t
   EXPECT_EQ(r.counters.partial_flushes, 1u);  // trace 5 went without B's gripper chunk
   EXPECT_EQ(r.counters.last_applied_trace_id, 5u);
   EXPECT_DOUBLE_EQ(r.snapshot.last_cartesian_delta[0], 0.1);
-  EXPECT_EQ(drops(), (std::vector<DropReason>{DropReason::kSourceConflict, DropReason::kSourceConflict}));
+  EXPECT_EQ(drops(),
+            (std::vector<DropReason>{DropReason::kSourceConflict, DropReason::kSourceConflict}));
   EXPECT_TRUE(r.counters.conserved());
   EXPECT_EQ(r.source_takeovers, 0u);
 }
@@ -89,7 +95,8 @@ TEST_F(TickSourcesTest, a_silent_source_loses_control_after_command_timeout)
   const TickRecord & r = tick();
   EXPECT_EQ(r.active_source, kB);
   EXPECT_EQ(r.counters.last_applied_trace_id, 1u);
-  EXPECT_EQ(r.counters.dropped[static_cast<std::size_t>(DropReason::kSourceConflict)], config_.command_timeout_ticks - 1);
+  EXPECT_EQ(r.counters.dropped[static_cast<std::size_t>(DropReason::kSourceConflict)],
+            config_.command_timeout_ticks - 1);
   EXPECT_TRUE(r.counters.conserved());
 }
 

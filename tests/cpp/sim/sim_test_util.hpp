@@ -23,7 +23,8 @@ inline constexpr std::int64_t k500Hz = 2'000'000;  // [ns]
 
 inline hal::RobotDescription description()
 {
-  return hal::RobotDescription::load(std::string(OPENRAL_SOURCE_DIR) + "/config/panda_mobile/robot.yaml");
+  return hal::RobotDescription::load(std::string(OPENRAL_SOURCE_DIR) +
+                                     "/config/panda_mobile/robot.yaml");
 }
 
 /// Packs typed commands for one layout.
@@ -31,9 +32,8 @@ class ActionMaker
 {
 public:
   explicit ActionMaker(const hal::RobotDescription & d, const std::string & layout = "")
-  : packer_(d.layout(layout))
-  {
-  }
+      : packer_(d.layout(layout))
+  {}
   hal::EnvAction operator()(const hal::TickCommand & cmd) const
   {
     hal::EnvAction a;
@@ -85,7 +85,8 @@ inline bool run(Backend & b, const hal::EnvAction & a, int n)
 inline bool all_finite(const Snapshot & s)
 {
   for (std::size_t i = 0; i < s.position.size(); ++i) {
-    if (!std::isfinite(s.position[i]) || !std::isfinite(s.velocity[i]) || !std::isfinite(s.effort[i])) {
+    if (!std::isfinite(s.position[i]) || !std::isfinite(s.velocity[i]) ||
+        !std::isfinite(s.effort[i])) {
       return false;
     }
   }
@@ -98,7 +99,8 @@ inline bool all_finite(const Snapshot & s)
 }
 
 /// Rotation vector of q_b * q_a^-1 (quaternions x, y, z, w), world frame [rad].
-inline std::array<double, 3> rotation_between(const std::array<double, 4> & a, const std::array<double, 4> & b)
+inline std::array<double, 3> rotation_between(const std::array<double, 4> & a,
+                                              const std::array<double, 4> & b)
 {
   // r = b * conj(a)
   const double ax = -a[0], ay = -a[1], az = -a[2], aw = a[3];

@@ -196,7 +196,8 @@ TEST(DigitalTwin, robosuite_layout_is_read_back_through_its_linear_maps)
   DigitalTwin t(d, "robosuite_panda_omron", k20Hz);
   ASSERT_TRUE(testing::run(t, make.gripper(0.02), 10));
   EXPECT_NEAR(snap(t).position[10], 0.02, 1e-12);
-  ASSERT_EQ(t.step(make.twist(0.0, 0.0, 1.0)), StepResult::kOk);  // 1 rad/s: under the 0.9 x 1.5 rad/s cap
+  ASSERT_EQ(t.step(make.twist(0.0, 0.0, 1.0)),
+            StepResult::kOk);  // 1 rad/s: under the 0.9 x 1.5 rad/s cap
   EXPECT_NEAR(snap(t).base_pose[2], 1.0 * 0.05, 1e-12);
 }
 

@@ -34,7 +34,8 @@ TEST(GripperServo, an_uncommanded_gripper_holds_in_a_layout_without_a_default_ch
   const ActionMaker make(d);
   MujocoBackend b(d, "", k20Hz);
   ASSERT_TRUE(testing::run(b, make.gripper(0.03), 10));
-  // The accumulator re-sends the held opening every tick; the backend keeps it while arm / base move.
+  // The accumulator re-sends the held opening every tick; the backend keeps it while arm / base
+  // move.
   hal::TickCommand c;
   c.gripper_commanded = true;
   c.gripper_opening = 0.03;

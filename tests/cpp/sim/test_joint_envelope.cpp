@@ -31,7 +31,8 @@ struct Worst
     for (std::size_t i = 0; i < hal::kJointCount; ++i) {
       ratio = std::max(ratio, std::abs(s.velocity[i]) / d.joints[i].velocity);
       double & worst = i + 1 < hal::kJointCount ? past : gripper_past;
-      worst = std::max({worst, d.joints[i].lower - s.position[i], s.position[i] - d.joints[i].upper});
+      worst =
+          std::max({worst, d.joints[i].lower - s.position[i], s.position[i] - d.joints[i].upper});
     }
   }
 };
@@ -74,9 +75,12 @@ TEST_P(RandomCommandsSeed, ten_thousand_ticks_of_random_commands_never_leave_the
   EXPECT_LE(kinematic.ratio, 1.0);
   EXPECT_LE(kinematic.past, 0.0);
   EXPECT_LE(kinematic.gripper_past, 0.0);
-  std::printf("seed %llu mujoco: peak %.3fx velocity limit, %.4f past a limit, opening %.4f m past, arm travel "
-              "%.0f rad; twin: %.3fx, %.4f\n", static_cast<unsigned long long>(GetParam()), mujoco.ratio, mujoco.past,
-              mujoco.gripper_past, travel, kinematic.ratio, kinematic.past);
+  std::printf(
+      "seed %llu mujoco: peak %.3fx velocity limit, %.4f past a limit, opening %.4f m past, arm "
+      "travel "
+      "%.0f rad; twin: %.3fx, %.4f\n",
+      static_cast<unsigned long long>(GetParam()), mujoco.ratio, mujoco.past, mujoco.gripper_past,
+      travel, kinematic.ratio, kinematic.past);
 }
 
 INSTANTIATE_TEST_SUITE_P(JointEnvelope, RandomCommandsSeed, ::testing::Values(5u, 9u, 11u, 2026u));
@@ -111,7 +115,8 @@ TEST(JointEnvelope, joints_sent_to_their_limits_stop_inside_them)
   c.joints.arm = true;
   Worst w;
   for (const bool upper : {true, false}) {
-    for (std::size_t i = 3; i < 10; ++i) c.joints.q[i] = upper ? d.joints[i].upper : d.joints[i].lower;
+    for (std::size_t i = 3; i < 10; ++i)
+      c.joints.q[i] = upper ? d.joints[i].upper : d.joints[i].lower;
     for (int t = 0; t < 80; ++t) {
       ASSERT_EQ(b.step(make(c)), StepResult::kOk);
       w.add(d, snap(b));
@@ -125,8 +130,9 @@ TEST(JointEnvelope, osc_held_toward_the_workspace_edge_is_saturated_in_joint_spa
 {
   const auto d = testing::description();
   const ActionMaker make(d);
-  for (const std::array<double, 6> delta : {std::array<double, 6>{1, 0, 0, 0, 0, 0}, std::array<double, 6>{0, 0, -1, 0, 0, 0},
-                                            std::array<double, 6>{0, 0, 0, 0, 0, 1}}) {
+  for (const std::array<double, 6> delta :
+       {std::array<double, 6>{1, 0, 0, 0, 0, 0}, std::array<double, 6>{0, 0, -1, 0, 0, 0},
+        std::array<double, 6>{0, 0, 0, 0, 0, 1}}) {
     MujocoBackend b(d, "", k20Hz);
     Worst w;
     for (int t = 0; t < 200; ++t) {

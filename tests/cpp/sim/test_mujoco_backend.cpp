@@ -63,7 +63,8 @@ TEST(MujocoBackend, snapshot_starts_at_home_with_the_object_on_the_table)
   MujocoBackend b(d, "", k20Hz);
   const Snapshot s = snap(b);
   EXPECT_EQ(s.sim_time_ns, 0);
-  const std::array<double, 11> home{0, 0, 0, 0, -M_PI / 4, 0, -3 * M_PI / 4, 0, M_PI / 2, M_PI / 4, 0.08};
+  const std::array<double, 11> home{0, 0,        0,        0,   -M_PI / 4, 0, -3 * M_PI / 4,
+                                    0, M_PI / 2, M_PI / 4, 0.08};
   for (std::size_t i = 0; i < home.size(); ++i) {
     EXPECT_NEAR(s.position[i], home[i], 1e-6) << d.joints[i].name;
   }
@@ -99,7 +100,8 @@ TEST(MujocoBackend, missing_model_file_error_names_the_path)
     MujocoBackend b(d, "", k20Hz);
     FAIL() << "expected ConfigError";
   } catch (const hal::ConfigError & e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/dir/panda_mobile.xml"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/dir/panda_mobile.xml"), std::string::npos)
+        << e.what();
   }
 }
 
@@ -159,7 +161,8 @@ TEST(MujocoBackend, wrong_size_action_is_refused_and_the_world_holds)
   EXPECT_TRUE(testing::all_finite(after));
   EXPECT_EQ(after.sim_time_ns, 10 * k20Hz);
   for (int i = 0; i < 3; ++i) {
-    EXPECT_NEAR(after.ee_position[static_cast<std::size_t>(i)], before.ee_position[static_cast<std::size_t>(i)], 2e-3);
+    EXPECT_NEAR(after.ee_position[static_cast<std::size_t>(i)],
+                before.ee_position[static_cast<std::size_t>(i)], 2e-3);
   }
   EXPECT_EQ(b.step(make.idle()), StepResult::kOk);
 }

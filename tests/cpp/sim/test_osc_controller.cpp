@@ -39,7 +39,8 @@ TEST_P(OscTranslation, full_delta_for_20_ticks_moves_at_least_15_cm_along_the_ax
   const Snapshot s1 = snap(b);
   double off_axis = 0.0;
   for (int i = 0; i < 3; ++i) {
-    const double moved = s1.ee_position[static_cast<std::size_t>(i)] - s0.ee_position[static_cast<std::size_t>(i)];
+    const double moved =
+        s1.ee_position[static_cast<std::size_t>(i)] - s0.ee_position[static_cast<std::size_t>(i)];
     if (i == axis) {
       EXPECT_GE(sign * moved, 0.15) << "axis " << axis;
     } else {
@@ -49,14 +50,14 @@ TEST_P(OscTranslation, full_delta_for_20_ticks_moves_at_least_15_cm_along_the_ax
   EXPECT_LT(off_axis, 0.03);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-  AllAxes, OscTranslation,
-  ::testing::Values(AxisCase{0, 1.0}, AxisCase{0, -1.0}, AxisCase{1, 1.0}, AxisCase{1, -1.0},
-                    AxisCase{2, 1.0}, AxisCase{2, -1.0}),
-  [](const ::testing::TestParamInfo<AxisCase> & info) {
-    const char * names = "xyz";
-    return std::string(info.param.sign > 0 ? "plus_" : "minus_") + names[info.param.axis];
-  });
+INSTANTIATE_TEST_SUITE_P(AllAxes, OscTranslation,
+                         ::testing::Values(AxisCase{0, 1.0}, AxisCase{0, -1.0}, AxisCase{1, 1.0},
+                                           AxisCase{1, -1.0}, AxisCase{2, 1.0}, AxisCase{2, -1.0}),
+                         [](const ::testing::TestParamInfo<AxisCase> & info) {
+                           const char * names = "xyz";
+                           return std::string(info.param.sign > 0 ? "plus_" : "minus_") +
+                                  names[info.param.axis];
+                         });
 
 TEST(OscController, rotation_delta_about_z_turns_the_end_effector_in_the_commanded_sense)
 {
@@ -73,7 +74,8 @@ TEST(OscController, rotation_delta_about_z_turns_the_end_effector_in_the_command
     EXPECT_LT(std::abs(r[1]), 0.1);
     double moved = 0.0;
     for (int i = 0; i < 3; ++i) {
-      moved = std::max(moved, std::abs(s1.ee_position[static_cast<std::size_t>(i)] - s0.ee_position[static_cast<std::size_t>(i)]));
+      moved = std::max(moved, std::abs(s1.ee_position[static_cast<std::size_t>(i)] -
+                                       s0.ee_position[static_cast<std::size_t>(i)]));
     }
     EXPECT_LT(moved, 0.02);
   }
@@ -94,7 +96,8 @@ TEST(OscController, zero_delta_holds_the_pose_within_2_mm_over_100_ticks)
     const Snapshot s = snap(b);
     double e = 0.0;
     for (int i = 0; i < 3; ++i) {
-      const double di = s.ee_position[static_cast<std::size_t>(i)] - s0.ee_position[static_cast<std::size_t>(i)];
+      const double di =
+          s.ee_position[static_cast<std::size_t>(i)] - s0.ee_position[static_cast<std::size_t>(i)];
       e += di * di;
     }
     worst = std::max(worst, std::sqrt(e));

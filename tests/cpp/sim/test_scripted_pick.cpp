@@ -29,14 +29,16 @@ TEST(ScriptedPick, picks_the_kettle_by_its_handle_and_holds_it_10_cm_up)
   PickPhase last = script.phase();
   int ticks = 0;
   double min_lift_during_hold = 1e9;
-  while (script.phase() != PickPhase::kDone && script.phase() != PickPhase::kFailed && ticks < 1500) {
+  while (script.phase() != PickPhase::kDone && script.phase() != PickPhase::kFailed &&
+         ticks < 1500) {
     const Snapshot s = snap(b);
     const hal::TickCommand cmd = script.next(s);
     if (script.phase() != last) {
-      std::printf("tick %4d  %-8s -> %-8s ee (%.3f %.3f %.3f) obj (%.3f %.3f %.3f) open %.4f base %.3f\n", ticks,
-                  pick_phase_name(last), pick_phase_name(script.phase()), s.ee_position[0], s.ee_position[1],
-                  s.ee_position[2], s.object_position[0], s.object_position[1], s.object_position[2],
-                  s.gripper_opening, s.base_pose[0]);
+      std::printf(
+          "tick %4d  %-8s -> %-8s ee (%.3f %.3f %.3f) obj (%.3f %.3f %.3f) open %.4f base %.3f\n",
+          ticks, pick_phase_name(last), pick_phase_name(script.phase()), s.ee_position[0],
+          s.ee_position[1], s.ee_position[2], s.object_position[0], s.object_position[1],
+          s.object_position[2], s.gripper_opening, s.base_pose[0]);
       last = script.phase();
     }
     ASSERT_EQ(b.step(make(cmd)), StepResult::kOk) << "tick " << ticks;
@@ -47,7 +49,8 @@ TEST(ScriptedPick, picks_the_kettle_by_its_handle_and_holds_it_10_cm_up)
   }
   const Snapshot end = snap(b);
   std::printf("done after %d ticks (%.2f s): object lifted %.3f m, opening %.4f m\n", ticks,
-              static_cast<double>(end.sim_time_ns) * 1e-9, end.object_position[2] - table_z, end.gripper_opening);
+              static_cast<double>(end.sim_time_ns) * 1e-9, end.object_position[2] - table_z,
+              end.gripper_opening);
   ASSERT_EQ(script.phase(), PickPhase::kDone) << pick_phase_name(script.phase());
   EXPECT_GE(end.object_position[2] - table_z, 0.10);
   EXPECT_GE(min_lift_during_hold, 0.10);
@@ -76,7 +79,8 @@ TEST(ScriptedPick, tolerates_one_tick_of_observation_latency_as_over_dds)
   const double table_z = testing::snap(b).object_position[2];
   Snapshot delayed = testing::snap(b);
   int ticks = 0;
-  while (script.phase() != PickPhase::kDone && script.phase() != PickPhase::kFailed && ticks < 1500) {
+  while (script.phase() != PickPhase::kDone && script.phase() != PickPhase::kFailed &&
+         ticks < 1500) {
     const hal::TickCommand cmd = script.next(delayed);
     delayed = testing::snap(b);
     ASSERT_EQ(b.step(make(cmd)), StepResult::kOk);

@@ -92,12 +92,16 @@ void * operator new(std::size_t n, const std::nothrow_t &) noexcept
   note();
   return std::malloc(n == 0 ? 1 : n);
 }
-void * operator new[](std::size_t n, const std::nothrow_t & t) noexcept { return operator new(n, t); }
+void * operator new[](std::size_t n, const std::nothrow_t & t) noexcept
+{
+  return operator new(n, t);
+}
 void * operator new(std::size_t n, std::align_val_t a)
 {
   note();
   void * p = nullptr;
-  const std::size_t align = static_cast<std::size_t>(a) < sizeof(void *) ? sizeof(void *) : static_cast<std::size_t>(a);
+  const std::size_t align =
+      static_cast<std::size_t>(a) < sizeof(void *) ? sizeof(void *) : static_cast<std::size_t>(a);
   if (posix_memalign(&p, align, n == 0 ? 1 : n) != 0) {
     throw std::bad_alloc();
   }

@@ -23,7 +23,8 @@ namespace openral::hal::testing
 inline std::uint32_t own_domain()
 {
   const std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-  const std::size_t h = static_cast<std::size_t>(getppid()) % 29 + std::hash<std::string>{}(name) % 29;
+  const std::size_t h =
+      static_cast<std::size_t>(getppid()) % 29 + std::hash<std::string>{}(name) % 29;
   return 201 + static_cast<std::uint32_t>(h % 29);
 }
 
@@ -34,10 +35,11 @@ public:
   explicit Policy(std::uint32_t domain)
   {
     participant_ = dds_create_participant(domain, nullptr, nullptr);
-    const dds_entity_t topic = dds_create_topic(
-      participant_, &openral_msgs_msg_dds__CartesianDeltaChunk__desc, "rt/openral/safe_action/cartesian_delta", nullptr,
-      nullptr);
-    const QosPtr qos = with_type_hash(make_qos(16).get(), &openral_msgs_msg_dds__CartesianDeltaChunk__desc);
+    const dds_entity_t topic =
+        dds_create_topic(participant_, &openral_msgs_msg_dds__CartesianDeltaChunk__desc,
+                         "rt/openral/safe_action/cartesian_delta", nullptr, nullptr);
+    const QosPtr qos =
+        with_type_hash(make_qos(16).get(), &openral_msgs_msg_dds__CartesianDeltaChunk__desc);
     writer_ = dds_create_writer(participant_, topic, qos.get(), nullptr);
   }
   ~Policy() { dds_delete(participant_); }
@@ -67,8 +69,10 @@ public:
     c.header.seq = trace;
     c.header.chunk_count = 1;
     const auto now = std::chrono::system_clock::now().time_since_epoch();  // passes the stamp check
-    c.header.stamp.sec = static_cast<std::int32_t>(std::chrono::duration_cast<std::chrono::seconds>(now).count());
-    c.header.stamp.nanosec = static_cast<std::uint32_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(now).count() % 1000000000);
+    c.header.stamp.sec =
+        static_cast<std::int32_t>(std::chrono::duration_cast<std::chrono::seconds>(now).count());
+    c.header.stamp.nanosec = static_cast<std::uint32_t>(
+        std::chrono::duration_cast<std::chrono::nanoseconds>(now).count() % 1000000000);
     c.header.frame_id = frame;
     c.header.ee_name = ee;
     c.rows = {1, 1, &row, false};

@@ -46,22 +46,24 @@ AnyChunk chunk_of(std::uint64_t trace, std::uint8_t count, const Values & values
 template <typename Values = std::initializer_list<double>>
 AnyChunk cartesian_chunk(std::uint64_t trace, std::uint8_t count, const Values & dx)
 {
-  return chunk_of<CartesianDeltaChunk>(trace, count, dx, [](CartesianDelta & r, double v) { r.delta[0] = v; });
+  return chunk_of<CartesianDeltaChunk>(trace, count, dx,
+                                       [](CartesianDelta & r, double v) { r.delta[0] = v; });
 }
 
 /// BODY_TWIST rows with vx = each value.
 template <typename Values = std::initializer_list<double>>
 AnyChunk twist_chunk(std::uint64_t trace, std::uint8_t count, const Values & vx)
 {
-  return chunk_of<BodyTwistChunk>(trace, count, vx, [](BodyTwist & r, double v) { r.twist[0] = v; });
+  return chunk_of<BodyTwistChunk>(trace, count, vx,
+                                  [](BodyTwist & r, double v) { r.twist[0] = v; });
 }
 
 /// GRIPPER_POSITION rows with these openings [m].
 template <typename Values = std::initializer_list<double>>
 AnyChunk gripper_chunk(std::uint64_t trace, std::uint8_t count, const Values & openings)
 {
-  return chunk_of<GripperPositionChunk>(
-    trace, count, openings, [](GripperPosition & r, double v) { r.opening = v; });
+  return chunk_of<GripperPositionChunk>(trace, count, openings,
+                                        [](GripperPosition & r, double v) { r.opening = v; });
 }
 
 /// One JOINT_POSITION row (7, 10 or 11 wide by `ChunkT`) with every target = value.

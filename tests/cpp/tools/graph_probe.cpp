@@ -26,7 +26,8 @@ void take_endpoints(dds_entity_t reader, const dds_guid_t & self, std::set<std::
   const dds_return_t n = dds_take(reader, samples, infos, 64, 64);
   for (dds_return_t i = 0; i < n; ++i) {
     const auto * e = static_cast<const dds_builtintopic_endpoint_t *>(samples[i]);
-    if (infos[i].valid_data && std::memcmp(e->participant_key.v, self.v, sizeof self.v) != 0) names.insert(e->topic_name);
+    if (infos[i].valid_data && std::memcmp(e->participant_key.v, self.v, sizeof self.v) != 0)
+      names.insert(e->topic_name);
   }
   if (n > 0) dds_return_loan(reader, samples, n);
 }
@@ -53,16 +54,22 @@ int main(int argc, char ** argv)
     if (std::strcmp(argv[i], "--seconds") == 0) seconds = std::atof(argv[i + 1]);
   }
   if (domain < 0 || std::getenv("CYCLONEDDS_URI") == nullptr) {
-    std::fprintf(stderr, "usage: CYCLONEDDS_URI=file://...loopback.xml graph_probe --domain N [--seconds S]\n");
+    std::fprintf(
+        stderr,
+        "usage: CYCLONEDDS_URI=file://...loopback.xml graph_probe --domain N [--seconds S]\n");
     return 1;
   }
-  const dds_entity_t participant = dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr);
+  const dds_entity_t participant =
+      dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr);
   if (participant < 0) return 1;
   dds_guid_t self;
   dds_get_guid(participant, &self);
-  const dds_entity_t participants = dds_create_reader(participant, DDS_BUILTIN_TOPIC_DCPSPARTICIPANT, nullptr, nullptr);
-  const dds_entity_t writers = dds_create_reader(participant, DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr);
-  const dds_entity_t readers = dds_create_reader(participant, DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, nullptr);
+  const dds_entity_t participants =
+      dds_create_reader(participant, DDS_BUILTIN_TOPIC_DCPSPARTICIPANT, nullptr, nullptr);
+  const dds_entity_t writers =
+      dds_create_reader(participant, DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr);
+  const dds_entity_t readers =
+      dds_create_reader(participant, DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, nullptr);
   std::set<std::string> remote_participants, writer_topics, reader_topics;
   const dds_time_t end = dds_time() + static_cast<dds_duration_t>(seconds * 1e9);
   while (dds_time() < end) {
@@ -72,7 +79,8 @@ int main(int argc, char ** argv)
     for (dds_return_t i = 0; i < n; ++i) {
       const auto * p = static_cast<const dds_builtintopic_participant_t *>(samples[i]);
       if (infos[i].valid_data && std::memcmp(p->key.v, self.v, sizeof self.v) != 0) {
-        remote_participants.insert(std::string(reinterpret_cast<const char *>(p->key.v), sizeof p->key.v));
+        remote_participants.insert(
+            std::string(reinterpret_cast<const char *>(p->key.v), sizeof p->key.v));
       }
     }
     if (n > 0) dds_return_loan(participants, samples, n);

@@ -40,11 +40,11 @@ void print_json_string(const char * s)
 
 void print_sample(const openral_msgs_msg_dds__CartesianDeltaChunk_ & s)
 {
-  std::printf(
-    "{\"trace_id\": %" PRIu64 ", \"seq\": %" PRIu64 ", \"chunk_count\": %u, \"stamp\": {\"sec\": %" PRId32
-    ", \"nanosec\": %" PRIu32 "}, \"frame_id\": ",
-    s.header.trace_id, s.header.seq, static_cast<unsigned>(s.header.chunk_count), s.header.stamp.sec,
-    s.header.stamp.nanosec);
+  std::printf("{\"trace_id\": %" PRIu64 ", \"seq\": %" PRIu64
+              ", \"chunk_count\": %u, \"stamp\": {\"sec\": %" PRId32 ", \"nanosec\": %" PRIu32
+              "}, \"frame_id\": ",
+              s.header.trace_id, s.header.seq, static_cast<unsigned>(s.header.chunk_count),
+              s.header.stamp.sec, s.header.stamp.nanosec);
   print_json_string(s.header.frame_id);
   std::printf(", \"ee_name\": ");
   print_json_string(s.header.ee_name);
@@ -90,20 +90,21 @@ int main(int argc, char ** argv)
   }
   const char * uri = std::getenv("CYCLONEDDS_URI");
   if (uri == nullptr || uri[0] == '\0') {
-    std::fprintf(stderr, "wire_probe: CYCLONEDDS_URI is not set; refusing to use Cyclone's "
-                         "default (multicast, external interface) configuration\n");
+    std::fprintf(stderr,
+                 "wire_probe: CYCLONEDDS_URI is not set; refusing to use Cyclone's "
+                 "default (multicast, external interface) configuration\n");
     return 1;
   }
 
   const dds_entity_t participant =
-    dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr);
+      dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr);
   if (participant < 0) {
     return fail("create participant", participant);
   }
   int status = 1;
   do {
     const dds_entity_t topic = dds_create_topic(
-      participant, &openral_msgs_msg_dds__CartesianDeltaChunk__desc, kTopic, nullptr, nullptr);
+        participant, &openral_msgs_msg_dds__CartesianDeltaChunk__desc, kTopic, nullptr, nullptr);
     if (topic < 0) {
       status = fail("create topic", topic);
       break;

@@ -24,9 +24,9 @@ bool is_backend_name(std::string_view name) noexcept;
 std::string backend_names_text();
 
 /// Build the named backend (one of kBackendNames). @throws ConfigError. Not tick-safe.
-std::unique_ptr<sim::Backend> make_backend(
-  const std::string & name, const RobotDescription & description, const std::string & layout,
-  std::int64_t period_ns);
+std::unique_ptr<sim::Backend> make_backend(const std::string & name,
+                                           const RobotDescription & description,
+                                           const std::string & layout, std::int64_t period_ns);
 
 }  // namespace openral::hal
 

@@ -10,8 +10,8 @@
 
 #include <atomic>
 #include <cerrno>
-#include <system_error>
 #include <cstdint>
+#include <system_error>
 #include <variant>
 
 #include "openral_hal/accumulator.hpp"
@@ -37,7 +37,8 @@ struct CmdVel
 struct SourcedChunk
 {
   SourcedChunk() = default;
-  SourcedChunk(const AnyChunk & c, std::uint64_t from = 0) noexcept : chunk(c), source(from) {}  // NOLINT: implicit
+  SourcedChunk(const AnyChunk & c, std::uint64_t from = 0) noexcept
+      : chunk(c), source(from) {}  // NOLINT: implicit
   AnyChunk chunk;
   std::uint64_t source{0};
   std::int64_t queued_ns{0};  ///< CLOCK_MONOTONIC when the reader queued it (TickPhases)
@@ -118,7 +119,7 @@ struct Channels
   SpscQueue<InputEvent, kInputQueueCapacity> input;
   std::atomic<std::uint64_t> input_lost{0};  ///< samples the reader could not queue
   SpscQueue<CmdVel, kCmdVelQueueCapacity> cmd_vel;
-  std::atomic<std::uint64_t> cmd_vel_lost{0};  ///< cmd_vel samples the reader could not queue
+  std::atomic<std::uint64_t> cmd_vel_lost{0};     ///< cmd_vel samples the reader could not queue
   std::atomic<std::uint64_t> lost_in_transit{0};  ///< samples DDS reports lost before the reader
   std::atomic<std::uint64_t> sequence_gaps{0};    ///< chunks missing from writers' header.seq
   /// Sources whose writers are all gone; a full queue only delays a takeover to command_timeout.

@@ -22,8 +22,8 @@
 #include "openral_hal/decoder.hpp"
 #include "openral_hal/node/channels.hpp"
 #include "openral_hal/node/dds_graph.hpp"
-#include "openral_hal/stamp_check.hpp"
 #include "openral_hal/node/writer_table.hpp"
+#include "openral_hal/stamp_check.hpp"
 
 namespace openral::hal
 {
@@ -36,9 +36,8 @@ public:
   /// fails `stamps` (against this host's CLOCK_REALTIME at take time) are refused TOO_OLD /
   /// FROM_FUTURE.
   /// @throws std::runtime_error. Not tick-safe.
-  CommandReader(
-    const DdsGraph & graph, const RobotDescription & description, Channels & channels, bool allow_hashless_writers,
-    const StampLimits & stamps = StampLimits{});
+  CommandReader(const DdsGraph & graph, const RobotDescription & description, Channels & channels,
+                bool allow_hashless_writers, const StampLimits & stamps = StampLimits{});
   ~CommandReader();
   CommandReader(const CommandReader &) = delete;
   CommandReader & operator=(const CommandReader &) = delete;
@@ -59,7 +58,8 @@ private:
     CommandTopic topic{CommandTopic::kCount};
   };
   static void on_data_available(dds_entity_t reader, void * arg);
-  /// Setup, from the constructor: the status waitset, then the listeners. @throws std::runtime_error.
+  /// Setup, from the constructor: the status waitset, then the listeners. @throws
+  /// std::runtime_error.
   void attach_statuses();
   void install_listeners();
   /// Take everything `topic`'s reader holds. Caller holds mutex_.

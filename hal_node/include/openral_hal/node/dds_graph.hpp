@@ -3,8 +3,8 @@
 
 /// @file
 /// The node's DDS entities (one participant, its topics, readers and writers) with the QoS of
-/// docs/design.md §3. Topic names follow rmw_cyclonedds: the node-relative ROS names below, under the
-/// node's namespace, with the `rt` prefix (`rt/<ns>/joint_states`). Setup code: throws
+/// docs/design.md §3. Topic names follow rmw_cyclonedds: the node-relative ROS names below, under
+/// the node's namespace, with the `rt` prefix (`rt/<ns>/joint_states`). Setup code: throws
 /// std::runtime_error with Cyclone's message when an entity cannot be created.
 
 #include <dds/dds.h>
@@ -31,7 +31,7 @@ public:
   /// `participant_qos` (may be null) carries e.g. the DDS Security properties
   /// (participant_security.hpp). @throws std::runtime_error. Not tick-safe.
   DdsGraph(std::uint32_t domain, std::uint32_t command_depth, const std::string & ns = "/",
-    const dds_qos_t * participant_qos = nullptr);
+           const dds_qos_t * participant_qos = nullptr);
   ~DdsGraph();
   DdsGraph(const DdsGraph &) = delete;
   DdsGraph & operator=(const DdsGraph &) = delete;

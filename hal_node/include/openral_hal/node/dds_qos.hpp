@@ -58,7 +58,8 @@ inline QosPtr with_type_hash(const dds_qos_t * base, const dds_topic_descriptor_
 {
   const std::optional<std::string_view> hash = rihs01_of(type->m_typename);
   if (!hash) {
-    throw std::runtime_error(std::string("type ") + type->m_typename + " has no build-time RIHS01 hash (no .msg under idl/)");
+    throw std::runtime_error(std::string("type ") + type->m_typename +
+                             " has no build-time RIHS01 hash (no .msg under idl/)");
   }
   const std::string user_data = type_hash_user_data(*hash);
   QosPtr q(dds_create_qos());

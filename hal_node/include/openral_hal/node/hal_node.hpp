@@ -34,7 +34,13 @@ struct TickRecord;
 class HalNode
 {
 public:
-  enum class State : std::uint8_t { kUnconfigured, kInactive, kActive, kFinalized };
+  enum class State : std::uint8_t
+  {
+    kUnconfigured,
+    kInactive,
+    kActive,
+    kFinalized
+  };
 
   explicit HalNode(NodeConfig config);
   ~HalNode();

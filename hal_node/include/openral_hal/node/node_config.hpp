@@ -19,12 +19,13 @@ namespace openral::hal
 
 struct RealtimeOptions
 {
-  int priority{0};      ///< SCHED_FIFO priority 1..99, 0 = leave the scheduler alone
+  int priority{0};  ///< SCHED_FIFO priority 1..99, 0 = leave the scheduler alone
   bool lock_memory{false};
   int cpu{-1};          ///< pin the tick thread to this CPU, -1 = no pinning
   bool require{false};  ///< failing to get any of the above is an error, not a warning
   int spin_us{0};       ///< busy-wait the last spin_us [us] before each deadline, 0 = sleep only
-  int cpu_dma_latency_us{-1};  ///< hold idle CPUs to wake within this [us] (0 = poll), -1 = leave them
+  int cpu_dma_latency_us{
+      -1};  ///< hold idle CPUs to wake within this [us] (0 = poll), -1 = leave them
 };
 
 /// Command-line settings over node.yaml's: an unset field keeps the file's value.
@@ -37,7 +38,7 @@ struct NodeOverrides
   std::optional<std::string> node_namespace;
   double duration_s{0.0};  ///< 0 = run until SIGINT/SIGTERM
   RealtimeOptions realtime;
-  std::string enclave;     ///< SROS2 enclave; "" = the default (ROS_SECURITY_ENCLAVE_OVERRIDE wins)
+  std::string enclave;  ///< SROS2 enclave; "" = the default (ROS_SECURITY_ENCLAVE_OVERRIDE wins)
   bool lockstep{false};
   double lockstep_wait_s{-1.0};  ///< < 0: max_wait
 };
@@ -48,7 +49,7 @@ struct NodeConfig
   std::string backend{"mujoco"};  ///< mujoco | twin
   std::string layout;             ///< "" = description default
   double rate_hz{20.0};
-  double max_wait_s{-1.0};        ///< < 0: one tick
+  double max_wait_s{-1.0};  ///< < 0: one tick
   double cmd_vel_timeout_s{0.5};
   double command_timeout_s{1.0};
   double max_command_age_s{0.0};  ///< chunk stamp older than this → TOO_OLD; 0 = off
@@ -57,14 +58,16 @@ struct NodeConfig
   std::uint32_t command_qos_depth{256};
   std::uint32_t status_every_ticks{1};
   std::uint32_t domain{0};
-  double duration_s{0.0};  ///< 0 = run until SIGINT/SIGTERM
+  double duration_s{0.0};                     ///< 0 = run until SIGINT/SIGTERM
   std::string node_name{"panda_mobile_hal"};  ///< the node's name in the ROS 2 graph
-  std::string node_namespace{"/"};  ///< ROS 2 namespace of the node and every topic; normalized by validate()
+  std::string node_namespace{
+      "/"};  ///< ROS 2 namespace of the node and every topic; normalized by validate()
   bool allow_hashless_writers{false};  ///< admit command writers that announce no RIHS01 hash
   RealtimeOptions realtime;
-  std::string enclave;           ///< SROS2 enclave, "" = default (command line only)
-  bool lockstep{false};          ///< tick when a trace is ready, not on the wall clock (command line only)
-  double lockstep_wait_s{-1.0};  ///< lockstep: wall wait for a partial trace's chunks [s], < 0 = max_wait
+  std::string enclave;   ///< SROS2 enclave, "" = default (command line only)
+  bool lockstep{false};  ///< tick when a trace is ready, not on the wall clock (command line only)
+  double lockstep_wait_s{
+      -1.0};  ///< lockstep: wall wait for a partial trace's chunks [s], < 0 = max_wait
   /// The Cyclone config the node sets as CYCLONEDDS_URI when that is unset (the executable's
   /// loopback-only default); never Cyclone's own default, which multicasts on every interface.
   std::filesystem::path fallback_cyclone_config;

@@ -18,7 +18,8 @@ namespace openral::hal
 /// as long as the participant) and publish the node's entities once; late joiners get that
 /// sample. `node_name` / `node_namespace` follow ROS 2 naming rules (NodeConfig checks them).
 /// @throws std::runtime_error. Not tick-safe.
-void announce_ros_node(const DdsGraph & graph, const std::string & node_name, const std::string & node_namespace);
+void announce_ros_node(const DdsGraph & graph, const std::string & node_name,
+                       const std::string & node_namespace);
 
 }  // namespace openral::hal
 

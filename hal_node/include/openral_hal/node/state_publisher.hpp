@@ -23,9 +23,8 @@ class StatePublisher
 {
 public:
   /// Not tick-safe (setup).
-  StatePublisher(
-    const DdsGraph & graph, const RobotDescription & description, Channels & channels,
-    std::string backend_name, std::int64_t period_ns);
+  StatePublisher(const DdsGraph & graph, const RobotDescription & description, Channels & channels,
+                 std::string backend_name, std::int64_t period_ns);
 
   /// Thread body: publishes until stop() and then drains what is left. Not tick-safe.
   void run();

@@ -27,9 +27,8 @@ class TickLoop
 {
 public:
   /// Setup: builds the accumulator and packer. @throws ConfigError. Not tick-safe.
-  TickLoop(
-    sim::Backend & backend, const ActionLayout & layout, const AccumulatorConfig & config,
-    Channels & channels, std::uint32_t status_every_ticks = 1);
+  TickLoop(sim::Backend & backend, const ActionLayout & layout, const AccumulatorConfig & config,
+           Channels & channels, std::uint32_t status_every_ticks = 1);
 
   /// One tick. `lateness_ns` is how late the wake-up was. Tick-safe.
   void tick(std::int64_t lateness_ns) noexcept;
@@ -46,7 +45,8 @@ public:
   /// Lockstep loop (sim backends only, hal_node/src/node/lockstep_loop.cpp): ticks when
   /// LockstepGate says so, never on the wall clock. NOT real-time: it blocks on the input
   /// doorbell (sem_clockwait, 100 ms slices) and logs once per watchdog silence.
-  void run_lockstep(const std::atomic<bool> & stop, std::uint64_t max_ticks, const LockstepConfig & config) noexcept;
+  void run_lockstep(const std::atomic<bool> & stop, std::uint64_t max_ticks,
+                    const LockstepConfig & config) noexcept;
 
   const Accumulator & accumulator() const noexcept { return *accumulator_; }
   const TickRecord & last_record() const noexcept { return record_; }

@@ -2,10 +2,10 @@
 #define OPENRAL_HAL__NODE__WRITER_GATE_HPP_
 
 /// @file
-/// The RIHS01 check of one command reader's writers (docs/design.md §8), in the DDS command input: a
-/// writer's USER_DATA is judged and logged once, when WriterTable first looks the writer up;
-/// the verdict is kept in its WriterRecord. Also the log line for writers whose QoS can never
-/// match. The rules themselves are in openral_hal/type_identity.hpp.
+/// The RIHS01 check of one command reader's writers (docs/design.md §8), in the DDS command input:
+/// a writer's USER_DATA is judged and logged once, when WriterTable first looks the writer up; the
+/// verdict is kept in its WriterRecord. Also the log line for writers whose QoS can never match.
+/// The rules themselves are in openral_hal/type_identity.hpp.
 
 #include <dds/dds.h>
 

@@ -6,8 +6,8 @@
 /// CommandReader's mutex): one WriterRecord per writer (RIHS01 verdict, source, last
 /// header.seq) filled by one dds_get_matched_publication_data call, so a sample costs one hash
 /// lookup (writer_records.hpp); and which sources (writer participants,
-/// docs/design.md §9) still have a matched writer. A source id is the participant's instance handle:
-/// node-local, never reused while the node runs, and new for a restarted policy. The
+/// docs/design.md §9) still have a matched writer. A source id is the participant's instance
+/// handle: node-local, never reused while the node runs, and new for a restarted policy. The
 /// arbitration itself is SourceArbiter, on the tick thread.
 
 #include <dds/dds.h>
@@ -78,12 +78,15 @@ public:
     alive_.swap(alive);
   }
 
-  const std::string & topic_name(CommandTopic topic) const { return gates_[static_cast<std::size_t>(topic)].topic(); }
+  const std::string & topic_name(CommandTopic topic) const
+  {
+    return gates_[static_cast<std::size_t>(topic)].topic();
+  }
 
 private:
   static constexpr CommandTopic kChunkTopics[] = {
-    CommandTopic::kJointPosition, CommandTopic::kCartesianDelta, CommandTopic::kGripperPosition,
-    CommandTopic::kBodyTwist, CommandTopic::kLegacy};
+      CommandTopic::kJointPosition, CommandTopic::kCartesianDelta, CommandTopic::kGripperPosition,
+      CommandTopic::kBodyTwist, CommandTopic::kLegacy};
 
   std::optional<WriterRecord> look_up(CommandTopic topic, dds_instance_handle_t publication);
   std::vector<dds_instance_handle_t> matched(CommandTopic topic) const;
