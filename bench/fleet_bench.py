@@ -113,7 +113,8 @@ def main() -> int:
     rows = [run_fleet(exe, int(n), args.domain, args.seconds, args.backend) for n in args.counts.split(",")]
     print(f"fleet benchmark: {args.backend} backend, {RATE_HZ} Hz, {args.seconds:.0f} s per N, "
           f"{os.cpu_count()} cores ({platform.processor() or platform.machine()})")
-    print("| robots | discovery | CPU per node (mean / max) | lateness p99 (worst node) | overruns | chunks sent / received | superseded / other drops | exact |")
+    print("| robots | discovery | CPU per node (mean / max) | lateness p99 (worst node) | overruns "
+          "| chunks sent / received | superseded / other drops | exact |")
     print("|---|---|---|---|---|---|---|---|")
     for r in rows:
         print(f"| {r['robots']} | {r['discovery_s']:.2f} s | {r['cpu_per_node_pct_mean']:.1f} / "

@@ -182,15 +182,19 @@ def main() -> int:
     drift = res["rss_drift_mib"]
     target = f"target {nominal * a.factor:.0f} chunks/s ({a.factor:.0f}x nominal {nominal}/s)" if a.factor else "flat out"
     print(f"flood {a.seconds:.0f} s into a {a.rate_hz} Hz twin node, {target}")
-    print(f"  writer written {res['writer_written']} ({res['writer_per_s']:.0f}/s = {res['writer_per_s'] / nominal:.0f}x nominal)")
-    print(f"  node received  {res['node_received']}  exact={res['exact']}  conserved={res['conserved']}  dropped={res['dropped']}")
+    print(f"  writer written {res['writer_written']} "
+          f"({res['writer_per_s']:.0f}/s = {res['writer_per_s'] / nominal:.0f}x nominal)")
+    print(f"  node received  {res['node_received']}  exact={res['exact']}  conserved={res['conserved']}  "
+          f"dropped={res['dropped']}")
     print(f"  tick lateness p99: idle before {res['lateness_p99_idle_us']:.0f} us, flood {res['lateness_p99_flood_us']:.0f} us "
           f"({ratio:.2f}x; floor <= 2x)")
     print(f"  tick lateness p99: idle control beside the flood {res['lateness_p99_control_us']:.0f} us "
           f"({ratio_control:.2f}x; floor <= 2x)")
-    print("  load average (1 min): idle {idle_start:.1f}..{idle_end:.1f}, flood {flood_start:.1f}..{flood_end:.1f}".format(**res["load1"]))
+    print("  load average (1 min): idle {idle_start:.1f}..{idle_end:.1f}, "
+          "flood {flood_start:.1f}..{flood_end:.1f}".format(**res["load1"]))
     print(f"  flooded node CPU % by thread: {res['flood_node_cpu_percent_by_thread']}")
-    print(f"  RSS {res['rss_start_kib'] / 1024:.1f} -> {res['rss_end_kib'] / 1024:.1f} MiB (max drift {drift:.2f} MiB; floor <= 2)")
+    print(f"  RSS {res['rss_start_kib'] / 1024:.1f} -> {res['rss_end_kib'] / 1024:.1f} MiB "
+          f"(max drift {drift:.2f} MiB; floor <= 2)")
     print("  reproduce: bash bench/run_flood_bench.sh " + " ".join(sys.argv[1:]))
     print(json.dumps(res))
     ok = res["exact"] and res["conserved"] and ratio <= 2.0 and ratio_control <= 2.0 and drift <= 2.0

@@ -53,9 +53,9 @@ def bench_episode(max_steps: int) -> dict:
         obs, _, _, _ = env.step(np.r_[np.zeros(env.action_dim - 1), -1.0])
     z0 = obs["cube_pos"][2]
     lo = env.robots[0]._action_split_indexes["right"][0]  # arm OSC slots 0-5 of the 12
-    phase, close_left, lifted, steps = "ALIGN", 12, 0.0, 0
+    phase, close_left, lifted, steps, grasp = "ALIGN", 12, 0.0, 0, None
     t0 = time.perf_counter()
-    for steps in range(1, max_steps + 1):
+    for steps in range(1, max_steps + 1):  # noqa: B007  (the count is reported after the loop)
         eef, cube = obs["robot0_eef_pos"], obs["cube_pos"]
         target = cube + {"ALIGN": [0, 0, 0.10], "DESCEND": [0, 0, 0.0], "CLOSE": [0, 0, 0.0], "LIFT": [0, 0, 0.15],
                          "HOLD": [0, 0, 0.15]}[phase]

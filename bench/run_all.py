@@ -43,8 +43,8 @@ def row(figure: str, ours: str, peer: str = "", verdict: str = "") -> None:
 
 
 def machine() -> dict:
-    cpu = next((l.split(":", 1)[1].strip() for l in Path("/proc/cpuinfo").read_text().splitlines()
-                if l.startswith("model name")), platform.processor())
+    cpu = next((line.split(":", 1)[1].strip() for line in Path("/proc/cpuinfo").read_text().splitlines()
+                if line.startswith("model name")), platform.processor())
     git = subprocess.run(["git", "-C", str(REPO), "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
     return {"cpu": cpu, "cores": os.cpu_count(), "kernel": platform.release(),
             "preempt_rt": "PREEMPT_RT" in platform.version(), "python": platform.python_version(),
@@ -123,7 +123,8 @@ def node_memory(build: Path, domain: int, out: Path, ticks: int) -> dict:
 
 SPIN_US = 60  # the tick's median wake-up lateness here is ~45 us
 TICK_CORE_SPIN_US = 100  # over the ~70 us a timer wake-up from a halted vCPU takes here: no tick sleeps into it
-TICK_CPU, REST_CPU = 1, 0  # the tick-core layout: the tick thread alone on one, the node's DDS threads and the policy on the other
+# The tick-core layout: the tick thread alone on one CPU, the node's DDS threads and the policy on the other.
+TICK_CPU, REST_CPU = 1, 0
 
 
 def e2e_cpp(build: Path, domain: int, rate: int, traces: int, node: tuple = (), client: str = "", chunks: int = 3,
@@ -303,7 +304,8 @@ def main() -> int:
                 f"robosuite {rs['robosuite']} env.step {rs['median_us']:.0f} / {rs['p99_us']:.0f} us",
                 f"ours {rs['median_us'] / ours20:.1f}x faster")
         else:
-            row("20 Hz control step (robosuite peer)", f"{ours20:.0f} us", "no .venv-robosuite: bash bench/setup_peers.sh", "SKIPPED")
+            row("20 Hz control step (robosuite peer)", f"{ours20:.0f} us",
+                "no .venv-robosuite: bash bench/setup_peers.sh", "SKIPPED")
 
     if want("episode"):
         ep = res["lockstep_episode"] = lockstep_episode(build, a.domain, out / "lockstep")
@@ -322,7 +324,8 @@ def main() -> int:
     if want("memory"):
         mem = res["node_memory"] = node_memory(build, a.domain + 6, out, 100 if a.quick else 500)
         row("node RSS (lockstep MuJoCo episode)", f"{mem['rss_kib'] / 1024:.1f} MiB (peak {mem['hwm_kib'] / 1024:.1f})")
-        row("heap calls per tick, whole node process", f"{mem['allocs_per_tick']:.1f}", "tick thread itself: 0 (openral_tick_alloc_test)",
+        row("heap calls per tick, whole node process", f"{mem['allocs_per_tick']:.1f}",
+            "tick thread itself: 0 (openral_tick_alloc_test)",
             "DDS de/serialization in the I/O threads")
 
     if want("e2e"):

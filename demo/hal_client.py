@@ -15,8 +15,8 @@ import dataclasses
 import os
 import threading
 import time
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
-from typing import Iterable, Optional, Sequence
 
 from trajectory_digest import stamp_ns
 
@@ -26,6 +26,9 @@ if not os.environ.get("CYCLONEDDS_URI"):
         "(Cyclone's default config multicasts on the external interface)"
     )
 
+import openral_topics as topics  # noqa: E402  (idl/topics.json)
+import sros2_qos  # noqa: E402
+from builtin_interfaces.msg.dds_ import Time_  # noqa: E402
 from cyclonedds.core import DDSException, Policy, Qos  # noqa: E402
 from cyclonedds.domain import DomainParticipant  # noqa: E402
 from cyclonedds.internal import InvalidSample, dds_c_t, load_cyclonedds  # noqa: E402
@@ -33,9 +36,8 @@ from cyclonedds.pub import DataWriter  # noqa: E402
 from cyclonedds.sub import DataReader  # noqa: E402
 from cyclonedds.topic import Topic  # noqa: E402
 from cyclonedds.util import duration  # noqa: E402
-
-from builtin_interfaces.msg.dds_ import Time_  # noqa: E402
 from geometry_msgs.msg.dds_ import PoseStamped_, Twist_, Vector3_  # noqa: E402
+from openral_drop_reasons import NAMES as DROP_REASON_NAMES  # noqa: E402  (DropEvent.msg's constants)
 from openral_msgs.msg.dds_ import (  # noqa: E402
     ActionChunk_,
     BodyTwistChunk_,
@@ -51,12 +53,8 @@ from openral_msgs.msg.dds_ import (  # noqa: E402
     JointRow10_,
     JointRow11_,
 )
-from sensor_msgs.msg.dds_ import JointState_  # noqa: E402
 from openral_type_hashes import user_data  # noqa: E402  (build-time RIHS01 hashes, idl/cmake/rihs01.py)
-from openral_drop_reasons import NAMES as DROP_REASON_NAMES  # noqa: E402  (DropEvent.msg's constants)
-import openral_topics as topics  # noqa: E402  (idl/topics.json)
-
-import sros2_qos  # noqa: E402
+from sensor_msgs.msg.dds_ import JointState_  # noqa: E402
 
 MODES = {"JOINT_POSITION": 1, "CARTESIAN_DELTA": 2, "GRIPPER_POSITION": 3, "BODY_TWIST": 4}
 # By HalStatus.dropped slot.
@@ -186,7 +184,7 @@ class HalClient:
 
     # --- commands --------------------------------------------------------------------------
     @staticmethod
-    def header(trace_id: int, chunk_count: int, stamp_ns: Optional[int] = None, frame_id: str = "",
+    def header(trace_id: int, chunk_count: int, stamp_ns: int | None = None, frame_id: str = "",
                ee_name: str = "") -> ChunkHeader_:
         stamp_ns = time.time_ns() if stamp_ns is None else stamp_ns
         return ChunkHeader_(
@@ -206,13 +204,13 @@ class HalClient:
     def send_trace(
         self,
         trace_id: int,
-        cartesian: Optional[Sequence[Sequence[float]]] = None,
-        gripper: Optional[Sequence[float]] = None,
-        body_twist: Optional[Sequence[Sequence[float]]] = None,
-        joints: Optional[Sequence[Sequence[float]]] = None,
-        order: Optional[Iterable[str]] = None,
-        chunk_count: Optional[int] = None,
-        stamp_ns: Optional[int] = None,
+        cartesian: Sequence[Sequence[float]] | None = None,
+        gripper: Sequence[float] | None = None,
+        body_twist: Sequence[Sequence[float]] | None = None,
+        joints: Sequence[Sequence[float]] | None = None,
+        order: Iterable[str] | None = None,
+        chunk_count: int | None = None,
+        stamp_ns: int | None = None,
         on_write=None,
     ) -> int:
         """Publish one trace as typed chunks (rows per surface); `on_write(topic, sample)` sees each
@@ -277,7 +275,7 @@ class HalClient:
                     self.received[name].arrivals.extend([now] * len(got))
         return new
 
-    def latest_status(self) -> Optional[HalStatus_]:
+    def latest_status(self) -> HalStatus_ | None:
         self.poll()
         s = self.received["status"].samples
         return s[-1] if s else None
@@ -305,7 +303,7 @@ class HalClient:
         """The joint_states the node published for the tick that ended at `sim_time_ns`."""
         return self.wait_sample("joint_states", lambda js: stamp_ns(js) == sim_time_ns, timeout, 0.002)
 
-    def latest_joint_state(self) -> Optional[JointState_]:
+    def latest_joint_state(self) -> JointState_ | None:
         self.poll()
         s = self.received["joint_states"].samples
         return s[-1] if s else None

@@ -32,11 +32,9 @@ os.environ.setdefault("CYCLONEDDS_URI", (REPO / "config" / "cyclonedds-loopback.
 sys.path.insert(0, str(REPO / "demo"))
 
 import numpy as np  # noqa: E402
-from cyclonedds.util import duration  # noqa: E402
-
 import openral_hal as hal  # noqa: E402
-from hal_client import (  # noqa: E402
-    HalClient, conserved, dropped_by_reason, first_tick_stamps, trace_latencies_ms)
+from cyclonedds.util import duration  # noqa: E402
+from hal_client import HalClient, conserved, dropped_by_reason, first_tick_stamps, trace_latencies_ms  # noqa: E402
 from sros2_qos import security_env  # noqa: E402
 from trajectory_digest import stamp_ns, trajectory_digest  # noqa: E402
 
@@ -165,7 +163,7 @@ class Observer:
                     self._record()
                 return s, self._snapshot(s)
             self._waitset.wait(duration(milliseconds=2))
-        raise TimeoutError("no complete state from the node within %.1f s" % timeout)
+        raise TimeoutError(f"no complete state from the node within {timeout:.1f} s")
 
     def _snapshot(self, s: int):
         js, ee = self.js[s], self.ee[s]
@@ -398,9 +396,9 @@ def print_summary(s: dict) -> None:
     log("=" * 78)
     log(f"RESULT: {'SUCCESS' if s['success'] else 'FAILURE'} - {s['result']}")
     if "lift_m" in s:
-        l = s["lift_m"]
-        log(f"  lift height      max {l['max'] * 100:.1f} cm, end of hold "
-            f"{(l['at_hold_end'] or 0) * 100:.1f} cm, after driving back {l['after_drive_back'] * 100:.1f} cm")
+        lift = s["lift_m"]
+        log(f"  lift height      max {lift['max'] * 100:.1f} cm, end of hold "
+            f"{(lift['at_hold_end'] or 0) * 100:.1f} cm, after driving back {lift['after_drive_back'] * 100:.1f} cm")
     if "twin" in s:
         t = s["twin"]
         log(f"  twin             arm joints changed by {t['arm_joint_change_max_rad']:.3g} rad over "

@@ -31,7 +31,7 @@ def plot(run, path: Path) -> None:
     axes[3].set_ylabel("object height [m]")
     axes[3].set_xlabel("sim time [s]")
     for ax in axes:
-        for ts, name in run.phases:
+        for ts, _name in run.phases:
             ax.axvline(ts, color="grey", linestyle="--", linewidth=0.8)
         ax.grid(alpha=0.3)
     for ts, name in run.phases:

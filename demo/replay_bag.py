@@ -25,11 +25,15 @@ REPO = Path(__file__).resolve().parents[1]
 os.environ.setdefault("CYCLONEDDS_URI", (REPO / "config" / "cyclonedds-loopback.xml").as_uri())
 sys.path.insert(0, str(REPO / "demo"))
 
-from rosbags.rosbag2 import Reader  # noqa: E402
-
 from hal_client import HalClient  # noqa: E402
 from openral_msgs.msg.dds_ import (  # noqa: E402
-    BodyTwistChunk_, CartesianDeltaChunk_, GripperPositionChunk_, HalStatus_, JointPositionChunk_)
+    BodyTwistChunk_,
+    CartesianDeltaChunk_,
+    GripperPositionChunk_,
+    HalStatus_,
+    JointPositionChunk_,
+)
+from rosbags.rosbag2 import Reader  # noqa: E402
 from sensor_msgs.msg.dds_ import JointState_  # noqa: E402
 from trajectory_digest import stamp_ns, trajectory_digest  # noqa: E402
 
@@ -74,7 +78,7 @@ def replay(traces, client: HalClient, timeout: float = 10.0) -> list:
     for trace, chunks in traces.items():
         for attr, sample in chunks:
             getattr(client, attr).write(sample)
-        wait(lambda: st and st[-1].last_applied_trace_id >= trace and stamp_ns(js[-1]) == st[-1].sim_time_ns,
+        wait(lambda trace=trace: st and st[-1].last_applied_trace_id >= trace and stamp_ns(js[-1]) == st[-1].sim_time_ns,
              f"trace {trace} not applied")
     return js
 
@@ -91,7 +95,8 @@ def main() -> int:
         sys.exit(f"replay_bag: {args.bag} holds no chunks, joint_states or status to replay against")
     rate = 1e9 / status.period_ns
     exe = Path(args.build) / "hal_node" / "panda_mobile_hal"
-    cmd = [str(exe), "--lockstep", "--lockstep-wait", "1.0", "--backend", status.backend, "--rate", f"{rate:g}", "--domain", str(args.domain)]
+    cmd = [str(exe), "--lockstep", "--lockstep-wait", "1.0", "--backend", status.backend, "--rate", f"{rate:g}",
+           "--domain", str(args.domain)]
     print(f"[replay] {len(traces)} traces from {args.bag}; starting {' '.join(cmd[1:])}", flush=True)
     node = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=dict(os.environ))
     try:

@@ -14,7 +14,6 @@ import os
 import re
 import sys
 from pathlib import Path
-from typing import Optional
 
 from cyclonedds.core import Policy, Qos
 
@@ -69,7 +68,7 @@ def security_env(keystore, strategy: str = "Enforce") -> dict[str, str]:
     return {"ROS_SECURITY_ENABLE": "true", "ROS_SECURITY_STRATEGY": strategy, "ROS_SECURITY_KEYSTORE": str(keystore)}
 
 
-def participant_qos(default_enclave: str) -> Optional[Qos]:
+def participant_qos(default_enclave: str) -> Qos | None:
     """Participant QoS with the dds.sec.* properties, or None to run unsecured."""
     enabled = _variable("ROS_SECURITY_ENABLE", ("", "true", "false")) == "true"
     enforce = _variable("ROS_SECURITY_STRATEGY", ("", "Enforce", "Permissive")) == "Enforce"

@@ -44,7 +44,7 @@ APT_PACKAGES=(
   libmujoco-dev libqhull-dev libeigen3-dev
   libssl-dev openssl
   pybind11-dev libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev libgtest-dev
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev clang-format
   python3 python3-dev python3-venv python3-pip
   xvfb xauth libosmesa6-dev libglfw3-dev libgl1-mesa-dri libegl1 libegl-mesa0 libpng-dev
 )
@@ -79,7 +79,7 @@ VENV="$ROOT/.venv"
 PY="$VENV/bin/python"
 PY_REQUIREMENTS=(
   "numpy" "pytest" "pytest-timeout" "hypothesis" "rosbags" "matplotlib" "mcap"
-  "colcon-common-extensions"
+  "colcon-common-extensions" "ruff==0.17.7"
 )
 # The binding is an sdist built against CDDS_PREFIX (its C extension links that libddsc, found
 # through RPATH; its idlc plugin matches that idlc). It records the library's path, so it is

@@ -24,6 +24,9 @@ export OPENRAL_BUILD_DIR="$BUILD_DIR"
 export HYPOTHESIS_STORAGE_DIRECTORY="$BUILD_DIR/.hypothesis"
 export PYTHONPATH="$BUILD_DIR/python${PYTHONPATH:+:$PYTHONPATH}"
 
+lint_rc=0
+bash "$ROOT/scripts/lint.sh" || lint_rc=$?
+
 T1=$SECONDS
 ctest_rc=0
 ctest --test-dir "$BUILD_DIR" --output-on-failure --timeout 600 || ctest_rc=$?
@@ -44,7 +47,7 @@ ros2_rc=0
 bash "$ROOT/scripts/test_ros2.sh" || ros2_rc=$?
 T_ROS2=$((SECONDS - T3))
 
-echo "test.sh: setup+build ${T_SETUP} s, ctest ${T_CTEST} s (exit ${ctest_rc}), pytest ${T_PYTEST} s (exit ${pytest_rc}), ROS 2 interop ${T_ROS2} s (exit ${ros2_rc})"
-if [[ $ctest_rc != 0 || $pytest_rc != 0 || $ros2_rc != 0 ]]; then
+echo "test.sh: setup+build ${T_SETUP} s, lint (exit ${lint_rc}), ctest ${T_CTEST} s (exit ${ctest_rc}), pytest ${T_PYTEST} s (exit ${pytest_rc}), ROS 2 interop ${T_ROS2} s (exit ${ros2_rc})"
+if [[ $lint_rc != 0 || $ctest_rc != 0 || $pytest_rc != 0 || $ros2_rc != 0 ]]; then
   exit 1
 fi

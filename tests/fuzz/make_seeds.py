@@ -9,12 +9,21 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from builtin_interfaces.msg.dds_ import Time_
 from cyclonedds.idl._support import Endianness
 from openral_msgs.msg.dds_ import (
-    ActionChunk_, BodyTwistChunk_, BodyTwistRow_, CartesianDeltaChunk_, CartesianDeltaRow_, ChunkHeader_,
-    GripperPositionChunk_, JointPositionChunk_, JointRow7_, JointRow10_, JointRow11_,
+    ActionChunk_,
+    BodyTwistChunk_,
+    BodyTwistRow_,
+    CartesianDeltaChunk_,
+    CartesianDeltaRow_,
+    ChunkHeader_,
+    GripperPositionChunk_,
+    JointPositionChunk_,
+    JointRow7_,
+    JointRow10_,
+    JointRow11_,
 )
-from builtin_interfaces.msg.dds_ import Time_
 
 REPO = Path(__file__).resolve().parents[2]
 

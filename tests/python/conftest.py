@@ -73,10 +73,10 @@ def robot_yaml() -> Path:
 
 
 @pytest.fixture(scope="session")
-def description(robot_yaml: Path) -> "openral_hal.RobotDescription":
+def description(robot_yaml: Path) -> openral_hal.RobotDescription:
     return openral_hal.RobotDescription.load(str(robot_yaml))
 
 
 @pytest.fixture(scope="session")
-def decoder(description) -> "openral_hal.Decoder":
+def decoder(description) -> openral_hal.Decoder:
     return openral_hal.Decoder(description)

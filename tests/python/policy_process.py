@@ -57,7 +57,8 @@ def main() -> int:
     next_at = time.monotonic()
     for trace in range(a.first, a.first + a.count):
         h = client.header(trace, 2, frame_id="base_link", ee_name="panda_hand")
-        write(client, client.cartesian_delta, CartesianDeltaChunk_(header=h, rows=[CartesianDeltaRow_(delta=[0.05, 0, 0, 0, 0, 0])]))
+        write(client, client.cartesian_delta,
+              CartesianDeltaChunk_(header=h, rows=[CartesianDeltaRow_(delta=[0.05, 0, 0, 0, 0, 0])]))
         write(client, client.body_twist, BodyTwistChunk_(header=h, rows=[BodyTwistRow_(twist=[a.vx, 0, 0, 0, 0, 0])]))
         sent += 2
         if period:
@@ -68,7 +69,8 @@ def main() -> int:
     if a.hang_mid_trace:
         trace = a.first + a.count
         h = client.header(trace, 2, frame_id="base_link", ee_name="panda_hand")
-        write(client, client.cartesian_delta, CartesianDeltaChunk_(header=h, rows=[CartesianDeltaRow_(delta=[0.05, 0, 0, 0, 0, 0])]))
+        write(client, client.cartesian_delta,
+              CartesianDeltaChunk_(header=h, rows=[CartesianDeltaRow_(delta=[0.05, 0, 0, 0, 0, 0])]))
         print(f"hanging {sent + 1} {trace}", flush=True)
         while True:
             time.sleep(1.0)

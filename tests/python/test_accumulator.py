@@ -2,10 +2,9 @@
 conservation under random interleavings (hypothesis)."""
 
 import numpy as np
+import openral_hal as h
 from hypothesis import given, settings
 from hypothesis import strategies as st
-
-import openral_hal as h
 
 R = h.DropReason
 

@@ -4,9 +4,8 @@ backend boundary that never poison the simulation."""
 import math
 
 import numpy as np
-import pytest
-
 import openral_hal as h
+import pytest
 
 PERIOD = 50_000_000
 

@@ -8,11 +8,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import openral_hal as hal
 import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
-
-import openral_hal as hal
 from openral_hal import DropReason as R
 from openral_hal import Mode
 

@@ -5,9 +5,8 @@ from __future__ import annotations
 
 import math
 
-import pytest
-
 import openral_hal as hal
+import pytest
 from conftest import ROBOT_YAML
 
 WIRE_ORDER = [

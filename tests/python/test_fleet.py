@@ -11,7 +11,6 @@ import time
 from contextlib import ExitStack
 
 import pytest
-
 from conftest import REPO, child_env
 from node_process import fresh_domain, hal_node, node_executable
 

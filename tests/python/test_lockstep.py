@@ -6,7 +6,6 @@ from __future__ import annotations
 import time
 
 import pytest
-
 from node_process import connected_node, fresh_domain
 
 pytestmark = pytest.mark.timeout(120)

@@ -9,7 +9,6 @@ import subprocess
 import sys
 
 import pytest
-
 from conftest import REPO, child_env
 from node_process import fresh_domain
 from test_demo import run_demo

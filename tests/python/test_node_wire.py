@@ -5,7 +5,6 @@ Each test gets its own DDS domain and its own node process.
 
 from __future__ import annotations
 
-import math
 import random
 import re
 import signal
@@ -14,12 +13,11 @@ import time
 from dataclasses import dataclass
 
 import pytest
-
 from conftest import child_env
-from node_process import connected_node, fresh_domain, hal_node, node_executable
 
 # node_process puts demo/ on the path
 from hal_client import joint_position  # noqa: E402
+from node_process import connected_node, fresh_domain, hal_node, node_executable
 from trajectory_digest import stamp_ns  # noqa: E402
 
 pytestmark = pytest.mark.timeout(120)

@@ -4,11 +4,10 @@
 from __future__ import annotations
 
 import numpy as np
+import openral_hal as hal
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-
-import openral_hal as hal
 
 LAYOUTS = ["adr_panda_mobile", "robosuite_panda_omron"]
 

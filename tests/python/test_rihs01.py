@@ -24,7 +24,7 @@ KNOWN = {  # ROS 2's values (Jazzy and Kilted wheels agree)
 }
 
 
-def idl_registry() -> "rihs01.Registry":
+def idl_registry() -> rihs01.Registry:
     reg = rihs01.Registry()
     for f in sorted((REPO / "idl").glob("*/msg/*.msg")):
         reg.add_file(REPO / "idl", f)

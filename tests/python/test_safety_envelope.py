@@ -7,12 +7,11 @@ import subprocess
 import time
 
 import pytest
-
 from conftest import child_env
-from node_process import connected_node, fresh_domain, node_executable
 
 # node_process puts demo/ on the path
 from hal_client import joint_position  # noqa: E402
+from node_process import connected_node, fresh_domain, node_executable
 
 pytestmark = pytest.mark.timeout(120)
 
@@ -138,7 +137,8 @@ ROBOT_YAML_CASES = {
     "misspelt key": ("  max_linear_speed: 1.0", "  max_linear_sped: 0.2", "command_limits.max_linear_sped"),
     "misspelt section": ("controller:", "controler:", "'controler'"),
     "empty frame list": ("  body_twist: [base_link]", "  body_twist: []", "command_frames.body_twist"),
-    "limits wider than the MJCF": ("lower: -2.8973, upper: 2.8973, velocity: 2.175", "lower: -3.2, upper: 2.8973, velocity: 2.175",
+    "limits wider than the MJCF": ("lower: -2.8973, upper: 2.8973, velocity: 2.175",
+                                   "lower: -3.2, upper: 2.8973, velocity: 2.175",
                                    "joints[3]"),
     "negative velocity": ("velocity: 2.61,  effort: 12", "velocity: -2.61, effort: 12", "joints[7].velocity"),
     "negative effort": ("velocity: 2.175, effort: 87", "velocity: 2.175, effort: -87", "joints[3].effort"),

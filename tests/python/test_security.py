@@ -17,7 +17,6 @@ from contextlib import contextmanager
 from pathlib import Path
 
 import pytest
-
 from conftest import REPO, child_env
 from node_process import fresh_domain, hal_node
 from sros2_qos import security_env  # node_process puts demo/ on the path

@@ -16,7 +16,6 @@ from contextlib import contextmanager
 from pathlib import Path
 
 import pytest
-
 from conftest import child_env
 from node_process import connected_node, fresh_domain, hal_node
 from openral_drop_reasons import DUPLICATE, INCONSISTENT, SEQUENCE_GAP, STALE, SUPERSEDED

@@ -10,7 +10,6 @@ import subprocess
 import sys
 
 import pytest
-
 from conftest import REPO, child_env
 from netns_pair import two_hosts, why_unavailable
 from node_process import fresh_domain, node_executable
@@ -57,8 +56,8 @@ def test_nothing_crosses_without_the_peer(hosts, build_dir):
     node = subprocess.Popen(robot.cmd(str(node_executable(build_dir)), "--domain", str(domain)),
                             env=robot.env(child_env()), stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT)
     try:
-        probe = ("import sys; sys.path.insert(0, %r); from hal_client import HalClient; c = HalClient(%d); "
-                 "c.wait_matched(timeout=4)" % (str(REPO / "demo"), domain))
+        probe = (f"import sys; sys.path.insert(0, {str(REPO / 'demo')!r}); from hal_client import HalClient; "
+                 f"c = HalClient({domain}); c.wait_matched(timeout=4)")
         env = policy.env(child_env())
         env["OPENRAL_DDS_PEER"] = "10.231.255.254"  # nobody there
         r = subprocess.run(policy.cmd(sys.executable, "-c", probe), env=env, capture_output=True, text=True, timeout=30)

@@ -11,21 +11,17 @@ encapsulation header (00 01 00 00 = CDR little endian, options 0), which is chec
 
 from __future__ import annotations
 
-from pathlib import Path
-
+import node_process  # noqa: F401  (puts demo/ on sys.path)
 import numpy as np
 import pytest
+from builtin_interfaces.msg.dds_ import Time_
+from conftest import REPO
+from geometry_msgs.msg.dds_ import Point_, Pose_, PoseStamped_, Quaternion_, Twist_, Vector3_
 from hypothesis import given, settings
 from hypothesis import strategies as st
-
-from builtin_interfaces.msg.dds_ import Time_
-from geometry_msgs.msg.dds_ import Point_, Pose_, PoseStamped_, Quaternion_, Twist_, Vector3_
 from openral_msgs.msg import dds_ as om
 from sensor_msgs.msg.dds_ import JointState_
 from std_msgs.msg.dds_ import Header_
-
-from conftest import REPO
-import node_process  # noqa: F401  (puts demo/ on sys.path)
 
 CDR_LE_HEADER = b"\x00\x01\x00\x00"
 

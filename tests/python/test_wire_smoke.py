@@ -13,7 +13,6 @@ import threading
 import time
 
 import pytest
-
 from builtin_interfaces.msg.dds_ import Time_
 from conftest import LOOPBACK_CONFIG, child_env
 from openral_msgs.msg.dds_ import CartesianDeltaChunk_, CartesianDeltaRow_, ChunkHeader_

@@ -6,7 +6,6 @@ import time
 from dataclasses import dataclass
 
 import pytest
-
 from node_process import REPO, connected_node, fresh_domain, hal_node
 from test_rihs01 import idl_registry
 
@@ -46,10 +45,10 @@ def int_rows_hash() -> str:
 
 def raw_writer(dp, topic: str, kind, user_data: bytes | None, reliable: bool = True):
     from cyclonedds.core import Policy, Qos
-    from hal_client import matched_readers
     from cyclonedds.pub import DataWriter
     from cyclonedds.topic import Topic
     from cyclonedds.util import duration
+    from hal_client import matched_readers
 
     policies = [Policy.Reliability.Reliable(duration(milliseconds=100)) if reliable else Policy.Reliability.BestEffort,
                 Policy.History.KeepLast(16), Policy.Durability.Volatile,
@@ -72,9 +71,9 @@ def node_log(proc) -> str:
 
 def test_same_named_int64_type_and_hashless_writers_are_refused_counted_and_move_nothing(build_dir):
     from cyclonedds.domain import DomainParticipant
+    from geometry_msgs.msg.dds_ import Twist_, Vector3_
     from hal_client import conserved
     from openral_msgs.msg.dds_ import CartesianDeltaChunk_, CartesianDeltaRow_
-    from geometry_msgs.msg.dds_ import Twist_, Vector3_
 
     domain = fresh_domain()
     with connected_node(build_dir, domain, "--backend", "twin", "--rate", "50") as (client, proc):
@@ -133,7 +132,8 @@ def test_allow_hashless_writers_admits_them_but_never_a_wrong_hash(build_dir, tm
     cfg = cfg.replace("allow_hashless_writers: false", "allow_hashless_writers: true")
     (tmp_path / "node.yaml").write_text(cfg)
     domain = fresh_domain()
-    with connected_node(build_dir, domain, "--backend", "twin", "--rate", "50", "--config", str(tmp_path / "node.yaml")) as (client, proc):
+    with connected_node(build_dir, domain, "--backend", "twin", "--rate", "50",
+                        "--config", str(tmp_path / "node.yaml")) as (client, proc):
         x0 = joint_position(client.latest_joint_state(), "base_x")
         raw = DomainParticipant(domain)
         wrong_vel = raw_writer(raw, "rt/cmd_vel", Twist_, b"typehash=RIHS01_" + b"0" * 64 + b";")

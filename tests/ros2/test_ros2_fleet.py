@@ -5,8 +5,6 @@ from __future__ import annotations
 
 from contextlib import ExitStack
 
-import pytest
-
 from conftest import DISTRO, Peer, _domains, hal_node
 
 

@@ -7,7 +7,6 @@ from __future__ import annotations
 import time
 
 import pytest
-
 from conftest import DISTRO, NAMES, wheel_hash
 
 pytestmark = pytest.mark.timeout(120)
@@ -42,8 +41,16 @@ def received(s) -> int:
 
 def nan_probe(kind):
     """A chunk of `kind` the node refuses NON_FINITE: counted, never applied, no trace kept."""
-    from openral_msgs.msg import (ActionChunk, BodyTwistChunk, BodyTwistRow, CartesianDeltaChunk, CartesianDeltaRow,
-                                  GripperPositionChunk, JointPositionChunk, JointRow7)
+    from openral_msgs.msg import (
+        ActionChunk,
+        BodyTwistChunk,
+        BodyTwistRow,
+        CartesianDeltaChunk,
+        CartesianDeltaRow,
+        GripperPositionChunk,
+        JointPositionChunk,
+        JointRow7,
+    )
 
     h = header(0)
     return {JointPositionChunk: lambda: JointPositionChunk(header=h, rows7=[JointRow7(q=[NAN] * 7)]),
@@ -113,9 +120,17 @@ def test_cmd_vel_from_rclpy_moves_the_base(peer_and_node):
 
 
 def test_rclpy_typed_chunks_and_legacy_chunk_move_arm_gripper_and_base_exactly(peer_and_node):
-    from openral_msgs.msg import (ActionChunk, BodyTwistChunk, BodyTwistRow, CartesianDeltaChunk,
-                                  CartesianDeltaRow, GripperPositionChunk, HalStatus, JointPositionChunk,
-                                  JointRow7)
+    from openral_msgs.msg import (
+        ActionChunk,
+        BodyTwistChunk,
+        BodyTwistRow,
+        CartesianDeltaChunk,
+        CartesianDeltaRow,
+        GripperPositionChunk,
+        HalStatus,
+        JointPositionChunk,
+        JointRow7,
+    )
     from sensor_msgs.msg import JointState
 
     peer, _ = peer_and_node

@@ -16,7 +16,6 @@ import sys
 import time
 
 import pytest
-
 from conftest import DISTRO
 
 pytestmark = pytest.mark.timeout(180)

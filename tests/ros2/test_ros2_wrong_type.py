@@ -13,7 +13,6 @@ import subprocess
 import sys
 
 import pytest
-
 from conftest import DISTRO, REPO, _domains, hal_node
 
 pytestmark = pytest.mark.timeout(120)

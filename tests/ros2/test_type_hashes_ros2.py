@@ -7,14 +7,16 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-
 from conftest import REPO, wheel_hash
 
 
 def ros2_generator_hashes(tmp_path: Path) -> dict[str, str]:
     from rosidl_adapter.msg import convert_msg_to_idl
-    from rosidl_generator_type_description import (calculate_type_hash, extract_full_type_description,
-                                                   serialize_individual_type_description)
+    from rosidl_generator_type_description import (
+        calculate_type_hash,
+        extract_full_type_description,
+        serialize_individual_type_description,
+    )
     from rosidl_parser.definition import IdlLocator, Message
     from rosidl_parser.parser import parse_idl_file
 
