@@ -20,7 +20,6 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 os.environ["CYCLONEDDS_URI"] = (REPO / "config" / "cyclonedds-loopback.xml").as_uri()
-sys.path.insert(0, str(REPO / "bench"))
 
 from e2e_breakdown import breakdown  # noqa: E402
 from run_all import e2e_cpp  # noqa: E402

@@ -28,10 +28,9 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 os.environ["CYCLONEDDS_URI"] = (REPO / "config" / "cyclonedds-loopback.xml").as_uri()
-sys.path.insert(0, str(REPO / "demo"))
 
-from hal_client import HalClient, conserved  # noqa: E402
 from node_latency import cpu_seconds  # noqa: E402
+from openral_client.client import HalClient, conserved  # noqa: E402
 
 RATE_HZ = 50
 

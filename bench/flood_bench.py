@@ -28,10 +28,9 @@ import time
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO / "demo"))
 
-from hal_client import HalClient, conserved, dropped_by_reason  # noqa: E402
 from node_latency import stat_cpu_seconds  # noqa: E402
+from openral_client.client import HalClient, conserved, dropped_by_reason  # noqa: E402
 
 
 def rss_kib(pid: int) -> int:

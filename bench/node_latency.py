@@ -25,7 +25,6 @@ import signal
 import statistics
 import struct
 import subprocess
-import sys
 import tempfile
 import threading
 import time
@@ -33,13 +32,14 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 os.environ["CYCLONEDDS_URI"] = (REPO / "config" / "cyclonedds-loopback.xml").as_uri()
-sys.path.insert(0, str(REPO / "demo"))
 
 from cyclonedds.internal import InvalidSample  # noqa: E402
 from e2e_breakdown import phases_of, rows_from  # noqa: E402
-from hal_client import HalClient, trace_latencies_ms  # noqa: E402
-from sros2_qos import security_env  # noqa: E402
-from trajectory_digest import stamp_ns  # noqa: E402
+from openral_client import process  # noqa: E402
+from openral_client.client import HalClient, trace_latencies_ms  # noqa: E402
+from openral_client.digest import stamp_ns  # noqa: E402
+from openral_client.process import loopback_env  # noqa: E402
+from openral_client.sros2_qos import security_env  # noqa: E402
 
 
 def percentile(values, q):
@@ -50,10 +50,9 @@ def percentile(values, q):
 def start_node(exe: Path, domain: int, rate: int, *extra: str, prefix: tuple = ()) -> subprocess.Popen:
     """A twin node; `prefix` runs it under another command, e.g. ("taskset", "-c", "0")."""
     # The node runs as its own enclave; ROS_SECURITY_ENCLAVE_OVERRIDE would make it the client's.
-    env = {k: v for k, v in os.environ.items() if k != "ROS_SECURITY_ENCLAVE_OVERRIDE"}
-    return subprocess.Popen(
-        [*prefix, str(exe), "--backend", "twin", "--rate", str(rate), "--domain", str(domain), *extra],
-        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
+    env = {k: v for k, v in loopback_env().items() if k != "ROS_SECURITY_ENCLAVE_OVERRIDE"}
+    return process.start_node(None, domain, "--backend", "twin", "--rate", str(rate), *extra, exe=exe,
+                              prefix=prefix, env=env)
 
 
 def stat_cpu_seconds(stat: str) -> float:

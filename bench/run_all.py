@@ -26,13 +26,11 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 os.environ["CYCLONEDDS_URI"] = (REPO / "config" / "cyclonedds-loopback.xml").as_uri()
-sys.path.insert(0, str(REPO / "bench"))
-sys.path.insert(0, str(REPO / "demo"))
 
 import flood_bench  # noqa: E402
 import node_latency  # noqa: E402
 from e2e_breakdown import breakdown, print_breakdown  # noqa: E402
-from hal_client import HalClient  # noqa: E402
+from openral_client.client import HalClient  # noqa: E402
 
 ROWS: list[tuple[str, str, str, str]] = []  # figure, ours, peer / floor, verdict
 

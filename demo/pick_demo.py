@@ -29,14 +29,14 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 os.environ.setdefault("CYCLONEDDS_URI", (REPO / "config" / "cyclonedds-loopback.xml").as_uri())
-sys.path.insert(0, str(REPO / "demo"))
 
 import numpy as np  # noqa: E402
 import openral_hal as hal  # noqa: E402
 from cyclonedds.util import duration  # noqa: E402
-from hal_client import HalClient, conserved, dropped_by_reason, first_tick_stamps, trace_latencies_ms  # noqa: E402
-from sros2_qos import security_env  # noqa: E402
-from trajectory_digest import stamp_ns, trajectory_digest  # noqa: E402
+from openral_client import process  # noqa: E402
+from openral_client.client import HalClient, conserved, dropped_by_reason, first_tick_stamps, trace_latencies_ms  # noqa: E402
+from openral_client.digest import stamp_ns, trajectory_digest  # noqa: E402
+from openral_client.sros2_qos import security_env  # noqa: E402
 
 RETURN_TICKS = 30          # drive back this long after the hold
 RETURN_SPEED = -0.15       # [m/s]
@@ -80,14 +80,14 @@ def start_node(args, out_dir: Path) -> subprocess.Popen:
     if not exe.exists():
         sys.exit(f"pick_demo: {exe} not built (run scripts/setup.sh)")
     node_log = open(out_dir / f"node-{tag(args)}.log", "w")
-    cmd = [str(exe), "--backend", args.backend, "--domain", str(args.domain), "--rate", str(args.rate),
-           "--namespace", args.namespace]
+    node_args = ["--backend", args.backend, "--rate", str(args.rate), "--namespace", args.namespace]
     if args.lockstep:
         # The wall-time wait for a trace's missing chunks: generous, so a busy host that
         # delays this process between two writes cannot turn a trace into a partial one.
-        cmd += ["--lockstep", "--lockstep-wait", "1.0"]
-    log(f"[setup] starting {' '.join(cmd[1:])} (log: {node_log.name})")
-    return subprocess.Popen(cmd, stdout=node_log, stderr=subprocess.STDOUT, env=dict(os.environ))
+        node_args += ["--lockstep", "--lockstep-wait", "1.0"]
+    proc = process.start_node(None, args.domain, *node_args, exe=exe, stdout=node_log, env=dict(os.environ))
+    log(f"[setup] starting {' '.join(proc.args[1:])} (log: {node_log.name})")
+    return proc
 
 
 class Observer:
@@ -245,7 +245,7 @@ def run_demo(args) -> int:
         client.wait_matched(timeout=15)
         obs = Observer(client, has_object=args.backend == "mujoco")
         if args.record:
-            from bag_recorder import BagRecorder
+            from openral_client.bag import BagRecorder
             recorder = BagRecorder(Path(args.record), storage=args.record_storage)
             obs.recorder = recorder
         s0, snap = obs.next_snapshot(timeout=15)

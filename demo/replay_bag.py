@@ -15,7 +15,6 @@ from __future__ import annotations
 import argparse
 import os
 import signal
-import subprocess
 import sys
 import time
 from collections import defaultdict
@@ -23,9 +22,10 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 os.environ.setdefault("CYCLONEDDS_URI", (REPO / "config" / "cyclonedds-loopback.xml").as_uri())
-sys.path.insert(0, str(REPO / "demo"))
 
-from hal_client import HalClient  # noqa: E402
+from openral_client import process  # noqa: E402
+from openral_client.client import HalClient  # noqa: E402
+from openral_client.digest import stamp_ns, trajectory_digest  # noqa: E402
 from openral_msgs.msg.dds_ import (  # noqa: E402
     BodyTwistChunk_,
     CartesianDeltaChunk_,
@@ -35,7 +35,6 @@ from openral_msgs.msg.dds_ import (  # noqa: E402
 )
 from rosbags.rosbag2 import Reader  # noqa: E402
 from sensor_msgs.msg.dds_ import JointState_  # noqa: E402
-from trajectory_digest import stamp_ns, trajectory_digest  # noqa: E402
 
 CHUNK_TYPES = {
     "/openral/safe_action/joint_position": ("joint_position", JointPositionChunk_),
@@ -95,10 +94,9 @@ def main() -> int:
         sys.exit(f"replay_bag: {args.bag} holds no chunks, joint_states or status to replay against")
     rate = 1e9 / status.period_ns
     exe = Path(args.build) / "hal_node" / "panda_mobile_hal"
-    cmd = [str(exe), "--lockstep", "--lockstep-wait", "1.0", "--backend", status.backend, "--rate", f"{rate:g}",
-           "--domain", str(args.domain)]
-    print(f"[replay] {len(traces)} traces from {args.bag}; starting {' '.join(cmd[1:])}", flush=True)
-    node = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=dict(os.environ))
+    node = process.start_node(None, args.domain, "--lockstep", "--lockstep-wait", "1.0", "--backend", status.backend,
+                              "--rate", f"{rate:g}", exe=exe, env=dict(os.environ))
+    print(f"[replay] {len(traces)} traces from {args.bag}; starting {' '.join(node.args[1:])}", flush=True)
     try:
         client = HalClient(args.domain)
         client.wait_matched(timeout=15)

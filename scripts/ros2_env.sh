@@ -7,7 +7,8 @@ _openral_install="$_openral_root/build-ros2/$1/install"
 export PATH="$_openral_venv/bin:$PATH"
 export AMENT_PREFIX_PATH="$_openral_install:$_openral_venv"
 # Not inherited: the HAL build's Python IDL classes (build/python) would shadow ROS 2's packages.
-export PYTHONPATH="$_openral_install/lib/python3.11/site-packages"
+# client/src: openral_client, for its stdlib-only openral_client.process (starting the node).
+export PYTHONPATH="$_openral_install/lib/python3.11/site-packages:$_openral_root/client/src"
 export LD_LIBRARY_PATH="$_openral_install/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
 export RMW_IMPLEMENTATION=rmw_fastrtps_cpp
 # Fast DDS 2.14 (Jazzy) reads the first name, 3.x (Kilted) the second.

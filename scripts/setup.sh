@@ -103,6 +103,8 @@ if [[ ! -f "$REQ_STAMP" || "$(cat "$REQ_STAMP")" != "$want_stamp" ]]; then
 else
   log "venv: requirements up to date"
 fi
+# The policy-side library (client/: openral_client), editable: demo, bench and tests import it.
+"$PY" -m pip install -q --no-build-isolation -e "$ROOT/client"
 # The binding loads the libddsc of CYCLONEDDS_HOME first, then any on the library path (a system
 # or ROS 2 Cyclone), and its own recorded path only last: pin CYCLONEDDS_HOME for this venv.
 SITE="$("$PY" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')"

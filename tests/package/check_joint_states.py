@@ -2,7 +2,7 @@
 """A policy-side client on loopback sees the installed node's joint_states (scripts/test_package.sh).
 
 Usage: .venv/bin/python tests/package/check_joint_states.py DOMAIN NAMESPACE [TIMEOUT_S]
-CYCLONEDDS_URI must name the loopback-only config (demo/hal_client.py refuses to start without).
+CYCLONEDDS_URI must name the loopback-only config (openral_client.client refuses to start without).
 Prints one line: the samples seen, the first stamp and the joint names; exit 1 on a timeout.
 """
 
@@ -10,11 +10,8 @@ from __future__ import annotations
 
 import sys
 import time
-from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "demo"))
-
-from hal_client import HalClient  # noqa: E402
+from openral_client.client import HalClient  # noqa: E402
 
 
 def main() -> int:

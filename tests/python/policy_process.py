@@ -15,13 +15,10 @@ from __future__ import annotations
 import argparse
 import sys
 import time
-from pathlib import Path
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "demo"))
 
 from cyclonedds.core import DDSException  # noqa: E402
 from cyclonedds.util import duration  # noqa: E402
-from hal_client import HalClient  # noqa: E402
+from openral_client.client import HalClient  # noqa: E402
 from openral_msgs.msg.dds_ import BodyTwistChunk_, BodyTwistRow_, CartesianDeltaChunk_, CartesianDeltaRow_  # noqa: E402
 
 

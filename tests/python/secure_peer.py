@@ -11,13 +11,9 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 import time
-from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "demo"))
-
-from hal_client import HalClient  # noqa: E402
+from openral_client.client import HalClient  # noqa: E402
 
 BASE_X = 0  # joint order: base_x, base_y, base_yaw, panda_joint1..7, panda_gripper
 

@@ -84,7 +84,7 @@ def test_cmake_found_the_bundled_cyclone_and_its_idlc(prefix: Path, build_dir: P
 
 
 def test_the_node_names_its_library_and_patches_at_start(build_dir: Path, prefix: Path):
-    from node_process import fresh_domain, hal_node
+    from openral_client.process import fresh_domain, hal_node
 
     with hal_node(build_dir, fresh_domain(), "--backend", "twin", "--duration", "0.2") as proc:
         log = proc.communicate(timeout=60)[0]

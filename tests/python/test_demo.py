@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 from conftest import REPO, child_env
-from node_process import fresh_domain
+from openral_client.process import fresh_domain
 
 pytestmark = pytest.mark.timeout(300)
 
@@ -39,11 +39,9 @@ def test_pick_demo_lifts_the_kettle_with_one_step_per_tick_and_no_drops(build_di
     assert Path(s["plot"]).stat().st_size > 10_000
 
     # The recording reads back with rosbags: one joint_states per recorded tick.
+    from openral_client.bag import typestore
+    from openral_client.digest import stamp_ns
     from rosbags.rosbag2 import Reader
-
-    sys.path.insert(0, str(REPO / "demo"))
-    from bag_recorder import typestore
-    from trajectory_digest import stamp_ns
 
     store = typestore()
     with Reader(bag) as reader:

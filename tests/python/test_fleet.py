@@ -12,7 +12,7 @@ from contextlib import ExitStack
 
 import pytest
 from conftest import REPO, child_env
-from node_process import fresh_domain, hal_node, node_executable
+from openral_client.process import fresh_domain, hal_node, node_executable
 
 pytestmark = pytest.mark.timeout(240)
 
@@ -22,7 +22,7 @@ def base_x(js) -> float:
 
 
 def test_two_namespaced_nodes_on_one_domain_do_not_cross_talk(build_dir):
-    from hal_client import HalClient, conserved
+    from openral_client.client import HalClient, conserved
 
     domain = fresh_domain()
     with ExitStack() as stack:

@@ -6,7 +6,7 @@ from __future__ import annotations
 import time
 
 import pytest
-from node_process import connected_node, fresh_domain
+from openral_client.process import connected_node, fresh_domain
 
 pytestmark = pytest.mark.timeout(120)
 
@@ -23,8 +23,8 @@ def lockstep(build_dir):
 
 
 def test_no_tick_without_a_trace_then_exactly_one_per_trace(lockstep):
-    from hal_client import conserved
-    from trajectory_digest import stamp_ns
+    from openral_client.client import conserved
+    from openral_client.digest import stamp_ns
 
     client, _ = lockstep
     time.sleep(0.6)  # twelve wall-clock periods

@@ -10,7 +10,7 @@ import sys
 
 import pytest
 from conftest import REPO, child_env
-from node_process import fresh_domain
+from openral_client.process import fresh_domain
 from test_demo import run_demo
 
 pytestmark = pytest.mark.timeout(300)
@@ -40,10 +40,8 @@ def test_lockstep_pick_is_bit_identical_twice_and_its_bag_replays_to_the_same_di
 
 def test_replay_reports_a_mismatch_when_the_recorded_trajectory_differs(build_dir, tmp_path):
     """The check can fail: the same chunks against a bag whose joint_states were altered."""
+    from openral_client.bag import typestore
     from rosbags.rosbag2 import Reader, Writer
-
-    sys.path.insert(0, str(REPO / "demo"))
-    from bag_recorder import typestore
 
     store = typestore()
     src, bad = tmp_path / "pick.bag", tmp_path / "altered.bag"

@@ -14,11 +14,9 @@ from dataclasses import dataclass
 
 import pytest
 from conftest import child_env
-
-# node_process puts demo/ on the path
-from hal_client import joint_position  # noqa: E402
-from node_process import connected_node, fresh_domain, hal_node, node_executable
-from trajectory_digest import stamp_ns  # noqa: E402
+from openral_client.client import joint_position  # noqa: E402
+from openral_client.digest import stamp_ns  # noqa: E402
+from openral_client.process import connected_node, fresh_domain, hal_node, node_executable
 
 pytestmark = pytest.mark.timeout(120)
 
@@ -33,7 +31,7 @@ def twin(build_dir):
 
 
 def test_three_chunks_in_any_order_make_exactly_one_step_per_tick(twin):
-    from hal_client import conserved
+    from openral_client.client import conserved
 
     client, _ = twin
     rng = random.Random(7)
@@ -76,7 +74,7 @@ def drop_events(client, count, timeout=5.0):
 
 
 def test_stale_duplicate_and_wrong_width_chunks_are_typed_drops_that_never_move_the_robot(twin):
-    from hal_client import MODES, conserved
+    from openral_client.client import MODES, conserved
 
     client, _ = twin
     trace = client.latest_status().last_applied_trace_id + 10
@@ -148,7 +146,7 @@ def test_joint_states_carry_11_names_readable_by_a_ros2_defined_reader(build_dir
     from cyclonedds.domain import DomainParticipant
     from cyclonedds.sub import DataReader
     from cyclonedds.topic import Topic
-    from hal_client import _qos
+    from openral_client.client import _qos
     from ros2_types import JointState
 
     domain = fresh_domain()
@@ -170,7 +168,7 @@ def test_joint_states_carry_11_names_readable_by_a_ros2_defined_reader(build_dir
 
 
 def test_sigterm_stops_the_node_cleanly_within_a_second(build_dir):
-    from hal_client import HalClient
+    from openral_client.client import HalClient
 
     domain = fresh_domain()
     with hal_node(build_dir, domain, "--backend", "twin", "--rate", "50") as proc:

@@ -8,10 +8,8 @@ import time
 
 import pytest
 from conftest import child_env
-
-# node_process puts demo/ on the path
-from hal_client import joint_position  # noqa: E402
-from node_process import connected_node, fresh_domain, node_executable
+from openral_client.client import joint_position  # noqa: E402
+from openral_client.process import connected_node, fresh_domain, node_executable
 
 pytestmark = pytest.mark.timeout(120)
 
@@ -63,7 +61,7 @@ def test_a_zero_cmd_vel_after_the_trip_revives_nothing(build_dir):
 
 def test_a_cmd_vel_flood_leaves_the_chunk_counters_untouched(build_dir):
     """Issue 9, reproduction 5: cmd_vel refused or lost is never booked as a chunk."""
-    from hal_client import conserved
+    from openral_client.client import conserved
 
     domain = fresh_domain()
     with connected_node(build_dir, domain, "--backend", "twin", "--rate", "50") as (client, _):
@@ -86,7 +84,7 @@ def test_a_cmd_vel_flood_leaves_the_chunk_counters_untouched(build_dir):
 
 def test_old_and_future_stamps_are_refused(build_dir):
     """Issue 9, reproduction 6 (node.yaml: max_command_age 0.5 s, max_clock_skew 0.05 s)."""
-    from hal_client import DROP_REASONS, conserved
+    from openral_client.client import DROP_REASONS, conserved
 
     domain = fresh_domain()
     with connected_node(build_dir, domain, "--backend", "twin", "--rate", "50") as (client, _):
@@ -167,7 +165,7 @@ def node_readers_matched_while(domain, run):
     from cyclonedds.pub import DataWriter
     from cyclonedds.topic import Topic
     from geometry_msgs.msg.dds_ import Twist_
-    from hal_client import _qos
+    from openral_client.client import _qos
 
     matched = []
     dp = DomainParticipant(domain)

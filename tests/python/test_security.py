@@ -18,8 +18,8 @@ from pathlib import Path
 
 import pytest
 from conftest import REPO, child_env
-from node_process import fresh_domain, hal_node
-from sros2_qos import security_env  # node_process puts demo/ on the path
+from openral_client.process import fresh_domain, hal_node
+from openral_client.sros2_qos import security_env
 
 KEYSTORE_SH = REPO / "scripts" / "keystore.sh"
 PEER = Path(__file__).with_name("secure_peer.py")
@@ -199,7 +199,7 @@ def test_enforce_without_keystore_refuses_to_start(build_dir, tmp_path):
 
 
 def test_client_resolves_the_same_variables(monkeypatch, keystore, tmp_path, capsys):
-    import sros2_qos
+    from openral_client import sros2_qos
 
     monkeypatch.setenv("ROS_SECURITY_ENABLE", "true")
     monkeypatch.setenv("ROS_SECURITY_STRATEGY", "Enforce")

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import pytest
 from conftest import child_env
-from node_process import connected_node, fresh_domain, hal_node
+from openral_client.process import connected_node, fresh_domain, hal_node
 from openral_drop_reasons import DUPLICATE, INCONSISTENT, SEQUENCE_GAP, STALE, SUPERSEDED
 from openral_drop_reasons import SOURCE_CONFLICT as CONFLICT
 
@@ -95,7 +95,7 @@ def observed_node(build_dir, domain, config=None, *args, depth=1):
 
 
 def test_a_restarted_policy_counting_from_one_is_obeyed_at_once_after_a_clean_exit(build_dir, tmp_path, robot_yaml):
-    from hal_client import conserved
+    from openral_client.client import conserved
 
     domain = fresh_domain()
     # A long command_timeout: only the "writers gone" rule can hand over quickly.
@@ -115,7 +115,7 @@ def test_a_restarted_policy_counting_from_one_is_obeyed_at_once_after_a_clean_ex
 
 
 def test_a_policy_restarted_after_sigkill_is_obeyed_within_command_timeout(build_dir, tmp_path, robot_yaml):
-    from hal_client import conserved
+    from openral_client.client import conserved
 
     domain = fresh_domain()
     timeout_s = 2.0
@@ -140,7 +140,7 @@ def test_a_policy_restarted_after_sigkill_is_obeyed_within_command_timeout(build
 
 
 def test_a_policy_sigkilled_mid_trace_is_flushed_partial_and_the_watchdog_stops_the_base(build_dir, tmp_path, robot_yaml):
-    from hal_client import conserved
+    from openral_client.client import conserved
 
     domain = fresh_domain()
     with observed_node(build_dir, domain, node_yaml(tmp_path, robot_yaml, 1.0)) as (client, _), policies() as start:
@@ -161,7 +161,7 @@ def test_a_policy_sigkilled_mid_trace_is_flushed_partial_and_the_watchdog_stops_
 
 
 def test_two_live_policies_never_interleave_and_the_conflict_is_counted(build_dir, tmp_path, robot_yaml):
-    from hal_client import conserved
+    from openral_client.client import conserved
 
     domain = fresh_domain()
     with observed_node(build_dir, domain, node_yaml(tmp_path, robot_yaml, 1.0)) as (client, _), policies() as start:
@@ -201,7 +201,7 @@ def test_the_node_sigkilled_and_restarted_under_a_running_policy_obeys_it_again(
 
 
 def test_reordered_and_duplicated_chunks_are_merged_or_counted_exactly(build_dir):
-    from hal_client import conserved
+    from openral_client.client import conserved
 
     domain = fresh_domain()
     with observed_node(build_dir, domain, None, "--backend", "twin", "--rate", "50", depth=16) as (client, _):
@@ -224,7 +224,7 @@ def test_reordered_and_duplicated_chunks_are_merged_or_counted_exactly(build_dir
 def test_a_flood_loses_nothing_uncounted(build_dir, tmp_path, robot_yaml):
     """Writer sent == node received, exactly, at many times the nominal chunk rate (the 60 s
     figures are bench/flood_bench.py's)."""
-    from hal_client import conserved
+    from openral_client.client import conserved
 
     domain = fresh_domain()
     with observed_node(build_dir, domain, node_yaml(tmp_path, robot_yaml, 1.0)) as (client, _), policies() as start:
@@ -243,7 +243,7 @@ def test_a_keep_last_writer_overwriting_its_own_chunks_is_counted_sequence_gap(b
     node received, SEQUENCE_GAP > 0, conservation exact. The node's command listener keeps up
     with a flat-out writer on a fast host, so the node is stopped for 0.3 s mid-flood (a stalled
     reader host): its socket overflows and the writer has long overwritten what it resends."""
-    from hal_client import conserved
+    from openral_client.client import conserved
 
     domain = fresh_domain()
     config = node_yaml(tmp_path, robot_yaml, 1.0, command_qos_depth=4)
@@ -268,7 +268,7 @@ def test_a_keep_last_writer_overwriting_its_own_chunks_is_counted_sequence_gap(b
 
 def test_an_unsequenced_writer_is_obeyed_and_never_counted_a_gap(build_dir, tmp_path, robot_yaml):
     """header.seq 0 (a hand-written rclpy publisher): obeyed as before; no gap can be seen."""
-    from hal_client import conserved
+    from openral_client.client import conserved
 
     domain = fresh_domain()
     with observed_node(build_dir, domain, node_yaml(tmp_path, robot_yaml, 1.0)) as (client, _), policies() as start:
@@ -281,7 +281,7 @@ def test_an_unsequenced_writer_is_obeyed_and_never_counted_a_gap(build_dir, tmp_
 
 
 def test_a_chunk_written_twice_with_the_same_seq_is_refused_duplicate(build_dir):
-    from hal_client import conserved
+    from openral_client.client import conserved
     from openral_msgs.msg.dds_ import GripperPositionChunk_
 
     domain = fresh_domain()

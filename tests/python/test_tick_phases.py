@@ -5,14 +5,10 @@ client's own CLOCK_MONOTONIC, so an e2e latency can be split into its parts
 
 from __future__ import annotations
 
-import sys
 import time
 
 import pytest
-from conftest import REPO
-from node_process import connected_node, fresh_domain
-
-sys.path.insert(0, str(REPO / "bench"))
+from openral_client.process import connected_node, fresh_domain
 
 pytestmark = pytest.mark.timeout(120)
 

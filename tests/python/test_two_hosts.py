@@ -12,7 +12,7 @@ import sys
 import pytest
 from conftest import REPO, child_env
 from netns_pair import two_hosts, why_unavailable
-from node_process import fresh_domain, node_executable
+from openral_client.process import fresh_domain, node_executable
 
 pytestmark = pytest.mark.timeout(240)
 
@@ -56,7 +56,7 @@ def test_nothing_crosses_without_the_peer(hosts, build_dir):
     node = subprocess.Popen(robot.cmd(str(node_executable(build_dir)), "--domain", str(domain)),
                             env=robot.env(child_env()), stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT)
     try:
-        probe = (f"import sys; sys.path.insert(0, {str(REPO / 'demo')!r}); from hal_client import HalClient; "
+        probe = ("from openral_client.client import HalClient; "
                  f"c = HalClient({domain}); c.wait_matched(timeout=4)")
         env = policy.env(child_env())
         env["OPENRAL_DDS_PEER"] = "10.231.255.254"  # nobody there

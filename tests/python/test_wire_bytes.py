@@ -11,7 +11,6 @@ encapsulation header (00 01 00 00 = CDR little endian, options 0), which is chec
 
 from __future__ import annotations
 
-import node_process  # noqa: F401  (puts demo/ on sys.path)
 import numpy as np
 import pytest
 from builtin_interfaces.msg.dds_ import Time_
@@ -29,7 +28,7 @@ CDR_LE_HEADER = b"\x00\x01\x00\x00"
 @pytest.fixture(scope="module")
 def ts():
     # ROS 2 Humble's bundled definitions + our .msg files: the same store the bag recorder uses.
-    from bag_recorder import typestore
+    from openral_client.bag import typestore
 
     return typestore()
 

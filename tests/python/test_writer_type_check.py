@@ -6,7 +6,7 @@ import time
 from dataclasses import dataclass
 
 import pytest
-from node_process import REPO, connected_node, fresh_domain, hal_node
+from openral_client.process import REPO, connected_node, fresh_domain, hal_node
 from test_rihs01 import idl_registry
 
 pytestmark = pytest.mark.timeout(120)
@@ -19,7 +19,7 @@ WRONG_TYPE = 15
 from cyclonedds.idl import IdlStruct  # noqa: E402
 from cyclonedds.idl.annotations import final  # noqa: E402
 from cyclonedds.idl.types import array, int64, sequence  # noqa: E402
-from hal_client import joint_position  # noqa: E402
+from openral_client.client import joint_position  # noqa: E402
 from openral_msgs.msg.dds_ import ChunkHeader_  # noqa: E402
 
 
@@ -48,7 +48,7 @@ def raw_writer(dp, topic: str, kind, user_data: bytes | None, reliable: bool = T
     from cyclonedds.pub import DataWriter
     from cyclonedds.topic import Topic
     from cyclonedds.util import duration
-    from hal_client import matched_readers
+    from openral_client.client import matched_readers
 
     policies = [Policy.Reliability.Reliable(duration(milliseconds=100)) if reliable else Policy.Reliability.BestEffort,
                 Policy.History.KeepLast(16), Policy.Durability.Volatile,
@@ -72,7 +72,7 @@ def node_log(proc) -> str:
 def test_same_named_int64_type_and_hashless_writers_are_refused_counted_and_move_nothing(build_dir):
     from cyclonedds.domain import DomainParticipant
     from geometry_msgs.msg.dds_ import Twist_, Vector3_
-    from hal_client import conserved
+    from openral_client.client import conserved
     from openral_msgs.msg.dds_ import CartesianDeltaChunk_, CartesianDeltaRow_
 
     domain = fresh_domain()
@@ -183,7 +183,7 @@ def test_a_writer_whose_qos_cannot_match_gets_one_clear_log_line(build_dir):
 
     domain = fresh_domain()
     with hal_node(build_dir, domain, "--backend", "twin", "--rate", "50") as proc:
-        from hal_client import HalClient
+        from openral_client.client import HalClient
 
         client = HalClient(domain)
         client.wait_matched()

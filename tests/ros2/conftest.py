@@ -6,15 +6,13 @@ from __future__ import annotations
 
 import itertools
 import os
-import sys
 import time
 from pathlib import Path
 
 import pytest
+from openral_client import process as node_process  # stdlib only: the ROS 2 venvs can import it
 
 REPO = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(REPO / "tests" / "python"))
-import node_process  # noqa: E402  (stdlib only: the ROS 2 venvs can import it)
 
 BUILD = Path(os.environ.get("OPENRAL_BUILD_DIR", REPO / "build"))
 DISTRO = os.environ.get("OPENRAL_ROS_DISTRO", "")
@@ -36,7 +34,7 @@ NAMES = ["base_x", "base_y", "base_yaw", *[f"panda_joint{i}" for i in range(1, 8
 
 
 def hal_node(domain: int, *args: str):
-    """The real node (tests/python/node_process.py), in this environment (loopback configs)."""
+    """The real node (openral_client.process), in this environment (loopback configs)."""
     return node_process.hal_node(BUILD, domain, *args, env=dict(os.environ))
 
 

@@ -1,8 +1,9 @@
 """A policy-side client of the panda_mobile HAL node over raw Cyclone DDS.
 
-Plays the upstream slot dispatcher: one trace = up to four typed chunks on their own topics,
-sharing a trace_id. Also reads what the node publishes. Used by the demo and by the
-over-the-wire tests. The wire types are the idlc-generated classes of idl/ (one definition).
+Sends one trace as up to four typed chunks on their own topics, sharing a trace_id
+(openral_client.dispatcher makes them from a flat env action). Also reads what the node
+publishes. Used by the demo, the benchmarks and the over-the-wire tests. The wire types are
+the idlc-generated classes of idl/ (one definition).
 
 Every participant must use the loopback-only Cyclone config: this module refuses to start
 when CYCLONEDDS_URI is unset.
@@ -18,7 +19,7 @@ import time
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 
-from trajectory_digest import stamp_ns
+from openral_client.digest import stamp_ns
 
 if not os.environ.get("CYCLONEDDS_URI"):
     raise RuntimeError(
@@ -27,7 +28,6 @@ if not os.environ.get("CYCLONEDDS_URI"):
     )
 
 import openral_topics as topics  # noqa: E402  (idl/topics.json)
-import sros2_qos  # noqa: E402
 from builtin_interfaces.msg.dds_ import Time_  # noqa: E402
 from cyclonedds.core import DDSException, Policy, Qos  # noqa: E402
 from cyclonedds.domain import DomainParticipant  # noqa: E402
@@ -55,6 +55,8 @@ from openral_msgs.msg.dds_ import (  # noqa: E402
 )
 from openral_type_hashes import user_data  # noqa: E402  (build-time RIHS01 hashes, idl/cmake/rihs01.py)
 from sensor_msgs.msg.dds_ import JointState_  # noqa: E402
+
+from openral_client import sros2_qos  # noqa: E402
 
 MODES = {"JOINT_POSITION": 1, "CARTESIAN_DELTA": 2, "GRIPPER_POSITION": 3, "BODY_TWIST": 4}
 # By HalStatus.dropped slot.
@@ -109,7 +111,7 @@ class Received:
 class HalClient:
     """Writers for every command topic, readers for every output topic of the node.
 
-    Honours ROS 2's ROS_SECURITY_* variables (demo/sros2_qos.py) as enclave `enclave` (the override
+    Honours ROS 2's ROS_SECURITY_* variables (openral_client.sros2_qos) as enclave `enclave` (the override
     variable wins). A writer the enclave's permissions refuse is None, its reason in `refused`.
     Every topic lives under the ROS 2 `namespace` (dds_topic). Each command writer numbers its
     chunks 1, 2, 3, ... in header.seq (the node counts the holes SEQUENCE_GAP); `sequenced=False`

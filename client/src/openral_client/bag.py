@@ -12,7 +12,7 @@ from pathlib import Path
 from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 
-REPO = Path(__file__).resolve().parents[1]
+from openral_client.process import REPO
 
 TOPICS = {
     "joint_states": ("/joint_states", "sensor_msgs/msg/JointState"),

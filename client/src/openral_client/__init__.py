@@ -1,0 +1,14 @@
+"""openral_client: the policy side of the panda_mobile HAL node, as a library.
+
+  openral_client.process     start / stop a node, fresh test domains, the loopback DDS env (stdlib only)
+  openral_client.client      HalClient: typed command writers and output readers over Cyclone DDS
+  openral_client.bag         BagRecorder: a ROS 2 bag of what the node published and the policy sent
+  openral_client.digest      trajectory_digest: SHA-256 over a joint_states trajectory
+  openral_client.sros2_qos   ROS 2 security variables (SROS2) for the client's participant
+  openral_client.type_hashes the ROS 2 type hashes (RIHS01) the build computed
+
+This package imports nothing itself, so `openral_client.process` works where cyclonedds is
+not installed (the ROS 2 test venvs).
+"""
+
+__version__ = "0.1.0"

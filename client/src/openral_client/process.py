@@ -1,0 +1,117 @@
+"""Start, connect to and stop the real panda_mobile_hal process: the one way the demo, the
+benchmarks and the over-the-wire tests do it.
+
+Standard library only at import time (the ROS 2 test venvs, which have no cyclonedds, import
+it); `connected_node` imports the DDS client when called.
+"""
+
+from __future__ import annotations
+
+import itertools
+import os
+import signal
+import subprocess
+from collections.abc import Sequence
+from contextlib import contextmanager
+from pathlib import Path
+
+
+def repo_root() -> Path:
+    """The source checkout: OPENRAL_REPO, else the tree this package lives in (client/src/...)."""
+    if os.environ.get("OPENRAL_REPO"):
+        return Path(os.environ["OPENRAL_REPO"]).resolve()
+    return Path(__file__).resolve().parents[3]
+
+
+REPO = repo_root()
+LOOPBACK_CONFIG = REPO / "config" / "cyclonedds-loopback.xml"
+
+_next = itertools.count()
+
+
+def loopback_env(**extra: str) -> dict[str, str]:
+    """This process's environment with the loopback-only Cyclone config (never Cyclone's
+    default, which multicasts on the external interface), plus `extra`."""
+    env = dict(os.environ)
+    env["CYCLONEDDS_URI"] = LOOPBACK_CONFIG.as_uri()
+    env.update(extra)
+    return env
+
+
+def use_loopback_dds() -> None:
+    """Set CYCLONEDDS_URI to the loopback-only config for this process, unless it is set (the
+    DDS client refuses to start without it). Call before importing openral_client.client."""
+    os.environ.setdefault("CYCLONEDDS_URI", LOOPBACK_CONFIG.as_uri())
+
+
+def default_build_dir() -> Path:
+    """OPENRAL_BUILD_DIR, else the checkout's build/."""
+    return Path(os.environ.get("OPENRAL_BUILD_DIR") or REPO / "build")
+
+
+def fresh_domain() -> int:
+    """A domain id nobody else in this run uses (counting up from OPENRAL_TEST_DOMAIN, else
+    from the process id): no test sees another test's traffic."""
+    base = int(os.environ.get("OPENRAL_TEST_DOMAIN") or 1 + os.getpid() % 200)
+    return 1 + (base + next(_next)) % 230
+
+
+def node_executable(build_dir: Path | str | None = None) -> Path:
+    """The node: OPENRAL_NODE_EXE (e.g. a ThreadSanitizer build's) or build_dir's."""
+    build = Path(build_dir) if build_dir is not None else default_build_dir()
+    exe = Path(os.environ.get("OPENRAL_NODE_EXE") or build / "hal_node" / "panda_mobile_hal")
+    if not exe.exists():
+        raise FileNotFoundError(f"{exe} is not built")
+    return exe
+
+
+def start_node(build_dir: Path | str | None, domain: int, *args: str, env: dict | None = None,
+               stdout=subprocess.PIPE, exe: Path | str | None = None,
+               prefix: Sequence[str] = ()) -> subprocess.Popen:
+    """`panda_mobile_hal --domain <domain> <args>` (`exe`, else node_executable(build_dir)),
+    under `prefix` (e.g. ("taskset", "-c", "0")), with `env` (default: loopback_env()).
+    stdout (and stderr) go to `stdout`: a pipe (text) by default, or a file."""
+    exe = Path(exe) if exe is not None else node_executable(build_dir)
+    return subprocess.Popen(
+        [*prefix, str(exe), "--domain", str(domain), *args],
+        env=loopback_env() if env is None else env, stdout=stdout, stderr=subprocess.STDOUT, text=True,
+    )
+
+
+def stop_node(proc: subprocess.Popen, timeout: float = 5.0) -> None:
+    """SIGTERM (the node publishes its final status and exits), SIGKILL after `timeout`."""
+    if proc.poll() is None:
+        proc.send_signal(signal.SIGTERM)
+        try:
+            proc.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+
+
+@contextmanager
+def hal_node(build_dir: Path | str | None, domain: int, *args: str, env: dict | None = None, **kwargs):
+    """The node for the block (start_node's arguments); stopped on exit. Yields the Popen."""
+    proc = start_node(build_dir, domain, *args, env=env, **kwargs)
+    try:
+        yield proc
+    finally:
+        stop_node(proc)
+
+
+@contextmanager
+def connected_node(build_dir: Path | str | None, domain: int, *args: str, first_tick: int = 1,
+                   env: dict | None = None, **client_kwargs):
+    """hal_node, plus a HalClient (`client_kwargs`) that has matched the node's endpoints and seen
+    a status of tick >= `first_tick` (0: the initial state a lockstep node re-sends until a trace).
+    Yields (client, proc)."""
+    from openral_client.client import HalClient
+
+    with hal_node(build_dir, domain, *args, env=env) as proc:
+        client = HalClient(domain, **client_kwargs)
+        try:
+            client.wait_matched()
+            client.wait_status(lambda s: s.tick >= first_tick)
+            yield client, proc
+        finally:
+            client.close()
