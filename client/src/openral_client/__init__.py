@@ -2,6 +2,7 @@
 
   openral_client.process     start / stop a node, fresh test domains, the loopback DDS env (stdlib only)
   openral_client.client      HalClient: typed command writers and output readers over Cyclone DDS
+  openral_client.dispatcher  flat env action (a robot.yaml layout) -> the typed chunks of one trace
   openral_client.bag         BagRecorder: a ROS 2 bag of what the node published and the policy sent
   openral_client.digest      trajectory_digest: SHA-256 over a joint_states trajectory
   openral_client.sros2_qos   ROS 2 security variables (SROS2) for the client's participant
