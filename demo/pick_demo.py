@@ -1,6 +1,7 @@
 """Closed-loop pick-up demo over DDS: the policy side of the panda_mobile HAL node.
 
-Every tick this client plays the upstream slot dispatcher: one trace = three typed chunks on
+Every tick the policy outputs one flat env action in the node's default layout (robot.yaml), and
+the slot dispatcher (openral_client.dispatcher) splits it into one trace = three typed chunks on
 three topics (CARTESIAN_DELTA for the arm, GRIPPER_POSITION, BODY_TWIST for the base), sharing a
 trace_id — the ADR's 12-D RoboCasa split. It closes the loop on what the node publishes
 (rt/joint_states, rt/openral/hal/ee_pose, rt/openral/hal/object_pose) and runs the scripted task
@@ -36,11 +37,13 @@ from cyclonedds.util import duration  # noqa: E402
 from openral_client import process  # noqa: E402
 from openral_client.client import HalClient, conserved, dropped_by_reason, first_tick_stamps, trace_latencies_ms  # noqa: E402
 from openral_client.digest import stamp_ns, trajectory_digest  # noqa: E402
+from openral_client.dispatcher import Dispatcher, Trace  # noqa: E402
 from openral_client.sros2_qos import security_env  # noqa: E402
 
 RETURN_TICKS = 30          # drive back this long after the hold
 RETURN_SPEED = -0.15       # [m/s]
 LIFT_REQUIRED = 0.10       # [m]
+ROBOT_YAML = REPO / "config" / "panda_mobile" / "robot.yaml"  # the node's; its default layout is the action
 
 
 @dataclass
@@ -80,12 +83,13 @@ def start_node(args, out_dir: Path) -> subprocess.Popen:
     if not exe.exists():
         sys.exit(f"pick_demo: {exe} not built (run scripts/setup.sh)")
     node_log = open(out_dir / f"node-{tag(args)}.log", "w")
-    node_args = ["--backend", args.backend, "--rate", str(args.rate), "--namespace", args.namespace]
+    node_args = ["--backend", args.backend, "--domain", str(args.domain), "--rate", str(args.rate),
+                 "--namespace", args.namespace]
     if args.lockstep:
         # The wall-time wait for a trace's missing chunks: generous, so a busy host that
         # delays this process between two writes cannot turn a trace into a partial one.
         node_args += ["--lockstep", "--lockstep-wait", "1.0"]
-    proc = process.start_node(None, args.domain, *node_args, exe=exe, stdout=node_log, env=dict(os.environ))
+    proc = process.start_node(None, None, *node_args, exe=exe, stdout=node_log, env=dict(os.environ))
     log(f"[setup] starting {' '.join(proc.args[1:])} (log: {node_log.name})")
     return proc
 
@@ -198,15 +202,25 @@ def carry_delta(snap, target_in_base: np.ndarray) -> list:
     return [*np.clip(err, -0.5, 0.5), 0.0, 0.0, 0.0]
 
 
-def send(client: HalClient, run: Run, trace: int, cmd, recorder=None, seen_ns: int = 0) -> None:
+class Policy:
+    """The scripted pick as a policy with a flat action: the script's TickCommand packed into the
+    node's default (ADR 10-D) layout, the env action a learned policy would output; the
+    dispatcher splits it back into the typed chunks of one trace."""
+
+    def __init__(self, robot_yaml: Path) -> None:
+        self.packer = hal.Packer(hal.RobotDescription.load(str(robot_yaml)))
+        self.dispatcher = Dispatcher.from_robot_yaml(robot_yaml)
+
+    def action(self, cmd) -> np.ndarray:
+        return self.packer.pack(cmd)
+
+
+def send(client: HalClient, run: Run, trace: int, chunks: Trace, recorder=None, seen_ns: int = 0) -> None:
     """One trace; with a recorder, its chunks go into the bag stamped with the sim time of the
     state the policy computed them from."""
-    gripper = cmd.gripper_opening if cmd.gripper_commanded else 0.08
     record = (lambda topic, sample: recorder.write_chunk(topic, sample, seen_ns)) if recorder else None
-    run.sent_at[trace] = client.send_trace(
-        trace, cartesian=[list(cmd.cartesian.delta)], gripper=[gripper], body_twist=[list(cmd.base_twist.twist)],
-        on_write=record)
-    run.sent_chunks += 3
+    run.sent_at[trace] = chunks.send(client, trace, on_write=record)
+    run.sent_chunks += chunks.chunk_count
 
 
 def twin_command(tick: int):
@@ -253,6 +267,7 @@ def run_demo(args) -> int:
         z0 = snap.object_position[2] if snap.has_object else 0.0
         arm0 = list(snap.position[3:10])
         script = hal.ScriptedPick()
+        policy = Policy(ROBOT_YAML)
         phase, trace, return_left, lift_max, hold_lift = None, 0, RETURN_TICKS, 0.0, None
         deadline = time.monotonic() + args.max_seconds
         loop_start = time.monotonic()
@@ -287,7 +302,7 @@ def run_demo(args) -> int:
             if name in ("FAILED", "DONE"):
                 break
             trace += 1
-            send(client, run, trace, cmd, recorder, snap.sim_time_ns)
+            send(client, run, trace, policy.dispatcher.dispatch(policy.action(cmd)), recorder, snap.sim_time_ns)
             run.ticks.append(Tick((snap.sim_time_ns - s0) / 1e9, name, list(snap.ee_position), snap.gripper_opening,
                                   list(snap.base_pose), snap.object_position[2] if snap.has_object else math.nan,
                                   list(snap.position[3:10]), list(snap.position),

@@ -94,8 +94,8 @@ def main() -> int:
         sys.exit(f"replay_bag: {args.bag} holds no chunks, joint_states or status to replay against")
     rate = 1e9 / status.period_ns
     exe = Path(args.build) / "hal_node" / "panda_mobile_hal"
-    node = process.start_node(None, args.domain, "--lockstep", "--lockstep-wait", "1.0", "--backend", status.backend,
-                              "--rate", f"{rate:g}", exe=exe, env=dict(os.environ))
+    node = process.start_node(None, None, "--lockstep", "--lockstep-wait", "1.0", "--backend", status.backend,
+                              "--rate", f"{rate:g}", "--domain", str(args.domain), exe=exe, env=dict(os.environ))
     print(f"[replay] {len(traces)} traces from {args.bag}; starting {' '.join(node.args[1:])}", flush=True)
     try:
         client = HalClient(args.domain)

@@ -65,15 +65,16 @@ def node_executable(build_dir: Path | str | None = None) -> Path:
     return exe
 
 
-def start_node(build_dir: Path | str | None, domain: int, *args: str, env: dict | None = None,
+def start_node(build_dir: Path | str | None, domain: int | None, *args: str, env: dict | None = None,
                stdout=subprocess.PIPE, exe: Path | str | None = None,
                prefix: Sequence[str] = ()) -> subprocess.Popen:
     """`panda_mobile_hal --domain <domain> <args>` (`exe`, else node_executable(build_dir)),
     under `prefix` (e.g. ("taskset", "-c", "0")), with `env` (default: loopback_env()).
-    stdout (and stderr) go to `stdout`: a pipe (text) by default, or a file."""
+    domain None: `args` give --domain themselves. stdout (and stderr) go to `stdout`: a pipe
+    (text) by default, or a file."""
     exe = Path(exe) if exe is not None else node_executable(build_dir)
     return subprocess.Popen(
-        [*prefix, str(exe), "--domain", str(domain), *args],
+        [*prefix, str(exe), *([] if domain is None else ["--domain", str(domain)]), *args],
         env=loopback_env() if env is None else env, stdout=stdout, stderr=subprocess.STDOUT, text=True,
     )
 
