@@ -169,3 +169,21 @@ def test_a_dispatched_trace_is_applied_by_a_real_node(build_dir):
         assert sum(s.dropped) == 0 and s.pending == 0 and s.partial_flushes == 0
         assert s.last_applied_trace_id == start + 10
 
+
+@pytest.mark.timeout(90)
+def test_the_example_in_docs_policy_md_runs(build_dir):
+    """docs/policy.md's example, as written, against a real node."""
+    import re
+    import subprocess
+    import sys
+
+    from conftest import REPO, child_env
+
+    page = (REPO / "docs" / "policy.md").read_text()
+    example = re.search(r"^```python\n(.*?)^```", page, re.S | re.M).group(1)
+    r = subprocess.run([sys.executable, "-c", example], cwd=REPO, capture_output=True, text=True, timeout=80,
+                       env=child_env(OPENRAL_BUILD_DIR=str(build_dir), OPENRAL_TEST_DOMAIN=str(fresh_domain())))
+    assert r.returncode == 0, r.stdout + r.stderr
+    m = re.search(r"base x ([\d.]+) m, gripper (\d+) mm, received (\d+), applied (\d+), dropped (\d+)", r.stdout)
+    assert m, r.stdout
+    assert float(m[1]) > 0.3 and int(m[2]) < 5 and m[3] == m[4] and m[5] == "0", r.stdout
