@@ -7,12 +7,26 @@ set(OPENRAL_SANITIZE OFF CACHE STRING "OFF | ON (ASan + UBSan) | thread (TSan)")
 option(OPENRAL_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; ASan + UBSan)" OFF)
 option(OPENRAL_BUILD_PYTHON "Build the openral_hal pybind11 module and Python IDL types" ON)
 option(BUILD_TESTING "Build the GoogleTest unit tests" ON)
+option(OPENRAL_BUILD_BENCH "Build the benchmark executables in bench/ (no test needs them)" ON)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# ccache, when installed (scripts/setup.sh installs it): its cache lives outside the clone, so a
+# fresh clone or a second build dir with the same flags compiles only what changed.
+find_program(OPENRAL_CCACHE ccache)
+if(OPENRAL_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  # pch_defines, time_macros: without them ccache never caches a file built with a precompiled header.
+  set(_openral_ccache ${CMAKE_COMMAND} -E env CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
+    ${OPENRAL_CCACHE})
+  set(CMAKE_C_COMPILER_LAUNCHER ${_openral_ccache})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${_openral_ccache})
+endif()
+# Precompiled headers for the heavy libraries (Eigen, pybind11, spdlog); OFF to check that
+# every file includes what it uses.
+option(OPENRAL_PCH "Precompile the heavy third-party headers" ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()

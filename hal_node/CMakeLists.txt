@@ -29,6 +29,9 @@ add_custom_target(openral_git_revision
 add_dependencies(openral_hal_node openral_git_revision)
 target_include_directories(openral_hal_node PRIVATE ${_openral_rev_dir})
 add_library(openral::hal_node ALIAS openral_hal_node)
+if(OPENRAL_PCH)
+  target_precompile_headers(openral_hal_node PRIVATE <spdlog/spdlog.h>)
+endif()
 
 add_executable(panda_mobile_hal app/main.cpp)
 target_link_libraries(panda_mobile_hal PRIVATE openral::hal_node CLI11::CLI11 spdlog::spdlog openral::warnings)

@@ -26,42 +26,32 @@ idlc_generate(TARGET openral_msgs_idl
 find_package(Python 3.8 REQUIRED COMPONENTS Interpreter)
 file(GLOB_RECURSE OPENRAL_MSG_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/msg/*.msg)
 list(SORT OPENRAL_MSG_FILES)
-set(OPENRAL_TYPE_HASH_HPP ${CMAKE_CURRENT_BINARY_DIR}/openral_msgs/type_hashes.hpp)
-set(OPENRAL_TYPE_HASH_PY ${CMAKE_BINARY_DIR}/python/openral_type_hashes.py)
-add_custom_command(
-  OUTPUT ${OPENRAL_TYPE_HASH_HPP} ${OPENRAL_TYPE_HASH_PY}
-  COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/rihs01.py
-    --root ${CMAKE_CURRENT_SOURCE_DIR} --cpp ${OPENRAL_TYPE_HASH_HPP} --py ${OPENRAL_TYPE_HASH_PY}
-    ${OPENRAL_MSG_FILES}
-  DEPENDS ${OPENRAL_MSG_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/rihs01.py
-  COMMENT "Computing RIHS01 type hashes from the .msg files"
-  VERBATIM)
-add_custom_target(openral_type_hashes DEPENDS ${OPENRAL_TYPE_HASH_HPP} ${OPENRAL_TYPE_HASH_PY})
+# A C++ header (openral_msgs/<hpp>) and a Python module (python/<py>) generated from `inputs` by
+# idl/cmake/<script> as `script <args> --cpp <hpp> --py <py>`, under the target `name`.
+function(openral_generate name script hpp py comment)
+  cmake_parse_arguments(G "" "" "ARGS;INPUTS" ${ARGN})
+  set(out_hpp ${CMAKE_CURRENT_BINARY_DIR}/openral_msgs/${hpp})
+  set(out_py ${CMAKE_BINARY_DIR}/python/${py})
+  add_custom_command(
+    OUTPUT ${out_hpp} ${out_py}
+    COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/${script} ${G_ARGS} --cpp ${out_hpp} --py ${out_py}
+    DEPENDS ${G_INPUTS} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/${script}
+    COMMENT "${comment}"
+    VERBATIM)
+  add_custom_target(${name} DEPENDS ${out_hpp} ${out_py})
+endfunction()
 
+openral_generate(openral_type_hashes rihs01.py type_hashes.hpp openral_type_hashes.py
+  "Computing RIHS01 type hashes from the .msg files"
+  ARGS --root ${CMAKE_CURRENT_SOURCE_DIR} ${OPENRAL_MSG_FILES} INPUTS ${OPENRAL_MSG_FILES})
 # The drop reasons, declared once as DropEvent.msg's constants, for C++ (DropReason) and Python.
-set(OPENRAL_DROP_REASONS_HPP ${CMAKE_CURRENT_BINARY_DIR}/openral_msgs/drop_event_constants.hpp)
-set(OPENRAL_DROP_REASONS_PY ${CMAKE_BINARY_DIR}/python/openral_drop_reasons.py)
-add_custom_command(
-  OUTPUT ${OPENRAL_DROP_REASONS_HPP} ${OPENRAL_DROP_REASONS_PY}
-  COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/msg_constants.py
-    --msg ${CMAKE_CURRENT_SOURCE_DIR}/openral_msgs/msg/DropEvent.msg
-    --cpp ${OPENRAL_DROP_REASONS_HPP} --py ${OPENRAL_DROP_REASONS_PY}
-  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/openral_msgs/msg/DropEvent.msg ${CMAKE_CURRENT_SOURCE_DIR}/cmake/msg_constants.py
-  COMMENT "Drop reasons from DropEvent.msg's constants"
-  VERBATIM)
-add_custom_target(openral_drop_reasons DEPENDS ${OPENRAL_DROP_REASONS_HPP} ${OPENRAL_DROP_REASONS_PY})
-
-# The topic table (idl/topics.json) for the node and the benchmark client (C++), the clients (Python).
-set(OPENRAL_TOPICS_HPP ${CMAKE_CURRENT_BINARY_DIR}/openral_msgs/topics.hpp)
-set(OPENRAL_TOPICS_PY ${CMAKE_BINARY_DIR}/python/openral_topics.py)
-add_custom_command(
-  OUTPUT ${OPENRAL_TOPICS_HPP} ${OPENRAL_TOPICS_PY}
-  COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/topics.py
-    --json ${CMAKE_CURRENT_SOURCE_DIR}/topics.json --cpp ${OPENRAL_TOPICS_HPP} --py ${OPENRAL_TOPICS_PY}
-  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/topics.json ${CMAKE_CURRENT_SOURCE_DIR}/cmake/topics.py
-  COMMENT "Topic table from idl/topics.json"
-  VERBATIM)
-add_custom_target(openral_topics DEPENDS ${OPENRAL_TOPICS_HPP} ${OPENRAL_TOPICS_PY})
+set(_drop_event ${CMAKE_CURRENT_SOURCE_DIR}/openral_msgs/msg/DropEvent.msg)
+openral_generate(openral_drop_reasons msg_constants.py drop_event_constants.hpp openral_drop_reasons.py
+  "Drop reasons from DropEvent.msg's constants" ARGS --msg ${_drop_event} INPUTS ${_drop_event})
+# The topic table for the node and the benchmark client (C++), and the clients (Python).
+set(_topics ${CMAKE_CURRENT_SOURCE_DIR}/topics.json)
+openral_generate(openral_topics topics.py topics.hpp openral_topics.py
+  "Topic table from idl/topics.json" ARGS --json ${_topics} INPUTS ${_topics})
 
 # Compiled once into one static library (idlc_generate's target would recompile them in every
 # consumer).

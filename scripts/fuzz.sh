@@ -26,8 +26,12 @@ TARGETS=("$@")
 [[ ${#TARGETS[@]} -gt 0 ]] || TARGETS=(fuzz_cdr_JointPositionChunk fuzz_cdr_CartesianDeltaChunk
   fuzz_cdr_GripperPositionChunk fuzz_cdr_BodyTwistChunk fuzz_cdr_ActionChunk fuzz_robot_description fuzz_node_config)
 
+# A build dir configured before keeps its other options (CI builds the unit tests into the same
+# instrumented tree and runs them there first); a new one gets only what fuzzing needs.
+first=()
+[[ -f "$BUILD/CMakeCache.txt" ]] || first=(-DBUILD_TESTING=OFF -DOPENRAL_BUILD_BENCH=OFF)
 PATH="$ROOT/.venv/bin:$PATH" CC=clang CXX=clang++ cmake -S . -B "$BUILD" -G Ninja -DOPENRAL_FUZZ=ON \
-  -DOPENRAL_BUILD_PYTHON=OFF -DBUILD_TESTING=OFF >/dev/null
+  -DOPENRAL_BUILD_PYTHON=OFF "${first[@]}" >/dev/null
 cmake --build "$BUILD" -j "$(nproc)" --target fuzz_all
 PYTHONPATH="$ROOT/build/python" "$ROOT/.venv/bin/python" tests/fuzz/make_seeds.py "$BUILD/corpus"
 

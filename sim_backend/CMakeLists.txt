@@ -19,12 +19,15 @@ target_link_libraries(openral_sim
   PUBLIC openral::hal_core
   PRIVATE mujoco::mujoco Eigen3::Eigen openral::warnings)
 add_library(openral::sim ALIAS openral_sim)
+if(OPENRAL_PCH)
+  target_precompile_headers(openral_sim PRIVATE <Eigen/Core> <Eigen/Cholesky> <Eigen/Geometry>)
+endif()
 
 # Absolute path of the shipped MJCF, for tests / benches that need it without a description.
 set(OPENRAL_SIM_MODEL_DIR ${CMAKE_CURRENT_SOURCE_DIR}/models CACHE INTERNAL "panda_mobile MJCF dir")
 
 # Step-time benchmark (bench/bench_backend_step.cpp).
-if(EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
+if(OPENRAL_BUILD_BENCH AND EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(${PROJECT_SOURCE_DIR}/bench ${CMAKE_BINARY_DIR}/bench)
 endif()
 add_subdirectory(tools)

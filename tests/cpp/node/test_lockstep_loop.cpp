@@ -9,6 +9,7 @@
 #include "hal_fixtures.hpp"
 #include "openral_hal/node/tick_loop.hpp"
 #include "openral_sim/digital_twin.hpp"
+#include "twin_loop_test.hpp"
 
 namespace openral::hal
 {
@@ -18,20 +19,12 @@ namespace
 using testing::gripper_chunk;
 using testing::twist_chunk;
 
-constexpr std::int64_t kPeriod = 50000000;  // 20 Hz
+constexpr std::int64_t kPeriod = testing::kTwinLoopPeriod;
 constexpr std::int64_t kMs = 1000000;
 
-class LockstepLoopTest : public ::testing::Test
+class LockstepLoopTest : public testing::TwinLoopTest
 {
 protected:
-  RobotDescription description_ = testing::shipped_description();
-  std::unique_ptr<Channels> channels_ = std::make_unique<Channels>();
-  std::unique_ptr<sim::Backend> backend_ =
-      std::make_unique<sim::DigitalTwin>(description_, "", kPeriod);
-  std::unique_ptr<TickLoop> loop_ =
-      std::make_unique<TickLoop>(*backend_, description_.layout(), AccumulatorConfig{}, *channels_);
-  std::atomic<bool> stop_{false};
-
   void push(const InputEvent & e)
   {
     ASSERT_TRUE(channels_->input.try_push(e));

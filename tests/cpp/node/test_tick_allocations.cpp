@@ -13,7 +13,9 @@
 #include "openral_sim/digital_twin.hpp"
 #include "openral_sim/mujoco_backend.hpp"
 
-#if defined(__SANITIZE_ADDRESS__)
+#include "address_sanitizer.hpp"
+
+#if OPENRAL_UNDER_ASAN
 #define OPENRAL_COUNT_ALLOCATIONS 0  // ASan owns malloc; the test is skipped there
 #else
 #define OPENRAL_COUNT_ALLOCATIONS 1

@@ -8,6 +8,7 @@
 #include "hal_fixtures.hpp"
 #include "openral_sim/digital_twin.hpp"
 #include "openral_sim/mujoco_backend.hpp"
+#include "twin_loop_test.hpp"
 
 namespace openral::hal
 {
@@ -18,18 +19,11 @@ using testing::cartesian_chunk;
 using testing::gripper_chunk;
 using testing::twist_chunk;
 
-constexpr std::int64_t kPeriod = 50000000;  // 20 Hz
+constexpr std::int64_t kPeriod = testing::kTwinLoopPeriod;
 
-class TickLoopTest : public ::testing::Test
+class TickLoopTest : public testing::TwinLoopTest
 {
 protected:
-  RobotDescription description_ = testing::shipped_description();
-  std::unique_ptr<Channels> channels_ = std::make_unique<Channels>();
-  std::unique_ptr<sim::Backend> backend_ =
-      std::make_unique<sim::DigitalTwin>(description_, "", kPeriod);
-  std::unique_ptr<TickLoop> loop_ =
-      std::make_unique<TickLoop>(*backend_, description_.layout(), AccumulatorConfig{}, *channels_);
-
   void push(const InputEvent & e) { ASSERT_TRUE(channels_->input.try_push(e)); }
   sim::Snapshot snapshot() const
   {

@@ -7,6 +7,7 @@
 #include "hal_fixtures.hpp"
 #include "openral_hal/node/tick_loop.hpp"
 #include "openral_sim/digital_twin.hpp"
+#include "twin_loop_test.hpp"
 
 namespace openral::hal
 {
@@ -16,20 +17,11 @@ namespace
 using testing::cartesian_chunk;
 using testing::gripper_chunk;
 
-constexpr std::int64_t kPeriod = 50000000;
 constexpr std::uint64_t kA = 0x101, kB = 0x202;
 
-class TickSourcesTest : public ::testing::Test
+class TickSourcesTest : public testing::TwinLoopTest  // default config: command_timeout 20 ticks
 {
 protected:
-  RobotDescription description_ = testing::shipped_description();
-  std::unique_ptr<Channels> channels_ = std::make_unique<Channels>();
-  std::unique_ptr<sim::Backend> backend_ =
-      std::make_unique<sim::DigitalTwin>(description_, "", kPeriod);
-  AccumulatorConfig config_{};  // command_timeout 20 ticks
-  std::unique_ptr<TickLoop> loop_ =
-      std::make_unique<TickLoop>(*backend_, description_.layout(), config_, *channels_);
-
   void push(const AnyChunk & c, std::uint64_t source)
   {
     ASSERT_TRUE(channels_->input.try_push(SourcedChunk{c, source}));

@@ -19,5 +19,6 @@ gtest_discover_tests(openral_sim_tests TEST_PREFIX "sim."
 add_executable(openral_sim_alloc_tests test_step_allocations.cpp)
 target_link_libraries(openral_sim_alloc_tests PRIVATE openral::sim mujoco::mujoco GTest::gtest_main openral::warnings)
 target_compile_definitions(openral_sim_alloc_tests PRIVATE OPENRAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(openral_sim_alloc_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/cpp/support)
 gtest_discover_tests(openral_sim_alloc_tests TEST_PREFIX "sim."
   PROPERTIES ENVIRONMENT "${OPENRAL_TEST_ENV}" DISCOVERY_TIMEOUT 30)

@@ -16,6 +16,7 @@
 #include <cstdlib>
 #include <new>
 
+#include "address_sanitizer.hpp"
 #include "openral_sim/digital_twin.hpp"
 #include "openral_sim/mujoco_backend.hpp"
 #include "sim_test_util.hpp"
@@ -34,7 +35,7 @@ void note() noexcept
 }  // namespace
 
 // ---- C allocator (not under AddressSanitizer, which owns malloc itself) ----
-#if !defined(__SANITIZE_ADDRESS__)
+#if !OPENRAL_UNDER_ASAN
 extern "C" {
 void * __libc_malloc(std::size_t);
 void * __libc_calloc(std::size_t, std::size_t);

@@ -6,18 +6,12 @@
 /// and the node decides whether failing is a warning or (with --require-rt) an error.
 /// Setup only: not tick-safe.
 
-#include <stdexcept>
 #include <string>
+
+#include "openral_hal/config_error.hpp"  // RealtimeError
 
 namespace openral::hal
 {
-
-/// A real-time option that --require-rt demanded and the system refused (the node exits 3).
-class RealtimeError : public std::runtime_error
-{
-public:
-  using std::runtime_error::runtime_error;
-};
 
 struct RealtimeResult
 {
