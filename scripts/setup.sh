@@ -44,7 +44,7 @@ APT_PACKAGES=(
   libmujoco-dev libqhull-dev libeigen3-dev
   libssl-dev openssl
   pybind11-dev libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev libgtest-dev
-  clang libclang-rt-14-dev clang-format
+  clang libclang-rt-14-dev clang-format ccache
   python3 python3-dev python3-venv python3-pip
   xvfb xauth libosmesa6-dev libglfw3-dev libgl1-mesa-dri libegl1 libegl-mesa0 libpng-dev
 )
