@@ -90,6 +90,7 @@ cleanup() {
   trap - EXIT INT TERM
   stop_node
   rm -f "$INSTANCE_ENV"
+  rm -rf "$STAGE"
   if [[ $INSTALLED == yes ]]; then
     log "dpkg -r $PKG"
     if dpkg -r "$PKG" >"$WORK/dpkg-r.log" 2>&1; then
@@ -112,6 +113,9 @@ cleanup() {
   if [[ $rc -eq 0 ]]; then log "PASS (total $(elapsed "$T0") s)"; else log "FAILED (rc $rc)"; fi
   exit "$rc"
 }
+# Helpers the sandboxed node runs go where its sandbox still sees them: PrivateTmp hides /tmp
+# (and with it a checkout under /tmp), ProtectHome hides /root and /home, /run stays visible.
+STAGE=/run/openral-pkgtest
 trap cleanup EXIT
 trap 'exit 130' INT TERM
 
@@ -233,7 +237,8 @@ SECCOMP=()
 if [[ $SYSTEMD == no ]] && [[ -e /usr/lib/x86_64-linux-gnu/libseccomp.so.2 || -n "$(ldconfig -p | grep libseccomp.so.2)" ]]; then
   SC_FILTER="$(u '" ".join(d["settings"].get("SystemCallFilter", []))')"
   if [[ -n "$SC_FILTER" && "$SC_FILTER" != *"~"* ]]; then
-    SECCOMP=(python3 "$ROOT/tests/package/seccomp_exec.py")
+    install -D -m 0644 "$ROOT/tests/package/seccomp_exec.py" "$STAGE/seccomp_exec.py"
+    SECCOMP=(python3 "$STAGE/seccomp_exec.py")
     for f in $SC_FILTER; do SECCOMP+=(--filter "$f"); done
     SECCOMP+=(--errno "$(setting SystemCallErrorNumber)")
     PROTECTED+=(SystemCallFilter SystemCallErrorNumber SystemCallArchitectures)
