@@ -53,7 +53,7 @@ if(OPENRAL_CYCLONEDDS STREQUAL "bundled")
     get_filename_component(_n ${_p} NAME_WE)
     list(APPEND OPENRAL_CYCLONEDDS_PATCHES ${_n})
   endforeach()
-  # The bundled idlc and ddsperf come first for find_program (Python IDL types, benchmarks).
+  # The bundled idlc comes first for find_program (idl/: the Python IDL types).
   list(PREPEND CMAKE_PROGRAM_PATH ${OPENRAL_CYCLONEDDS_PREFIX}/bin)
 elseif(OPENRAL_CYCLONEDDS STREQUAL "system")
   find_package(CycloneDDS 0.10 REQUIRED)

@@ -33,12 +33,11 @@ def cpp(table: dict) -> str:
               *[f'inline constexpr const char * k{e["id"]} = "{e["name"]}";  ///< {e["type"]}' for e in cmds + outs],
               "", "/// The node's command readers, in kCommandTopics' order.",
               "enum class CommandTopic : int", "{", *[f'  k{e["id"]},' for e in cmds], "  kCount,", "};", "",
-              "struct CommandTopicSpec", "{", "  CommandTopic id;", "  const char * name;      ///< ROS name",
-              "  const char * ros_type;  ///< e.g. openral_msgs/msg/CartesianDeltaChunk",
+              "struct CommandTopicSpec", "{", "  CommandTopic id;", "  const char * name;  ///< ROS name",
               "  const dds_topic_descriptor_t * descriptor;",
               "  std::uint8_t mode;      ///< control_mode a refused sample counts under; 0: the sample's own", "};",
               "", "inline constexpr CommandTopicSpec kCommandTopics[] = {",
-              *[f'  {{CommandTopic::k{e["id"]}, k{e["id"]}, "{e["type"]}", &{c_type(e["type"])}_desc, {e["mode"]}}},'
+              *[f'  {{CommandTopic::k{e["id"]}, k{e["id"]}, &{c_type(e["type"])}_desc, {e["mode"]}}},  // {e["type"]}'
                 for e in cmds],
               "};", "static_assert(sizeof(kCommandTopics) / sizeof(kCommandTopics[0]) == "
               "static_cast<int>(CommandTopic::kCount));", "",
@@ -47,12 +46,9 @@ def cpp(table: dict) -> str:
 
 
 def py(table: dict) -> str:
-    def rows(entries):
-        return [f"    {json.dumps({k: v for k, v in e.items() if k != 'id'})}," for e in entries]
     return "\n".join([
         '"""Generated from idl/topics.json by idl/cmake/topics.py: edit the table, not this file.',
         "", "Names are ROS names relative to the node's namespace.\"\"\"", "",
-        "COMMANDS = [", *rows(table["commands"]), "]", "OUTPUTS = [", *rows(table["outputs"]), "]", "",
         *[f'{snake(e["id"])} = "{e["name"]}"  # {e["type"]}' for e in table["commands"] + table["outputs"]],
         ""])
 

@@ -90,7 +90,9 @@ struct NodeConfig
   /// Ticks to run: duration_s in ticks (at least one), 0 = unbounded.
   std::uint64_t max_ticks() const;
   /// Lockstep's wall-time waits: a partial trace's missing chunks lockstep_wait_s (default
-  /// max_wait, itself one period by default), any trace command_timeout.
+  /// max_wait, itself one period by default), any trace command_timeout. The accumulator still
+  /// counts max_wait in ticks, so a replay ticks exactly as the recorded run whatever the wall
+  /// waits.
   LockstepConfig lockstep_waits() const;
   /// The start-up warning when a full-horizon chunk (kMaxHorizon rows) outlasts
   /// command_timeout, or nothing.
