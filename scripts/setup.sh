@@ -86,7 +86,7 @@ PY_REQUIREMENTS=(
 # rebuilt, never taken from pip's wheel cache, whenever the prefix changes.
 CDDS_PY="cyclonedds==0.10.5"
 REQ_STAMP="$VENV/.openral-requirements"
-want_stamp="$(printf '%s\n' "${PY_REQUIREMENTS[@]}" "$CDDS_PY" "$CDDS_PREFIX")"
+want_stamp="$(printf '%s\n' "${PY_REQUIREMENTS[@]}" "$CDDS_PY" "$CDDS_PREFIX" "$(sha256sum "$ROOT/client/pyproject.toml")")"
 
 if [[ ! -x "$PY" ]]; then
   log "venv: creating $VENV"
@@ -99,12 +99,13 @@ if [[ ! -f "$REQ_STAMP" || "$(cat "$REQ_STAMP")" != "$want_stamp" ]]; then
   CYCLONEDDS_HOME="$CDDS_PREFIX" LDFLAGS="-Wl,-rpath,$CDDS_PREFIX/lib" \
     "$PY" -m pip install -q --no-binary cyclonedds --no-cache-dir --force-reinstall --no-deps "$CDDS_PY"
   "$PY" -m pip install -q "$CDDS_PY"  # its pure-Python dependencies
+  # The policy-side library (client/: openral_client), editable: demo, bench and tests import it;
+  # its sources are read in place, so only a change of its pyproject.toml reinstalls it.
+  "$PY" -m pip install -q --no-build-isolation -e "$ROOT/client"
   printf '%s' "$want_stamp" >"$REQ_STAMP"
 else
   log "venv: requirements up to date"
 fi
-# The policy-side library (client/: openral_client), editable: demo, bench and tests import it.
-"$PY" -m pip install -q --no-build-isolation -e "$ROOT/client"
 # The binding loads the libddsc of CYCLONEDDS_HOME first, then any on the library path (a system
 # or ROS 2 Cyclone), and its own recorded path only last: pin CYCLONEDDS_HOME for this venv.
 SITE="$("$PY" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')"
