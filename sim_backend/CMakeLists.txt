@@ -1,5 +1,5 @@
 # openral_sim: the Backend interface, the MuJoCo 2.2 backend (OSC, joint PD, gripper, base
-# servos) and the digital twin. MuJoCo and Eigen are PRIVATE: public headers pull in neither.
+# servos), the digital twin, and the offscreen renderer (headless GL, SceneRenderer). MuJoCo and Eigen are PRIVATE: public headers pull in neither.
 add_library(openral_sim
   src/arm_dynamics.cpp
   src/base_servo.cpp
@@ -10,14 +10,16 @@ add_library(openral_sim
   src/model_map.cpp
   src/mujoco_backend.cpp
   src/mujoco_handles.cpp
+  src/offscreen_gl.cpp
   src/osc_controller.cpp
+  src/scene_renderer.cpp
   src/scripted_pick.cpp)
 target_include_directories(openral_sim
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(openral_sim
   PUBLIC openral::hal_core
-  PRIVATE mujoco::mujoco Eigen3::Eigen openral::warnings)
+  PRIVATE mujoco::mujoco Eigen3::Eigen ${CMAKE_DL_LIBS} openral::warnings)
 add_library(openral::sim ALIAS openral_sim)
 if(OPENRAL_PCH)
   target_precompile_headers(openral_sim PRIVATE <Eigen/Core> <Eigen/Cholesky> <Eigen/Geometry>)

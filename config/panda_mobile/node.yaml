@@ -15,3 +15,9 @@ node_name: panda_mobile_hal     # the node's name in the ROS 2 graph (ros_discov
 namespace: /                    # ROS 2 namespace: /robot1 puts every topic under rt/robot1/...
 allow_hashless_writers: false   # true: command writers announcing no RIHS01 type hash (ROS 2 Humble,
                                 # plain DDS tools) are obeyed unchecked -- see docs/ros2.md, "Type identity"
+cameras: [robot0_eye_in_hand, robot0_agentview_left]   # rendered (MuJoCo backend); [] = none,
+                                # or --cameras a,b|none. Topics: camera/<name>/{image_raw, camera_info}
+camera_render:                  # the camera path's own visual quality (docs/cameras.md: the cost of each)
+  shadow_size: 0                # shadow map side [px]; 0 = no shadows (MuJoCo's default 4096 costs ~60 ms/frame in software GL)
+  multisamples: 0               # offscreen multisampling; 0 = none
+  gl: auto                      # auto (EGL, then OSMesa) | egl | osmesa

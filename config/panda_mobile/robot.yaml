@@ -28,6 +28,14 @@ command_frames:
   cartesian_delta: [panda_link0, base_link]
 end_effectors: [panda_hand]
 
+# Cameras the MuJoCo backend can render (node.yaml selects which): robosuite PandaOmron's names.
+# camera = the MJCF camera; rate_hz = the tick rate divided by a whole number; depth adds
+# camera/<name>/depth/image_raw (32FC1, metres).
+cameras:
+  - {name: robot0_eye_in_hand,     camera: robot0_eye_in_hand,     width: 128, height: 128, rate_hz: 20}
+  - {name: robot0_agentview_left,  camera: robot0_agentview_left,  width: 128, height: 128, rate_hz: 20}
+  - {name: robot0_agentview_right, camera: robot0_agentview_right, width: 128, height: 128, rate_hz: 20}
+
 command_limits:
   max_linear_speed: 1.0      # |vx|, |vy| [m/s]
   max_angular_speed: 1.5     # |wz| [rad/s]

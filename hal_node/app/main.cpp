@@ -10,6 +10,7 @@
 #include <string>
 #include <utility>
 
+#include "openral_hal/camera_plan.hpp"
 #include "openral_hal/config_error.hpp"
 #include "openral_hal/node/backend_factory.hpp"
 #include "openral_hal/node/hal_node.hpp"
@@ -98,11 +99,16 @@ int main(int argc, char ** argv)
          "--lockstep-wait", o.lockstep_wait_s,
          "lockstep: wall time [s] a partial trace waits for its missing chunks (default max_wait)")
       ->check(CLI::NonNegativeNumber);
+  std::string cameras;
+  app.add_option("--cameras", cameras,
+                 "cameras to render, a comma list of the robot description's, or none "
+                 "(overrides the config)");
   app.add_option("--log-level", log_level, "trace|debug|info|warn|error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
   CLI11_PARSE(app, argc, argv);
   spdlog::set_level(spdlog::level::from_str(log_level));
   try {
+    if (app.count("--cameras") > 0) o.cameras = parse_camera_list(cameras);
     return run(config_file, o);
   } catch (const ConfigError & e) {
     spdlog::error("configuration error: {}", e.what());

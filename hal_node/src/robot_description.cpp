@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "camera_specs.hpp"
 #include "openral_hal/config_error.hpp"
 #include "yaml_fields.hpp"
 
@@ -214,7 +215,7 @@ RobotDescription parse_checked(const std::string & yaml_text,
   }
   only_keys(root,
             {"name", "model", "joints", "frames", "command_frames", "end_effectors",
-             "command_limits", "controller", "default_layout", "layouts"},
+             "command_limits", "controller", "default_layout", "layouts", "cameras"},
             "", ctx);
   RobotDescription d;
   d.name = as_string(require(root, "name", "", ctx), "name", ctx);
@@ -223,6 +224,7 @@ RobotDescription parse_checked(const std::string & yaml_text,
   d.joints = parse_joints(require(root, "joints", "", ctx), ctx);
   d.frames = as_strings(require(root, "frames", "", ctx), "frames", ctx);
   d.end_effectors = as_strings(require(root, "end_effectors", "", ctx), "end_effectors", ctx);
+  if (const YAML::Node cams = root["cameras"]) d.cameras = parse_camera_specs(cams, ctx);
   const auto check_name = [&](const std::string & n, const std::string & f) {
     if (n.size() > 32) ctx.fail(f, "a name of at most 32 characters");
   };

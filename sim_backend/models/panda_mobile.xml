@@ -70,6 +70,12 @@
       <joint name="base_yaw" type="hinge" axis="0 0 1" limited="false" damping="0"/>
       <geom name="base_chassis" type="box" size="0.25 0.22 0.2" pos="0 0 0.2" mass="30"
             rgba="0.3 0.3 0.3 1"/>
+      <!-- Base cameras (named as robosuite's PandaOmron): they move with the base and look at the
+           workspace ahead of it. -->
+      <camera name="robot0_agentview_left" pos="-0.3 0.45 1.3" fovy="60"
+              xyaxes="-0.3511 -0.9363 0 0.4488 -0.1683 0.8776"/>
+      <camera name="robot0_agentview_right" pos="-0.3 -0.45 1.3" fovy="60"
+              xyaxes="0.3511 -0.9363 0 0.4488 0.1683 0.8776"/>
 
       <!-- Arm mount: panda_link0 on top of the chassis, 0.1 m ahead of the base centre. -->
       <body name="panda_link0" pos="0.1 0 0.4">
@@ -118,6 +124,10 @@
                               size="0.02 0.1 0.025" pos="0 0 0.0334"/>
                         <!-- Grasp point (TCP): 0.1034 m from the flange, between the pads. -->
                         <site name="grip_site" pos="0 0 0.1034" size="0.005" rgba="1 0 0 1"/>
+                        <!-- Wrist camera: looks along the fingers (the hand's +z), offset from the
+                             palm so the fingers frame the view. -->
+                        <camera name="robot0_eye_in_hand" pos="0.05 0 0.04" quat="0 0.7071068 0.7071068 0"
+                                fovy="75"/>
 
                         <body name="panda_leftfinger" pos="0 0 0.0584">
                           <inertial pos="0 0.01 0.03" mass="0.05" diaginertia="1e-5 1e-5 1e-5"/>

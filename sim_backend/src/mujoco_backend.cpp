@@ -409,6 +409,18 @@ std::int64_t MujocoBackend::period_ns() const noexcept { return impl_->period_ns
 int MujocoBackend::substeps() const noexcept { return impl_->substeps; }
 double MujocoBackend::mujoco_time() const noexcept { return impl_->data->time; }
 
+std::size_t MujocoBackend::visual_state_size() const noexcept
+{
+  return static_cast<std::size_t>(impl_->model->nq);
+}
+
+void MujocoBackend::copy_visual_state(double * out) const noexcept
+{
+  std::copy(impl_->data->qpos, impl_->data->qpos + impl_->model->nq, out);
+}
+
+std::filesystem::path MujocoBackend::model_path() const { return impl_->path; }
+
 void MujocoBackend::reset() noexcept { impl_->reset(); }
 
 std::uint64_t MujocoBackend::divergences() const noexcept { return impl_->divergences; }

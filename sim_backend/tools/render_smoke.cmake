@@ -1,13 +1,8 @@
-# ctest driver for render_frames_smoke: xvfb-run -a panda_mobile_render --check, then the PNGs
-# must exist and be real PNGs of some size. Without xvfb-run it prints the skip marker that
-# the test's SKIP_REGULAR_EXPRESSION matches (CMake 3.25 has no cmake_language(EXIT)).
-if(NOT XVFB_RUN)
-  message("SKIP: xvfb-run is not installed")
-  return()
-endif()
+# ctest driver for render_frames_smoke: panda_mobile_render --check (headless GL), then the PNGs
+# must exist and be real PNGs of some size.
 file(REMOVE_RECURSE ${OUT})
 execute_process(
-  COMMAND ${XVFB_RUN} -a ${TOOL} --model ${MODEL} --states ${STATES} --out ${OUT} --width 320 --height 240 --check
+  COMMAND ${TOOL} --model ${MODEL} --states ${STATES} --out ${OUT} --width 320 --height 240 --check
   RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "panda_mobile_render exited with ${rc}")

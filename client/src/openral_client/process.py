@@ -67,12 +67,16 @@ def node_executable(build_dir: Path | str | None = None) -> Path:
 
 def start_node(build_dir: Path | str | None, domain: int | None, *args: str, env: dict | None = None,
                stdout=subprocess.PIPE, exe: Path | str | None = None,
-               prefix: Sequence[str] = ()) -> subprocess.Popen:
+               prefix: Sequence[str] = (), cameras: str | None = "none") -> subprocess.Popen:
     """`panda_mobile_hal --domain <domain> <args>` (`exe`, else node_executable(build_dir)),
     under `prefix` (e.g. ("taskset", "-c", "0")), with `env` (default: loopback_env()).
     domain None: `args` give --domain themselves. stdout (and stderr) go to `stdout`: a pipe
-    (text) by default, or a file."""
+    (text) by default, or a file. `cameras` becomes `--cameras` unless `args` has one: "none" by
+    default, since rendering costs CPU and lockstep time that only a camera client wants; None
+    keeps node.yaml's selection."""
     exe = Path(exe) if exe is not None else node_executable(build_dir)
+    if cameras is not None and "--cameras" not in args:
+        args = (*args, "--cameras", cameras)
     return subprocess.Popen(
         [*prefix, str(exe), *([] if domain is None else ["--domain", str(domain)]), *args],
         env=loopback_env() if env is None else env, stdout=stdout, stderr=subprocess.STDOUT, text=True,

@@ -60,6 +60,17 @@ struct ActionLayout
   const LayoutSlice * find(const std::string & slice_name) const;
 };
 
+/// A camera the MuJoCo backend can render (robot.yaml `cameras`; node.yaml selects which are).
+struct CameraSpec
+{
+  std::string name;  ///< topics camera/<name>/...; robosuite's names, e.g. robot0_eye_in_hand
+  std::string mjcf_camera;  ///< the MJCF camera it renders from
+  int width{128};           ///< [px]
+  int height{128};          ///< [px]
+  double rate_hz{20.0};     ///< frames per second: the tick rate divided by a whole number
+  bool depth{false};        ///< also publish depth/image_raw (32FC1, metres)
+};
+
 /// Operational-space and servo gains; defaults are robosuite 1.5's OSC_POSE values.
 struct ControllerGains
 {
@@ -89,6 +100,7 @@ struct RobotDescription
   ControllerGains gains;
   std::map<std::string, ActionLayout> layouts;
   std::string default_layout;
+  std::vector<CameraSpec> cameras;  ///< may be empty
 
   /// Load and validate a description file. @throws ConfigError naming the path and field.
   static RobotDescription load(const std::filesystem::path & path);

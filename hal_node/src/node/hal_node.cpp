@@ -7,8 +7,11 @@
 #include <stdexcept>
 #include <utility>
 
+#include "openral_hal/camera_plan.hpp"
 #include "openral_hal/config_error.hpp"
 #include "openral_hal/node/backend_factory.hpp"
+#include "openral_hal/node/camera_feed.hpp"
+#include "openral_hal/node/camera_publisher.hpp"
 #include "openral_hal/node/channels.hpp"
 #include "openral_hal/node/command_reader.hpp"
 #include "openral_hal/node/dds_graph.hpp"
@@ -17,6 +20,7 @@
 #include "openral_hal/node/ros_discovery.hpp"
 #include "openral_hal/node/state_publisher.hpp"
 #include "openral_hal/node/tick_loop.hpp"
+#include "openral_sim/offscreen_gl.hpp"
 
 namespace openral::hal
 {
@@ -105,6 +109,7 @@ void HalNode::configure()
   std::thread([&] { tick_rt = apply_tick_thread_realtime(rt); }).join();
   report_realtime(tick_rt, rt.require);
 
+  start_cameras();
   channels_ = std::make_unique<Channels>();
   loop_ = std::make_unique<TickLoop>(*backend_, layout, config_.accumulator(), *channels_,
                                      config_.status_every_ticks);
@@ -115,8 +120,44 @@ void HalNode::configure()
                                             config_.allow_hashless_writers, config_.stamp_limits());
   publisher_ = std::make_unique<StatePublisher>(*graph_, *description_, *channels_,
                                                 backend_->name(), config_.period_ns());
-  announce_ros_node(*graph_, config_.node_name, config_.node_namespace);
+  if (cameras_) {
+    cameras_->create_writers(graph_->participant(), config_.node_namespace);
+    loop_->set_camera_feed(camera_feed_.get());
+    publisher_->set_cameras(camera_feed_.get(), cameras_->names());
+  }
+  announce_ros_node(*graph_, config_.node_name, config_.node_namespace,
+                    cameras_ ? cameras_->writers() : std::vector<dds_entity_t>{});
   state_ = State::kInactive;
+}
+
+void HalNode::start_cameras()
+{
+  const std::vector<PlannedCamera> plan =
+      plan_cameras(*description_, config_.cameras, config_.rate_hz);
+  if (plan.empty()) return;
+  std::string names;
+  for (const PlannedCamera & p : plan) names += (names.empty() ? "" : ", ") + p.spec.name;
+  if (backend_->visual_state_size() == 0) {
+    spdlog::info("cameras: backend {} renders no cameras ({} not published)", backend_->name(),
+                 names);
+    return;
+  }
+  std::vector<std::uint32_t> every;
+  for (const PlannedCamera & p : plan) every.push_back(p.every_ticks);
+  camera_feed_ = std::make_unique<CameraFeed>(*backend_, every);
+  try {
+    cameras_ = std::make_unique<CameraPublisher>(description_->model_path, plan,
+                                                 config_.camera_render, *camera_feed_);
+  } catch (const sim::GlUnavailable & e) {
+    throw ConfigError("cameras " + names + ": " + e.what() +
+                      " (install Mesa's EGL or OSMesa, or run with --cameras none)");
+  }
+  for (const PlannedCamera & p : plan) {
+    spdlog::info("camera {}: {}x{} at {:.4g} Hz (every {} ticks){}", p.spec.name, p.spec.width,
+                 p.spec.height, config_.rate_hz / p.every_ticks, p.every_ticks,
+                 p.spec.depth ? ", with depth" : "");
+  }
+  spdlog::info("cameras: rendering with {}", cameras_->gl_description());
 }
 
 void HalNode::activate()
@@ -180,11 +221,13 @@ void HalNode::shutdown() noexcept
 {
   if (state_ == State::kFinalized) return;
   deactivate();
+  cameras_.reset();
   publisher_.reset();
   reader_.reset();
   graph_.reset();
   loop_.reset();
   channels_.reset();
+  camera_feed_.reset();
   backend_.reset();
   description_.reset();
   participant_qos_.reset();

@@ -26,6 +26,7 @@ void TickLoop::run_lockstep(const std::atomic<bool> & stop, std::uint64_t max_ti
         // Nothing moves before the first trace, but a policy needs the initial state to
         // compute it: re-send tick 0's record (the same stamp) until then.
         if (channels_.records.try_push(record_)) channels_.doorbell.ring();
+        if (cameras_ != nullptr) (void)cameras_->capture(0, record_.snapshot.sim_time_ns);
         last_initial_ns = now;
       }
       const std::int64_t until = std::min(gate.next_expiry_ns(), now + kSlice);
@@ -47,6 +48,9 @@ void TickLoop::run_lockstep(const std::atomic<bool> & stop, std::uint64_t max_ti
       in_watchdog_episode = false;
     }
     resolve_step_and_record(now, 0);
+    // The policy sees the image of the state it acts on: tick k's frames are out before tick
+    // k+1's trace is taken.
+    if (frame_captured_) cameras_->wait_published(ticks_, stop);
     gate.ticked(accumulator_->counters().last_applied_trace_id, monotonic_now_ns());
   }
 }

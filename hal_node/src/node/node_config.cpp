@@ -101,12 +101,12 @@ NodeConfig NodeConfig::load(const std::filesystem::path & path)
   if (!root.IsMap()) {
     throw ConfigError(file + ": expected a mapping of settings");
   }
-  only_keys(
-      root,
-      {"robot_description", "backend", "layout", "rate_hz", "max_wait", "cmd_vel_timeout",
-       "command_timeout", "pending_traces", "command_qos_depth", "status_every_ticks", "domain",
-       "node_name", "namespace", "allow_hashless_writers", "max_command_age", "max_clock_skew"},
-      "", src);
+  only_keys(root,
+            {"robot_description", "backend", "layout", "rate_hz", "max_wait", "cmd_vel_timeout",
+             "command_timeout", "pending_traces", "command_qos_depth", "status_every_ticks",
+             "domain", "node_name", "namespace", "allow_hashless_writers", "max_command_age",
+             "max_clock_skew", "cameras", "camera_render"},
+            "", src);
   NodeConfig c;
   const auto text = [&](const char * key, std::string & out) {
     if (root[key]) out = as_string(root[key], key, src);
@@ -135,6 +135,26 @@ NodeConfig NodeConfig::load(const std::filesystem::path & path)
   if (root["allow_hashless_writers"])
     c.allow_hashless_writers =
         as_bool(root["allow_hashless_writers"], "allow_hashless_writers", src);
+  if (root["cameras"]) c.cameras = as_strings(root["cameras"], "cameras", src);
+  if (const YAML::Node r = root["camera_render"]) {
+    if (!r.IsMap()) src.fail("camera_render", "a mapping {shadow_size, multisamples, gl}");
+    only_keys(r, {"shadow_size", "multisamples", "gl"}, "camera_render", src);
+    const auto count = [&](const char * key, int & out, std::size_t max) {
+      if (!r[key]) return;
+      const std::size_t v = as_size(r[key], std::string("camera_render.") + key, src);
+      if (v > max) src.fail(std::string("camera_render.") + key, "at most " + std::to_string(max));
+      out = static_cast<int>(v);
+    };
+    count("shadow_size", c.camera_render.shadow_size, 16384);
+    count("multisamples", c.camera_render.multisamples, 16);
+    if (r["gl"]) {
+      c.camera_render.gl = as_string(r["gl"], "camera_render.gl", src);
+      const std::string & gl = c.camera_render.gl;
+      if (gl != "auto" && gl != "egl" && gl != "osmesa") {
+        src.fail("camera_render.gl", "auto, egl or osmesa");
+      }
+    }
+  }
   c.validate();
   return c;
 }
@@ -152,6 +172,7 @@ NodeConfig NodeConfig::load(const std::filesystem::path & path, const NodeOverri
   c.enclave = overrides.enclave;
   c.lockstep = overrides.lockstep;
   c.lockstep_wait_s = overrides.lockstep_wait_s;
+  if (overrides.cameras) c.cameras = *overrides.cameras;
   c.validate();
   return c;
 }

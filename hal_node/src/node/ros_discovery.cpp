@@ -37,7 +37,8 @@ void copy_name(char * dst, std::size_t capacity, const std::string & src, const 
 }  // namespace
 
 void announce_ros_node(const DdsGraph & graph, const std::string & node_name,
-                       const std::string & node_namespace)
+                       const std::string & node_namespace,
+                       const std::vector<dds_entity_t> & more_writers)
 {
   const dds_entity_t participant = graph.participant();
   // rmw_dds_common's profile for this topic: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1, no `rt/`.
@@ -68,6 +69,7 @@ void announce_ros_node(const DdsGraph & graph, const std::string & node_name,
                          graph.object_pose, graph.clock}) {
     writers.push_back(gid_of(w));
   }
+  for (dds_entity_t w : more_writers) writers.push_back(gid_of(w));
 
   rmw_dds_common_msg_dds__NodeEntitiesInfo_ node{};
   copy_name(node.node_namespace, sizeof(node.node_namespace), node_namespace, "the node namespace");

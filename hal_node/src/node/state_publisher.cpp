@@ -71,6 +71,16 @@ StatePublisher::StatePublisher(const DdsGraph & graph, const RobotDescription & 
   }
 }
 
+void StatePublisher::set_cameras(const CameraFeed * feed, std::vector<std::string> names)
+{
+  cameras_ = feed;
+  camera_names_ = std::move(names);
+  camera_name_ptrs_.clear();
+  for (std::string & n : camera_names_) camera_name_ptrs_.push_back(n.data());
+  frames_rendered_.assign(camera_names_.size(), 0);
+  frames_skipped_.assign(camera_names_.size(), 0);
+}
+
 void StatePublisher::publish_joint_states_and_clock(TickRecord & rec)
 {
   const sim::Snapshot & s = rec.snapshot;
@@ -150,6 +160,19 @@ void StatePublisher::publish_status(const TickRecord & rec)
   st.record_queued_ns = p.record_queued_ns;
   st.joint_states_write_ns = p.joint_states_write_ns;
   st.joint_states_written_ns = p.joint_states_written_ns;
+  if (cameras_ != nullptr) {
+    const auto count = static_cast<std::uint32_t>(camera_names_.size());
+    for (std::size_t i = 0; i < camera_names_.size(); ++i) {
+      frames_rendered_[i] = cameras_->rendered(i);
+      frames_skipped_[i] = cameras_->skipped(i);
+    }
+    st.camera_names._buffer = camera_name_ptrs_.data();
+    st.camera_names._length = st.camera_names._maximum = count;
+    st.frames_rendered._buffer = frames_rendered_.data();
+    st.frames_rendered._length = st.frames_rendered._maximum = count;
+    st.frames_skipped._buffer = frames_skipped_.data();
+    st.frames_skipped._length = st.frames_skipped._maximum = count;
+  }
   (void)dds_write(graph_.status, &st);
 }
 

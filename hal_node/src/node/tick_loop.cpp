@@ -140,6 +140,7 @@ void TickLoop::resolve_step_and_record(std::int64_t start, std::int64_t lateness
 
   TickRecord & rec = record_;
   backend_.snapshot(rec.snapshot);
+  frame_captured_ = cameras_ != nullptr && cameras_->capture(ticks_, rec.snapshot.sim_time_ns);
   rec.tick = ticks_;
   rec.trace_id = cmd.trace_id;
   rec.watchdog_tripped = cmd.watchdog_tripped;

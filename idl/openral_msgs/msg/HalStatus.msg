@@ -43,3 +43,8 @@ int64 step_end_ns             # backend step (physics, joint limiter) returned
 int64 record_queued_ns        # tick record handed to the publisher thread
 int64 joint_states_write_ns   # publisher called dds_write for this tick's joint_states
 int64 joint_states_written_ns # that dds_write returned
+# Cameras (MuJoCo backend), in the node's camera order: frames published / skipped (rendering fell
+# behind, or a write failed) since start. Frames seen = frames_rendered + frames_skipped.
+string[] camera_names
+uint64[] frames_rendered
+uint64[] frames_skipped

@@ -7,6 +7,7 @@
 /// ADR-0028c, digital_twin.hpp).
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 
 #include "openral_hal/robot_description.hpp"
@@ -80,6 +81,12 @@ public:
 
   /// @return "mujoco" or "twin". @note Tick-safe.
   virtual const char * name() const noexcept = 0;
+
+  /// The size of the state a renderer draws the world from (MuJoCo's qpos); 0 for a backend
+  /// nothing can render (the twin). @note Tick-safe.
+  virtual std::size_t visual_state_size() const noexcept { return 0; }
+  /// Copy that state into `out` (visual_state_size() values). @note Tick-safe.
+  virtual void copy_visual_state(double * out) const noexcept { (void)out; }
 };
 
 }  // namespace openral::sim

@@ -8,7 +8,9 @@
 /// MuJoCo and Eigen stay behind a pimpl so this header pulls in neither.
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
+#include <filesystem>
 #include <memory>
 #include <string>
 
@@ -58,6 +60,12 @@ public:
   std::int64_t period_ns() const noexcept override;
   /// @return "mujoco". @note Tick-safe.
   const char * name() const noexcept override { return "mujoco"; }
+  /// nq: the renderer's state is the full qpos (base, arm, fingers, free object). Tick-safe.
+  std::size_t visual_state_size() const noexcept override;
+  /// @note Tick-safe (a copy of nq doubles).
+  void copy_visual_state(double * out) const noexcept override;
+  /// The MJCF this backend loaded (a renderer loads its own copy). Not tick-safe.
+  std::filesystem::path model_path() const;
 
   /// Physics substeps per tick (period / timestep). @note Tick-safe.
   int substeps() const noexcept;

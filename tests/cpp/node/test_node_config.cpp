@@ -149,7 +149,7 @@ TEST_P(NodeConfigRange, out_of_range_value_is_refused_naming_the_field)
 }
 
 INSTANTIATE_TEST_SUITE_P(
-    Issue9, NodeConfigRange,
+    Fields, NodeConfigRange,
     ::testing::Values(
         BadNumber{"command_timeout: 214748364.85",
                   "command_timeout"},                           // wrapped to ~0 ticks before

@@ -3,7 +3,9 @@
 
 /// @file
 /// The whole node, owned by one object with the steps of a ROS 2 managed node:
-///   configure()  robot description, backend, channels, tick loop, DDS entities (no thread yet);
+///   configure()  robot description, backend, channels, tick loop, DDS entities; the cameras'
+///                render thread, which must own its GL context from creation (idle until the
+///                first tick);
 ///   activate()   the output, input and tick threads, in that order;
 ///   deactivate() stops them in reverse order (tick, input, output: the publisher drains last);
 ///   shutdown()   deactivate(), then destroys every part in reverse order of creation.
@@ -25,6 +27,8 @@ namespace openral::hal
 {
 
 struct Channels;
+class CameraFeed;
+class CameraPublisher;
 class CommandReader;
 class DdsGraph;
 class StatePublisher;
@@ -72,6 +76,8 @@ public:
 
 private:
   void start_tick_thread();
+  /// The cameras config_ selects: validated, then rendered unless the backend cannot.
+  void start_cameras();
 
   NodeConfig config_;
   State state_{State::kUnconfigured};
@@ -85,6 +91,8 @@ private:
   std::unique_ptr<DdsGraph> graph_;
   std::unique_ptr<CommandReader> reader_;
   std::unique_ptr<StatePublisher> publisher_;
+  std::unique_ptr<CameraFeed> camera_feed_;
+  std::unique_ptr<CameraPublisher> cameras_;  ///< its render thread lives configure → shutdown
   std::atomic<bool> stop_{false};
   std::atomic<bool> tick_done_{false};
   std::thread output_thread_;

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "openral_hal/accumulator.hpp"
 #include "openral_hal/lockstep_gate.hpp"
@@ -40,7 +41,17 @@ struct NodeOverrides
   RealtimeOptions realtime;
   std::string enclave;  ///< SROS2 enclave; "" = the default (ROS_SECURITY_ENCLAVE_OVERRIDE wins)
   bool lockstep{false};
-  double lockstep_wait_s{-1.0};  ///< < 0: max_wait
+  double lockstep_wait_s{-1.0};                     ///< < 0: max_wait
+  std::optional<std::vector<std::string>> cameras;  ///< --cameras a,b | none
+};
+
+/// How the camera path renders: its own visual quality (docs/cameras.md has each setting's cost)
+/// and GL back end.
+struct CameraRender
+{
+  int shadow_size{0};   ///< shadow map side [px]; 0 = no shadows
+  int multisamples{0};  ///< offscreen multisampling; 0 = none
+  std::string gl;       ///< egl | osmesa | auto; "" = MUJOCO_GL, else auto (EGL, then OSMesa)
 };
 
 struct NodeConfig
@@ -63,6 +74,8 @@ struct NodeConfig
   std::string node_namespace{
       "/"};  ///< ROS 2 namespace of the node and every topic; normalized by validate()
   bool allow_hashless_writers{false};  ///< admit command writers that announce no RIHS01 hash
+  std::vector<std::string> cameras;    ///< the description's cameras to render; [] = none
+  CameraRender camera_render;
   RealtimeOptions realtime;
   std::string enclave;   ///< SROS2 enclave, "" = default (command line only)
   bool lockstep{false};  ///< tick when a trace is ready, not on the wall clock (command line only)

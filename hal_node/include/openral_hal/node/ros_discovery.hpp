@@ -8,6 +8,7 @@
 /// endpoints to nodes through it (rclpy get_node_names_and_namespaces, get_*_info_by_topic).
 
 #include <string>
+#include <vector>
 
 #include "openral_hal/node/dds_graph.hpp"
 
@@ -17,9 +18,11 @@ namespace openral::hal
 /// Create the TRANSIENT_LOCAL `ros_discovery_info` writer on the graph's participant (it lives
 /// as long as the participant) and publish the node's entities once; late joiners get that
 /// sample. `node_name` / `node_namespace` follow ROS 2 naming rules (NodeConfig checks them).
+/// `more_writers`: the node's writers outside the graph (the cameras').
 /// @throws std::runtime_error. Not tick-safe.
 void announce_ros_node(const DdsGraph & graph, const std::string & node_name,
-                       const std::string & node_namespace);
+                       const std::string & node_namespace,
+                       const std::vector<dds_entity_t> & more_writers = {});
 
 }  // namespace openral::hal
 

@@ -4,14 +4,17 @@
 /// @file
 /// The non-real-time DDS output thread: takes TickRecords and DropRecords from the tick and
 /// publishes rt/joint_states (every tick), rt/clock, rt/openral/hal/{status, ee_pose,
-/// object_pose, drops}, plus a throttled log line per drop reason.
+/// object_pose, drops}, plus a throttled log line per drop reason. Camera images have their own
+/// thread (camera_publisher.hpp); their counters go out in the status.
 
 #include <array>
 #include <atomic>
 #include <chrono>
 #include <memory>
 #include <string>
+#include <vector>
 
+#include "openral_hal/node/camera_feed.hpp"
 #include "openral_hal/node/channels.hpp"
 #include "openral_hal/node/dds_graph.hpp"
 #include "openral_hal/robot_description.hpp"
@@ -25,6 +28,9 @@ public:
   /// Not tick-safe (setup).
   StatePublisher(const DdsGraph & graph, const RobotDescription & description, Channels & channels,
                  std::string backend_name, std::int64_t period_ns);
+
+  /// Setup, before run(): report `feed`'s frame counters in HalStatus under `names`.
+  void set_cameras(const CameraFeed * feed, std::vector<std::string> names);
 
   /// Thread body: publishes until stop() and then drains what is left. Not tick-safe.
   void run();
@@ -53,6 +59,11 @@ private:
   std::unique_ptr<TickRecord> record_;
   std::unique_ptr<TickRecord> last_;
   std::uint64_t records_published_{0};
+  const CameraFeed * cameras_{nullptr};
+  std::vector<std::string> camera_names_;
+  std::vector<char *> camera_name_ptrs_;
+  std::vector<std::uint64_t> frames_rendered_;
+  std::vector<std::uint64_t> frames_skipped_;
 
   struct Throttle
   {

@@ -14,6 +14,7 @@
 #include "openral_hal/accumulator.hpp"
 #include "openral_hal/deadline_timer.hpp"
 #include "openral_hal/lockstep_gate.hpp"
+#include "openral_hal/node/camera_feed.hpp"
 #include "openral_hal/node/channels.hpp"
 #include "openral_hal/packer.hpp"
 #include "openral_hal/source_arbiter.hpp"
@@ -41,6 +42,9 @@ public:
   /// Setup: run() busy-waits the last `spin_ns` before each deadline (DeadlineTimer), trading that
   /// much CPU per tick for a wake-up within a clock read of the deadline. 0 = sleep only.
   void set_spin_ns(std::int64_t spin_ns) noexcept { timer_.set_spin_ns(spin_ns); }
+  /// Setup: after each tick's snapshot, hand the state to `feed` when a camera is due (nullptr =
+  /// no cameras). A lockstep loop then waits for that tick's frames before the next trace.
+  void set_camera_feed(CameraFeed * feed) noexcept { cameras_ = feed; }
 
   /// Lockstep loop (sim backends only, hal_node/src/node/lockstep_loop.cpp): ticks when
   /// LockstepGate says so, never on the wall clock. NOT real-time: it blocks on the input
@@ -78,6 +82,8 @@ private:
   std::uint64_t lost_in_transit_seen_{0};
   std::uint64_t sequence_gaps_seen_{0};
   DeadlineTimer timer_;  // owned here so every tick record carries its overrun counts
+  CameraFeed * cameras_{nullptr};
+  bool frame_captured_{false};  // the last tick handed a state to the cameras
 };
 
 }  // namespace openral::hal

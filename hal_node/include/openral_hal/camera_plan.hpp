@@ -1,0 +1,39 @@
+#ifndef OPENRAL_HAL__CAMERA_PLAN_HPP_
+#define OPENRAL_HAL__CAMERA_PLAN_HPP_
+
+/// @file
+/// Which of the description's cameras a node renders, and on which ticks. Configuration code:
+/// plan_cameras throws ConfigError; the plan itself is plain data, read on the tick.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "openral_hal/robot_description.hpp"
+
+namespace openral::hal
+{
+
+/// At most this many cameras per node: a frame state names its cameras in a 32-bit mask.
+inline constexpr std::size_t kMaxCameras = 8;
+
+struct PlannedCamera
+{
+  CameraSpec spec;
+  std::uint32_t every_ticks{1};  ///< rendered on ticks that are multiples of this
+};
+
+/// The cameras `selection` names, in its order, each with tick rate / camera rate ticks between
+/// frames. @throws ConfigError for a name the description lacks, a repeated name, more than
+/// kMaxCameras, or a camera rate that does not divide the tick rate (or exceeds it).
+std::vector<PlannedCamera> plan_cameras(const RobotDescription & description,
+                                        const std::vector<std::string> & selection,
+                                        double tick_rate_hz);
+
+/// Parse the command line's --cameras value: "none" (or "") = no camera, else a comma list.
+/// @throws ConfigError for an empty item.
+std::vector<std::string> parse_camera_list(const std::string & text);
+
+}  // namespace openral::hal
+
+#endif  // OPENRAL_HAL__CAMERA_PLAN_HPP_

@@ -1,0 +1,61 @@
+#include "openral_hal/camera_plan.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "openral_hal/config_error.hpp"
+
+namespace openral::hal
+{
+
+std::vector<PlannedCamera> plan_cameras(const RobotDescription & description,
+                                        const std::vector<std::string> & selection,
+                                        double tick_rate_hz)
+{
+  if (selection.size() > kMaxCameras) {
+    throw ConfigError("cameras: at most " + std::to_string(kMaxCameras) + " cameras, got " +
+                      std::to_string(selection.size()));
+  }
+  std::vector<PlannedCamera> plan;
+  for (const std::string & name : selection) {
+    const auto spec = std::find_if(description.cameras.begin(), description.cameras.end(),
+                                   [&](const CameraSpec & c) { return c.name == name; });
+    if (spec == description.cameras.end()) {
+      std::string known;
+      for (const CameraSpec & c : description.cameras) known += (known.empty() ? "" : ", ") + c.name;
+      throw ConfigError("cameras: '" + name + "' is not a camera of robot '" + description.name +
+                        "' (it has: " + (known.empty() ? "none" : known) + ")");
+    }
+    if (std::any_of(plan.begin(), plan.end(),
+                    [&](const PlannedCamera & p) { return p.spec.name == name; })) {
+      throw ConfigError("cameras: '" + name + "' is selected twice");
+    }
+    const double ratio = tick_rate_hz / spec->rate_hz;
+    const double whole = std::round(ratio);
+    if (whole < 1.0 || std::abs(ratio - whole) > 1e-9 * ratio) {
+      std::ostringstream why;
+      why << "camera '" << name << "' (robot description cameras): rate_hz " << spec->rate_hz
+          << " must be the tick rate " << tick_rate_hz << " Hz divided by a whole number";
+      throw ConfigError(why.str());
+    }
+    plan.push_back({*spec, static_cast<std::uint32_t>(whole)});
+  }
+  return plan;
+}
+
+std::vector<std::string> parse_camera_list(const std::string & text)
+{
+  std::vector<std::string> names;
+  if (text.empty() || text == "none") return names;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    if (item.empty()) throw ConfigError("--cameras: an empty name in '" + text + "'");
+    names.push_back(item);
+  }
+  if (text.back() == ',') throw ConfigError("--cameras: an empty name in '" + text + "'");
+  return names;
+}
+
+}  // namespace openral::hal
