@@ -23,7 +23,8 @@ std::vector<PlannedCamera> plan_cameras(const RobotDescription & description,
                                    [&](const CameraSpec & c) { return c.name == name; });
     if (spec == description.cameras.end()) {
       std::string known;
-      for (const CameraSpec & c : description.cameras) known += (known.empty() ? "" : ", ") + c.name;
+      for (const CameraSpec & c : description.cameras)
+        known += (known.empty() ? "" : ", ") + c.name;
       throw ConfigError("cameras: '" + name + "' is not a camera of robot '" + description.name +
                         "' (it has: " + (known.empty() ? "none" : known) + ")");
     }

@@ -102,12 +102,13 @@ public:
     display_ = get_display(kPlatformSurfaceless, nullptr, nullptr);
     int major = 0;
     int minor = 0;
-    if (display_ == nullptr || lib_.sym<Initialize>("eglInitialize")(display_, &major, &minor) == 0) {
+    if (display_ == nullptr ||
+        lib_.sym<Initialize>("eglInitialize")(display_, &major, &minor) == 0) {
       throw fail("cannot initialise the surfaceless display");
     }
-    const int attribs[] = {kSurfaceType, kPbufferBit, kRenderableType, kOpenGlBit, kRedSize, 8,
-                           kGreenSize,   8,           kBlueSize,       8,          kDepthSize,
-                           24,           kNone};
+    const int attribs[] = {kSurfaceType, kPbufferBit, kRenderableType, kOpenGlBit, kRedSize,   8,
+                           kGreenSize,   8,           kBlueSize,       8,          kDepthSize, 24,
+                           kNone};
     Config config = nullptr;
     int count = 0;
     if (lib_.sym<ChooseConfig>("eglChooseConfig")(display_, attribs, &config, 1, &count) == 0 ||

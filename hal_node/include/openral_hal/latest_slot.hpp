@@ -46,9 +46,9 @@ private:
   static constexpr std::uint8_t kIndex = 0x3;
   static constexpr std::uint8_t kFresh = 0x4;
   std::array<T, 3> slots_;
-  std::uint8_t back_{0};                // producer's
+  std::uint8_t back_{0};                 // producer's
   std::atomic<std::uint8_t> middle_{1};  // shared: index | kFresh
-  std::uint8_t front_{2};               // consumer's
+  std::uint8_t front_{2};                // consumer's
 };
 
 }  // namespace openral::hal

@@ -149,9 +149,9 @@ void CameraPublisher::create_writers(dds_entity_t participant, const std::string
     const std::string name = dds_topic_name(ns, relative);
     const dds_entity_t topic =
         check(dds_create_topic(participant, type, name.c_str(), nullptr, nullptr), "topic " + name);
-    const dds_entity_t w = check(
-        dds_create_writer(participant, topic, with_type_hash(qos.get(), type).get(), nullptr),
-        "writer " + name);
+    const dds_entity_t w =
+        check(dds_create_writer(participant, topic, with_type_hash(qos.get(), type).get(), nullptr),
+              "writer " + name);
     writers_.push_back(w);
     return w;
   };

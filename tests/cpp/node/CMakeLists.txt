@@ -1,5 +1,6 @@
 # Node tests: configuration, the tick function on real backends, real-time helpers.
 add_executable(openral_node_tests
+  test_camera_feed.cpp
   test_node_config.cpp
   test_tick_loop.cpp
   test_lockstep_loop.cpp

@@ -77,10 +77,14 @@ constexpr std::int64_t kPeriod = 50000000;
 
 /// Feed a full three-chunk trace every tick (plus a stale repeat and a cmd_vel now and then, so
 /// refusals and the teleop path run too) and count heap calls over `ticks` ticks.
-std::uint64_t allocations_over(sim::Backend & backend, const RobotDescription & d, int ticks)
+/// With `cameras`, every tick also hands its state to the cameras, whose render side takes every
+/// other one (so replaced, skipped states happen too).
+std::uint64_t allocations_over(sim::Backend & backend, const RobotDescription & d, int ticks,
+                               CameraFeed * cameras = nullptr)
 {
   auto channels = std::make_unique<Channels>();
   TickLoop loop(backend, d.layout(), AccumulatorConfig{}, *channels);
+  loop.set_camera_feed(cameras);
   auto record = std::make_unique<TickRecord>();
   DropRecord drop;
   // Build every event before counting: the chunks themselves are the reader thread's business.
@@ -101,6 +105,9 @@ std::uint64_t allocations_over(sim::Backend & backend, const RobotDescription & 
         (void)channels->cmd_vel.try_push(teleop);
       }
       loop.tick(0);
+      if (cameras != nullptr && i % 2 == 0) {
+        if (const FrameState * f = cameras->wait_next(0)) cameras->published(*f, f->cameras);
+      }
       while (channels->records.try_pop(*record)) {
       }
       while (channels->drops.try_pop(drop)) {
@@ -147,6 +154,15 @@ TEST_F(TickAllocations, mujoco_tick_never_allocates)
 {
   sim::MujocoBackend mujoco(description_, "", kPeriod);
   EXPECT_EQ(allocations_over(mujoco, description_, 1000), 0u);
+}
+
+TEST_F(TickAllocations, mujoco_tick_handing_states_to_cameras_never_allocates)
+{
+  sim::MujocoBackend mujoco(description_, "", kPeriod);
+  CameraFeed cameras(mujoco, {1, 2});
+  EXPECT_EQ(allocations_over(mujoco, description_, 1000, &cameras), 0u);
+  EXPECT_GT(cameras.rendered(0), 0u);
+  EXPECT_GT(cameras.skipped(0), 0u);  // the render side took only every other state
 }
 
 }  // namespace

@@ -5,8 +5,8 @@
 /// The render thread: takes tick states from the CameraFeed, renders each due camera with its
 /// own GL context and MuJoCo renderer, and publishes ROS 2 images under the node's namespace:
 ///   camera/<name>/image_raw        sensor_msgs/Image rgb8
-///   camera/<name>/camera_info      sensor_msgs/CameraInfo (K, P from the MJCF fovy; plumb_bob, D = 0)
-///   camera/<name>/depth/image_raw  sensor_msgs/Image 32FC1 [m] (cameras with depth)
+///   camera/<name>/camera_info      sensor_msgs/CameraInfo (K, P from the MJCF fovy; plumb_bob, D =
+///   0) camera/<name>/depth/image_raw  sensor_msgs/Image 32FC1 [m] (cameras with depth)
 /// stamped with the tick's sim time (its joint_states stamp), frame_id <camera>_optical_frame.
 /// Nothing here is tick-safe: this thread is the non-real-time side of CameraFeed.
 

@@ -1,0 +1,91 @@
+"""Readers of the node's cameras: camera/<name>/image_raw (rgb8), camera_info and, for a camera
+with depth, depth/image_raw (32FC1, metres), under the node's namespace.
+
+Each image's header stamp is the sim time of the tick whose state it shows: the same stamp as
+that tick's joint_states, so an observation pairs them by stamp.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import struct
+from dataclasses import dataclass, field
+
+import numpy as np
+from cyclonedds.core import Policy, Qos
+from cyclonedds.domain import DomainParticipant
+from cyclonedds.sub import DataReader
+from cyclonedds.topic import Topic
+from cyclonedds.util import duration
+from openral_type_hashes import user_data  # build-time RIHS01 hashes (idl/cmake/rihs01.py)
+from sensor_msgs.msg.dds_ import CameraInfo_, Image_
+
+from openral_client.client import dds_topic
+from openral_client.digest import stamp_ns
+
+
+def image_array(msg: Image_) -> np.ndarray:
+    """An Image as an array: rgb8 → (h, w, 3) uint8, 32FC1 → (h, w) float32 [m]."""
+    if msg.encoding == "rgb8":
+        return np.frombuffer(bytes(msg.data), dtype=np.uint8).reshape(msg.height, msg.width, 3)
+    if msg.encoding == "32FC1":
+        order = ">" if msg.is_bigendian else "<"
+        return np.frombuffer(bytes(msg.data), dtype=f"{order}f4").reshape(msg.height, msg.width)
+    raise ValueError(f"unsupported image encoding {msg.encoding!r}")
+
+
+@dataclass
+class CameraFrames:
+    """What one camera's readers took so far, by stamp (a re-sent frame counts once)."""
+
+    images: dict[int, Image_] = field(default_factory=dict)
+    depth: dict[int, Image_] = field(default_factory=dict)
+    info: CameraInfo_ | None = None
+
+
+class CameraReader:
+    """Readers for one camera of a node; poll() moves what arrived into `frames`."""
+
+    def __init__(self, participant: DomainParticipant, name: str, namespace: str = "/",
+                 depth: bool = False, history: int = 64) -> None:
+        self.name = name
+        base = f"camera/{name}/"
+
+        def reader(relative: str, kind):
+            qos = Qos(Policy.Reliability.Reliable(duration(milliseconds=100)), Policy.History.KeepLast(history),
+                      Policy.Userdata(user_data(kind.__idl_typename__)))
+            return DataReader(participant, Topic(participant, dds_topic(namespace, base + relative), kind), qos=qos)
+
+        self._image = reader("image_raw", Image_)
+        self._info = reader("camera_info", CameraInfo_)
+        self._depth = reader("depth/image_raw", Image_) if depth else None
+        self.frames = CameraFrames()
+
+    def poll(self) -> int:
+        """@return how many new image stamps arrived."""
+        before = len(self.frames.images)
+        for m in self._image.take(N=256):
+            if isinstance(m, Image_):
+                self.frames.images.setdefault(stamp_ns(m), m)
+        for m in self._info.take(N=256):
+            if isinstance(m, CameraInfo_):
+                self.frames.info = m
+        if self._depth is not None:
+            for m in self._depth.take(N=256):
+                if isinstance(m, Image_):
+                    self.frames.depth.setdefault(stamp_ns(m), m)
+        return len(self.frames.images) - before
+
+    def image_at(self, stamp: int) -> np.ndarray | None:
+        self.poll()
+        m = self.frames.images.get(stamp)
+        return None if m is None else image_array(m)
+
+
+def image_digest(frames: dict[int, Image_]) -> str:
+    """SHA-256 over the images in stamp order: the stamp as int64 ns, then the pixel bytes."""
+    h = hashlib.sha256()
+    for s in sorted(frames):
+        h.update(struct.pack("<q", s))
+        h.update(bytes(frames[s].data))
+    return h.hexdigest()
