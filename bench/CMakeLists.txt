@@ -23,3 +23,8 @@ target_link_libraries(bench_writer_check PRIVATE openral::hal_core openral::warn
 #   cmake --build <build> --target bench_dds_write && <build>/bench/bench_dds_write DOMAIN [HZ] [N]
 add_executable(bench_dds_write bench_dds_write.cpp)
 target_link_libraries(bench_dds_write PRIVATE openral::hal_core openral::warnings)
+# Per-frame cost of the camera renderer for each visual quality and size (headless GL).
+#   cmake --build <build> --target bench_camera_render && <build>/bench/bench_camera_render [frames]
+add_executable(bench_camera_render bench_camera_render.cpp)
+target_link_libraries(bench_camera_render PRIVATE openral::sim mujoco::mujoco openral::warnings)
+target_compile_definitions(bench_camera_render PRIVATE OPENRAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

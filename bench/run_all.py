@@ -270,13 +270,36 @@ def lateness(build: Path, domain: int, rate: int, seconds: int, load: bool, extr
             stress.wait(timeout=15)
 
 
+def camera_rows(build: Path, domain: int, seconds: float, res: dict) -> None:
+    import camera_bench
+
+    out = subprocess.run([str(build / "bench" / "bench_camera_render"), "30"], capture_output=True, text=True, check=True)
+    render = [json.loads(line) for line in out.stderr.splitlines() if line.startswith("{")]
+    node = camera_bench.measure(build, domain, seconds)
+    res["cameras"] = {"render": render, "node": node}
+    for r in render:
+        row(f"render {r['width']}x{r['height']}, {r['quality']}", f"{r['median_ms']:.1f} ms (p90 {r['p90_ms']:.1f})",
+            f"GL {r['gl']}")
+    off, on = node["20Hz_off"], node["20Hz_cams20"]
+    ratio = on["lateness_p99_us"] / max(off["lateness_p99_us"], 1.0)
+    for key, r in node.items():
+        cams = r["per_camera"]
+        row(f"cameras {key}: lateness p50/p99, node CPU", f"{r['lateness_p50_us']:.0f} / {r['lateness_p99_us']:.0f} us, "
+            f"{r['node_cpu_pct']:.0f} %", ", ".join(f"{c['frames_per_s']:.1f} fps, {c['delivered_pct']:.1f} % delivered"
+                                                     for c in cams) or "off")
+    delivered = min(c["delivered_pct"] for c in on["per_camera"])
+    row("cameras on vs off, 20 Hz: lateness p99", f"{ratio:.2f}x", "goal <= 1.2x",
+        "met" if ratio <= 1.2 else "NOT met")
+    row("frames delivered, 2 x 128² at 20 Hz", f"{delivered:.1f} %", "goal >= 95 %", "met" if delivered >= 95 else "NOT met")
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--build", default=os.environ.get("OPENRAL_BUILD_DIR", str(REPO / "build")))
     ap.add_argument("--domain", type=int, default=180)
     ap.add_argument("--json", default=str(REPO / "out" / "bench.json"))
     ap.add_argument("--quick", action="store_true", help="short runs (lateness 5 s, 100 traces): a smoke test")
-    ap.add_argument("--only", default="", help="comma list of sections to run: step,episode,memory,e2e,lateness,flood")
+    ap.add_argument("--only", default="", help="comma list of sections to run: step,episode,memory,e2e,lateness,flood,cameras")
     a = ap.parse_args()
     want = lambda name: not a.only or name in a.only.split(",")  # noqa: E731
     build, out = Path(a.build), Path(a.json).parent
@@ -348,6 +371,9 @@ def main() -> int:
 
     if want("flood"):
         flood_rows(build, a.domain + 5, 3.0 if a.quick else 10.0, res)
+
+    if want("cameras"):
+        camera_rows(build, a.domain + 7, 5.0 if a.quick else 20.0, res)
 
     res["table"] = [dict(zip(("figure", "ours", "peer_or_floor", "verdict"), r)) for r in ROWS]
     Path(a.json).write_text(json.dumps(res, indent=2, default=str))

@@ -11,7 +11,8 @@ if [ ! -x "$BUILD/hal_node/panda_mobile_hal" ] || [ ! -x .venv/bin/python ]; the
   bash scripts/setup.sh
 fi
 bash bench/setup_peers.sh
-nice -n 5 cmake --build "$BUILD" -j2 --target panda_mobile_hal bench_backend_step e2e_client openral_alloc_counter
+nice -n 5 cmake --build "$BUILD" -j2 --target panda_mobile_hal bench_backend_step e2e_client openral_alloc_counter \
+  bench_camera_render
 export CYCLONEDDS_URI="file://$PWD/config/cyclonedds-loopback.xml"
 export PYTHONPATH="$BUILD/python${PYTHONPATH:+:$PYTHONPATH}"
 exec .venv/bin/python bench/run_all.py --build "$BUILD" "$@"

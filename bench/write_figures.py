@@ -240,10 +240,40 @@ def section_flood(res: dict) -> list[str]:
     return out + (table(header, rows) if rows else missing(header))
 
 
+def section_cameras(res: dict) -> list[str]:
+    out = ["### Cameras (MuJoCo backend, headless software GL)", "",
+           "Render time per frame, by visual quality and size (`bench_camera_render`):", ""]
+    header = ["quality", "128×128 [ms]", "224×224 [ms]", "640×480 [ms]"]
+    c = res.get("cameras") or {}
+    by_quality: dict[str, dict] = {}
+    for r in c.get("render") or []:
+        by_quality.setdefault(r["quality"], {})[f"{r['width']}x{r['height']}"] = r
+    size_keys = ("128x128", "224x224", "640x480")
+    rows = [[q] + [f"{num(v[k]['median_ms'], 1)} (p90 {num(v[k]['p90_ms'], 1)})" if k in v else "–" for k in size_keys]
+            for q, v in by_quality.items()]
+    out += table(header, rows) if rows else missing(header)
+    out += ["", "The node with two 128² cameras (robot0_eye_in_hand, robot0_agentview_left) against cameras off:", ""]
+    header = ["tick rate, cameras", "lateness p50 / p99 [µs]", "node CPU [% of a core]", "frames/s per camera",
+              "skipped/s", "delivered to a subscriber"]
+    rows = []
+    for key, label in (("20Hz_off", "20 Hz, off"), ("20Hz_cams20", "20 Hz, 2 × 20 Hz"), ("100Hz_off", "100 Hz, off"),
+                       ("100Hz_cams20", "100 Hz, 2 × 20 Hz"), ("100Hz_cams100", "100 Hz, 2 × 100 Hz")):
+        r = (c.get("node") or {}).get(key)
+        if not r:
+            continue
+        cams = r.get("per_camera") or []
+        rows.append([label, f"{us(r['lateness_p50_us'])} / {us(r['lateness_p99_us'])}", num(r.get("node_cpu_pct")),
+                     " / ".join(num(x["frames_per_s"], 1) for x in cams) or "–",
+                     " / ".join(num(x["skipped_per_s"], 1) for x in cams) or "–",
+                     " / ".join(f"{num(x['delivered_pct'], 1)} %" for x in cams) or "–"])
+    return out + (table(header, rows) if rows else missing(header))
+
+
 def render(res: dict) -> str:
     lines = [BEGIN, "<!-- written by bench/write_figures.py from docs/benchmarks.json; do not edit by hand -->", ""]
     lines += machine_line(res)
-    for section in (section_step, section_episode, section_memory, section_e2e, section_lateness, section_flood):
+    for section in (section_step, section_episode, section_memory, section_e2e, section_lateness, section_flood,
+                    section_cameras):
         lines += [""] + section(res)
     lines += ["", END]
     return "\n".join(lines)

@@ -1,6 +1,9 @@
 #include "openral_hal/node/camera_publisher.hpp"
 
 #include <spdlog/spdlog.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstring>
@@ -29,6 +32,7 @@ char kPlumbBob[] = "plumb_bob";
 // this long for a slow reliable reader before the frame counts skipped.
 constexpr std::int32_t kImageDepth = 2;
 constexpr dds_duration_t kImageMaxBlocking = DDS_MSECS(20);
+constexpr int kRenderNice = 10;
 
 dds_entity_t check(dds_entity_t e, const std::string & what)
 {
@@ -71,6 +75,9 @@ CameraPublisher::CameraPublisher(const std::filesystem::path & model_path,
   std::future<void> started = ready.get_future();
   thread_ = std::thread([this, model_path, render, ready = std::move(ready)]() mutable {
     // The GL context is current on this thread only: everything GL is made, used and freed here.
+    // Nice 10 (this thread, and the rasteriser threads it starts): on a busy host CFS gives the
+    // tick and DDS threads the CPU first, and a late frame is skipped rather than a tick delayed.
+    (void)setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), kRenderNice);
     std::unique_ptr<sim::OffscreenGl> gl;
     std::unique_ptr<sim::SceneRenderer> renderer;
     try {
