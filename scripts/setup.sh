@@ -46,7 +46,7 @@ APT_PACKAGES=(
   pybind11-dev libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev libgtest-dev
   clang libclang-rt-14-dev clang-format ccache
   python3 python3-dev python3-venv python3-pip
-  xvfb xauth libosmesa6-dev libglfw3-dev libgl1-mesa-dri libegl1 libegl-mesa0 libpng-dev
+  libosmesa6 libgl1-mesa-dri libegl1 libegl-mesa0 libpng-dev
 )
 if [[ $DO_APT == 1 ]]; then
   missing=()
