@@ -48,6 +48,10 @@ openral_generate(openral_type_hashes rihs01.py type_hashes.hpp openral_type_hash
 set(_drop_event ${CMAKE_CURRENT_SOURCE_DIR}/openral_msgs/msg/DropEvent.msg)
 openral_generate(openral_drop_reasons msg_constants.py drop_event_constants.hpp openral_drop_reasons.py
   "Drop reasons from DropEvent.msg's constants" ARGS --msg ${_drop_event} INPUTS ${_drop_event})
+# The episode reset's result codes, declared once as ResetRequest.msg's constants.
+set(_reset_request ${CMAKE_CURRENT_SOURCE_DIR}/openral_msgs/msg/ResetRequest.msg)
+openral_generate(openral_reset_results msg_constants.py reset_request_constants.hpp openral_reset_results.py
+  "Reset results from ResetRequest.msg's constants" ARGS --msg ${_reset_request} INPUTS ${_reset_request})
 # The topic table for the node and the benchmark client (C++), and the clients (Python).
 set(_topics ${CMAKE_CURRENT_SOURCE_DIR}/topics.json)
 openral_generate(openral_topics topics.py topics.hpp openral_topics.py
@@ -58,7 +62,7 @@ openral_generate(openral_topics topics.py topics.hpp openral_topics.py
 add_library(openral_msgs STATIC)
 target_link_libraries(openral_msgs PRIVATE openral_msgs_idl PUBLIC CycloneDDS::ddsc)
 target_include_directories(openral_msgs PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>)
-add_dependencies(openral_msgs openral_type_hashes openral_drop_reasons openral_topics)
+add_dependencies(openral_msgs openral_type_hashes openral_drop_reasons openral_reset_results openral_topics)
 add_library(openral::msgs ALIAS openral_msgs)
 
 set(OPENRAL_IDL_FILES ${OPENRAL_IDL_FILES} PARENT_SCOPE)

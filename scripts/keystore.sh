@@ -10,8 +10,8 @@
 #                    governance.p7s, permissions.xml, permissions.p7s}
 #
 # Enclaves and what their permissions allow (DDS topic names, `rt/...`):
-#   /panda_mobile_hal  the node: reads every command topic, writes every output topic
-#   /policy            writes every command topic, reads the outputs
+#   /panda_mobile_hal  the node: reads every command and request topic, writes every output topic
+#   /policy            writes every command and request topic (episode reset), reads the outputs
 #   /teleop            writes rt/cmd_vel only, reads the outputs
 #   /observer          reads the outputs only
 # Every enclave may read and write ros_discovery_info (the ROS 2 graph). Governance: no
@@ -54,8 +54,9 @@ P="rt/${NS:+$NS/}"
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 table() { python3 "$ROOT/idl/cmake/topics.py" --json "$ROOT/idl/topics.json" --names "$1" | sed "s|^|$P|"; }
 mapfile -t COMMANDS < <(table commands)
+mapfile -t REQUESTS < <(table requests)
 mapfile -t OUTPUTS < <(table outputs)
-[[ ${#COMMANDS[@]} -gt 0 && ${#OUTPUTS[@]} -gt 0 ]] || { echo "keystore.sh: cannot read idl/topics.json" >&2; exit 1; }
+[[ ${#COMMANDS[@]} -gt 0 && ${#REQUESTS[@]} -gt 0 && ${#OUTPUTS[@]} -gt 0 ]] || { echo "keystore.sh: cannot read idl/topics.json" >&2; exit 1; }
 GRAPH=("ros_discovery_info")
 
 # ---- CA -----------------------------------------------------------------------------------------
@@ -171,8 +172,8 @@ EOF
   smime_sign "$dir/permissions.xml" "$dir/permissions.p7s"
 }
 
-create_enclave /panda_mobile_hal "${OUTPUTS[*]}" "${COMMANDS[*]}"
-create_enclave /policy "${COMMANDS[*]}" "${OUTPUTS[*]}"
+create_enclave /panda_mobile_hal "${OUTPUTS[*]}" "${COMMANDS[*]} ${REQUESTS[*]}"
+create_enclave /policy "${COMMANDS[*]} ${REQUESTS[*]}" "${OUTPUTS[*]}"
 create_enclave /teleop "${P}cmd_vel" "${OUTPUTS[*]}"
 create_enclave /observer "" "${OUTPUTS[*]}"
 echo "keystore.sh: keystore in $KS (enclaves: $(cd "$KS/enclaves" && find . -name cert.pem -printf '%h ' | sed 's|\./|/|g'))"

@@ -2,7 +2,7 @@
 """idl/topics.json, the node's topic table, as a C++ header and a Python module.
 
   topics.py --json idl/topics.json --cpp out.hpp --py out.py
-  topics.py --json idl/topics.json --names commands|outputs   (one ROS name per line, for shell)
+  topics.py --json idl/topics.json --names commands|requests|outputs   (one ROS name per line, for shell)
 """
 
 from __future__ import annotations
@@ -24,13 +24,14 @@ def header(path: str) -> str:
 
 
 def cpp(table: dict) -> str:
-    cmds, outs = table["commands"], table["outputs"]
+    cmds, reqs, outs = table["commands"], table["requests"], table["outputs"]
     lines = ["// Generated from idl/topics.json by idl/cmake/topics.py: edit the table, not this file.",
              "#pragma once", "", "#include <dds/dds.h>", "", "#include <cstdint>", ""]
-    lines += [f'#include "{header(t)}"' for t in sorted({e["type"] for e in cmds + outs})]
+    lines += [f'#include "{header(t)}"' for t in sorted({e["type"] for e in cmds + reqs + outs})]
     lines += ["", "namespace openral::topics", "{", "",
               "/// ROS names, relative to the node's namespace.",
-              *[f'inline constexpr const char * k{e["id"]} = "{e["name"]}";  ///< {e["type"]}' for e in cmds + outs],
+              *[f'inline constexpr const char * k{e["id"]} = "{e["name"]}";  ///< {e["type"]}'
+                for e in cmds + reqs + outs],
               "", "/// The node's command readers, in kCommandTopics' order.",
               "enum class CommandTopic : int", "{", *[f'  k{e["id"]},' for e in cmds], "  kCount,", "};", "",
               "struct CommandTopicSpec", "{", "  CommandTopic id;", "  const char * name;  ///< ROS name",
@@ -49,7 +50,8 @@ def py(table: dict) -> str:
     return "\n".join([
         '"""Generated from idl/topics.json by idl/cmake/topics.py: edit the table, not this file.',
         "", "Names are ROS names relative to the node's namespace.\"\"\"", "",
-        *[f'{snake(e["id"])} = "{e["name"]}"  # {e["type"]}' for e in table["commands"] + table["outputs"]],
+        *[f'{snake(e["id"])} = "{e["name"]}"  # {e["type"]}'
+          for e in table["commands"] + table["requests"] + table["outputs"]],
         ""])
 
 
@@ -69,7 +71,7 @@ def main() -> int:
     ap.add_argument("--json", required=True, type=Path)
     ap.add_argument("--cpp", type=Path)
     ap.add_argument("--py", type=Path)
-    ap.add_argument("--names", choices=("commands", "outputs"))
+    ap.add_argument("--names", choices=("commands", "requests", "outputs"))
     a = ap.parse_args()
     table = json.loads(a.json.read_text(encoding="utf-8"))
     if a.names:

@@ -42,6 +42,7 @@ enum class DropReason : std::uint8_t
   kSourceConflict = drop_event::SOURCE_CONFLICT,
   kLostInTransit = drop_event::LOST_IN_TRANSIT,
   kSequenceGap = drop_event::SEQUENCE_GAP,
+  kEpisodeReset = drop_event::EPISODE_RESET,
 };
 inline constexpr std::size_t kDropReasonCount = 24;  ///< wire array size (HalStatus.dropped)
 static_assert(std::size(drop_event::kAll) <= kDropReasonCount,

@@ -23,6 +23,7 @@ uint8 FROM_FUTURE=17        # stamp further ahead than max_clock_skew
 uint8 SOURCE_CONFLICT=18    # a second source while another one commands
 uint8 LOST_IN_TRANSIT=19    # DDS reports a sample lost before the reader (SAMPLE_LOST)
 uint8 SEQUENCE_GAP=20       # a gap in a writer's header.seq: sent, never taken
+uint8 EPISODE_RESET=21      # pending when an episode reset cleared the accumulator
 
 std_msgs/Header header
 uint64 tick

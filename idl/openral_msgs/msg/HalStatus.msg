@@ -34,6 +34,11 @@ uint64 cmd_vel_applied          # accepted as the latest teleop twist
 uint64[24] cmd_vel_dropped      # per DropReason, cmd_vel only (not in received/dropped above)
 uint64 active_source            # the commanding source (node-local id of a writer participant), 0 = none yet
 uint64 source_takeovers         # times a new source took over from the previous one
+uint64 episode_id               # 0 before the first reset; +1 per reset performed
+uint64 reset_request_id         # request_id of the last reset handled (done or refused), 0 = none
+uint8 last_reset_result         # ResetRequest.RESULT_* / REFUSED_*
+uint64 resets_refused           # requests refused, all reasons
+int64 episode_start_ns          # sim time (stamp) of the first tick of the current episode
 # Tick phases (latency breakdown): CLOCK_MONOTONIC of the node's host [ns], 0 = not taken
 int64 tick_deadline_ns        # when this tick was due (0 in lockstep)
 int64 tick_start_ns           # when it woke and began draining its input
