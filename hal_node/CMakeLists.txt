@@ -8,6 +8,9 @@ target_link_libraries(openral_hal_core
   PUBLIC openral::msgs
   PRIVATE yaml-cpp OpenSSL::Crypto openral::warnings)
 add_library(openral::hal_core ALIAS openral_hal_core)
+# The seeded episode draw rounds the same on every platform only without fused multiply-adds.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/episode.cpp PROPERTIES
+  COMPILE_OPTIONS -ffp-contract=off)
 
 # The node: DDS graph, command reader, tick loop, state publisher, real-time helpers.
 file(GLOB OPENRAL_NODE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/node/*.cpp)

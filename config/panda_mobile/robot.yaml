@@ -62,3 +62,27 @@ layouts:
       - {name: gripper, source: gripper,         start: 10, fields: [opening],
          scale: [-25.0], offset: [1.0], default: [-1.0]}   # 0 m -> +1 closed, 0.08 m -> -1 open
       - {name: mode,    source: constant,        start: 11, default: [-1.0]}
+
+# Episode reset (docs/episodes.md): a request with a seed draws each value uniformly from its
+# [lo, hi], in a fixed order (base, arm, object), the same on every platform. The ranges lie
+# around the home keyframe: base at the origin, arm in Franka's ready pose ±0.1 rad, the kettle
+# on the table in front of it. A request may instead carry its initial state; then nothing is
+# drawn, and only the joint limits above apply. Without this section only such requests work.
+reset:
+  base:                      # [m], [m], [rad]
+    base_x: [-0.05, 0.05]
+    base_y: [-0.05, 0.05]
+    base_yaw: [-0.1, 0.1]
+  arm:                       # [rad]
+    panda_joint1: [-0.1, 0.1]
+    panda_joint2: [-0.885398163, -0.685398163]
+    panda_joint3: [-0.1, 0.1]
+    panda_joint4: [-2.45619449, -2.25619449]
+    panda_joint5: [-0.1, 0.1]
+    panda_joint6: [1.470796327, 1.670796327]
+    panda_joint7: [0.685398163, 0.885398163]
+  object:                    # the kettle, upright on the table top: x, y [m], yaw [rad] drawn
+    x: [0.92, 0.98]
+    y: [-0.05, 0.05]
+    yaw: [-0.3, 0.3]
+    z: 0.60                  # [m] its resting height (held, not drawn)

@@ -178,6 +178,69 @@ ActionLayout parse_layout(const std::string & name, const YAML::Node & node, con
   return layout;
 }
 
+/// One [lo, hi] pair at `f`, inside joint `limit` when given. Setup.
+DrawRange parse_range(const YAML::Node & node, const std::string & f, const Ctx & ctx,
+                      const JointSpec * limit)
+{
+  const std::vector<double> v = as_doubles(node, f, ctx);
+  if (v.size() != 2 || !(v[0] <= v[1])) {
+    ctx.fail(f, "[lo, hi] with lo <= hi");
+  }
+  if (limit != nullptr && (v[0] < limit->lower || v[1] > limit->upper)) {
+    ctx.fail(f, "a range inside the joint's limits [" + std::to_string(limit->lower) + ", " +
+                    std::to_string(limit->upper) + "]");
+  }
+  return {v[0], v[1]};
+}
+
+/// The `reset:` section (docs/episodes.md): base and arm ranges keyed by joint name, object
+/// x / y / yaw ranges and its resting height z. Every key is required. Setup.
+ResetRanges parse_reset(const YAML::Node & node, const std::vector<JointSpec> & joints,
+                        const Ctx & ctx)
+{
+  if (!node.IsMap()) {
+    ctx.fail("reset", "a mapping with base, arm and object");
+  }
+  only_keys(node, {"base", "arm", "object"}, "reset", ctx);
+  ResetRanges r;
+  const auto joint_ranges = [&](const char * group, std::size_t first, std::size_t count,
+                                DrawRange * out) {
+    const std::string f = std::string("reset.") + group;
+    const YAML::Node g = require(node, group, "reset", ctx);
+    if (!g.IsMap()) {
+      ctx.fail(f, "a mapping of joint name to [lo, hi]");
+    }
+    for (const auto & kv : g) {
+      const std::string name = kv.first.as<std::string>();
+      bool known = false;
+      for (std::size_t i = first; i < first + count; ++i) known = known || joints[i].name == name;
+      if (!known) {
+        ctx.fail(f + "." + name, std::string("a joint of the ") + group + " (" +
+                                     joints[first].name + " .. " + joints[first + count - 1].name +
+                                     ")");
+      }
+    }
+    for (std::size_t i = first; i < first + count; ++i) {
+      out[i - first] = parse_range(require(g, joints[i].name, f, ctx), f + "." + joints[i].name,
+                                   ctx, &joints[i]);
+    }
+  };
+  joint_ranges("base", 0, r.base.size(), r.base.data());
+  joint_ranges("arm", 3, r.arm.size(), r.arm.data());
+  const YAML::Node o = require(node, "object", "reset", ctx);
+  if (!o.IsMap()) {
+    ctx.fail("reset.object", "a mapping with x, y, yaw ([lo, hi]) and z");
+  }
+  only_keys(o, {"x", "y", "yaw", "z"}, "reset.object", ctx);
+  const char * const keys[] = {"x", "y", "yaw"};
+  for (std::size_t i = 0; i < 3; ++i) {
+    r.object[i] = parse_range(require(o, keys[i], "reset.object", ctx),
+                              std::string("reset.object.") + keys[i], ctx, nullptr);
+  }
+  r.object_z = as_double(require(o, "z", "reset.object", ctx), "reset.object.z", ctx);
+  return r;
+}
+
 }  // namespace
 
 const LayoutSlice * ActionLayout::find(const std::string & slice_name) const
@@ -214,7 +277,7 @@ RobotDescription parse_checked(const std::string & yaml_text,
   }
   only_keys(root,
             {"name", "model", "joints", "frames", "command_frames", "end_effectors",
-             "command_limits", "controller", "default_layout", "layouts"},
+             "command_limits", "controller", "default_layout", "layouts", "reset"},
             "", ctx);
   RobotDescription d;
   d.name = as_string(require(root, "name", "", ctx), "name", ctx);
@@ -318,6 +381,9 @@ RobotDescription parse_checked(const std::string & yaml_text,
   if (d.layouts.count(d.default_layout) == 0) {
     ctx.fail("default_layout",
              "the name of a layout under 'layouts', got '" + d.default_layout + "'");
+  }
+  if (const YAML::Node r = root["reset"]) {
+    d.reset = parse_reset(r, d.joints, ctx);
   }
   return d;
 }

@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -72,6 +73,23 @@ struct ControllerGains
   double base_kp{2.0};  ///< base position servo for 10/11-wide joint targets [1/s]
 };
 
+/// [lo, hi] of one value an episode reset draws.
+struct DrawRange
+{
+  double lo{0.0};
+  double hi{0.0};
+};
+
+/// The `reset:` section: the ranges a seeded episode reset draws its initial state from, each
+/// value uniformly and independently (docs/episodes.md).
+struct ResetRanges
+{
+  std::array<DrawRange, 3> base{};    ///< base_x [m], base_y [m], base_yaw [rad]
+  std::array<DrawRange, 7> arm{};     ///< panda_joint1..7 [rad]
+  std::array<DrawRange, 3> object{};  ///< x [m], y [m], yaw [rad] of the upright object
+  double object_z{0.0};               ///< [m], not drawn: the height it rests at
+};
+
 struct RobotDescription
 {
   std::string name;
@@ -89,6 +107,8 @@ struct RobotDescription
   ControllerGains gains;
   std::map<std::string, ActionLayout> layouts;
   std::string default_layout;
+  /// Absent: a reset request must carry its initial state (a seeded one is refused).
+  std::optional<ResetRanges> reset;
 
   /// Load and validate a description file. @throws ConfigError naming the path and field.
   static RobotDescription load(const std::filesystem::path & path);
