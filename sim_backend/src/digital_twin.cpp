@@ -35,8 +35,25 @@ DigitalTwin::DigitalTwin(const hal::RobotDescription & description, const std::s
       period_ns_(checked_period(period_ns)),
       period_s_(static_cast<double>(period_ns) * 1e-9),
       limiter_(description),
+      initial_(initial),
       q_(initial)
 {}
+
+bool DigitalTwin::reset(const InitialState & state) noexcept
+{
+  q_ = initial_;
+  for (std::size_t i = kBaseX; i <= kBaseYaw; ++i) {
+    q_[i] = state.base_pose[i];
+  }
+  for (std::size_t k = 0; k < kArmCount; ++k) {
+    q_[kArmFirst + k] = state.arm[k];
+  }
+  gripper_target_ = q_[kGripper];
+  qd_ = {};
+  last_cartesian_delta_ = {};
+  twist_ = {};
+  return true;
+}
 
 StepResult DigitalTwin::step(const EnvAction & action) noexcept
 {

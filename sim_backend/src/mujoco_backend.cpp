@@ -143,12 +143,43 @@ struct MujocoBackend::Impl
   /// Tick-safe: resets data in place, runs one mj_forward (arena scratch only).
   void reset() noexcept
   {
+    restart(nullptr);
+    time_ns = 0;
+    ticks = 0;
+    divergences = 0;
+    overflows = 0;
+  }
+
+  /// The home keyframe (or qpos0), then `state` if given, and every command and controller
+  /// state as at load. Leaves the clock and the counters alone. Tick-safe.
+  void restart(const InitialState * state) noexcept
+  {
     mjModel * m = model.get();
     mjData * d = data.get();
     if (map.home_key >= 0) {
       mj_resetDataKeyframe(m, d, map.home_key);
     } else {
       mj_resetData(m, d);
+    }
+    if (state != nullptr) {
+      for (std::size_t i = 0; i < static_cast<std::size_t>(kBaseJoints); ++i) {
+        d->qpos[map.qpos[i]] = state->base_pose[i];
+      }
+      for (std::size_t k = 0; k < static_cast<std::size_t>(kArmJoints); ++k) {
+        d->qpos[map.qpos[static_cast<std::size_t>(kBaseJoints) + k]] = state->arm[k];
+      }
+      if (map.object_qpos >= 0) {
+        // MuJoCo's free joint is x y z qw qx qy qz; the request's is ROS order (qw last).
+        const std::array<double, 7> & o = state->object_pose;
+        double * q = d->qpos + map.object_qpos;
+        q[0] = o[0];
+        q[1] = o[1];
+        q[2] = o[2];
+        q[3] = o[6];
+        q[4] = o[3];
+        q[5] = o[4];
+        q[6] = o[5];
+      }
     }
     mj_forward(m, d);
     arm_joint_mode = false;
@@ -164,11 +195,9 @@ struct MujocoBackend::Impl
       arm_target[static_cast<std::size_t>(k)] =
           d->qpos[map.qpos[static_cast<std::size_t>(kBaseJoints + k)]];
     }
+    arm_reference = {};
+    base_target = {};
     osc.set_goal(m, d, map, last_delta);
-    time_ns = 0;
-    ticks = 0;
-    divergences = 0;
-    overflows = 0;
   }
 
   /// Take the accepted action's commands. Tick-safe.
@@ -410,6 +439,15 @@ int MujocoBackend::substeps() const noexcept { return impl_->substeps; }
 double MujocoBackend::mujoco_time() const noexcept { return impl_->data->time; }
 
 void MujocoBackend::reset() noexcept { impl_->reset(); }
+
+bool MujocoBackend::reset(const InitialState & state) noexcept
+{
+  // mjData::time is MuJoCo's own clock (mujoco_time()): it must not run backwards either.
+  const double time = impl_->data->time;
+  impl_->restart(&state);
+  impl_->data->time = time;
+  return true;
+}
 
 std::uint64_t MujocoBackend::divergences() const noexcept { return impl_->divergences; }
 

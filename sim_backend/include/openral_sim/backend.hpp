@@ -9,6 +9,7 @@
 #include <array>
 #include <cstdint>
 
+#include "openral_hal/episode.hpp"
 #include "openral_hal/robot_description.hpp"
 #include "openral_hal/tick_command.hpp"
 
@@ -16,6 +17,7 @@ namespace openral::sim
 {
 
 using hal::EnvAction;
+using hal::InitialState;
 using hal::kJointCount;
 
 /// State after a step, in docs/design.md §4 joint order. Plain data, fixed size.
@@ -71,6 +73,21 @@ public:
   /// Advance the world by exactly one tick period under `action`.
   /// @note Tick-safe: no allocation, no blocking, no exceptions, no logging.
   [[nodiscard]] virtual StepResult step(const EnvAction & action) noexcept = 0;
+
+  /// Whether reset() starts episodes (the sim backends do). @note Tick-safe.
+  virtual bool can_reset() const noexcept { return false; }
+
+  /// Start a new episode from `state` (checked by hal::EpisodeRules): the world is put back as
+  /// at load (controllers, servos and ramps included) and then set to `state`, so the same state
+  /// and actions give the same episode whatever ran before. Sim time and the tick counters carry
+  /// on: the next step() advances them by one period as always.
+  /// @return false if this backend has no reset (nothing changed).
+  /// @note Tick-safe: no allocation, no blocking, no exceptions, no logging.
+  [[nodiscard]] virtual bool reset(const InitialState & state) noexcept
+  {
+    (void)state;
+    return false;
+  }
 
   /// Copy the current state into `out`. @note Tick-safe.
   virtual void snapshot(Snapshot & out) const noexcept = 0;

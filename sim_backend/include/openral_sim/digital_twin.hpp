@@ -55,6 +55,12 @@ public:
   /// the previous base twist keeps integrating, time advances.
   /// @note Tick-safe: no allocation, no exceptions.
   [[nodiscard]] StepResult step(const EnvAction & action) noexcept override;
+  /// @return true. @note Tick-safe.
+  bool can_reset() const noexcept override { return true; }
+  /// The initial qpos of construction with the base pose and arm joints from `state` (the twin
+  /// has no object), at rest, gripper target and twist as at construction. Sim time and the tick
+  /// count carry on. @return true. @note Tick-safe.
+  [[nodiscard]] bool reset(const InitialState & state) noexcept override;
   /// @note Tick-safe.
   void snapshot(Snapshot & out) const noexcept override;
   /// @note Tick-safe.
@@ -67,6 +73,7 @@ private:
   std::int64_t period_ns_;
   double period_s_;
   JointLimiter limiter_;
+  std::array<double, kJointCount> initial_{};
   std::array<double, kJointCount> q_{};
   double gripper_target_{q_[kJointCount - 1]};
   std::array<double, kJointCount> qd_{};

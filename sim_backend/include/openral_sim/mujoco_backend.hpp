@@ -72,6 +72,13 @@ public:
   std::uint64_t budget_overflows() const noexcept;
   /// Back to the home keyframe, time 0, commands cleared. @note Tick-safe (no allocation).
   void reset() noexcept;
+  /// @return true. @note Tick-safe.
+  bool can_reset() const noexcept override { return true; }
+  /// The home keyframe (mj_resetDataKeyframe), then the base, arm and object qpos from `state`
+  /// (object velocity zero), commands and controller state cleared, mj_forward. Sim time, the tick
+  /// count, mujoco_time() and the divergence / overflow counters carry on. @return true.
+  /// @note Tick-safe: mjData is reset in place, mj_forward uses its arena; no allocation.
+  [[nodiscard]] bool reset(const InitialState & state) noexcept override;
 
 private:
   struct Impl;

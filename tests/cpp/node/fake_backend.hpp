@@ -24,12 +24,22 @@ public:
     snap_.sim_time_ns += period_ns_;
     return results.empty() ? sim::StepResult::kOk : results[(snap_.ticks - 1) % results.size()];
   }
+  bool can_reset() const noexcept override { return resettable; }
+  bool reset(const sim::InitialState & state) noexcept override
+  {
+    if (!resettable) return false;
+    resets.push_back(state);  // test-only: allocation is fine here
+    snap_.position[0] = state.base_pose[0];
+    return true;
+  }
   void snapshot(sim::Snapshot & out) const noexcept override { out = snap_; }
   std::int64_t period_ns() const noexcept override { return period_ns_; }
   const char * name() const noexcept override { return "fake"; }
 
-  std::vector<EnvAction> actions;        ///< every action step() received
-  std::vector<sim::StepResult> results;  ///< cycled through; empty = always kOk
+  std::vector<EnvAction> actions;         ///< every action step() received
+  std::vector<sim::StepResult> results;   ///< cycled through; empty = always kOk
+  std::vector<sim::InitialState> resets;  ///< every state reset() was given
+  bool resettable{true};                  ///< false: a backend without episodes
 
 private:
   std::int64_t period_ns_;

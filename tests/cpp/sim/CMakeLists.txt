@@ -2,6 +2,7 @@
 set(OPENRAL_SIM_TEST_SOURCES
   test_base_servo.cpp
   test_digital_twin.cpp
+  test_episode_reset.cpp
   test_gripper_servo.cpp
   test_joint_envelope.cpp
   test_joint_position.cpp
