@@ -120,6 +120,24 @@ void Accumulator::restart_trace_order(std::uint64_t last_applied) noexcept
   counters_.last_applied_trace_id = last_applied;
 }
 
+void Accumulator::begin_episode() noexcept
+{
+  for (std::size_t i = pending_count_; i-- > 0;) {
+    drop_trace(i, DropReason::kEpisodeReset);
+  }
+  // What the last episode left must not steer the next: the same requests and traces have to
+  // give the same episode whatever came before.
+  has_active_ = false;
+  gripper_opening_ = 0.0;
+  gripper_commanded_ = false;
+  joints_ = JointTarget{};
+  cmd_vel_ = BodyTwist{};
+  has_cmd_vel_ = false;
+  cmd_vel_active_ = false;
+  ever_commanded_ = false;
+  watchdog_forced_ = false;
+}
+
 void Accumulator::offer_cmd_vel(const BodyTwist & twist) noexcept
 {
   counters_.cmd_vel.received++;

@@ -46,4 +46,12 @@ void LockstepGate::ticked(std::uint64_t last_applied_trace_id, std::int64_t now_
   last_tick_ns_ = now_ns;
 }
 
+void LockstepGate::restart(std::uint64_t last_applied_trace_id) noexcept
+{
+  last_applied_ = last_applied_trace_id;
+  pending_id_ = 0;
+  modes_ = 0;
+  armed_ = false;
+}
+
 }  // namespace openral::hal

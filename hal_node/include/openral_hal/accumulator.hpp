@@ -33,6 +33,9 @@
 ///   when a trace commands an arm surface. cmd_vel never clears it and never revives rows: it
 ///   drives the base alone, while fresh, tripped or not. So a long-horizon policy must send a
 ///   new trace at least every command_timeout; rows beyond that are cut.
+/// - begin_episode() (an episode reset): every pending chunk is dropped EPISODE_RESET, the
+///   active trace retired, held targets and cmd_vel forgotten; the watchdog holds as before any
+///   trace. Counters and trace order carry on, so conservation spans episodes.
 /// - Conservation: received == applied + pending + Σ dropped, always; and for cmd_vel
 ///   cmd_vel.received == cmd_vel.applied + Σ cmd_vel.dropped.
 
@@ -116,6 +119,12 @@ public:
   void refuse_cmd_vel(DropReason reason) noexcept;
   /// Account `count` cmd_vel lost to a full teleop queue. Tick-safe.
   void cmd_vel_lost_to_full_queue(std::uint64_t count) noexcept;
+
+  /// An episode reset between ticks: pending chunks are dropped EPISODE_RESET (counted, with
+  /// drop events), the active trace and every held target (gripper, joints, cmd_vel) are
+  /// forgotten, and the watchdog holds until the episode's first trace, as in a fresh
+  /// accumulator. The counters and the last applied trace id are kept. Tick-safe.
+  void begin_episode() noexcept;
 
   /// Resolve this tick's command and advance to the next tick. Tick-safe.
   [[nodiscard]] TickCommand resolve() noexcept;

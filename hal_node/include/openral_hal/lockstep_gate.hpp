@@ -54,6 +54,11 @@ public:
   /// Tick-safe.
   void ticked(std::uint64_t last_applied_trace_id, std::int64_t now_ns) noexcept;
 
+  /// An episode began: what was pending is gone, and, as at start, no watchdog tick until the
+  /// episode's first trace is applied. Trace order carries on from `last_applied_trace_id`.
+  /// Tick-safe.
+  void restart(std::uint64_t last_applied_trace_id) noexcept;
+
 private:
   static constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::max();
 

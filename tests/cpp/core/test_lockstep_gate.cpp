@@ -85,5 +85,21 @@ TEST_F(LockstepGateTest,
   EXPECT_EQ(gate_.decide(2000 * kMs), LockstepWake::kWatchdog);
 }
 
+TEST_F(LockstepGateTest,
+       restart_forgets_what_was_pending_and_disarms_the_watchdog_until_the_next_trace)
+{
+  gate_.observe(twist_chunk(1, 1, {0.1}), 0);
+  gate_.ticked(1, 0);
+  gate_.observe(cartesian_chunk(2, 2, {0.1}), 10 * kMs);  // retired by the episode reset
+  gate_.restart(1);
+  EXPECT_EQ(gate_.decide(3600000 * kMs), LockstepWake::kWait);  // no max_wait, no watchdog
+  gate_.observe(twist_chunk(1, 1, {0.1}), 20 * kMs);            // stale: trace order carries on
+  EXPECT_EQ(gate_.decide(20 * kMs), LockstepWake::kWait);
+  gate_.observe(twist_chunk(3, 1, {0.1}), 30 * kMs);
+  EXPECT_EQ(gate_.decide(30 * kMs), LockstepWake::kTrace);
+  gate_.ticked(3, 30 * kMs);
+  EXPECT_EQ(gate_.decide(1030 * kMs), LockstepWake::kWatchdog);
+}
+
 }  // namespace
 }  // namespace openral::hal
