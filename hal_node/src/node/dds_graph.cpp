@@ -9,6 +9,7 @@
 #include "openral_hal/type_identity.hpp"
 #include "openral_msgs/msg/DropEvent.h"
 #include "openral_msgs/msg/HalStatus.h"
+#include "openral_msgs/msg/ResetRequest.h"
 #include "rosgraph_msgs/msg/Clock.h"
 #include "sensor_msgs/msg/JointState.h"
 
@@ -46,6 +47,13 @@ DdsGraph::DdsGraph(std::uint32_t domain, std::uint32_t command_depth, const std:
                                   with_type_hash(in.get(), t.descriptor).get(), nullptr),
                 std::string("reader ") + t.name);
     }
+    const QosPtr requests = make_qos(8);  // the ROS 2 default profile, as ros2 topic pub writes
+    reset =
+        check(dds_create_reader(
+                  participant_, topic(&openral_msgs_msg_dds__ResetRequest__desc, topics::kReset),
+                  with_type_hash(requests.get(), &openral_msgs_msg_dds__ResetRequest__desc).get(),
+                  nullptr),
+              std::string("reader ") + topics::kReset);
     const auto writer = [&](const dds_topic_descriptor_t * d, const char * name) {
       return check(dds_create_writer(participant_, topic(d, name),
                                      with_type_hash(out.get(), d).get(), nullptr),

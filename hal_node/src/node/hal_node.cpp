@@ -14,6 +14,7 @@
 #include "openral_hal/node/dds_graph.hpp"
 #include "openral_hal/node/dds_library.hpp"
 #include "openral_hal/node/participant_security.hpp"
+#include "openral_hal/node/reset_reader.hpp"
 #include "openral_hal/node/ros_discovery.hpp"
 #include "openral_hal/node/state_publisher.hpp"
 #include "openral_hal/node/tick_loop.hpp"
@@ -113,6 +114,7 @@ void HalNode::configure()
                                       config_.node_namespace, participant_qos_.get());
   reader_ = std::make_unique<CommandReader>(*graph_, *description_, *channels_,
                                             config_.allow_hashless_writers, config_.stamp_limits());
+  resets_ = std::make_unique<ResetReader>(*graph_, *description_, *channels_);
   publisher_ = std::make_unique<StatePublisher>(*graph_, *description_, *channels_,
                                                 backend_->name(), config_.period_ns());
   announce_ros_node(*graph_, config_.node_name, config_.node_namespace);
@@ -170,6 +172,7 @@ void HalNode::deactivate() noexcept
   stop_.store(true, std::memory_order_release);
   if (tick_thread_.joinable()) tick_thread_.join();
   reader_->stop();
+  resets_->stop();
   if (input_thread_.joinable()) input_thread_.join();
   publisher_->stop();
   if (output_thread_.joinable()) output_thread_.join();
@@ -181,6 +184,7 @@ void HalNode::shutdown() noexcept
   if (state_ == State::kFinalized) return;
   deactivate();
   publisher_.reset();
+  resets_.reset();
   reader_.reset();
   graph_.reset();
   loop_.reset();

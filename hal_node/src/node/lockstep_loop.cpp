@@ -19,6 +19,20 @@ void TickLoop::run_lockstep(const std::atomic<bool> & stop, std::uint64_t max_ti
   std::int64_t last_initial_ns = 0;
   while (!stop.load(std::memory_order_acquire) && (max_ticks == 0 || ticks_ < max_ticks)) {
     drain_input(&gate);
+    const ResetResult reset = take_reset(false);
+    if (reset == ResetResult::kDone) {
+      // The episode's first tick runs at once, with the hold command; the next trace drives
+      // its second.
+      gate.restart(accumulator_->counters().last_applied_trace_id);
+      resolve_step_and_record(monotonic_now_ns(), 0);
+      continue;
+    }
+    if (reset != ResetResult::kNone) {
+      // A refusal moves nothing, so no tick: the last record goes out again with the answer.
+      record_.publish_status = true;
+      reset_answered_ = false;
+      if (channels_.records.try_push(record_)) channels_.doorbell.ring();
+    }
     const std::int64_t now = monotonic_now_ns();
     const LockstepWake wake = gate.decide(now);
     if (wake == LockstepWake::kWait) {

@@ -141,6 +141,11 @@ void StatePublisher::publish_status(const TickRecord & rec)
   for (std::size_t i = 0; i < 6; ++i) st.last_cartesian_delta[i] = s.last_cartesian_delta[i];
   st.active_source = rec.active_source;
   st.source_takeovers = rec.source_takeovers;
+  st.episode_id = rec.episode.episode_id;
+  st.reset_request_id = rec.episode.reset_request_id;
+  st.last_reset_result = static_cast<std::uint8_t>(rec.episode.last_result);
+  st.resets_refused = rec.episode.resets_refused;
+  st.episode_start_ns = rec.episode.episode_start_ns;
   const TickPhases & p = rec.phases;
   st.tick_deadline_ns = p.deadline_ns;
   st.tick_start_ns = p.start_ns;

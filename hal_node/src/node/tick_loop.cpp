@@ -52,7 +52,40 @@ void TickLoop::tick(std::int64_t lateness_ns) noexcept
 {
   const std::int64_t start = monotonic_now_ns();
   drain_input(nullptr);
+  (void)take_reset(true);
   resolve_step_and_record(start, lateness_ns);
+}
+
+ResetResult TickLoop::take_reset(bool realtime) noexcept
+{
+  EpisodeStatus & e = record_.episode;
+  // A request the reader could not queue has no id to echo, but it is a refusal all the same.
+  e.resets_refused += growth(channels_.resets_lost, resets_lost_seen_);
+  ResetOrder order;
+  if (!channels_.resets.try_pop(order)) {
+    return ResetResult::kNone;
+  }
+  ResetResult result = order.refused;
+  if (result == ResetResult::kNone && !backend_.can_reset()) {
+    result = ResetResult::kRefusedUnsupported;
+  }
+  if (result == ResetResult::kNone && realtime && !accumulator_->watchdog_expired()) {
+    result = ResetResult::kRefusedNotHeld;  // never yank a robot that a policy is driving
+  }
+  if (result == ResetResult::kNone) {
+    result = backend_.reset(order.state) ? ResetResult::kDone : ResetResult::kRefusedUnsupported;
+  }
+  if (result == ResetResult::kDone) {
+    accumulator_->begin_episode();
+    ++e.episode_id;
+    episode_starting_ = true;
+  } else {
+    ++e.resets_refused;
+  }
+  e.reset_request_id = order.request_id;
+  e.last_result = result;
+  reset_answered_ = true;
+  return result;
 }
 
 void TickLoop::drain_input(LockstepGate * gate) noexcept
@@ -155,7 +188,12 @@ void TickLoop::resolve_step_and_record(std::int64_t start, std::int64_t lateness
   rec.timing.work_ns = work;
   rec.timing.overruns = timer_.overruns();
   rec.timing.missed_ticks = timer_.missed();
-  rec.publish_status = ticks_ % status_every_ == 0;
+  rec.publish_status = ticks_ % status_every_ == 0 || reset_answered_;
+  reset_answered_ = false;
+  if (episode_starting_) {
+    rec.episode.episode_start_ns = rec.snapshot.sim_time_ns;
+    episode_starting_ = false;
+  }
   if (rec.publish_status) {
     rec.timing.lateness_p50_ns = lateness_.quantile(0.5);
     rec.timing.lateness_p99_ns = lateness_.quantile(0.99);

@@ -2,6 +2,7 @@
 add_executable(openral_node_tests
   test_node_config.cpp
   test_tick_loop.cpp
+  test_tick_reset.cpp
   test_lockstep_loop.cpp
   test_tick_sources.cpp
   test_realtime.cpp

@@ -74,9 +74,13 @@ namespace
 {
 
 constexpr std::int64_t kPeriod = 50000000;
+constexpr int kCycle = 60;   ///< ticks per episode in allocations_over
+constexpr int kDriven = 30;  ///< of which a policy drives the first ones
 
 /// Feed a full three-chunk trace every tick (plus a stale repeat and a cmd_vel now and then, so
-/// refusals and the teleop path run too) and count heap calls over `ticks` ticks.
+/// refusals and the teleop path run too), in stretches of kDriven ticks separated by silences in
+/// which the watchdog trips and an episode reset retires a partial trace (and one request is
+/// refused while a policy drives), and count heap calls over `ticks` ticks.
 std::uint64_t allocations_over(sim::Backend & backend, const RobotDescription & d, int ticks)
 {
   auto channels = std::make_unique<Channels>();
@@ -87,15 +91,28 @@ std::uint64_t allocations_over(sim::Backend & backend, const RobotDescription & 
   auto events = std::make_unique<std::array<InputEvent, 4>>();
   CmdVel teleop;
   teleop.twist.twist[5] = 0.2;
+  ResetOrder reset;
+  reset.state.base_pose = {0.02, -0.01, 0.05};
+  reset.state.arm = {0.05, -0.75, 0.02, -2.3, -0.03, 1.55, 0.8};
+  reset.state.object_pose = {0.95, 0.02, 0.60, 0.0, 0.0, 0.1, 0.99498743710662};
   const auto run_ticks = [&](int n, std::uint64_t first_trace) {
     for (int i = 0; i < n; ++i) {
       const std::uint64_t trace = first_trace + static_cast<std::uint64_t>(i);
+      const int phase = i % kCycle;
       (*events)[0] = testing::cartesian_chunk(trace, 3, {0.2});
       (*events)[1] = testing::twist_chunk(trace, 3, {0.1});
       (*events)[2] = testing::gripper_chunk(trace, 3, {0.03});
       (*events)[3] = testing::cartesian_chunk(trace > 1 ? trace - 1 : 1, 1, {0.0});  // stale
-      for (const InputEvent & e : *events) {
-        (void)channels->input.try_push(e);
+      if (phase < kDriven) {
+        for (const InputEvent & e : *events) {
+          (void)channels->input.try_push(e);
+        }
+      } else if (phase == kCycle - 1) {
+        (void)channels->input.try_push((*events)[0]);  // partial: the reset retires it
+      }
+      if (phase == kDriven / 2 || phase == kCycle - 1) {  // refused NOT_HELD, then performed
+        reset.request_id = trace;
+        (void)channels->resets.try_push(reset);
       }
       if (i % 10 == 0) {
         (void)channels->cmd_vel.try_push(teleop);
@@ -107,13 +124,21 @@ std::uint64_t allocations_over(sim::Backend & backend, const RobotDescription & 
       }
     }
   };
-  run_ticks(50, 1);  // warm-up: first-touch of lazily sized MuJoCo / libstdc++ internals
+  run_ticks(kCycle, 1);  // warm-up: first-touch of lazily sized MuJoCo / libstdc++ internals
   g_allocations = 0;
   g_counting = true;
   run_ticks(ticks, 1000);
   g_counting = false;
-  EXPECT_TRUE(loop.last_record().counters.conserved());
-  EXPECT_GT(loop.last_record().counters.applied, static_cast<std::uint64_t>(ticks));
+  const TickRecord & last = loop.last_record();
+  EXPECT_TRUE(last.counters.conserved());
+  EXPECT_GT(last.counters.applied, static_cast<std::uint64_t>(ticks));
+  // One performed and one refused per cycle (the warm-up's included), and a refusal in a last,
+  // unfinished one.
+  const auto episodes = static_cast<std::uint64_t>(1 + ticks / kCycle);
+  const std::uint64_t unfinished = ticks % kCycle > kDriven / 2 ? 1 : 0;
+  EXPECT_EQ(last.episode.episode_id, episodes);
+  EXPECT_EQ(last.episode.resets_refused, episodes + unfinished);
+  EXPECT_EQ(last.counters.dropped[static_cast<std::size_t>(DropReason::kEpisodeReset)], episodes);
   return g_allocations.load();
 }
 

@@ -3,8 +3,8 @@
 
 /// @file
 /// The hand-offs between the node's threads: DDS input → tick (Channels::input, cmd_vel,
-/// sources_gone), tick → DDS output (Channels::records, drops, doorbell). Fixed-size plain structs
-/// in SpscQueues only; a full queue is a counted loss on the producer side.
+/// sources_gone, resets), tick → DDS output (Channels::records, drops, doorbell). Fixed-size plain
+/// structs in SpscQueues only; a full queue is a counted loss on the producer side.
 
 #include <semaphore.h>
 
@@ -17,6 +17,7 @@
 #include "openral_hal/accumulator.hpp"
 #include "openral_hal/commands.hpp"
 #include "openral_hal/drop_reason.hpp"
+#include "openral_hal/episode.hpp"
 #include "openral_hal/node/tick_phases.hpp"
 #include "openral_hal/spsc_queue.hpp"
 #include "openral_sim/backend.hpp"
@@ -42,6 +43,25 @@ struct SourcedChunk
   AnyChunk chunk;
   std::uint64_t source{0};
   std::int64_t queued_ns{0};  ///< CLOCK_MONOTONIC when the reader queued it (TickPhases)
+};
+
+/// An episode reset request, checked by the reader: `refused` is kNone and `state` the state to
+/// reset to, or `refused` says why not (the tick only acknowledges it).
+struct ResetOrder
+{
+  std::uint64_t request_id{0};
+  ResetResult refused{ResetResult::kNone};
+  InitialState state;
+};
+
+/// The episode fields of HalStatus, kept by the tick across records.
+struct EpisodeStatus
+{
+  std::uint64_t episode_id{0};        ///< resets performed
+  std::uint64_t reset_request_id{0};  ///< the last request handled, done or refused
+  ResetResult last_result{ResetResult::kNone};
+  std::uint64_t resets_refused{0};   ///< refused for any reason, or lost to a full queue
+  std::int64_t episode_start_ns{0};  ///< stamp of the episode's first tick
 };
 
 /// One received chunk sample, decoded: a typed chunk (with its source) or its refusal.
@@ -70,6 +90,7 @@ struct TickRecord
   AccumulatorCounters counters;
   std::uint64_t active_source{0};     ///< SourceArbiter: the commanding source, 0 = none yet
   std::uint64_t source_takeovers{0};  ///< changes of the commanding source
+  EpisodeStatus episode;
   TickTiming timing;
   TickPhases phases;
   std::uint64_t rejected_actions{0};  ///< backend refused the env action
@@ -112,6 +133,7 @@ inline constexpr std::size_t kCmdVelQueueCapacity = 32;  ///< latest wins: depth
 inline constexpr std::size_t kRecordQueueCapacity = 256;
 inline constexpr std::size_t kDropQueueCapacity = 512;
 inline constexpr std::size_t kSourcesGoneCapacity = 16;
+inline constexpr std::size_t kResetQueueCapacity = 8;  ///< the reset topic's KEEP_LAST depth
 
 /// All hand-offs of one node; large, so allocate it once (make_unique) at setup.
 struct Channels
@@ -124,6 +146,9 @@ struct Channels
   std::atomic<std::uint64_t> sequence_gaps{0};    ///< chunks missing from writers' header.seq
   /// Sources whose writers are all gone; a full queue only delays a takeover to command_timeout.
   SpscQueue<std::uint64_t, kSourcesGoneCapacity> sources_gone;
+  /// Reset requests; the tick takes one per tick. A full queue is a counted refusal.
+  SpscQueue<ResetOrder, kResetQueueCapacity> resets;
+  std::atomic<std::uint64_t> resets_lost{0};
   SpscQueue<TickRecord, kRecordQueueCapacity> records;
   SpscQueue<DropRecord, kDropQueueCapacity> drops;
   Doorbell doorbell;        ///< tick → publisher: a record or drop is queued

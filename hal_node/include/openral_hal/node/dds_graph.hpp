@@ -39,6 +39,8 @@ public:
   dds_entity_t participant() const noexcept { return participant_; }
   dds_entity_t reader(CommandTopic t) const noexcept { return readers_[static_cast<int>(t)]; }
 
+  dds_entity_t reset{0};  ///< reader of episode reset requests (RELIABLE, KEEP_LAST 8)
+
   dds_entity_t joint_states{0};
   dds_entity_t status{0};
   dds_entity_t drops{0};

@@ -27,6 +27,7 @@ namespace openral::hal
 struct Channels;
 class CommandReader;
 class DdsGraph;
+class ResetReader;
 class StatePublisher;
 class TickLoop;
 struct TickRecord;
@@ -84,6 +85,7 @@ private:
   QosPtr participant_qos_;
   std::unique_ptr<DdsGraph> graph_;
   std::unique_ptr<CommandReader> reader_;
+  std::unique_ptr<ResetReader> resets_;
   std::unique_ptr<StatePublisher> publisher_;
   std::atomic<bool> stop_{false};
   std::atomic<bool> tick_done_{false};

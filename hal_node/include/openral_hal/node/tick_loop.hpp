@@ -30,7 +30,8 @@ public:
   TickLoop(sim::Backend & backend, const ActionLayout & layout, const AccumulatorConfig & config,
            Channels & channels, std::uint32_t status_every_ticks = 1);
 
-  /// One tick. `lateness_ns` is how late the wake-up was. Tick-safe.
+  /// One tick. `lateness_ns` is how late the wake-up was. A queued reset request is handled
+  /// first, under the real-time rule (performed only while the watchdog holds). Tick-safe.
   void tick(std::int64_t lateness_ns) noexcept;
 
   /// Periodic loop on CLOCK_MONOTONIC until `stop` or `max_ticks` ticks (0 = unbounded); sets
@@ -55,6 +56,11 @@ public:
 private:
   /// Queue → accumulator, showing each chunk to `gate` if there is one. Tick-safe.
   void drain_input(LockstepGate * gate) noexcept;
+  /// Take one queued reset request and perform or refuse it; `realtime`: refused NOT_HELD unless
+  /// the watchdog holds. Performed: the backend is in the new episode's initial state and the
+  /// accumulator cleared, so the next resolve_step_and_record is the episode's first tick.
+  /// @return kNone if nothing was queued, else the result acknowledged. Tick-safe.
+  [[nodiscard]] ResetResult take_reset(bool realtime) noexcept;
   /// Source arbitration of one chunk; a refused one is counted SOURCE_CONFLICT. Tick-safe.
   [[nodiscard]] bool admit_source(const SourcedChunk & c) noexcept;
   /// accumulator → packer → one step → snapshot → hand-off; `start` = when the tick began.
@@ -77,7 +83,10 @@ private:
   std::uint64_t cmd_vel_lost_seen_{0};
   std::uint64_t lost_in_transit_seen_{0};
   std::uint64_t sequence_gaps_seen_{0};
-  DeadlineTimer timer_;  // owned here so every tick record carries its overrun counts
+  std::uint64_t resets_lost_seen_{0};
+  bool episode_starting_{false};  ///< the next record is an episode's first tick
+  bool reset_answered_{false};    ///< the next record acknowledges a request: publish its status
+  DeadlineTimer timer_;           // owned here so every tick record carries its overrun counts
 };
 
 }  // namespace openral::hal
