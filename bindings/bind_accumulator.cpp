@@ -84,6 +84,8 @@ void bind_accumulator(py::module_ & m)
             a.offer_cmd_vel(t);
           },
           py::arg("vx") = 0.0, py::arg("vy") = 0.0, py::arg("wz") = 0.0)
+      .def("begin_episode", &Accumulator::begin_episode,
+           "An episode reset: pending chunks dropped EPISODE_RESET, held targets forgotten.")
       .def("resolve", &Accumulator::resolve,
            "Resolve this tick's TickCommand and advance one tick.")
       .def(

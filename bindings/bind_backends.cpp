@@ -4,6 +4,7 @@
 
 #include <pybind11/stl.h>
 
+#include <array>
 #include <memory>
 #include <string>
 
@@ -110,6 +111,21 @@ void bind_backends(py::module_ & m)
           py::arg("action"), py::arg("joints"))
       .def("step", &step_checked, py::arg("action"), "Step with an EnvAction from Packer.pack().")
       .def("snapshot", &snapshot_of)
+      .def(
+          "reset",
+          [](Backend & b, const std::array<double, 3> & base_pose,
+             const std::array<double, 7> & arm, const std::array<double, 7> & object_pose) {
+            sim::InitialState s;
+            s.base_pose = base_pose;
+            s.arm = arm;
+            s.object_pose = object_pose;
+            return b.reset(s);
+          },
+          py::arg("base_pose"), py::arg("arm"),
+          py::arg("object_pose") = std::array<double, 7>{0, 0, 0, 0, 0, 0, 1},
+          "Start an episode from this state (object: x, y, z, qx, qy, qz, qw); sim time carries "
+          "on. @return False if the backend has no reset.")
+      .def_property_readonly("can_reset", &Backend::can_reset)
       .def_property_readonly("period_ns", &Backend::period_ns)
       .def_property_readonly("name", &Backend::name);
 

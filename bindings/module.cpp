@@ -18,4 +18,5 @@ PYBIND11_MODULE(openral_hal, m)
   b::bind_decoder(m);
   b::bind_accumulator(m);
   b::bind_backends(m);
+  b::bind_episode(m);
 }

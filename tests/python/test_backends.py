@@ -77,3 +77,17 @@ def test_scripted_pick_lifts_the_kettle_in_process(description, packer):
         sim.step(packer.pack(cmd))
     assert script.phase == h.PickPhase.DONE
     assert sim.snapshot().object_position[2] - z0 >= 0.10
+
+
+def test_reset_starts_an_episode_from_the_drawn_state_and_time_carries_on(backend, packer, description):
+    rules = h.EpisodeRules(description)
+    for _ in range(5):
+        backend.step(packer.pack(body_twist=[0.3, 0, 0, 0, 0, 0.2]))
+    base, arm, obj = rules.draw(7)
+    assert rules.draw(7) == (base, arm, obj) and rules.draw(8) != (base, arm, obj)
+    assert backend.can_reset and backend.reset(base, arm, obj)
+    snap = backend.snapshot()
+    assert snap.sim_time_ns == 5 * PERIOD
+    assert list(snap.position[:3]) == list(base) and list(snap.position[3:10]) == list(arm)
+    backend.step(packer.pack())
+    assert backend.snapshot().sim_time_ns == 6 * PERIOD
