@@ -51,6 +51,22 @@ class Resets:
             object_pose=list(obj or [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0])))
 
 
+def clock_reader(client):
+    """A reader of rt/clock, what ROS 2 tools with use_sim_time follow."""
+    import openral_topics as topics
+    from cyclonedds.core import Policy, Qos
+    from cyclonedds.sub import DataReader
+    from cyclonedds.topic import Topic
+    from cyclonedds.util import duration
+    from openral_client.client import dds_topic
+    from rosgraph_msgs.msg.dds_ import Clock_
+
+    qos = Qos(Policy.Reliability.Reliable(duration(milliseconds=100)), Policy.History.KeepLast(1000),
+              Policy.Durability.Volatile, Policy.DataRepresentation(use_cdrv0_representation=True))
+    dp = client.participant
+    return DataReader(dp, Topic(dp, dds_topic("/", topics.CLOCK), Clock_), qos=qos)
+
+
 def answer(client, request_id: int, timeout: float = 10.0):
     """The status that acknowledges `request_id` (done or refused)."""
     from openral_reset_results import RESULT_NONE
@@ -84,6 +100,7 @@ def test_reset_is_acknowledged_time_runs_on_and_what_was_pending_is_counted(lock
     from openral_reset_results import RESULT_DONE
 
     client, resets, backend = lockstep
+    clock = clock_reader(client)
     for trace in range(1, 6):
         step(client, trace, backend)
     before = client.latest_status()
@@ -109,6 +126,14 @@ def test_reset_is_acknowledged_time_runs_on_and_what_was_pending_is_counted(lock
     stamps = [stamp_ns(js) for js in client.received["joint_states"].samples if stamp_ns(js) > 0]
     assert stamps == sorted(set(stamps)), "joint_states stamps went back or repeated across the reset"
     assert stamps[-1] == last.sim_time_ns
+    end = time.monotonic() + 5
+    ticks = []
+    while time.monotonic() < end and (not ticks or ticks[-1] < last.sim_time_ns):
+        ticks += [c.clock.sec * 1_000_000_000 + c.clock.nanosec for c in clock.take(N=1000)
+                  if hasattr(c, "clock")]
+        time.sleep(0.01)
+    ticks = [t for t in ticks if t > 0]  # the initial state's stamp repeats until the first trace
+    assert ticks == sorted(set(ticks)) and s.sim_time_ns in ticks and ticks[-1] == last.sim_time_ns
 
 
 def episode(client, resets, backend, request_id: int, seed: int, first_trace: int, traces: int = 12):
