@@ -89,6 +89,7 @@ public:
   /// The seeded draw (requires has_ranges()). Tick-safe.
   [[nodiscard]] InitialState draw(std::uint64_t seed) const noexcept;
 
+  /// Whether the description declares reset ranges (seeded requests can be drawn). Tick-safe.
   bool has_ranges() const noexcept { return ranges_.has_value(); }
 
 private:

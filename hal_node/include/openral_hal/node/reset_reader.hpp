@@ -35,8 +35,10 @@ public:
   void stop() noexcept;
 
 private:
+  /// Cyclone's data-available callback: take() under mutex_. Not tick-safe (locks, logs).
   static void on_data_available(dds_entity_t reader, void * arg);
-  /// Take every request the reader holds and queue its order. Caller holds mutex_.
+  /// Take every request the reader holds and queue its order (a full queue: counted in
+  /// Channels::resets_lost). Caller holds mutex_. Not tick-safe (logs every request).
   void take();
 
   const DdsGraph & graph_;
