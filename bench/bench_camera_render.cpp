@@ -1,7 +1,8 @@
 // Per-frame cost of the camera path's renderer (SceneRenderer on headless GL) for each visual
 // quality and image size: median and p90 over a moving arm, after a warm-up frame. One JSON
 // object per line, then a table.
-//   cmake --build <build> --target bench_camera_render && <build>/bench/bench_camera_render [frames]
+//   cmake --build <build> --target bench_camera_render && <build>/bench/bench_camera_render
+//   [frames]
 // MUJOCO_GL=egl|osmesa picks the GL back end (default: EGL, then OSMesa).
 
 #include <mujoco/mujoco.h>
@@ -59,22 +60,25 @@ int main(int argc, char ** argv)
         const auto t0 = std::chrono::steady_clock::now();
         renderer.render(qpos.data(), cam, s[0], s[1], rgb.data(), nullptr);
         const double t =
-            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                .count();
         if (i > 0) ms.push_back(t);  // frame 0 warms up the shaders
       }
       const double med = quantile(ms, 0.5);
       const double p90 = quantile(ms, 0.9);
       std::printf("%-40s %4dx%-4d %9.1f %9.1f\n", quality.name, s[0], s[1], med, p90);
-      std::fprintf(stderr,
-                   "{\"quality\": \"%s\", \"shadow_size\": %d, \"multisamples\": %d, \"width\": %d, "
-                   "\"height\": %d, \"median_ms\": %.3f, \"p90_ms\": %.3f, \"frames\": %d, \"gl\": "
-                   "\"%s\"}\n",
-                   quality.name, quality.q.shadow_size, quality.q.multisamples, s[0], s[1], med, p90,
-                   frames, gl->name());
+      std::fprintf(
+          stderr,
+          "{\"quality\": \"%s\", \"shadow_size\": %d, \"multisamples\": %d, \"width\": %d, "
+          "\"height\": %d, \"median_ms\": %.3f, \"p90_ms\": %.3f, \"frames\": %d, \"gl\": "
+          "\"%s\"}\n",
+          quality.name, quality.q.shadow_size, quality.q.multisamples, s[0], s[1], med, p90, frames,
+          gl->name());
     }
   }
-  std::printf("reproduce: cmake --build build --target bench_camera_render && "
-              "build/bench/bench_camera_render %d\n",
-              frames);
+  std::printf(
+      "reproduce: cmake --build build --target bench_camera_render && "
+      "build/bench/bench_camera_render %d\n",
+      frames);
   return 0;
 }

@@ -51,14 +51,20 @@ def test_frames_at_rate_stamped_like_joint_states_with_intrinsics(build_dir):
                 c.poll()
             time.sleep(0.2)
         status = client.latest_status()
+        time.sleep(0.5)  # the last window's frames are still on their way
+        for c in cams.values():
+            c.poll()
         client.poll()
         js_stamps = {stamp_ns(m) for m in client.received["joint_states"].samples}
-    ticks = status.tick - first
+    period = status.period_ns
+    window = range(first * period, status.tick * period + 1, period)  # the ticks of the window
+    ticks = len(window)
     assert ticks >= 60
     assert list(status.camera_names) == list(CAMERAS)
     for i, name in enumerate(CAMERAS):
         frames = cams[name].frames
-        assert len(frames.images) >= 0.95 * ticks, (name, len(frames.images), ticks)
+        in_window = [s for s in frames.images if s in window]
+        assert len(in_window) >= 0.95 * ticks, (name, len(in_window), ticks, list(status.frames_skipped))
         assert set(frames.images) <= js_stamps, name  # every frame shows a published tick
         img = image_array(next(iter(frames.images.values())))
         assert img.shape == (128, 128, 3) and img.dtype == np.uint8

@@ -39,12 +39,16 @@ def test_rclpy_gets_the_frames_at_rate_stamped_like_joint_states(peer_and_node):
         got.clear()  # joint_states stay: a frame may arrive after its tick's joint_states
     first = status[-1][1].tick
     peer.spin_for(4.0)
-    ticks = status[-1][1].tick - first
+    last = status[-1][1]
+    peer.spin_for(0.5)  # the window's last frames are still on their way
+    window = range(first * last.period_ns, last.tick * last.period_ns + 1, last.period_ns)
+    ticks = len(window)
     js_stamps = {stamp(m) for _, m in js}
     assert ticks >= 60, f"{DISTRO}: only {ticks} ticks in 4 s"
     for name in CAMERAS:
         frames = {stamp(m): m for _, m in images[name]}
-        assert len(frames) >= 0.95 * ticks, f"{DISTRO} {name}: {len(frames)} frames for {ticks} ticks"
+        got = sum(1 for s in frames if s in window)
+        assert got >= 0.95 * ticks, f"{DISTRO} {name}: {got} frames for {ticks} ticks"
         assert set(frames) <= js_stamps
         m = next(iter(frames.values()))
         assert (m.encoding, m.height, m.width, m.step) == ("rgb8", 128, 128, 384)

@@ -22,11 +22,11 @@ CameraFeed::CameraFeed(const sim::Backend & backend, const std::vector<std::uint
   }
 }
 
-bool CameraFeed::capture(std::uint64_t tick, std::int64_t stamp_ns) noexcept
+bool CameraFeed::capture(std::uint64_t tick, std::int64_t stamp_ns, bool all) noexcept
 {
   std::uint32_t due = 0;
   for (std::size_t i = 0; i < every_.size(); ++i) {
-    if (tick % every_[i] == 0) due |= 1U << i;
+    if (all || tick % every_[i] == 0) due |= 1U << i;
   }
   if (due == 0) return false;
   FrameState & f = slot_.back();

@@ -64,8 +64,10 @@ std::string shipped_text_without_cameras()
   std::string text, line;
   bool skipping = false;
   while (std::getline(in, line)) {
-    if (line.rfind("cameras:", 0) == 0) skipping = true;
-    else if (skipping && line.rfind("  -", 0) != 0) skipping = false;
+    if (line.rfind("cameras:", 0) == 0)
+      skipping = true;
+    else if (skipping && line.rfind("  -", 0) != 0)
+      skipping = false;
     if (!skipping) text += line + "\n";
   }
   return text;
@@ -75,12 +77,13 @@ TEST(CameraSpecs, robot_yaml_cameras_are_parsed_and_checked)
 {
   const std::string base = shipped_text_without_cameras();
   const auto parse = [&](const std::string & cameras) {
-    return RobotDescription::parse(base + "\ncameras:\n" + cameras, OPENRAL_SOURCE_DIR "/config/panda_mobile",
-                                   "robot.yaml");
+    return RobotDescription::parse(base + "\ncameras:\n" + cameras,
+                                   OPENRAL_SOURCE_DIR "/config/panda_mobile", "robot.yaml");
   };
-  const RobotDescription d =
-      parse("  - {name: eye, camera: robot0_eye_in_hand, width: 64, height: 48, rate_hz: 10, depth: true}\n"
-            "  - {name: robot0_agentview_left}\n");
+  const RobotDescription d = parse(
+      "  - {name: eye, camera: robot0_eye_in_hand, width: 64, height: 48, rate_hz: 10, depth: "
+      "true}\n"
+      "  - {name: robot0_agentview_left}\n");
   ASSERT_EQ(d.cameras.size(), 2u);
   EXPECT_EQ(d.cameras[0].mjcf_camera, "robot0_eye_in_hand");
   EXPECT_EQ(d.cameras[0].width, 64);

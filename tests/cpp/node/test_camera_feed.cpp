@@ -57,6 +57,16 @@ TEST(CameraFeed, a_state_goes_over_on_ticks_where_a_camera_is_due)
   EXPECT_EQ(feed.skipped(0), 0u);
 }
 
+TEST(CameraFeed, an_episodes_first_tick_is_due_on_every_camera)
+{
+  CountingBackend backend;
+  CameraFeed feed(backend, {2, 3});
+  ASSERT_TRUE(feed.capture(1, 0, true));
+  const FrameState * f = feed.wait_next(0);
+  ASSERT_NE(f, nullptr);
+  EXPECT_EQ(f->cameras, 0b11u);
+}
+
 TEST(CameraFeed, a_state_not_taken_in_time_is_replaced_and_counted_skipped)
 {
   CountingBackend backend;

@@ -58,7 +58,8 @@ TEST_F(SceneRendererTest, a_model_camera_renders_a_picture_with_depth_in_metres)
   const float centre = depth[60 * 160 + 80];
   EXPECT_GT(centre, 0.8f);
   EXPECT_LT(centre, 3.0f);
-  EXPECT_TRUE(std::all_of(depth.begin(), depth.end(), [](float d) { return d > 0 && std::isfinite(d); }));
+  EXPECT_TRUE(
+      std::all_of(depth.begin(), depth.end(), [](float d) { return d > 0 && std::isfinite(d); }));
 
   // The same state renders the same bytes; another state does not.
   std::vector<std::uint8_t> again(rgb.size());

@@ -39,9 +39,10 @@ public:
 
   std::size_t cameras() const noexcept { return every_.size(); }
 
-  /// Tick side, after the tick's snapshot. @return true if a camera was due and the state was
-  /// handed over. Tick-safe: a copy into a preallocated slot, an atomic exchange, sem_post.
-  bool capture(std::uint64_t tick, std::int64_t stamp_ns) noexcept;
+  /// Tick side, after the tick's snapshot; `all`: every camera is due (an episode's first tick).
+  /// @return true if a camera was due and the state was handed over. Tick-safe: a copy into a
+  /// preallocated slot, an atomic exchange, sem_post.
+  bool capture(std::uint64_t tick, std::int64_t stamp_ns, bool all = false) noexcept;
 
   /// Render side: the newest state not yet taken, waiting up to `timeout_ns` for one; nullptr if
   /// none came. Valid until the next call. Not tick-safe (blocks).

@@ -31,6 +31,7 @@ class CameraFeed;
 class CameraPublisher;
 class CommandReader;
 class DdsGraph;
+class ResetReader;
 class StatePublisher;
 class TickLoop;
 struct TickRecord;
@@ -90,6 +91,7 @@ private:
   QosPtr participant_qos_;
   std::unique_ptr<DdsGraph> graph_;
   std::unique_ptr<CommandReader> reader_;
+  std::unique_ptr<ResetReader> resets_;
   std::unique_ptr<StatePublisher> publisher_;
   std::unique_ptr<CameraFeed> camera_feed_;
   std::unique_ptr<CameraPublisher> cameras_;  ///< its render thread lives configure → shutdown
