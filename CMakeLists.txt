@@ -91,6 +91,9 @@ endif()
 
 if(BUILD_TESTING)
   enable_testing()  # before the subdirectories, so tests they add reach ctest
+  # Every program ctest runs; each directory that adds a test adds its program here. The
+  # sanitizer tree of CI builds this (and the fuzzers) instead of everything.
+  add_custom_target(openral_test_programs)
 endif()
 
 add_subdirectory(idl)

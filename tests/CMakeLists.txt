@@ -12,6 +12,7 @@ if(OPENRAL_CORE_TESTS)
   target_link_libraries(openral_core_tests PRIVATE openral::hal_core GTest::gtest_main openral::warnings)
   target_compile_definitions(openral_core_tests PRIVATE OPENRAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_include_directories(openral_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp/support)
+  add_dependencies(openral_test_programs openral_core_tests)
   gtest_discover_tests(openral_core_tests PROPERTIES ENVIRONMENT "${OPENRAL_TEST_ENV}" DISCOVERY_TIMEOUT 30)
 endif()
 

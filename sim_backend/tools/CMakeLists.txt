@@ -10,6 +10,7 @@ target_link_libraries(panda_mobile_render PRIVATE openral::sim mujoco::mujoco PN
 # Smoke test: render the two frames of testdata/smoke_states.csv headless and let the tool's
 # --check assert that each PNG is not one flat colour (render_smoke.cmake also checks the files).
 if(BUILD_TESTING)
+  add_dependencies(openral_test_programs panda_mobile_render)
   add_test(NAME render_frames_smoke
     COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:panda_mobile_render>
       -DMODEL=${OPENRAL_SIM_MODEL_DIR}/panda_mobile.xml

@@ -14,6 +14,7 @@ target_link_libraries(openral_node_tests PRIVATE openral::hal_node GTest::gtest_
 target_compile_definitions(openral_node_tests PRIVATE OPENRAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(openral_node_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/cpp/support)
 gtest_discover_tests(openral_node_tests PROPERTIES ENVIRONMENT "${OPENRAL_TEST_ENV}" DISCOVERY_TIMEOUT 30)
+add_dependencies(openral_test_programs openral_node_tests)
 
 # Its own binary: it replaces malloc/operator new to count heap allocations in the tick.
 add_executable(openral_tick_alloc_test test_tick_allocations.cpp)
@@ -21,3 +22,4 @@ target_link_libraries(openral_tick_alloc_test PRIVATE openral::hal_node GTest::g
 target_compile_definitions(openral_tick_alloc_test PRIVATE OPENRAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(openral_tick_alloc_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/cpp/support)
 gtest_discover_tests(openral_tick_alloc_test PROPERTIES ENVIRONMENT "${OPENRAL_TEST_ENV}" DISCOVERY_TIMEOUT 30)
+add_dependencies(openral_test_programs openral_tick_alloc_test)

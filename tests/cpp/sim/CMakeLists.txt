@@ -30,3 +30,4 @@ target_link_libraries(openral_render_tests PRIVATE openral::sim mujoco::mujoco G
 target_compile_definitions(openral_render_tests PRIVATE OPENRAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(openral_render_tests TEST_PREFIX "sim."
   PROPERTIES ENVIRONMENT "${OPENRAL_TEST_ENV};ASAN_OPTIONS=detect_leaks=0" DISCOVERY_TIMEOUT 30)
+add_dependencies(openral_test_programs openral_sim_tests openral_sim_alloc_tests openral_render_tests)
