@@ -29,7 +29,9 @@ bash "$ROOT/scripts/lint.sh" || lint_rc=$?
 
 T1=$SECONDS
 ctest_rc=0
-ctest --test-dir "$BUILD_DIR" --output-on-failure --timeout 600 || ctest_rc=$?
+# In parallel: the node tests (DDS participants on hashed domains, /dev/cpu_dma_latency) hold one
+# RESOURCE_LOCK and so run one at a time; the core and simulation tests run beside them.
+ctest --test-dir "$BUILD_DIR" --output-on-failure --timeout 600 --parallel "$(nproc)" || ctest_rc=$?
 T_CTEST=$((SECONDS - T1))
 
 T2=$SECONDS

@@ -13,7 +13,10 @@ add_executable(openral_node_tests
 target_link_libraries(openral_node_tests PRIVATE openral::hal_node GTest::gtest_main openral::warnings)
 target_compile_definitions(openral_node_tests PRIVATE OPENRAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(openral_node_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/cpp/support)
-gtest_discover_tests(openral_node_tests PROPERTIES ENVIRONMENT "${OPENRAL_TEST_ENV}" DISCOVERY_TIMEOUT 30)
+# One lock for every node test: they create DDS participants on domains hashed from the test's
+# name (two may share one) and set /dev/cpu_dma_latency, so `ctest -j` runs them one at a time.
+gtest_discover_tests(openral_node_tests PROPERTIES ENVIRONMENT "${OPENRAL_TEST_ENV}" RESOURCE_LOCK openral_node
+  DISCOVERY_TIMEOUT 30)
 add_dependencies(openral_test_programs openral_node_tests)
 
 # Its own binary: it replaces malloc/operator new to count heap allocations in the tick.
@@ -21,5 +24,6 @@ add_executable(openral_tick_alloc_test test_tick_allocations.cpp)
 target_link_libraries(openral_tick_alloc_test PRIVATE openral::hal_node GTest::gtest_main openral::warnings)
 target_compile_definitions(openral_tick_alloc_test PRIVATE OPENRAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(openral_tick_alloc_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/cpp/support)
-gtest_discover_tests(openral_tick_alloc_test PROPERTIES ENVIRONMENT "${OPENRAL_TEST_ENV}" DISCOVERY_TIMEOUT 30)
+gtest_discover_tests(openral_tick_alloc_test PROPERTIES ENVIRONMENT "${OPENRAL_TEST_ENV}" RESOURCE_LOCK openral_node
+  DISCOVERY_TIMEOUT 30)
 add_dependencies(openral_test_programs openral_tick_alloc_test)
