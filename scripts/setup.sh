@@ -68,6 +68,19 @@ if [[ $DO_APT == 1 ]]; then
   fi
 fi
 
+# ---- ROS 2 peers for the interop tests (test-only venvs, pinned; cached) ------------------------
+# scripts/setup_ros2.sh needs only python3-venv and the .msg files, not the build: it runs in the
+# background (mostly downloads and pip) while Cyclone DDS, the venv and the C++ tree build. Its
+# log is printed once it is done; its failure fails setup.
+ROS2_PID=""
+if [[ $DO_ROS2 == 1 ]]; then
+  ROS2_LOG="$(mktemp /tmp/openral-setup-ros2.XXXXXX)"
+  bash "$ROOT/scripts/setup_ros2.sh" >"$ROS2_LOG" 2>&1 &
+  ROS2_PID=$!
+  log "ros2: scripts/setup_ros2.sh started in the background (pid $ROS2_PID)"
+  trap '[[ -n "$ROS2_PID" ]] && kill "$ROS2_PID" 2>/dev/null; rm -f "$ROS2_LOG"' EXIT
+fi
+
 # ---- 2. Cyclone DDS ------------------------------------------------------------------------------
 # The project's own build (0.10.5 + third_party/cyclonedds/patches), cached by its inputs. The
 # node, the bindings, idlc and the Python binding below all use this one prefix.
@@ -131,8 +144,12 @@ if [[ $DO_BUILD == 1 ]]; then
     log "python: $SITE/openral.pth -> $BUILD_DIR/python"
   fi
 fi
-# ---- 5. ROS 2 peers for the interop tests (test-only venvs, pinned; cached) ------------------
-if [[ $DO_ROS2 == 1 ]]; then
-  bash "$ROOT/scripts/setup_ros2.sh"
+# ---- 5. The ROS 2 peers started above ----------------------------------------------------------
+if [[ -n "$ROS2_PID" ]]; then
+  ros2_rc=0
+  wait "$ROS2_PID" || ros2_rc=$?
+  ROS2_PID=""
+  cat "$ROS2_LOG"
+  [[ $ros2_rc == 0 ]] || { echo "setup.sh: scripts/setup_ros2.sh failed (exit $ros2_rc)" >&2; exit 1; }
 fi
 log "done in $((SECONDS - T0)) s"
