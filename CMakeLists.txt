@@ -16,11 +16,14 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 # ccache, when installed (scripts/setup.sh installs it): its cache lives outside the clone, so a
 # fresh clone or a second build dir with the same flags compiles only what changed.
+# CCACHE_BASEDIR: paths inside the checkout reach the compiler relative to the build dir, so two
+# build dirs of one checkout (build/, build-deb/ in CI) share objects when their flags are the
+# same, and so do two checkouts for trees without -g (with -g the working directory is hashed).
 find_program(OPENRAL_CCACHE ccache)
 if(OPENRAL_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   # pch_defines, time_macros: without them ccache never caches a file built with a precompiled header.
   set(_openral_ccache ${CMAKE_COMMAND} -E env CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
-    ${OPENRAL_CCACHE})
+    CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} ${OPENRAL_CCACHE})
   set(CMAKE_C_COMPILER_LAUNCHER ${_openral_ccache})
   set(CMAKE_CXX_COMPILER_LAUNCHER ${_openral_ccache})
 endif()

@@ -33,7 +33,7 @@ if(OPENRAL_PCH)
   target_precompile_headers(openral_hal_node PRIVATE <spdlog/spdlog.h>)
 endif()
 
-add_executable(panda_mobile_hal app/main.cpp)
+add_executable(panda_mobile_hal app/main.cpp app/default_paths.cpp)
 target_link_libraries(panda_mobile_hal PRIVATE openral::hal_node CLI11::CLI11 spdlog::spdlog openral::warnings)
 # OPENRAL_INSTALL_LAYOUT (the Debian package, packaging/): the default configs are the installed
 # conffiles under /etc/openral, and libddsc is found in the package's private library directory.
@@ -49,7 +49,8 @@ else()
   set(_openral_node_config ${PROJECT_SOURCE_DIR}/config/panda_mobile/node.yaml)
   set(_openral_loopback_config ${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml)
 endif()
-target_compile_definitions(panda_mobile_hal PRIVATE
-  OPENRAL_DEFAULT_NODE_CONFIG="${_openral_node_config}"
-  OPENRAL_LOOPBACK_CYCLONE_CONFIG="${_openral_loopback_config}")
+# Only default_paths.cpp sees the layout, so main.cpp's object is the same in both layouts (and
+# ccache gives the package build the one of the source-tree build).
+set_source_files_properties(app/default_paths.cpp PROPERTIES COMPILE_DEFINITIONS
+  "OPENRAL_DEFAULT_NODE_CONFIG=\"${_openral_node_config}\";OPENRAL_LOOPBACK_CYCLONE_CONFIG=\"${_openral_loopback_config}\"")
 install(TARGETS panda_mobile_hal RUNTIME DESTINATION bin)

@@ -6,7 +6,8 @@
 # what changed.
 #
 # Usage: bash scripts/build_package.sh
-# Environment: OPENRAL_PACKAGE_BUILD_DIR (default <repo>/build-deb), OPENRAL_JOBS (default 2).
+# Environment: OPENRAL_PACKAGE_BUILD_DIR (default <repo>/build-deb), OPENRAL_JOBS (default 2),
+#   OPENRAL_PACKAGE_CMAKE_ARGS (extra CMake arguments, e.g. "-DOPENRAL_STRICT=ON").
 set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -16,10 +17,11 @@ log() { printf '[package %(%H:%M:%S)T] %s\n' -1 "$*" >&2; }
 
 generator=()
 command -v ninja >/dev/null && [[ ! -f "$BUILD/CMakeCache.txt" ]] && generator=(-G Ninja)
-log "configure $BUILD"
+log "configure $BUILD ${OPENRAL_PACKAGE_CMAKE_ARGS:-}"
+# shellcheck disable=SC2086  # OPENRAL_PACKAGE_CMAKE_ARGS is a list of arguments on purpose
 nice -n 10 cmake -S "$ROOT" -B "$BUILD" "${generator[@]}" \
   -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF -DOPENRAL_BUILD_PYTHON=OFF \
-  -DOPENRAL_INSTALL_LAYOUT=ON -DCMAKE_INSTALL_PREFIX=/usr >&2
+  -DOPENRAL_INSTALL_LAYOUT=ON -DCMAKE_INSTALL_PREFIX=/usr ${OPENRAL_PACKAGE_CMAKE_ARGS:-} >&2
 # Only what the package installs (the node, its man page); not the benchmarks or the renderer.
 log "build panda_mobile_hal (-j$JOBS)"
 nice -n 10 cmake --build "$BUILD" --target panda_mobile_hal -j "$JOBS" >&2

@@ -16,6 +16,8 @@
 #include "openral_hal/node/hal_node.hpp"
 #include "openral_hal/node/version.hpp"
 
+#include "default_paths.hpp"
+
 namespace
 {
 
@@ -33,7 +35,7 @@ int run(const std::string & config_file, const NodeOverrides & overrides)
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
   NodeConfig config = NodeConfig::load(config_file, overrides);
-  config.fallback_cyclone_config = OPENRAL_LOOPBACK_CYCLONE_CONFIG;
+  config.fallback_cyclone_config = openral::hal::app::kLoopbackCycloneConfig;
   HalNode node(std::move(config));
   node.configure();
   node.activate();
@@ -54,7 +56,7 @@ int run(const std::string & config_file, const NodeOverrides & overrides)
 
 int main(int argc, char ** argv)
 {
-  std::string config_file = OPENRAL_DEFAULT_NODE_CONFIG;
+  std::string config_file = openral::hal::app::kDefaultNodeConfig;
   NodeOverrides o;
   std::string log_level{"info"};
   CLI::App app{
