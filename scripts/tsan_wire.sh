@@ -9,8 +9,10 @@ set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
 BUILD="${OPENRAL_TSAN_BUILD_DIR:-$ROOT/build-tsan}"
+# -g1: line tables and function names, all that TSan's reports print (RelWithDebInfo's -O2 kept).
 PATH="$ROOT/.venv/bin:$PATH" cmake -S . -B "$BUILD" -G Ninja -DOPENRAL_SANITIZE=thread \
-  -DOPENRAL_BUILD_PYTHON=OFF -DBUILD_TESTING=OFF >/dev/null
+  -DOPENRAL_BUILD_PYTHON=OFF -DBUILD_TESTING=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" >/dev/null
 cmake --build "$BUILD" -j "$(nproc)" --target panda_mobile_hal
 LOGS="$(mktemp -d)"
 trap 'rm -rf "$LOGS"' EXIT
