@@ -18,6 +18,7 @@ TOPICS = {
     "joint_states": ("/joint_states", "sensor_msgs/msg/JointState"),
     "status": ("/openral/hal/status", "openral_msgs/msg/HalStatus"),
     "ee_pose": ("/openral/hal/ee_pose", "geometry_msgs/msg/PoseStamped"),
+    "object_pose": ("/openral/hal/object_pose", "geometry_msgs/msg/PoseStamped"),
     # What the policy sent (the typed chunks), so demo/replay_bag.py can send it again.
     "joint_position": ("/openral/safe_action/joint_position", "openral_msgs/msg/JointPositionChunk"),
     "cartesian_delta": ("/openral/safe_action/cartesian_delta", "openral_msgs/msg/CartesianDeltaChunk"),
@@ -48,6 +49,17 @@ class BagRecorder:
             for key, (topic, msgtype) in TOPICS.items()
         }
         self.counts = {key: 0 for key in TOPICS}
+        self._store = store
+
+    def write_image(self, camera: str, sample, stamp_ns: int) -> None:
+        """A sensor_msgs/Image of camera `camera` (its topic /camera/<camera>/image_raw, added on
+        first use)."""
+        key = f"camera/{camera}"
+        if key not in self._connections:
+            self._connections[key] = self._writer.add_connection(
+                f"/camera/{camera}/image_raw", "sensor_msgs/msg/Image", typestore=self._store)
+            self.counts[key] = 0
+        self.write(key, sample, stamp_ns)
 
     def write(self, key: str, sample, stamp_ns: int) -> None:
         self._writer.write(self._connections[key], stamp_ns, bytes(sample.serialize()))

@@ -1,0 +1,482 @@
+"""OpenRalEnv: the HAL node as a Gymnasium env with robosuite 1.5 PandaOmron's conventions.
+
+  from openral_client.env import OpenRalEnv
+  with OpenRalEnv(seed_base=0) as env:          # starts a lockstep MuJoCo node on a fresh domain
+      obs, info = env.reset(seed=1)
+      obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
+
+Actions: robosuite PandaOmron's 12-D composite action in [-1, 1] (robot.yaml's layout
+`robosuite_panda_omron`: arm OSC delta 0-5, torso 6, base forward/side/yaw 7-9, gripper 10
+with +1 closed, mode flag 11), clipped to [-1, 1] as robosuite's controllers clip their input,
+split by the slot dispatcher into the typed chunks of one trace. The panda_mobile has no torso
+and no base/arm mode switch: slots 6 and 11 are accepted and ignored (robosuite's defaults, 0
+and -1, are what the node does).
+
+Observations: openral_client.observation (robosuite keys and conventions), plus
+`<camera>_image` for every camera the node publishes (auto-detected).
+
+Lockstep node: step() sends one trace and returns the observation of the tick that applied it.
+Real-time node: step() sends one trace and waits for the tick that applied it, so a loop of
+step() runs at the node's tick rate. reset() is the node's episode reset (topic
+openral/hal/reset); a node without it runs one episode, and a second reset() raises.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import tempfile
+import time
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from openral_client import process
+from openral_client.dispatcher import Dispatcher
+from openral_client.observation import OBJECT_KEYS, VECTOR_KEYS, observation
+from openral_client.tasks import Task
+
+ROBOT_YAML = process.REPO / "config" / "panda_mobile" / "robot.yaml"
+LAYOUT = "robosuite_panda_omron"
+RESET_RESULTS = {0: "NONE", 1: "DONE", 2: "REFUSED_NOT_HELD", 3: "REFUSED_INVALID", 4: "REFUSED_UNSUPPORTED"}
+
+
+class NodeError(RuntimeError):
+    """The node did not do what the env asked in time (or exited); the message has its log tail."""
+
+
+class OpenRalEnv(gym.Env):
+    """A panda_mobile HAL node as a Gymnasium env (see the module doc)."""
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 20}
+
+    def __init__(self, *, client=None, build_dir=None, domain: int | None = None, namespace: str = "/",
+                 backend: str = "mujoco", rate: int = 20, lockstep: bool = True, node_args=(),
+                 task: str | Path | Task | None = "pick_kettle", cameras="auto", image_convention: str = "opencv",
+                 robot_yaml: Path | str = ROBOT_YAML, render_mode: str | None = None, timeout: float = 10.0,
+                 node_log: Path | str | None = None) -> None:
+        """client None: start a node (`backend`, `rate`, `lockstep`, `node_args`) on `domain`
+        (None: process.fresh_domain()) through openral_client.process, stopped by close().
+        client given: drive that HalClient's node (`lockstep` must say how it runs).
+        cameras: "auto" (every camera/<name>/image_raw the node publishes), a list of names, or ().
+        image_convention: "opencv" (row 0 at the top, as ROS images) or "opengl" (flipped, as
+        robosuite's default macros.IMAGE_CONVENTION)."""
+        super().__init__()
+        process.use_loopback_dds()
+        self.lockstep = lockstep
+        self.timeout = timeout
+        self.render_mode = render_mode
+        self.namespace = namespace
+        self.task = task if isinstance(task, Task) or task is None else Task.load(task)
+        if image_convention not in ("opencv", "opengl"):
+            raise ValueError("image_convention is 'opencv' or 'opengl'")
+        self._flip = image_convention == "opengl"
+        self.dispatcher = Dispatcher.from_robot_yaml(robot_yaml, LAYOUT, check_constants=False)
+        self._recorder = None
+        self._stack = contextlib.ExitStack()
+        self._proc = None
+        self._log_path = None
+        try:
+            if client is None:
+                client = self._start(build_dir, domain, backend, rate, lockstep, tuple(node_args), node_log)
+            self.client = client
+            self._link = _Link(client, namespace)
+            self._link.wait_first_tick(self.timeout, self._alive)
+            self._link.open_cameras(cameras, self.timeout, self._alive)
+        except BaseException:
+            self._stack.close()
+            raise
+        self.cameras = list(self._link.cameras)
+        self.has_object = self._link.has_object
+        status = self._link.status
+        self._trace = int(status.last_applied_trace_id)
+        self._request = int(getattr(status, "reset_request_id", 0))
+        self.reset_supported = self._link.reset_writer is not None
+        self._counters = _counters(status)
+        self._steps_since_start = 0
+        self._check = None
+        self._last_obs = None
+
+        self.action_space = spaces.Box(-1.0, 1.0, shape=(self.dispatcher.size,), dtype=np.float32)
+        obs_spaces = {k: spaces.Box(-np.inf, np.inf, shape=(n,), dtype=np.float64) for k, n in VECTOR_KEYS.items()}
+        if self.has_object:
+            obs_spaces.update({k: spaces.Box(-np.inf, np.inf, shape=(n,), dtype=np.float64)
+                               for k, n in OBJECT_KEYS.items()})
+        for name, (h, w) in self._link.camera_shapes.items():
+            obs_spaces[f"{name}_image"] = spaces.Box(0, 255, shape=(h, w, 3), dtype=np.uint8)
+        self.observation_space = spaces.Dict(obs_spaces)
+
+    @property
+    def recorder(self):
+        """A BagRecorder (openral_client.bag) that gets, from the next reset() on, the chunks
+        each step sends and everything the node publishes (cameras included); None: off."""
+        return self._recorder
+
+    @recorder.setter
+    def recorder(self, value) -> None:
+        self._recorder = value
+        self._link.recording = value is not None
+
+    # --- node life -------------------------------------------------------------------------
+    def _start(self, build_dir, domain, backend, rate, lockstep, node_args, node_log):
+        from openral_client.client import HalClient
+
+        domain = process.fresh_domain() if domain is None else domain
+        args = ["--backend", backend, "--rate", str(rate), "--namespace", self.namespace]
+        if lockstep:
+            # A trace's chunks are written back to back; a generous wait keeps a busy host from
+            # splitting one into a partial trace.
+            args += ["--lockstep", "--lockstep-wait", "1.0"]
+        if node_log is None:
+            fd, node_log = tempfile.mkstemp(prefix="openral-env-node-", suffix=".log")
+            os.close(fd)
+            self._stack.callback(lambda p=node_log: Path(p).unlink(missing_ok=True))
+        self._log_path = Path(node_log)
+        log = self._stack.enter_context(open(self._log_path, "w"))
+        self._proc = self._stack.enter_context(process.hal_node(build_dir, domain, *args, *node_args, stdout=log))
+        client = HalClient(domain, namespace=self.namespace)
+        self._stack.callback(client.close)
+        client.wait_matched(timeout=self.timeout)
+        self.domain = domain
+        return client
+
+    def _alive(self) -> None:
+        if self._proc is not None and self._proc.poll() is not None:
+            raise NodeError(f"the node exited with {self._proc.returncode}: {self.node_log_tail()}")
+
+    def node_log_tail(self, n: int = 2000) -> str:
+        if self._log_path is None or not self._log_path.exists():
+            return "(no node log: the env did not start the node)"
+        return self._log_path.read_text(errors="replace")[-n:]
+
+    def close(self) -> None:
+        self._stack.close()
+        super().close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    # --- Gymnasium API ---------------------------------------------------------------------
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        """The node's episode reset, drawn from `seed` (None: the next draw of the env's own
+        generator, which reset(seed=...) seeds). options["initial_state"] = {"base_pose": [x,
+        y, yaw], "arm_joints": [7], "object_pose": [x, y, z, qx, qy, qz, qw]} sets the state
+        instead of drawing it. @return (obs, info)."""
+        super().reset(seed=seed)
+        node_seed = int(seed) if seed is not None else int(self.np_random.integers(0, 2**63 - 1))
+        if self.reset_supported:
+            status = self._node_reset(node_seed, (options or {}).get("initial_state"))
+            stamp = int(status.episode_start_ns)
+        else:
+            if self._steps_since_start or (options or {}).get("initial_state"):
+                raise NodeError("this node has no episode reset (no openral/hal/reset in its build): "
+                                "the env runs one episode, from the node's initial state")
+            status = self._link.status
+            stamp = int(status.sim_time_ns)
+        self._link.forget_before(stamp)  # a bag holds this episode, from its first tick
+        obs = self._observation(stamp)
+        self._check = self.task.checker() if self.task else None
+        if self._check:
+            self._check.update(obs)
+        self._counters = _counters(self._link.status)
+        self._last_obs = obs
+        info = {"seed": node_seed, "episode_id": int(getattr(status, "episode_id", 0)), "sim_time_ns": stamp,
+                "tick": int(status.tick)}
+        return obs, info
+
+    def step(self, action):
+        a = np.clip(np.asarray(action, dtype=np.float64).reshape(-1), -1.0, 1.0)
+        if a.shape != (self.dispatcher.size,):
+            raise ValueError(f"action of shape {np.shape(action)}: expected ({self.dispatcher.size},)")
+        if self._check is None and self.task is not None:
+            raise gym.error.ResetNeeded("call reset() before step()")
+        trace = self.dispatcher.dispatch(a)
+        self._trace += 1
+        seen = int(self._link.status.sim_time_ns)
+        record = (lambda topic, sample: self._recorder.write_chunk(topic, sample, seen)) if self._recorder else None
+        trace.send(self.client, self._trace, on_write=record)
+        status = self._link.wait_status(lambda s: s.last_applied_trace_id >= self._trace, self.timeout, self._alive)
+        self._steps_since_start += 1
+        obs = self._observation(int(status.sim_time_ns))
+        terminated = truncated = False
+        reward = 0.0
+        if self._check is not None:
+            self._check.update(obs)
+            terminated, truncated = self._check.terminated, self._check.truncated
+            reward = 1.0 if self._check.success else 0.0
+        counters = _counters(status)
+        info = {"tick": int(status.tick), "sim_time_ns": int(status.sim_time_ns), "trace_id": self._trace,
+                "dropped": {k: v - self._counters["dropped"].get(k, 0) for k, v in counters["dropped"].items()
+                            if v != self._counters["dropped"].get(k, 0)},
+                **{k: v - self._counters.get(k, 0) for k, v in counters.items() if k != "dropped"},
+                "dropped_total": counters["dropped"], "watchdog_tripped": bool(status.watchdog_tripped),
+                "stale_images": self._link.stale_images}
+        if self._check is not None:
+            info.update({"success": self._check.success, "failure": self._check.failure,
+                         "task_progress": dict(self._check.best)})
+        self._counters = counters
+        self._last_obs = obs
+        return obs, reward, terminated, truncated, info
+
+    def render(self):
+        """The first camera's image of the last observation (render_mode "rgb_array"), or None."""
+        if self.render_mode != "rgb_array" or self._last_obs is None or not self.cameras:
+            return None
+        return self._last_obs[f"{self.cameras[0]}_image"]
+
+    # --- internals -------------------------------------------------------------------------
+    def _node_reset(self, seed: int, initial_state: dict | None):
+        link = self._link
+        if not self.lockstep and not link.status.watchdog_tripped:
+            # A real-time node resets only while its watchdog holds the robot: stay silent
+            # until it does (command_timeout after the last trace).
+            link.wait_status(lambda s: s.watchdog_tripped, self.timeout, self._alive)
+        self._request += 1
+        link.send_reset(self._request, seed, initial_state)
+        status = link.wait_status(lambda s: s.reset_request_id >= self._request, self.timeout, self._alive)
+        if status.last_reset_result != 1:
+            raise NodeError(f"the node refused reset {self._request}: "
+                            f"{RESET_RESULTS.get(status.last_reset_result, status.last_reset_result)}")
+        return status
+
+    def _observation(self, stamp: int) -> dict:
+        js, ee, obj, images = self._link.tick(stamp, self.timeout, self._alive, exact_images=self.lockstep)
+        if self._recorder is not None:
+            self._link.record(self._recorder, stamp)
+        if self._flip:
+            images = {k: v[::-1].copy() for k, v in images.items()}
+        return observation(js, ee, obj if self.has_object else None, images)
+
+
+def _counters(status) -> dict:
+    """The node's loss counters in a status: drops by reason, and every other *dropped* /
+    *skipped* / *lost* count it has (e.g. tick records the publisher missed, frames not rendered)."""
+    from openral_client.client import DROP_REASONS
+
+    out: dict = {"dropped": {DROP_REASONS[i]: int(n) for i, n in enumerate(status.dropped) if i < len(DROP_REASONS)}}
+    for name in vars(status):
+        if name != "dropped" and any(w in name for w in ("dropped", "skipped", "lost")):
+            value = getattr(status, name)
+            if isinstance(value, int):
+                out[name] = value
+            elif isinstance(value, (list, tuple)) and all(isinstance(v, int) for v in value):
+                out[name] = int(sum(value))
+    return out
+
+
+class _Link:
+    """The env's readers: the newest status, and per tick stamp the joint_states, ee_pose,
+    object_pose and camera images (a few ticks kept; images are large)."""
+
+    KEEP = 8  # ticks of samples kept
+
+    def __init__(self, client, namespace: str) -> None:
+        from cyclonedds.core import InstanceState, ReadCondition, SampleState, ViewState, WaitSet
+
+        self.client = client
+        self.namespace = namespace
+        self.status = None
+        self.js: dict[int, object] = {}
+        self.ee: dict[int, object] = {}
+        self.obj: dict[int, object] = {}
+        self.images: dict[str, dict[int, object]] = {}
+        self.cameras: list[str] = []
+        self.camera_shapes: dict[str, tuple[int, int]] = {}
+        self.has_object = False
+        self.stale_images = 0
+        self._readers = {}
+        self._any = SampleState.Any | ViewState.Any | InstanceState.Any
+        self._waitset = WaitSet(client.participant)
+        self._waitset.attach(ReadCondition(client.status, self._any))
+        self._ReadCondition = ReadCondition
+        self.reset_writer = self._reset_writer()
+        self.recording = False
+        self._unrecorded: list = []  # (bag key, sample, stamp) not yet written, while recording
+
+    def _reset_writer(self):
+        try:
+            import openral_topics as topics
+            from openral_msgs.msg.dds_ import ResetRequest_
+        except ImportError:
+            return None
+        if not hasattr(topics, "RESET"):
+            return None
+        from cyclonedds.pub import DataWriter
+        from cyclonedds.topic import Topic
+
+        from openral_client.client import _qos, dds_topic
+
+        dp = self.client.participant
+        self._ResetRequest = ResetRequest_
+        return DataWriter(dp, Topic(dp, dds_topic(self.namespace, topics.RESET), ResetRequest_),
+                          qos=_qos(8, ResetRequest_))
+
+    def send_reset(self, request_id: int, seed: int, initial_state: dict | None) -> None:
+        from openral_client.client import HalClient
+
+        st = initial_state or {}
+        msg = self._ResetRequest(request_id=request_id, seed=seed, has_initial_state=initial_state is not None,
+                                 base_pose=[float(v) for v in st.get("base_pose", [0.0] * 3)],
+                                 arm_joints=[float(v) for v in st.get("arm_joints", [0.0] * 7)],
+                                 object_pose=[float(v) for v in st.get("object_pose", [0.0] * 7)])
+        with HalClient._write_lock:
+            self.reset_writer.write(msg)
+
+    # --- reading ---------------------------------------------------------------------------
+    def drain(self) -> None:
+        from openral_client.client import valid
+        from openral_client.digest import stamp_ns
+
+        c = self.client
+        for m in valid(c.joint_states.take(N=256)):
+            self._keep(self.js, stamp_ns(m), m, "joint_states")
+        for m in valid(c.ee_pose.take(N=256)):
+            self._keep(self.ee, stamp_ns(m), m, "ee_pose")
+        for m in valid(c.object_pose.take(N=256)):
+            self.has_object = True
+            self._keep(self.obj, stamp_ns(m), m, "object_pose")
+        for name, reader in self._readers.items():
+            for m in valid(reader.take(N=16)):
+                self._keep(self.images[name], stamp_ns(m), m, f"camera/{name}")
+        for m in valid(c.status.take(N=256)):
+            if self.status is None or m.tick >= self.status.tick:
+                if self.recording and (self.status is None or m.tick > self.status.tick):
+                    self._unrecorded.append(("status", m, int(m.sim_time_ns)))
+                self.status = m
+
+    def _keep(self, store: dict, stamp: int, msg, key: str) -> None:
+        if stamp not in store and self.recording:
+            self._unrecorded.append((key, msg, stamp))
+        store[stamp] = msg
+        if len(store) > self.KEEP:
+            for s in sorted(store)[: len(store) - self.KEEP]:
+                del store[s]
+
+    def _wait(self, done, timeout: float, alive, what: str):
+        from cyclonedds.util import duration
+
+        end = time.monotonic() + timeout
+        while True:
+            self.drain()
+            got = done()
+            if got:
+                return got
+            if time.monotonic() > end:
+                raise NodeError(f"no {what} within {timeout:.1f} s")
+            alive()
+            self._waitset.wait(duration(milliseconds=2))
+
+    def wait_status(self, predicate, timeout: float, alive):
+        return self._wait(lambda: self.status if self.status is not None and predicate(self.status) else None,
+                          timeout, alive, "matching status")
+
+    def wait_first_tick(self, timeout: float, alive) -> None:
+        """A status and that tick's joint_states and ee_pose; then whether object poses come."""
+        self._wait(lambda: self.status is not None and int(self.status.sim_time_ns) in self.js
+                   and int(self.status.sim_time_ns) in self.ee, timeout, alive, "first tick from the node")
+        stamp = int(self.status.sim_time_ns)
+        # The node writes a tick's object pose before its status: one status later, a backend
+        # with an object has shown it.
+        tick = self.status.tick
+        with contextlib.suppress(NodeError):
+            self._wait(lambda: self.has_object or (self.status.tick > tick) or None, 0.5, alive, "")
+        self.has_object = self.has_object or stamp in self.obj
+
+    def open_cameras(self, cameras, timeout: float, alive) -> None:
+        if not cameras:
+            return
+        try:
+            from sensor_msgs.msg.dds_ import Image_
+        except ImportError:  # a build without the camera types publishes no images
+            if cameras != "auto":
+                raise NodeError(f"cameras {list(cameras)} asked for, but this build has no sensor_msgs/Image "
+                                "type") from None
+            return
+        names = self._discover_cameras() if cameras == "auto" else list(cameras)
+        from cyclonedds.sub import DataReader
+        from cyclonedds.topic import Topic
+
+        from openral_client.client import _qos, dds_topic
+
+        dp = self.client.participant
+        for name in names:
+            reader = DataReader(dp, Topic(dp, dds_topic(self.namespace, f"camera/{name}/image_raw"), Image_),
+                                qos=_qos(4, Image_))
+            self._readers[name] = reader
+            self.images[name] = {}
+            self._waitset.attach(self._ReadCondition(reader, self._any))
+        if names:
+            # The image size, from the first frame of each camera (a lockstep node re-sends its
+            # initial state, images included, until the first trace).
+            self._wait(lambda: all(self.images[n] for n in names), timeout, alive, f"images from {names}")
+            for n in names:
+                m = self.images[n][max(self.images[n])]
+                self.camera_shapes[n] = (int(m.height), int(m.width))
+        self.cameras = names
+
+    def _discover_cameras(self, grace: float = 0.5) -> list[str]:
+        """Every camera/<name>/image_raw writer in the node's namespace, from DDS discovery
+        (the builtin publication topic): discovery of the node's other writers has happened by
+        now (its status reached us), and a short grace lets the rest of its announcements in."""
+        import re
+
+        from cyclonedds.builtin import BuiltinDataReader, BuiltinTopicDcpsPublication
+
+        from openral_client.client import dds_topic
+
+        pattern = re.compile(re.escape(dds_topic(self.namespace, "camera/")) + r"([^/]+)/image_raw$")
+        reader = BuiltinDataReader(self.client.participant, BuiltinTopicDcpsPublication)
+        found: set[str] = set()
+        end = time.monotonic() + grace
+        while time.monotonic() < end:
+            for sample in reader.take(N=256):
+                m = pattern.match(getattr(sample, "topic_name", "") or "")
+                if m:
+                    found.add(m.group(1))
+            time.sleep(0.02)
+        return sorted(found)
+
+    def tick(self, stamp: int, timeout: float, alive, exact_images: bool):
+        """(joint_states, ee_pose, object_pose or None, {camera: H x W x 3}) of the tick at `stamp`.
+        Images: that tick's frame; a real-time node may skip rendering one (counted by the
+        node), so there the newest frame at or before `stamp` is taken after one short wait."""
+        from openral_client.observation import image_array
+
+        self._wait(lambda: stamp in self.js and stamp in self.ee and (not self.has_object or stamp in self.obj),
+                   timeout, alive, f"state of the tick at {stamp} ns")
+        images = {}
+        for name in self.cameras:
+            frames = self.images[name]
+            try:
+                self._wait(lambda f=frames: stamp in f, timeout if exact_images else 0.05, alive,
+                           f"{name} image of the tick at {stamp} ns")
+                msg = frames[stamp]
+            except NodeError:
+                older = [s for s in frames if s <= stamp]
+                if not older:
+                    raise
+                self.stale_images += 1
+                msg = frames[max(older)]
+            images[name] = image_array(msg)
+        return self.js[stamp], self.ee[stamp], self.obj.get(stamp), images
+
+    def forget_before(self, stamp: int) -> None:
+        self.drain()
+        self._unrecorded = [x for x in self._unrecorded if x[2] >= stamp]
+
+    def record(self, recorder, up_to: int) -> None:
+        """Write every sample not yet in the bag, up to the tick at `up_to`, once each."""
+        keep = []
+        for key, m, s in self._unrecorded:
+            if s > up_to:
+                keep.append((key, m, s))
+            elif key.startswith("camera/"):
+                recorder.write_image(key.split("/", 1)[1], m, s)
+            else:
+                recorder.write(key, m, s)
+        self._unrecorded = keep

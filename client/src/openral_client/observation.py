@@ -1,0 +1,133 @@
+"""What the node publishes for one tick, as robosuite 1.5 PandaOmron's observation dict.
+
+Pure functions of the samples (numpy only), so the mapping is tested without a node. The
+conventions follow robosuite's own source (robots/robot.py, robots/mobile_robot.py) and
+RoboCasa's object observables:
+
+  robot0_joint_pos / _cos / _sin / _vel  the 7 arm joints (panda_joint1..7) [rad], [rad/s]
+  robot0_eef_pos        the grasp site (grip_site, between the pads) in the world frame [m]
+  robot0_eef_quat       the hand's orientation in the world frame, (x, y, z, w) as robosuite's
+                        convert_quat(..., to="xyzw"); the site has the hand body's orientation,
+                        so this is robosuite's body-queried eef_quat and eef_quat_site at once
+  robot0_gripper_qpos   robosuite's two finger joints: finger 1 in [0, 0.04], finger 2 in
+                        [-0.04, 0] (mirrored), each half the node's panda_gripper opening [m]
+  robot0_gripper_qvel   their velocities, the same way [m/s]
+  robot0_base_pos       the base centre in the world frame [m] (base_link, on the floor: z = 0)
+  robot0_base_quat      the base orientation (yaw only), (x, y, z, w)
+  robot0_base_to_eef_pos / _quat   the EE pose in the base frame (robosuite's mobile-robot keys)
+  obj_pos, obj_quat     the kettle in the world frame (RoboCasa names its task object "obj")
+  obj_to_robot0_eef_pos / _quat    the kettle's pose in the EE frame (RoboCasa's relative keys)
+  <camera>_image        H x W x 3 uint8, rgb, row 0 at the top (robosuite's images are flipped
+                        upside down unless macros.IMAGE_CONVENTION = "opencv"; this is that
+                        "opencv" convention, as ROS images are)
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+ARM_JOINTS = tuple(f"panda_joint{i}" for i in range(1, 8))
+BASE_JOINTS = ("base_x", "base_y", "base_yaw")
+GRIPPER_JOINT = "panda_gripper"
+
+
+def quat_to_mat(q) -> np.ndarray:
+    """(x, y, z, w) -> 3x3 rotation matrix."""
+    x, y, z, w = (float(v) for v in q)
+    n = x * x + y * y + z * z + w * w
+    s = 2.0 / n if n > 0 else 0.0
+    return np.array([
+        [1 - s * (y * y + z * z), s * (x * y - z * w), s * (x * z + y * w)],
+        [s * (x * y + z * w), 1 - s * (x * x + z * z), s * (y * z - x * w)],
+        [s * (x * z - y * w), s * (y * z + x * w), 1 - s * (x * x + y * y)],
+    ])
+
+
+def mat_to_quat(m) -> np.ndarray:
+    """3x3 rotation matrix -> (x, y, z, w), w >= 0."""
+    m = np.asarray(m, dtype=float)
+    t = np.trace(m)
+    if t > 0:
+        s = 2.0 * np.sqrt(t + 1.0)
+        q = [(m[2, 1] - m[1, 2]) / s, (m[0, 2] - m[2, 0]) / s, (m[1, 0] - m[0, 1]) / s, 0.25 * s]
+    elif m[0, 0] > m[1, 1] and m[0, 0] > m[2, 2]:
+        s = 2.0 * np.sqrt(1.0 + m[0, 0] - m[1, 1] - m[2, 2])
+        q = [0.25 * s, (m[0, 1] + m[1, 0]) / s, (m[0, 2] + m[2, 0]) / s, (m[2, 1] - m[1, 2]) / s]
+    elif m[1, 1] > m[2, 2]:
+        s = 2.0 * np.sqrt(1.0 + m[1, 1] - m[0, 0] - m[2, 2])
+        q = [(m[0, 1] + m[1, 0]) / s, 0.25 * s, (m[1, 2] + m[2, 1]) / s, (m[0, 2] - m[2, 0]) / s]
+    else:
+        s = 2.0 * np.sqrt(1.0 + m[2, 2] - m[0, 0] - m[1, 1])
+        q = [(m[0, 2] + m[2, 0]) / s, (m[1, 2] + m[2, 1]) / s, 0.25 * s, (m[1, 0] - m[0, 1]) / s]
+    q = np.array(q)
+    q /= np.linalg.norm(q)
+    return -q if q[3] < 0 else q
+
+
+def yaw_quat(yaw: float) -> np.ndarray:
+    return np.array([0.0, 0.0, np.sin(yaw / 2.0), np.cos(yaw / 2.0)])
+
+
+def pose_in(frame_pos, frame_quat, pos, quat) -> tuple[np.ndarray, np.ndarray]:
+    """The pose (pos, quat) given in the world frame, expressed in the frame (frame_pos, frame_quat)."""
+    r = quat_to_mat(frame_quat)
+    return r.T @ (np.asarray(pos, float) - np.asarray(frame_pos, float)), mat_to_quat(r.T @ quat_to_mat(quat))
+
+
+def _pose(msg) -> tuple[np.ndarray, np.ndarray]:
+    p, q = msg.pose.position, msg.pose.orientation
+    return np.array([p.x, p.y, p.z]), np.array([q.x, q.y, q.z, q.w])
+
+
+def image_array(msg) -> np.ndarray:
+    """A sensor_msgs/Image (rgb8) as H x W x 3 uint8 (a copy: the sample's buffer is not kept)."""
+    if msg.encoding != "rgb8":
+        raise ValueError(f"image encoding {msg.encoding!r}: only rgb8 is read")
+    h, w, step = int(msg.height), int(msg.width), int(msg.step)
+    raw = np.frombuffer(bytes(msg.data), dtype=np.uint8)
+    return raw.reshape(h, step)[:, : 3 * w].reshape(h, w, 3).copy()
+
+
+def observation(joint_state, ee_pose, object_pose=None, images: dict | None = None) -> dict[str, np.ndarray]:
+    """One tick's samples (sensor_msgs/JointState, geometry_msgs/PoseStamped, the optional object
+    PoseStamped, {camera name: sensor_msgs/Image}) -> the robosuite-keyed observation."""
+    names = list(joint_state.name)
+    pos = dict(zip(names, joint_state.position))
+    vel = dict(zip(names, joint_state.velocity)) if len(joint_state.velocity) == len(names) else {}
+    arm = np.array([pos[j] for j in ARM_JOINTS], dtype=np.float64)
+    arm_vel = np.array([vel.get(j, 0.0) for j in ARM_JOINTS], dtype=np.float64)
+    opening, opening_vel = float(pos[GRIPPER_JOINT]), float(vel.get(GRIPPER_JOINT, 0.0))
+    x, y, yaw = (float(pos[j]) for j in BASE_JOINTS)
+    eef_pos, eef_quat = _pose(ee_pose)
+    base_pos, base_quat = np.array([x, y, 0.0]), yaw_quat(yaw)
+    base_to_eef_pos, base_to_eef_quat = pose_in(base_pos, base_quat, eef_pos, eef_quat)
+    obs = {
+        "robot0_joint_pos": arm,
+        "robot0_joint_pos_cos": np.cos(arm),
+        "robot0_joint_pos_sin": np.sin(arm),
+        "robot0_joint_vel": arm_vel,
+        "robot0_eef_pos": eef_pos,
+        "robot0_eef_quat": eef_quat,
+        "robot0_gripper_qpos": np.array([opening / 2.0, -opening / 2.0]),
+        "robot0_gripper_qvel": np.array([opening_vel / 2.0, -opening_vel / 2.0]),
+        "robot0_base_pos": base_pos,
+        "robot0_base_quat": base_quat,
+        "robot0_base_to_eef_pos": base_to_eef_pos,
+        "robot0_base_to_eef_quat": base_to_eef_quat,
+    }
+    if object_pose is not None:
+        obj_pos, obj_quat = _pose(object_pose)
+        rel_pos, rel_quat = pose_in(eef_pos, eef_quat, obj_pos, obj_quat)
+        obs.update({"obj_pos": obj_pos, "obj_quat": obj_quat,
+                    "obj_to_robot0_eef_pos": rel_pos, "obj_to_robot0_eef_quat": rel_quat})
+    for name, msg in (images or {}).items():
+        obs[f"{name}_image"] = msg if isinstance(msg, np.ndarray) else image_array(msg)
+    return {k: (v if v.dtype == np.uint8 else v.astype(np.float64)) for k, v in obs.items()}
+
+
+VECTOR_KEYS = {  # key -> length, for the observation space
+    "robot0_joint_pos": 7, "robot0_joint_pos_cos": 7, "robot0_joint_pos_sin": 7, "robot0_joint_vel": 7,
+    "robot0_eef_pos": 3, "robot0_eef_quat": 4, "robot0_gripper_qpos": 2, "robot0_gripper_qvel": 2,
+    "robot0_base_pos": 3, "robot0_base_quat": 4, "robot0_base_to_eef_pos": 3, "robot0_base_to_eef_quat": 4,
+}
+OBJECT_KEYS = {"obj_pos": 3, "obj_quat": 4, "obj_to_robot0_eef_pos": 3, "obj_to_robot0_eef_quat": 4}

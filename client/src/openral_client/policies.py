@@ -1,0 +1,64 @@
+"""Example policies for OpenRalEnv and `openral-eval`: observation dict -> 12-D PandaOmron action.
+
+`ScriptedPick` is the scripted closed-loop pick of the demo (the C++ script in openral_hal,
+sim_backend/include/openral_sim/scripted_pick.hpp) read from the env's observation only, its
+command packed by the node's own packer into the robosuite layout. `openral-eval` runs it when
+no --policy is given.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from openral_client.env import LAYOUT, ROBOT_YAML
+
+
+class ScriptedPick:
+    """Drive to the table, grasp the kettle by its handle, lift, hold. A new script per episode
+    (reset); the policy keeps holding the kettle once the script is done."""
+
+    def __init__(self, robot_yaml=ROBOT_YAML) -> None:
+        import openral_hal as hal
+
+        self._hal = hal
+        self._packer = hal.Packer(hal.RobotDescription.load(str(robot_yaml)), LAYOUT)
+        self.reset()
+
+    def reset(self, seed: int | None = None) -> None:
+        self.script = self._hal.ScriptedPick()
+
+    @property
+    def phase(self) -> str:
+        return self.script.phase.name
+
+    def __call__(self, obs: dict) -> np.ndarray:
+        cmd = self.script.next(snapshot(self._hal, obs))
+        return self._packer.pack(cmd)
+
+
+def snapshot(hal, obs: dict):
+    """The script's input (openral_hal.Snapshot) rebuilt from an OpenRalEnv observation."""
+    s = hal.Snapshot()
+    x, y = obs["robot0_base_pos"][:2]
+    qz, qw = obs["robot0_base_quat"][2:]
+    yaw = 2.0 * math.atan2(qz, qw)
+    opening = float(obs["robot0_gripper_qpos"][0] - obs["robot0_gripper_qpos"][1])
+    s.base_pose = [float(x), float(y), yaw]
+    s.position = [float(x), float(y), yaw, *map(float, obs["robot0_joint_pos"]), opening]
+    s.gripper_opening = opening
+    s.ee_position = list(map(float, obs["robot0_eef_pos"]))
+    s.ee_orientation = list(map(float, obs["robot0_eef_quat"]))
+    if "obj_pos" in obs:
+        s.has_object = True
+        s.object_position = list(map(float, obs["obj_pos"]))
+        s.object_orientation = list(map(float, obs["obj_quat"]))
+    return s
+
+
+def zero(obs: dict) -> np.ndarray:
+    """Hold still: arm holds its pose, base stops, gripper open (robosuite's -1)."""
+    a = np.zeros(12)
+    a[10] = a[11] = -1.0
+    return a
