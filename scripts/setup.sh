@@ -111,7 +111,7 @@ fi
 SITE="$("$PY" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')"
 echo "import os; os.environ.setdefault('CYCLONEDDS_HOME', '$CDDS_PREFIX')" >"$SITE/openral_cyclonedds.pth"
 # Fail now, not in the middle of the build, if the binding or its idlc plugin is unusable.
-"$PY" -c "import cyclonedds.idl, cyclonedds.__idlc__, numpy, pytest, hypothesis, rosbags" \
+"$PY" -c "import cyclonedds.idl, cyclonedds.__idlc__, numpy, pytest, hypothesis, rosbags, gymnasium, tqdm" \
   || { echo "setup.sh: the venv is broken; remove $VENV and re-run" >&2; exit 1; }
 
 # ---- 4. Build -----------------------------------------------------------------------------------

@@ -66,8 +66,12 @@ class BagRecorder:
         self.counts[key] += 1
 
     def write_chunk(self, dds_topic: str, sample, stamp_ns: int) -> None:
-        """A chunk the policy wrote on `dds_topic` (rt/openral/safe_action/...)."""
-        self.write(CHUNK_KEYS[dds_topic], sample, stamp_ns)
+        """A chunk the policy wrote on `dds_topic` (rt[/<namespace>]/openral/safe_action/...;
+        the bag keeps the node-relative name, as it does for the outputs)."""
+        key = CHUNK_KEYS.get(dds_topic)
+        if key is None:
+            key = next(k for t, k in CHUNK_KEYS.items() if dds_topic.endswith(t[2:]))
+        self.write(key, sample, stamp_ns)
 
     def close(self) -> None:
         self._writer.close()

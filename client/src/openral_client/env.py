@@ -119,6 +119,12 @@ class OpenRalEnv(gym.Env):
         self._recorder = value
         self._link.recording = value is not None
 
+    @property
+    def stale_images(self) -> int:
+        """Observations so far whose image of some camera was not the tick's own (skipped by a
+        real-time node's renderer): the newest earlier frame stood in."""
+        return self._link.stale_images
+
     # --- node life -------------------------------------------------------------------------
     def _start(self, build_dir, domain, backend, rate, lockstep, node_args, node_log):
         from openral_client.client import HalClient
@@ -466,8 +472,16 @@ class _Link:
         return self.js[stamp], self.ee[stamp], self.obj.get(stamp), images
 
     def forget_before(self, stamp: int) -> None:
+        """What a bag gets next: the samples from the tick at `stamp` on (those already read
+        too: a lockstep node re-sends its initial state, and each tick goes in once)."""
         self.drain()
-        self._unrecorded = [x for x in self._unrecorded if x[2] >= stamp]
+        if not self.recording:
+            return
+        stores = [("joint_states", self.js), ("ee_pose", self.ee), ("object_pose", self.obj),
+                  *((f"camera/{n}", f) for n, f in self.images.items())]
+        self._unrecorded = [(key, m, s) for key, store in stores for s, m in sorted(store.items()) if s >= stamp]
+        if self.status is not None and self.status.sim_time_ns >= stamp:
+            self._unrecorded.append(("status", self.status, int(self.status.sim_time_ns)))
 
     def record(self, recorder, up_to: int) -> None:
         """Write every sample not yet in the bag, up to the tick at `up_to`, once each."""

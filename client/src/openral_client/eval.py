@@ -1,0 +1,229 @@
+"""`openral-eval`: run a policy for N episodes on K lockstep nodes in parallel, report the success
+rate with its 95 % Wilson interval, and write a summary JSON (and one MCAP bag per episode).
+
+  openral-eval --episodes 20 --seed 0                                   # the built-in scripted pick
+  openral-eval --episodes 50 --seed 0 --policy my_pkg.policy:Policy --robots 2 --record out/eval
+
+--policy module:callable names either a function obs -> 12-D action or a class whose instances
+are one (made once per robot; its `reset(seed)`, if any, runs before every episode). Episode i
+uses seed S + i, whichever robot runs it, so a run's episodes do not depend on K.
+
+Each robot is a process of its own with its own node under /robot<k> on one DDS domain: the
+cyclonedds binding is not safe with several participants driven from threads of one process.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import json
+import math
+import multiprocessing as mp
+import os
+import queue
+import sys
+import time
+import traceback
+from pathlib import Path
+
+DEFAULT_POLICY = "openral_client.policies:ScriptedPick"
+
+
+def wilson_interval(successes: int, n: int, z: float = 1.959963984540054) -> tuple[float, float]:
+    """The Wilson score interval of a binomial proportion (95 % for the default z); (0, 1) for n = 0."""
+    if n <= 0:
+        return 0.0, 1.0
+    if not 0 <= successes <= n:
+        raise ValueError(f"{successes} successes out of {n}")
+    p = successes / n
+    denom = 1.0 + z * z / n
+    centre = (p + z * z / (2 * n)) / denom
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denom
+    return max(0.0, centre - half), min(1.0, centre + half)
+
+
+def load_policy(spec: str):
+    """'module:callable' -> a policy: the callable itself, or an instance if it is a class."""
+    module, sep, attr = spec.partition(":")
+    if not sep or not module or not attr:
+        raise SystemExit(f"openral-eval: --policy {spec!r}: expected module:callable")
+    obj = importlib.import_module(module)
+    for part in attr.split("."):
+        obj = getattr(obj, part)
+    policy = obj() if isinstance(obj, type) else obj
+    if not callable(policy):
+        raise SystemExit(f"openral-eval: --policy {spec!r} is not callable")
+    return policy
+
+
+def run_episode(env, policy, seed: int, recorder=None) -> dict:
+    """One episode: reset(seed), then policy(obs) -> step until terminated or truncated."""
+    t0 = time.monotonic()
+    if hasattr(policy, "reset"):
+        policy.reset(seed)
+    env.recorder = recorder
+    obs, info = env.reset(seed=seed)
+    start_ns, stale = info["sim_time_ns"], env.stale_images
+    steps, dropped = 0, {}
+    terminated = truncated = False
+    while not (terminated or truncated):
+        obs, _, terminated, truncated, info = env.step(policy(obs))
+        steps += 1
+        for k, v in info["dropped"].items():
+            dropped[k] = dropped.get(k, 0) + v
+    env.recorder = None
+    return {"seed": seed, "success": bool(info.get("success")), "failure": bool(info.get("failure")),
+            "truncated": bool(truncated), "steps": steps, "sim_s": (info["sim_time_ns"] - start_ns) / 1e9,
+            "wall_s": time.monotonic() - t0, "dropped": dropped, "stale_images": info["stale_images"] - stale,
+            "task_progress": info.get("task_progress", {})}
+
+
+def _worker(robot: int, args: dict, jobs, results) -> None:
+    """One robot: its node and env, episodes from `jobs` until it is empty."""
+    from openral_client import process
+
+    process.use_loopback_dds()
+    try:
+        from openral_client.env import OpenRalEnv
+
+        policy = load_policy(args["policy"])
+        env = OpenRalEnv(build_dir=args["build"], domain=args["domain"], namespace=f"/robot{robot}",
+                         backend=args["backend"], rate=args["rate"], lockstep=True, task=args["task"])
+    except Exception as e:  # noqa: BLE001 (reported to the parent, which owns the output)
+        results.put({"robot": robot, "fatal": f"{type(e).__name__}: {e}", "trace": traceback.format_exc()})
+        return
+    try:
+        while True:
+            try:
+                index = jobs.get_nowait()
+            except queue.Empty:
+                break
+            seed = args["seed"] + index
+            recorder = bag = None
+            if args["record"]:
+                from openral_client.bag import BagRecorder
+
+                bag = Path(args["record"]) / f"episode-{index:04d}"
+                recorder = BagRecorder(bag, storage="mcap")
+            try:
+                r = run_episode(env, policy, seed, recorder)
+            except Exception as e:  # noqa: BLE001 (an episode that errs is reported, the rest go on)
+                r = {"seed": seed, "success": False, "error": f"{type(e).__name__}: {e}"}
+            finally:
+                if recorder is not None:
+                    recorder.close()
+            r.update({"episode": index, "robot": f"/robot{robot}"})
+            if bag is not None:
+                r["bag"] = str(bag)
+            results.put(r)
+            if "error" in r and "NodeError" in r["error"]:
+                break  # the node is gone or stuck: its remaining episodes go to the other robots
+    finally:
+        env.close()
+        results.put({"robot": robot, "done": True})
+
+
+def evaluate(args) -> dict:
+    from openral_client import process
+
+    process.use_loopback_dds()  # inherited by the workers
+    domain = args.domain if args.domain is not None else process.fresh_domain()
+    robots = max(1, min(args.robots, args.episodes))
+    ctx = mp.get_context("spawn")  # no fork of a process that holds DDS threads
+    jobs, results = ctx.Queue(), ctx.Queue()
+    for i in range(args.episodes):
+        jobs.put(i)
+    shared = {"policy": args.policy, "build": args.build, "domain": domain, "backend": args.backend,
+              "rate": args.rate, "task": args.task, "seed": args.seed, "record": args.record}
+    if args.record:
+        Path(args.record).mkdir(parents=True, exist_ok=True)
+    t0 = time.monotonic()
+    workers = [ctx.Process(target=_worker, args=(k, shared, jobs, results), daemon=True)
+               for k in range(1, robots + 1)]
+    for w in workers:
+        w.start()
+    episodes, fatal, done = [], [], 0
+    bar = _progress(args)
+    while done < robots:
+        try:
+            r = results.get(timeout=1.0)
+        except queue.Empty:
+            if not any(w.is_alive() for w in workers):
+                break
+            continue
+        if r.get("done"):
+            done += 1
+        elif "fatal" in r:
+            fatal.append(r)
+            done += 1
+        else:
+            episodes.append(r)
+            if bar is not None:
+                ok = sum(e["success"] for e in episodes)
+                bar.set_postfix_str(f"success {ok}/{len(episodes)}")
+                bar.update(1)
+    wall = time.monotonic() - t0
+    for w in workers:
+        w.join(timeout=10)
+    if bar is not None:
+        bar.close()
+    episodes.sort(key=lambda e: e["episode"])
+    n, ok = len(episodes), sum(e["success"] for e in episodes)
+    lo, hi = wilson_interval(ok, n)
+    return {
+        "policy": args.policy, "task": args.task, "backend": args.backend, "rate_hz": args.rate,
+        "seed": args.seed, "robots": robots, "domain": domain,
+        "episodes_requested": args.episodes, "episodes_run": n, "successes": ok,
+        "success_rate": ok / n if n else 0.0, "wilson_95": [lo, hi],
+        "errors": [e for e in episodes if "error" in e] + [{k: f[k] for k in ("robot", "fatal")} for f in fatal],
+        "wall_s": wall, "episodes_per_hour": n / wall * 3600 if wall > 0 else 0.0,
+        "record": args.record, "episodes": episodes,
+    }
+
+
+def _progress(args):
+    if args.no_progress:
+        return None
+    from tqdm import tqdm
+
+    return tqdm(total=args.episodes, unit="episode", desc="openral-eval", file=sys.stderr)
+
+
+def main(argv=None) -> int:
+    from openral_client import process
+
+    ap = argparse.ArgumentParser(prog="openral-eval", description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--episodes", type=int, required=True)
+    ap.add_argument("--seed", type=int, default=0, help="episode i is reset with seed S + i")
+    ap.add_argument("--policy", default=DEFAULT_POLICY,
+                    help=f"module:callable, obs dict -> 12-D action (default: {DEFAULT_POLICY})")
+    ap.add_argument("--robots", type=int, default=1, help="namespaced lockstep nodes run in parallel")
+    ap.add_argument("--record", default=None, metavar="DIR", help="one MCAP bag per episode: DIR/episode-NNNN")
+    ap.add_argument("--summary", default=None, metavar="PATH",
+                    help="summary JSON (default: DIR/summary.json with --record, else eval-summary.json)")
+    ap.add_argument("--task", default="pick_kettle", help="a task file, or a name in config/panda_mobile/tasks")
+    ap.add_argument("--backend", choices=["mujoco", "twin"], default="mujoco")
+    ap.add_argument("--rate", type=int, default=20, help="tick rate [Hz]")
+    ap.add_argument("--build", default=str(process.default_build_dir()), help="the node's build directory")
+    ap.add_argument("--domain", type=int, default=None, help="DDS domain (default: a fresh one)")
+    ap.add_argument("--no-progress", action="store_true", help="no progress bar")
+    args = ap.parse_args(argv)
+    if args.episodes < 1 or args.robots < 1:
+        ap.error("--episodes and --robots must be >= 1")
+    os.environ.setdefault("PYTHONUNBUFFERED", "1")
+    s = evaluate(args)
+    summary = Path(args.summary or (Path(args.record) / "summary.json" if args.record else "eval-summary.json"))
+    summary.parent.mkdir(parents=True, exist_ok=True)
+    summary.write_text(json.dumps(s, indent=2))
+    lo, hi = s["wilson_95"]
+    print(f"success {s['successes']}/{s['episodes_run']} = {s['success_rate'] * 100:.1f} % "
+          f"(95 % Wilson interval {lo * 100:.1f}-{hi * 100:.1f} %); {s['robots']} robot(s), "
+          f"{s['wall_s']:.1f} s wall, {s['episodes_per_hour']:.0f} episodes/hour; summary {summary}")
+    for e in s["errors"]:
+        print(f"  error: {e}", file=sys.stderr)
+    return 0 if s["episodes_run"] == args.episodes and not s["errors"] else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
