@@ -10,7 +10,9 @@ action (arm holds its pose, base stops, gripper holds its last command):
 Measured over a segment (active + settle), in the base frame at the segment's start: the EE
 displacement along the commanded axis (rotations: that component of the rotation vector), the
 change of the finger opening (robot0_gripper_qpos[0] - [1]), the base's forward displacement
-and its yaw change. The check: per segment, same sign and |openral| within 20 % of |robosuite|.
+and its yaw change. The check: per segment, same sign and |openral| within 20 % of |robosuite|. Both arms start
+from the same joints (the node's home; --robosuite-home: PandaOmron's own, where the EE's
+z-rotation response differs by 25-35 % from the node's home).
 
   .venv/bin/python bench/robosuite_motion.py [--venv .venv-robosuite] [--json out.json]
 """
@@ -30,6 +32,8 @@ import numpy as np
 
 REPO = Path(__file__).resolve().parents[1]
 TOLERANCE = 0.20
+# The node's initial arm joints (sim_backend/models/panda_mobile.xml's home keyframe).
+NODE_HOME = [0.0, -math.pi / 4, 0.0, -3 * math.pi / 4, 0.0, math.pi / 2, math.pi / 4]
 ARM_AXES = ("x", "y", "z", "rx", "ry", "rz")
 
 
@@ -124,9 +128,9 @@ def robosuite_venv() -> Path:
     return Path(os.environ.get("OPENRAL_ROBOSUITE_VENV") or REPO / ".venv-robosuite")
 
 
-def run_robosuite(actions, venv: Path) -> list[dict]:
+def run_robosuite(actions, venv: Path, arm_qpos=None) -> list[dict]:
     r = subprocess.run([str(venv / "bin" / "python"), str(REPO / "bench" / "robosuite_motion_peer.py")],
-                       input=json.dumps({"actions": actions}), capture_output=True, text=True, timeout=600)
+                       input=json.dumps({"actions": actions, "arm_qpos": arm_qpos}), capture_output=True, text=True, timeout=600)
     if r.returncode != 0:
         raise RuntimeError(f"robosuite peer failed: {r.stderr[-2000:]}")
     return json.loads(r.stdout.strip().splitlines()[-1])["observations"]
@@ -145,10 +149,12 @@ def run_openral(actions, build_dir=None) -> list[dict]:
     return out
 
 
-def compare(venv: Path, build_dir=None) -> list[dict]:
+def compare(venv: Path, build_dir=None, arm_qpos=NODE_HOME) -> list[dict]:
+    """arm_qpos: robosuite's arm starts from these joints (default: the node's home, so both
+    arms start alike; None: PandaOmron's own home)."""
     segs = sequence()
     actions, bounds = all_actions(segs)
-    ours, theirs = run_openral(actions, build_dir), run_robosuite(actions, venv)
+    ours, theirs = run_openral(actions, build_dir), run_robosuite(actions, venv, arm_qpos)
     rows = []
     for seg, (a, b) in zip(segs, bounds):
         rs, oral = measure(seg, theirs[a], theirs[b]), measure(seg, ours[a], ours[b])
@@ -177,11 +183,13 @@ def main() -> int:
     ap.add_argument("--venv", type=Path, default=robosuite_venv(), help="robosuite's venv (bench/setup_peers.sh)")
     ap.add_argument("--build", default=None, help="the node's build directory (default: OPENRAL_BUILD_DIR or build/)")
     ap.add_argument("--json", type=Path, default=None, help="write the rows here")
+    ap.add_argument("--robosuite-home", action="store_true",
+                    help="start robosuite's arm from PandaOmron's home instead of the node's home joints")
     args = ap.parse_args()
     from openral_client.process import use_loopback_dds
 
     use_loopback_dds()
-    rows = compare(args.venv, args.build)
+    rows = compare(args.venv, args.build, None if args.robosuite_home else NODE_HOME)
     print(table(rows))
     checked = [r for r in rows if r["checked"]]
     bad = [r["segment"] for r in checked if not (r["sign_ok"] and r["magnitude_ok"])]

@@ -1,6 +1,6 @@
 """robosuite 1.5.2 half of bench/robosuite_motion.py (runs in .venv-robosuite, bench/setup_peers.sh).
 
-Reads {"actions": [[12 floats], ...]} on stdin, applies them open loop to PandaOmron (default
+Reads {"actions": [[12 floats], ...], "arm_qpos": [7 floats] or null} on stdin, applies them open loop to PandaOmron (default
 composite controller: HYBRID_MOBILE_BASE, arm OSC_POSE, control_freq 20, no initialization
 noise) and prints one JSON line: the observation before the first action and after every action
 (robot0_eef_pos, robot0_eef_quat, robot0_base_pos, robot0_base_quat, robot0_gripper_qpos).
@@ -29,11 +29,16 @@ class OpenFloorLift(Lift):
 
 
 def main() -> int:
-    actions = json.load(sys.stdin)["actions"]
+    request = json.load(sys.stdin)
+    actions = request["actions"]
     config = load_composite_controller_config(robot="PandaOmron")
     env = OpenFloorLift(robots="PandaOmron", controller_configs=config, has_renderer=False,
                         has_offscreen_renderer=False, use_camera_obs=False, control_freq=20, ignore_done=True,
-                        horizon=100000, initialization_noise=None)
+                        horizon=100000, initialization_noise=None, hard_reset=False)
+    if request.get("arm_qpos") is not None:
+        # Start from the given arm joints instead of PandaOmron's home (no noise, and no hard reset
+        # that would rebuild the robot: used as is).
+        env.robots[0].init_qpos = np.asarray(request["arm_qpos"], dtype=float)
     obs = env.reset()
     out = [{k: np.asarray(obs[k]).tolist() for k in KEYS}]
     for a in actions:

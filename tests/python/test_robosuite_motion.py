@@ -1,6 +1,6 @@
 """Same actions, same motion as robosuite 1.5.2 PandaOmron (bench/robosuite_motion.py): per
 segment of one open-loop 12-D sequence, the EE / gripper / base displacement has robosuite's
-sign and is within 20 % of its magnitude. Needs robosuite's venv (bench/setup_peers.sh).
+sign and is within 20 % of its magnitude, both arms starting from the same joints. Needs robosuite's venv (bench/setup_peers.sh).
 
 Where the magnitude differs for a known reason, the test asserts that reason instead: robosuite's
 base joints have frictionloss 250 against velocity actuators of kv 1000 (forward) and 1500
@@ -19,9 +19,6 @@ pytestmark = pytest.mark.timeout(300)
 # actuator ctrlrange a [-1, 1] action is scaled to.
 DEAD_BAND = {"base_forward": 250 / 1000, "base_yaw": 250 / 1500}
 FULL_SCALE = {"base_forward": 1.0, "base_yaw": 1.5}
-# Measured and not explained yet: robosuite's EE turns 25-35 % less about z than about x or y
-# from its home pose; the node's turns alike about all three (see docs/robosuite-motion.md).
-UNEXPLAINED = {"arm +rz", "arm -rz"}
 
 
 @pytest.fixture(scope="module")
@@ -40,9 +37,7 @@ def test_segment_has_robosuites_sign(rows, name):
     assert rows[name]["sign_ok"], rows[name]
 
 
-@pytest.mark.parametrize("name", [
-    pytest.param(n, marks=pytest.mark.xfail(strict=True, reason="robosuite's EE turns 25-35 % less about z"))
-    if n in UNEXPLAINED else n for n in SEGMENTS])
+@pytest.mark.parametrize("name", SEGMENTS)
 def test_segment_has_robosuites_magnitude(rows, name):
     r = rows[name]
     if r["measure"] in DEAD_BAND:
