@@ -33,12 +33,12 @@ os.environ.setdefault("CYCLONEDDS_URI", (REPO / "config" / "cyclonedds-loopback.
 
 import numpy as np  # noqa: E402
 import openral_hal as hal  # noqa: E402
-from cyclonedds.util import duration  # noqa: E402
 from openral_client import process  # noqa: E402
 from openral_client.client import HalClient, conserved, dropped_by_reason, first_tick_stamps, trace_latencies_ms  # noqa: E402
 from openral_client.digest import stamp_ns, trajectory_digest  # noqa: E402
 from openral_client.dispatcher import Dispatcher, Trace  # noqa: E402
 from openral_client.sros2_qos import security_env  # noqa: E402
+from openral_client.ticks import TickReader  # noqa: E402
 
 RETURN_TICKS = 30          # drive back this long after the hold
 RETURN_SPEED = -0.15       # [m/s]
@@ -95,96 +95,105 @@ def start_node(args, out_dir: Path) -> subprocess.Popen:
 
 
 class Observer:
-    """Assembles one Snapshot per tick from joint_states + ee_pose (+ object_pose)."""
+    """One Snapshot per tick (openral_client.ticks.TickReader: joint_states, ee_pose,
+    object_pose and camera images by tick stamp), and the camera frames for the GIFs."""
 
-    def __init__(self, client: HalClient, has_object: bool) -> None:
-        self.client = client
-        self.has_object = has_object
-        self.js: dict[int, object] = {}
-        self.ee: dict[int, object] = {}
-        self.obj: dict[int, object] = {}
-        self.js_arrival: dict[int, int] = {}
+    GIF_FRAMES = 150  # frames kept per camera at most
+
+    def __init__(self, client: HalClient, namespace: str, lockstep: bool) -> None:
+        self.reader = TickReader(client, namespace, history=True)
+        self.lockstep = lockstep
         self.last_stamp = -1
         self.recorder = None
-        self.status_ticks: set[int] = set()
-        self.applied: dict[int, int] = {}  # sim stamp -> last trace the node had applied by then
         self.record_from = None  # first stamp the bag holds
-        self._unrecorded: list = []  # (topic key, sample, stamp) not yet in the bag
-        # Woken by the node's status, the last thing it publishes per tick: no sleep-polling,
-        # which costs a lockstep loop most of its speed on a busy host.
-        from cyclonedds.core import InstanceState, ReadCondition, SampleState, ViewState, WaitSet
-        self._waitset = WaitSet(client.participant)
-        self._waitset.attach(ReadCondition(client.status, SampleState.Any | ViewState.Any | InstanceState.Any))
+        self.frames: dict[str, list] = {}  # camera -> [(stamp, H x W x 3)]
+        self.stride: dict[str, int] = {}   # camera -> ticks between two kept frames
 
-    def _drain(self) -> None:
-        now = time.monotonic_ns()
-        new = self.client.poll()
-        # A lockstep node re-sends its tick-0 state until the first trace: record each tick once.
-        for m in new["joint_states"]:
-            s = stamp_ns(m)
-            if s not in self.js:
-                self._unrecorded.append(("joint_states", m, s))
-            self.js[s] = m
-            self.js_arrival.setdefault(s, now)
-        for m in new["ee_pose"]:
-            s = stamp_ns(m)
-            if s not in self.ee:
-                self._unrecorded.append(("ee_pose", m, s))
-            self.ee[s] = m
-        for m in new["object_pose"]:
-            self.obj[stamp_ns(m)] = m
-        for m in new["status"]:
-            if m.tick not in self.status_ticks:
-                self._unrecorded.append(("status", m, m.sim_time_ns))
-            self.status_ticks.add(m.tick)
-            self.applied[m.sim_time_ns] = m.last_applied_trace_id
-        self._record()
+    @property
+    def js(self) -> dict:
+        return self.reader.all_joint_states
 
-    def _record(self) -> None:
-        """The bag starts at the first complete tick: before it, the output readers may have
-        matched the node at different ticks (a joint_states without its status)."""
-        if self.recorder and self.record_from is not None:
-            for key, m, s in self._unrecorded:
-                if s >= self.record_from:
-                    self.recorder.write(key, m, s)
-        if self.record_from is not None:
-            self._unrecorded.clear()
+    @property
+    def js_arrival(self) -> dict:
+        return self.reader.arrivals
+
+    @property
+    def statuses(self) -> list:
+        return self.reader.statuses
+
+    def start(self, timeout: float, cameras: bool) -> list[str]:
+        """Wait for the node's first tick; subscribe to every camera it publishes. @return them."""
+        self.reader.recording = self.recorder is not None
+        self.reader.wait_first_tick(timeout, lambda: None)
+        if cameras:
+            self.reader.open_cameras("auto", timeout, lambda: None)
+        self.frames = {name: [] for name in self.reader.cameras}
+        self.stride = {name: 2 for name in self.reader.cameras}  # 10 frames/s at 20 Hz
+        return self.reader.cameras
+
+    def drain(self) -> None:
+        self.reader.drain()
+        if self.recorder is not None and self.record_from is not None:
+            self.reader.record(self.recorder, up_to=2**63 - 1)
 
     def next_snapshot(self, timeout: float = 5.0, applied: int = 0):
-        """Block until the newest tick has all its parts and the node has applied trace `applied`
+        """Block until a newer tick has all its parts and the node has applied trace `applied`
         (so a trace sent just after a tick cannot be followed by a second one in the same tick,
         which would supersede it); @return (stamp, Snapshot)."""
-        end = time.monotonic() + timeout
-        while time.monotonic() < end:
-            self._drain()
-            ready = [s for s in self.js if s > self.last_stamp and s in self.ee and (not self.has_object or s in self.obj)
-                     and self.applied.get(s, -1) >= applied]
-            if ready:
-                s = max(ready)
-                self.last_stamp = s
-                if self.record_from is None:
-                    self.record_from = s
-                    self._record()
-                return s, self._snapshot(s)
-            self._waitset.wait(duration(milliseconds=2))
-        raise TimeoutError(f"no complete state from the node within {timeout:.1f} s")
+        status = self.reader.wait_status(
+            lambda st: st.sim_time_ns > self.last_stamp and st.last_applied_trace_id >= applied, timeout, lambda: None)
+        stamp = int(status.sim_time_ns)
+        if self.record_from is None:
+            # The bag starts at the first complete tick: before it, the output readers may have
+            # matched the node at different ticks (a joint_states without its status).
+            self.record_from = stamp
+            self.reader.forget_before(stamp)
+        js, ee, obj, images = self.reader.tick(stamp, timeout, lambda: None, exact_images=self.lockstep)
+        if self.recorder is not None:
+            self.reader.record(self.recorder, stamp)
+        self.last_stamp = stamp
+        for name, image in images.items():
+            frames = self.frames[name]
+            if not frames or stamp - frames[-1][0] >= self.stride[name] * status.period_ns:
+                frames.append((stamp, image))
+            if len(frames) > self.GIF_FRAMES:  # a long run: every other frame, and half as many from now on
+                del frames[1::2]
+                self.stride[name] *= 2
+        return stamp, snapshot_from(js, ee, obj)
 
-    def _snapshot(self, s: int):
-        js, ee = self.js[s], self.ee[s]
-        snap = hal.Snapshot()
-        snap.sim_time_ns = s
-        snap.position = list(js.position)
-        snap.base_pose = list(js.position[0:3])
-        snap.gripper_opening = js.position[10]
-        p, q = ee.pose.position, ee.pose.orientation
-        snap.ee_position = [p.x, p.y, p.z]
-        snap.ee_orientation = [q.x, q.y, q.z, q.w]
-        if self.has_object:
-            o = self.obj[s].pose
-            snap.has_object = True
-            snap.object_position = [o.position.x, o.position.y, o.position.z]
-            snap.object_orientation = [o.orientation.x, o.orientation.y, o.orientation.z, o.orientation.w]
-        return snap
+
+def snapshot_from(js, ee, obj):
+    """The scripted pick's input (openral_hal.Snapshot) from one tick's samples."""
+    snap = hal.Snapshot()
+    snap.sim_time_ns = stamp_ns(js)
+    snap.position = list(js.position)
+    snap.base_pose = list(js.position[0:3])
+    snap.gripper_opening = js.position[10]
+    p, q = ee.pose.position, ee.pose.orientation
+    snap.ee_position = [p.x, p.y, p.z]
+    snap.ee_orientation = [q.x, q.y, q.z, q.w]
+    if obj is not None:
+        o = obj.pose
+        snap.has_object = True
+        snap.object_position = [o.position.x, o.position.y, o.position.z]
+        snap.object_orientation = [o.orientation.x, o.orientation.y, o.orientation.z, o.orientation.w]
+    return snap
+
+
+def write_gifs(obs: Observer, out_dir: Path) -> dict:
+    """out/pick-<camera>.gif from the frames the demo received (one every `stride` ticks)."""
+    from PIL import Image
+
+    written = {}
+    for name, frames in obs.frames.items():
+        if not frames:
+            continue
+        path = out_dir / f"pick-{name}.gif"
+        period_s = (frames[1][0] - frames[0][0]) / 1e9 if len(frames) > 1 else 0.1
+        images = [Image.fromarray(f) for _, f in frames]
+        images[0].save(path, save_all=True, append_images=images[1:], duration=max(20, int(period_s * 1000)), loop=0)
+        written[name] = {"path": str(path), "frames": len(frames)}
+    return written
 
 
 def ee_in_base(snap) -> np.ndarray:
@@ -257,11 +266,14 @@ def run_demo(args) -> int:
     recorder = None
     try:
         client.wait_matched(timeout=15)
-        obs = Observer(client, has_object=args.backend == "mujoco")
+        obs = Observer(client, args.namespace, args.lockstep)
         if args.record:
             from openral_client.bag import BagRecorder
             recorder = BagRecorder(Path(args.record), storage=args.record_storage)
             obs.recorder = recorder
+        cameras = obs.start(timeout=15, cameras=args.gifs)
+        if cameras:
+            log(f"[setup] cameras {', '.join(cameras)}: subscribed to camera/<name>/image_raw")
         s0, snap = obs.next_snapshot(timeout=15)
         log(f"[setup] node up after {time.monotonic() - t_start:.1f} s; sim time {s0 / 1e9:.2f} s")
         z0 = snap.object_position[2] if snap.has_object else 0.0
@@ -321,8 +333,8 @@ def run_demo(args) -> int:
             node.send_signal(signal.SIGTERM)
             node.wait(timeout=10)
         time.sleep(0.2)
-        obs._drain()
-        statuses = client.received["status"].samples
+        obs.drain()
+        statuses = obs.statuses
         last = statuses[-1]
         lat = trace_latencies_ms(run.sent_at, first_tick_stamps(statuses), obs.js_arrival)
         summary = summarize(args, run, last, statuses, lat, arm0, snap, lift_max, hold_lift, final_lift,
@@ -341,6 +353,8 @@ def run_demo(args) -> int:
             summary["plot"] = args.plot
         if args.frames and args.backend == "mujoco":
             summary["frames"] = render_frames(args, run, out_dir)
+        if obs.frames:
+            summary["gifs"] = write_gifs(obs, out_dir)
         print_summary(summary)
         (out_dir / f"summary-{tag(args)}.json").write_text(json.dumps(summary, indent=2))
         return 0 if summary["success"] else 1
@@ -434,7 +448,7 @@ def print_summary(s: dict) -> None:
         f"({e['ticks_per_s']:.0f} ticks/s{', lockstep' if s['lockstep'] else ', wall clock'})")
     d = s["joint_states_sha256"]
     log(f"  joint_states     sha256 {d['digest']} over {d['ticks']} ticks")
-    for key in ("plot", "bag", "frames"):
+    for key in ("plot", "bag", "frames", "gifs"):
         if key in s:
             log(f"  {key:16s} {s[key]}")
     log(f"  wall time        {s['wall_s']} s")
@@ -451,6 +465,8 @@ def main() -> int:
     ap.add_argument("--no-plot", action="store_true")
     ap.add_argument("--frames", action="store_true", default=True, help="render grasp/lift frames (MuJoCo)")
     ap.add_argument("--no-frames", dest="frames", action="store_false")
+    ap.add_argument("--no-gifs", dest="gifs", action="store_false",
+                    help="do not subscribe to the node's cameras (default: out/pick-<camera>.gif when it has any)")
     ap.add_argument("--record", default=None,
                     help="write the chunks sent and joint_states, status, ee_pose received as a ROS 2 bag here")
     ap.add_argument("--lockstep", action="store_true",
