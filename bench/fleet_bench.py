@@ -30,6 +30,7 @@ REPO = Path(__file__).resolve().parents[1]
 os.environ["CYCLONEDDS_URI"] = (REPO / "config" / "cyclonedds-loopback.xml").as_uri()
 
 from node_latency import cpu_seconds  # noqa: E402
+from openral_client import process  # noqa: E402
 from openral_client.client import HalClient, conserved  # noqa: E402
 
 RATE_HZ = 50
@@ -37,8 +38,8 @@ RATE_HZ = 50
 
 def run_fleet(exe: Path, n: int, domain: int, seconds: float, backend: str) -> dict:
     t0 = time.monotonic()
-    nodes = [subprocess.Popen([str(exe), "--backend", backend, "--rate", str(RATE_HZ), "--domain", str(domain),
-                               "--namespace", f"/robot{i}"], stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT)
+    nodes = [process.start_node(None, domain, "--backend", backend, "--rate", str(RATE_HZ), "--namespace", f"/robot{i}",
+                                exe=exe, stdout=subprocess.DEVNULL)
              for i in range(1, n + 1)]
     clients = [HalClient(domain, namespace=f"/robot{i}") for i in range(1, n + 1)]
     try:

@@ -30,6 +30,7 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[1]
 
 from node_latency import stat_cpu_seconds  # noqa: E402
+from openral_client import process  # noqa: E402
 from openral_client.client import HalClient, conserved, dropped_by_reason  # noqa: E402
 
 
@@ -58,13 +59,11 @@ def load1() -> float:
 
 
 def node(exe: Path, config: Path, domain: int) -> subprocess.Popen:
-    return subprocess.Popen([str(exe), "--config", str(config), "--domain", str(domain)],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    return process.start_node(None, domain, "--config", str(config), exe=exe, stdout=subprocess.DEVNULL)
 
 
 def stop(proc: subprocess.Popen) -> None:
-    proc.terminate()
-    proc.wait(timeout=10)
+    process.stop_node(proc, timeout=10)
 
 
 def observe(domain: int) -> HalClient:

@@ -30,6 +30,7 @@ os.environ["CYCLONEDDS_URI"] = (REPO / "config" / "cyclonedds-loopback.xml").as_
 import flood_bench  # noqa: E402
 import node_latency  # noqa: E402
 from e2e_breakdown import breakdown, print_breakdown  # noqa: E402
+from openral_client import process  # noqa: E402
 from openral_client.client import HalClient  # noqa: E402
 
 ROWS: list[tuple[str, str, str, str]] = []  # figure, ours, peer / floor, verdict
@@ -93,8 +94,7 @@ def node_memory(build: Path, domain: int, out: Path, ticks: int) -> dict:
     count_file = out / "node-allocs.bin"
     count_file.unlink(missing_ok=True)
     env = dict(os.environ, LD_PRELOAD=str(build / "bench" / "alloc_counter.so"), OPENRAL_ALLOC_COUNT_FILE=str(count_file))
-    proc = subprocess.Popen([str(build / "hal_node" / "panda_mobile_hal"), "--lockstep", "--backend", "mujoco",
-                             "--domain", str(domain)], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
+    proc = process.start_node(build, domain, "--lockstep", "--backend", "mujoco", env=env)
     try:
         client = HalClient(domain)
         client.wait_matched(timeout=15)
