@@ -35,22 +35,23 @@ def env(build_dir):
 def test_lockstep_step_is_one_trace_and_the_tick_that_applied_it(env):
     obs, info = env.reset(seed=3)
     assert env.observation_space.contains(obs)
-    tick0, x0, z0 = info["tick"], obs["robot0_base_pos"][0], obs["robot0_eef_pos"][2]
+    tick0, x0, z0 = env.tick, obs["robot0_base_pos"][0], obs["robot0_eef_pos"][2]
     seen = []
     for k in range(1, 11):
         obs, reward, terminated, truncated, info = env.step(_action(arm=(0, 0, 0.5, 0, 0, 0), base=(0.3, 0, 0),
                                                                     gripper=1.0))
-        assert info["tick"] == tick0 + k and info["sim_time_ns"] == info["tick"] * PERIOD_NS
-        assert info["dropped"] == {} and sum(info["dropped_total"].values()) == 0
+        assert env.tick == tick0 + k and env.sim_time_ns == env.tick * PERIOD_NS
+        assert info["episode_step"] == k and info["episode_time_ns"] == k * PERIOD_NS
+        assert info["dropped"] == {} and info["dropped_episode"] == {}
         assert (reward, terminated, truncated) == (0.0, False, False)
-        seen.append(info["trace_id"])
+        seen.append(env.trace_id)
         assert env.observation_space.contains(obs)
     status = env._link.status
     assert status.trace_id == seen[-1] == status.last_applied_trace_id
     assert conserved(status) and status.pending == 0 and sum(status.dropped) == 0
     # The observation is the node's own joint_states of that tick, mapped.
-    js = env._link.js[info["sim_time_ns"]]
-    assert stamp_ns(js) == info["sim_time_ns"]
+    js = env._link.js[env.sim_time_ns]
+    assert stamp_ns(js) == env.sim_time_ns
     np.testing.assert_array_equal(obs["robot0_joint_pos"], js.position[3:10])
     assert obs["robot0_gripper_qpos"][0] == js.position[10] / 2 == -obs["robot0_gripper_qpos"][1]
     # robosuite's meanings: base slot 7 forward, arm slot 2 up, gripper +1 closes.
@@ -75,9 +76,9 @@ def test_drop_counters_of_the_step_are_in_info(env):
     env.client.send_trace(1, gripper=[0.04])
     env._link.wait_status(lambda s: sum(s.dropped) > 0, 5, lambda: None)
     _, _, _, _, info = env.step(_action())
-    assert info["dropped"] == {"STALE": 1} and info["dropped_total"]["STALE"] >= 1
+    assert info["dropped"] == {"STALE": 1} == info["dropped_episode"]
     _, _, _, _, info = env.step(_action())
-    assert info["dropped"] == {}
+    assert info["dropped"] == {} and info["dropped_episode"] == {"STALE": 1}
 
 
 def test_scripted_pick_terminates_with_success(env):
@@ -101,22 +102,52 @@ def test_gymnasium_env_checker(env):
     check_env(env, skip_render_check=True)
 
 
-def test_reset_without_a_node_reset_is_one_episode(build_dir):
-    with OpenRalEnv(build_dir=build_dir, backend="twin", task=None) as e:
-        if e.reset_supported:
-            pytest.skip("the node resets: covered by the reset tests")
-        e.reset(seed=0)
-        e.step(_action())
-        with pytest.raises(NodeError, match="no episode reset"):
-            e.reset(seed=1)
+def test_reset_is_the_nodes_seeded_episode_reset(env):
+    actions = [_action(arm=(0.3, -0.2, 0.4, 0, 0, 0.1), base=(0.2, 0, 0.3), gripper=1.0)] * 15
+
+    def episode(seed):
+        obs, _ = env.reset(seed=seed)
+        start, episode_id = env.sim_time_ns, env.episode_id
+        trajectory = [obs] + [env.step(a)[0] for a in actions]
+        return trajectory, start, episode_id
+
+    a, start_a, id_a = episode(11)
+    b, start_b, id_b = episode(12)
+    c, start_c, id_c = episode(11)
+    assert id_b == id_a + 1 and id_c == id_b + 1
+    assert start_a < start_b < start_c  # sim time never runs backwards
+    for x, y in zip(a, c):  # same seed, same actions: the same episode, bit for bit
+        for k in x:
+            np.testing.assert_array_equal(x[k], y[k], err_msg=k)
+    assert not np.array_equal(a[0]["obj_pos"], b[0]["obj_pos"])  # another seed, another kettle pose
+    assert not np.array_equal(a[0]["robot0_joint_pos"], b[0]["robot0_joint_pos"])
+
+
+def test_reset_to_a_given_initial_state(env):
+    arm = [0.05, -0.7, 0.02, -2.3, 0.0, 1.6, 0.8]
+    state = {"base_pose": [0.02, -0.03, 0.05], "arm_joints": arm, "object_pose": [0.95, 0.02, 0.60, 0, 0, 0, 1]}
+    obs, _ = env.reset(seed=0, options={"initial_state": state})
+    np.testing.assert_allclose(obs["robot0_joint_pos"], arm, atol=1e-3)  # after the reset tick's hold step
+    np.testing.assert_allclose(obs["robot0_base_pos"][:2], [0.02, -0.03], atol=1e-3)
+    np.testing.assert_allclose(obs["obj_pos"][:2], [0.95, 0.02], atol=1e-3)
+    bad = dict(state, arm_joints=[9.0] * 7)  # outside the joint limits
+    with pytest.raises(NodeError, match="REFUSED_INVALID"):
+        env.reset(seed=0, options={"initial_state": bad})
 
 
 def test_real_time_step_runs_at_the_tick_rate(build_dir):
     with OpenRalEnv(build_dir=build_dir, backend="twin", lockstep=False, task=None) as e:
         e.reset(seed=0)
         t0 = time.monotonic()
-        ticks = [e.step(_action(base=(0.2, 0, 0)))[4]["tick"] for _ in range(20)]
+        ticks = []
+        for _ in range(20):
+            e.step(_action(base=(0.2, 0, 0)))
+            ticks.append(e.tick)
         wall = time.monotonic() - t0
+        # A real-time node resets only while its watchdog holds the robot: reset() waits for it.
+        episode = e.episode_id
+        obs, _ = e.reset(seed=1)
+        assert e.episode_id == episode + 1 and obs["robot0_base_pos"][0] < 0.1
     assert wall >= 19 * PERIOD_NS / 1e9  # no faster than the node ticks
     assert all(b > a for a, b in zip(ticks, ticks[1:]))  # each step is a later tick
     assert ticks[-1] - ticks[0] <= 19 + 10  # and about one tick per step, on a loaded host too

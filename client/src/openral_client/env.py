@@ -40,7 +40,7 @@ from openral_client.ticks import NodeError, TickReader
 
 ROBOT_YAML = process.REPO / "config" / "panda_mobile" / "robot.yaml"
 LAYOUT = "robosuite_panda_omron"
-RESET_RESULTS = {0: "NONE", 1: "DONE", 2: "REFUSED_NOT_HELD", 3: "REFUSED_INVALID", 4: "REFUSED_UNSUPPORTED"}
+RESULT_DONE = 1  # ResetRequest.RESULT_DONE (the build's openral_reset_results names them all)
 
 
 class OpenRalEnv(gym.Env):
@@ -92,6 +92,8 @@ class OpenRalEnv(gym.Env):
         self.reset_supported = self._link.reset_writer is not None
         self._counters = _counters(status)
         self._steps_since_start = 0
+        self.episode_id = int(getattr(status, "episode_id", 0))
+        self.tick, self.sim_time_ns = int(status.tick), int(status.sim_time_ns)  # the last observation's
         self._check = None
         self._last_obs = None
 
@@ -114,6 +116,11 @@ class OpenRalEnv(gym.Env):
     def recorder(self, value) -> None:
         self._recorder = value
         self._link.recording = value is not None
+
+    @property
+    def trace_id(self) -> int:
+        """The last trace step() sent (ids keep increasing across episodes, as the node needs)."""
+        return self._trace
 
     @property
     def stale_images(self) -> int:
@@ -185,11 +192,12 @@ class OpenRalEnv(gym.Env):
         self._check = self.task.checker() if self.task else None
         if self._check:
             self._check.update(obs)
-        self._counters = _counters(self._link.status)
+        self._counters = self._episode_counters = _counters(self._link.status)
         self._last_obs = obs
-        info = {"seed": node_seed, "episode_id": int(getattr(status, "episode_id", 0)), "sim_time_ns": stamp,
-                "tick": int(status.tick)}
-        return obs, info
+        self._episode_start_ns, self._episode_steps, self._stale0 = stamp, 0, self._link.stale_images
+        self.episode_id = int(getattr(status, "episode_id", 0))
+        self.tick, self.sim_time_ns = int(status.tick), stamp
+        return obs, {"seed": node_seed}
 
     def step(self, action):
         a = np.clip(np.asarray(action, dtype=np.float64).reshape(-1), -1.0, 1.0)
@@ -212,12 +220,16 @@ class OpenRalEnv(gym.Env):
             terminated, truncated = self._check.terminated, self._check.truncated
             reward = 1.0 if self._check.success else 0.0
         counters = _counters(status)
-        info = {"tick": int(status.tick), "sim_time_ns": int(status.sim_time_ns), "trace_id": self._trace,
-                "dropped": {k: v - self._counters["dropped"].get(k, 0) for k, v in counters["dropped"].items()
-                            if v != self._counters["dropped"].get(k, 0)},
+        self._episode_steps += 1
+        self.tick, self.sim_time_ns = int(status.tick), int(status.sim_time_ns)
+        # Relative to the episode, so the same seed and actions give the same info (Gymnasium's
+        # determinism check); the node's absolute tick, stamp and trace id are attributes.
+        info = {"episode_step": self._episode_steps, "episode_time_ns": self.sim_time_ns - self._episode_start_ns,
+                "dropped": _delta(counters["dropped"], self._counters["dropped"]),
+                "dropped_episode": _delta(counters["dropped"], self._episode_counters["dropped"]),
                 **{k: v - self._counters.get(k, 0) for k, v in counters.items() if k != "dropped"},
-                "dropped_total": counters["dropped"], "watchdog_tripped": bool(status.watchdog_tripped),
-                "stale_images": self._link.stale_images}
+                "watchdog_tripped": bool(status.watchdog_tripped),
+                "stale_images": self._link.stale_images - self._stale0}
         if self._check is not None:
             info.update({"success": self._check.success, "failure": self._check.failure,
                          "task_progress": dict(self._check.best)})
@@ -241,9 +253,11 @@ class OpenRalEnv(gym.Env):
         self._request += 1
         link.send_reset(self._request, seed, initial_state)
         status = link.wait_status(lambda s: s.reset_request_id >= self._request, self.timeout, self._alive)
-        if status.last_reset_result != 1:
+        if status.last_reset_result != RESULT_DONE:
+            from openral_reset_results import NAMES
+
             raise NodeError(f"the node refused reset {self._request}: "
-                            f"{RESET_RESULTS.get(status.last_reset_result, status.last_reset_result)}")
+                            f"{NAMES.get(status.last_reset_result, status.last_reset_result)}")
         return status
 
     def _observation(self, stamp: int) -> dict:
@@ -253,6 +267,11 @@ class OpenRalEnv(gym.Env):
         if self._flip:
             images = {k: v[::-1].copy() for k, v in images.items()}
         return observation(js, ee, obj if self.has_object else None, images)
+
+
+def _delta(now: dict, then: dict) -> dict:
+    """The reasons whose count changed, by how much."""
+    return {k: v - then.get(k, 0) for k, v in now.items() if v != then.get(k, 0)}
 
 
 def _counters(status) -> dict:

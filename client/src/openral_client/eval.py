@@ -63,7 +63,6 @@ def run_episode(env, policy, seed: int, recorder=None) -> dict:
         policy.reset(seed)
     env.recorder = recorder
     obs, info = env.reset(seed=seed)
-    start_ns, stale = info["sim_time_ns"], env.stale_images
     steps, dropped = 0, {}
     terminated = truncated = False
     while not (terminated or truncated):
@@ -73,8 +72,8 @@ def run_episode(env, policy, seed: int, recorder=None) -> dict:
             dropped[k] = dropped.get(k, 0) + v
     env.recorder = None
     return {"seed": seed, "success": bool(info.get("success")), "failure": bool(info.get("failure")),
-            "truncated": bool(truncated), "steps": steps, "sim_s": (info["sim_time_ns"] - start_ns) / 1e9,
-            "wall_s": time.monotonic() - t0, "dropped": dropped, "stale_images": info["stale_images"] - stale,
+            "truncated": bool(truncated), "steps": steps, "sim_s": info["episode_time_ns"] / 1e9,
+            "wall_s": time.monotonic() - t0, "dropped": dropped, "stale_images": info["stale_images"],
             "task_progress": info.get("task_progress", {})}
 
 
