@@ -163,7 +163,10 @@ def test_wilson_interval():
         wilson_interval(3, 2)
 
 
-def test_load_policy_function_or_class():
+def test_load_policy_function_or_class(tmp_path):
+    f = tmp_path / "mine.py"
+    f.write_text("def act(obs):\n    return [0.5] * 12\n")
+    assert load_policy(f"{f}:act")({}) == [0.5] * 12
     assert load_policy("openral_client.policies:zero")({})[11] == -1.0
     pick = load_policy("openral_client.policies:ScriptedPick")
     assert pick.phase == "DRIVE" and hasattr(pick, "reset")

@@ -4,8 +4,8 @@ rate with its 95 % Wilson interval, and write a summary JSON (and one MCAP bag p
   openral-eval --episodes 20 --seed 0                                   # the built-in scripted pick
   openral-eval --episodes 50 --seed 0 --policy my_pkg.policy:Policy --robots 2 --record out/eval
 
---policy module:callable names either a function obs -> 12-D action or a class whose instances
-are one (made once per robot; its `reset(seed)`, if any, runs before every episode). Episode i
+--policy module:callable (or file.py:callable) names either a function obs -> 12-D action or a
+class whose instances are one (made once per robot; its `reset(seed)`, if any, runs before every episode). Episode i
 uses seed S + i, whichever robot runs it, so a run's episodes do not depend on K.
 
 Each robot is a process of its own with its own node under /robot<k> on one DDS domain: the
@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import importlib.util
 import json
 import math
 import multiprocessing as mp
@@ -43,11 +44,21 @@ def wilson_interval(successes: int, n: int, z: float = 1.959963984540054) -> tup
 
 
 def load_policy(spec: str):
-    """'module:callable' -> a policy: the callable itself, or an instance if it is a class."""
-    module, sep, attr = spec.partition(":")
+    """'module:callable' or 'path/to/file.py:callable' -> a policy: the callable itself, or an
+    instance if it is a class."""
+    module, sep, attr = spec.rpartition(":")
     if not sep or not module or not attr:
         raise SystemExit(f"openral-eval: --policy {spec!r}: expected module:callable")
-    obj = importlib.import_module(module)
+    if module.endswith(".py"):
+        # A file: loaded as a module of its own, so a policy next to the user needs no install.
+        path = Path(module).resolve()
+        if not path.exists():
+            raise SystemExit(f"openral-eval: --policy {spec!r}: no file {path}")
+        loaded = importlib.util.spec_from_file_location(path.stem, path)
+        obj = importlib.util.module_from_spec(loaded)
+        loaded.loader.exec_module(obj)
+    else:
+        obj = importlib.import_module(module)
     for part in attr.split("."):
         obj = getattr(obj, part)
     policy = obj() if isinstance(obj, type) else obj
@@ -158,9 +169,8 @@ def evaluate(args) -> dict:
         else:
             episodes.append(r)
             if bar is not None:
-                ok = sum(e["success"] for e in episodes)
-                bar.set_postfix_str(f"success {ok}/{len(episodes)}")
                 bar.update(1)
+                bar.set_postfix_str(f"success {sum(e['success'] for e in episodes)}/{len(episodes)}")
     wall = time.monotonic() - t0
     for w in workers:
         w.join(timeout=10)
@@ -196,7 +206,7 @@ def main(argv=None) -> int:
     ap.add_argument("--episodes", type=int, required=True)
     ap.add_argument("--seed", type=int, default=0, help="episode i is reset with seed S + i")
     ap.add_argument("--policy", default=DEFAULT_POLICY,
-                    help=f"module:callable, obs dict -> 12-D action (default: {DEFAULT_POLICY})")
+                    help=f"module:callable or file.py:callable, obs dict -> 12-D action (default: {DEFAULT_POLICY})")
     ap.add_argument("--robots", type=int, default=1, help="namespaced lockstep nodes run in parallel")
     ap.add_argument("--record", default=None, metavar="DIR", help="one MCAP bag per episode: DIR/episode-NNNN")
     ap.add_argument("--summary", default=None, metavar="PATH",
