@@ -17,11 +17,11 @@ import time
 from pathlib import Path
 
 
-def run(episodes: int, robots: int, seed: int, build: str | None) -> dict:
+def run(episodes: int, robots: int, seed: int, build: str | None, cameras: str) -> dict:
     with tempfile.TemporaryDirectory(prefix="openral-eval-bench-") as tmp:
         summary = Path(tmp) / "summary.json"
         cmd = [sys.executable, "-m", "openral_client.eval", "--episodes", str(episodes), "--seed", str(seed),
-               "--robots", str(robots), "--summary", str(summary), "--no-progress"]
+               "--robots", str(robots), "--summary", str(summary), "--no-progress", "--cameras", cameras]
         cmd += ["--build", build] if build else []
         t0 = time.monotonic()
         r = subprocess.run(cmd, capture_output=True, text=True, timeout=3600)
@@ -41,17 +41,20 @@ def main() -> int:
     ap.add_argument("--robots", default="1,2", help="comma-separated K values")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--build", default=os.environ.get("OPENRAL_BUILD_DIR"))
+    ap.add_argument("--cameras", default="none",
+                    help="openral-eval --cameras: none (the scripted pick reads no images), auto, or a,b")
     ap.add_argument("--json", type=Path, default=None, help="also write the rows here")
     args = ap.parse_args()
-    rows = [run(args.episodes, int(k), args.seed, args.build) for k in args.robots.split(",")]
-    print(f"openral-eval throughput: {args.episodes} episodes of the scripted pick, lockstep MuJoCo, "
-          f"{os.cpu_count()} cores, load {os.getloadavg()[0]:.1f}")
+    rows = [run(args.episodes, int(k), args.seed, args.build, args.cameras) for k in args.robots.split(",")]
+    print(f"openral-eval throughput: {args.episodes} episodes of the scripted pick, lockstep MuJoCo, cameras "
+          f"{args.cameras}, {os.cpu_count()} cores, load {os.getloadavg()[0]:.1f}")
     print("| robots (K) | episodes | successes | wall [s] | episodes/hour | steps/s |")
     print("|---|---|---|---|---|---|")
     for r in rows:
         print(f"| {r['robots']} | {r['episodes']} | {r['successes']} | {r['command_wall_s']:.1f} | "
               f"{r['episodes_per_hour']:.0f} | {r['steps_per_s']:.0f} |")
-    print(f"reproduce: .venv/bin/python bench/eval_throughput.py --episodes {args.episodes} --robots {args.robots}")
+    print(f"reproduce: .venv/bin/python bench/eval_throughput.py --episodes {args.episodes} --robots {args.robots} "
+          f"--cameras {args.cameras}")
     if args.json:
         args.json.write_text(json.dumps(rows, indent=2))
     return 0

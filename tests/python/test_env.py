@@ -14,6 +14,7 @@ import pytest
 from openral_client.client import conserved
 from openral_client.digest import stamp_ns
 from openral_client.env import NodeError, OpenRalEnv
+from openral_client.observation import image_array
 from openral_client.policies import ScriptedPick
 
 pytestmark = pytest.mark.timeout(180)
@@ -28,7 +29,7 @@ def _action(arm=(0, 0, 0, 0, 0, 0), base=(0, 0, 0), gripper=-1.0) -> np.ndarray:
 @pytest.fixture
 def env(build_dir):
     # A node per test (under a second to start): no test depends on another's episode.
-    with OpenRalEnv(build_dir=build_dir) as e:
+    with OpenRalEnv(build_dir=build_dir, cameras=()) as e:  # test_camera_images has them
         yield e
 
 
@@ -135,6 +136,24 @@ def test_reset_to_a_given_initial_state(env):
         env.reset(seed=0, options={"initial_state": bad})
 
 
+def test_camera_images_are_the_frames_of_the_tick(build_dir):
+    with OpenRalEnv(build_dir=build_dir) as e:  # node.yaml's cameras
+        assert e.cameras and e.cameras == sorted(e._link.status.camera_names)
+        obs, _ = e.reset(seed=2)
+        first = {c: obs[f"{c}_image"] for c in e.cameras}
+        for _ in range(10):
+            obs, *_ , info = e.step(_action(arm=(0, 0, 0.5, 0, 0, 0), base=(0.3, 0, 0)))
+            for c in e.cameras:
+                img = obs[f"{c}_image"]
+                assert e.observation_space[f"{c}_image"].contains(img)
+                assert img.std() > 5  # a rendered scene, not a blank frame
+                # the image the node stamped with this tick's joint_states stamp
+                np.testing.assert_array_equal(img, image_array(e._link.images[c][e.sim_time_ns]))
+            assert info["stale_images"] == 0 and info["frames_skipped"] == 0
+        for c in e.cameras:  # the hand rose and the base drove: every view changed
+            assert np.abs(obs[f"{c}_image"].astype(int) - first[c]).mean() > 2, c
+
+
 def test_real_time_step_runs_at_the_tick_rate(build_dir):
     with OpenRalEnv(build_dir=build_dir, backend="twin", lockstep=False, task=None) as e:
         e.reset(seed=0)
@@ -175,4 +194,7 @@ def test_openral_eval_two_robots_records_and_summarizes(build_dir, tmp_path):
         # The episode's ticks, each once: the reset tick and one per step.
         assert counts["/joint_states"] == counts["/openral/hal/status"] == e["steps"] + 1
         assert counts["/openral/safe_action/cartesian_delta"] == e["steps"]
+        # node.yaml's cameras: a frame per tick each, in the bag too
+        cameras = [t for t in counts if t.startswith("/camera/")]
+        assert cameras and all(counts[t] == e["steps"] + 1 for t in cameras), counts
         assert stamps == sorted(set(stamps))

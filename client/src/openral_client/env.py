@@ -56,7 +56,9 @@ class OpenRalEnv(gym.Env):
         """client None: start a node (`backend`, `rate`, `lockstep`, `node_args`) on `domain`
         (None: process.fresh_domain()) through openral_client.process, stopped by close().
         client given: drive that HalClient's node (`lockstep` must say how it runs).
-        cameras: "auto" (every camera/<name>/image_raw the node publishes), a list of names, or ().
+        cameras: "auto" (every camera/<name>/image_raw the node publishes; a node the env starts
+        renders node.yaml's selection), a list of names (rendered and read), or () (none: a
+        node the env starts renders none, which saves its rendering time).
         image_convention: "opencv" (row 0 at the top, as ROS images) or "opengl" (flipped, as
         robosuite's default macros.IMAGE_CONVENTION)."""
         super().__init__()
@@ -76,7 +78,8 @@ class OpenRalEnv(gym.Env):
         self._log_path = None
         try:
             if client is None:
-                client = self._start(build_dir, domain, backend, rate, lockstep, tuple(node_args), node_log)
+                client = self._start(build_dir, domain, backend, rate, lockstep, tuple(node_args), node_log,
+                                     _node_cameras(cameras))
             self.client = client
             self._link = TickReader(client, namespace)
             self._link.wait_first_tick(self.timeout, self._alive)
@@ -129,7 +132,7 @@ class OpenRalEnv(gym.Env):
         return self._link.stale_images
 
     # --- node life -------------------------------------------------------------------------
-    def _start(self, build_dir, domain, backend, rate, lockstep, node_args, node_log):
+    def _start(self, build_dir, domain, backend, rate, lockstep, node_args, node_log, cameras):
         from openral_client.client import HalClient
 
         domain = process.fresh_domain() if domain is None else domain
@@ -144,7 +147,8 @@ class OpenRalEnv(gym.Env):
             self._stack.callback(lambda p=node_log: Path(p).unlink(missing_ok=True))
         self._log_path = Path(node_log)
         log = self._stack.enter_context(open(self._log_path, "w"))
-        self._proc = self._stack.enter_context(process.hal_node(build_dir, domain, *args, *node_args, stdout=log))
+        self._proc = self._stack.enter_context(process.hal_node(build_dir, domain, *args, *node_args, stdout=log,
+                                                                cameras=cameras))
         client = HalClient(domain, namespace=self.namespace)
         self._stack.callback(client.close)
         client.wait_matched(timeout=self.timeout)
@@ -267,6 +271,13 @@ class OpenRalEnv(gym.Env):
         if self._flip:
             images = {k: v[::-1].copy() for k, v in images.items()}
         return observation(js, ee, obj if self.has_object else None, images)
+
+
+def _node_cameras(cameras) -> str | None:
+    """The --cameras of a node the env starts: "auto" renders node.yaml's selection, () none."""
+    if cameras == "auto":
+        return None
+    return ",".join(cameras) if cameras else "none"
 
 
 def _delta(now: dict, then: dict) -> dict:

@@ -81,10 +81,14 @@ constexpr int kDriven = 30;  ///< of which a policy drives the first ones
 /// refusals and the teleop path run too), in stretches of kDriven ticks separated by silences in
 /// which the watchdog trips and an episode reset retires a partial trace (and one request is
 /// refused while a policy drives), and count heap calls over `ticks` ticks.
-std::uint64_t allocations_over(sim::Backend & backend, const RobotDescription & d, int ticks)
+/// With `cameras`, every tick also hands its state to the cameras, whose render side takes every
+/// other one (so replaced, skipped states happen too).
+std::uint64_t allocations_over(sim::Backend & backend, const RobotDescription & d, int ticks,
+                               CameraFeed * cameras = nullptr)
 {
   auto channels = std::make_unique<Channels>();
   TickLoop loop(backend, d.layout(), AccumulatorConfig{}, *channels);
+  loop.set_camera_feed(cameras);
   auto record = std::make_unique<TickRecord>();
   DropRecord drop;
   // Build every event before counting: the chunks themselves are the reader thread's business.
@@ -118,6 +122,9 @@ std::uint64_t allocations_over(sim::Backend & backend, const RobotDescription & 
         (void)channels->cmd_vel.try_push(teleop);
       }
       loop.tick(0);
+      if (cameras != nullptr && i % 2 == 0) {
+        if (const FrameState * f = cameras->wait_next(0)) cameras->published(*f, f->cameras);
+      }
       while (channels->records.try_pop(*record)) {
       }
       while (channels->drops.try_pop(drop)) {
@@ -172,6 +179,15 @@ TEST_F(TickAllocations, mujoco_tick_never_allocates)
 {
   sim::MujocoBackend mujoco(description_, "", kPeriod);
   EXPECT_EQ(allocations_over(mujoco, description_, 1000), 0u);
+}
+
+TEST_F(TickAllocations, mujoco_tick_handing_states_to_cameras_never_allocates)
+{
+  sim::MujocoBackend mujoco(description_, "", kPeriod);
+  CameraFeed cameras(mujoco, {1, 2});
+  EXPECT_EQ(allocations_over(mujoco, description_, 1000, &cameras), 0u);
+  EXPECT_GT(cameras.rendered(0), 0u);
+  EXPECT_GT(cameras.skipped(0), 0u);  // the render side took only every other state
 }
 
 }  // namespace
