@@ -3,6 +3,13 @@
   openral_client.process     start / stop a node, fresh test domains, the loopback DDS env (stdlib only)
   openral_client.client      HalClient: typed command writers and output readers over Cyclone DDS
   openral_client.dispatcher  flat env action (a robot.yaml layout) -> the typed chunks of one trace
+  openral_client.env         OpenRalEnv: the node as a Gymnasium env (robosuite PandaOmron conventions)
+  openral_client.observation one tick's samples -> robosuite-keyed observation dict
+  openral_client.tasks       a task's success / failure / time limit as data (YAML)
+  openral_client.eval        openral-eval: success rate over N episodes on K parallel nodes
+  openral_client.policies    example policies (the scripted pick from observations)
+  openral_client.ticks       TickReader: a node's outputs by tick stamp (the env's and the demo's)
+  openral_client.cameras     readers of the node's camera topics
   openral_client.bag         BagRecorder: a ROS 2 bag of what the node published and the policy sent
   openral_client.digest      trajectory_digest: SHA-256 over a joint_states trajectory
   openral_client.sros2_qos   ROS 2 security variables (SROS2) for the client's participant
