@@ -89,9 +89,11 @@ def start_node(args, out_dir: Path) -> subprocess.Popen:
         # The wall-time wait for a trace's missing chunks: generous, so a busy host that
         # delays this process between two writes cannot turn a trace into a partial one.
         node_args += ["--lockstep", "--lockstep-wait", "1.0"]
-    # The cameras node.yaml selects (the GIFs are made from them), or none with --no-gifs.
-    proc = process.start_node(None, None, *node_args, exe=exe, stdout=node_log, env=dict(os.environ),
-                              cameras=None if args.gifs else "none")
+    # The cameras node.yaml selects (the GIFs are made from them), or none with --no-gifs. Secured,
+    # none: scripts/keystore.sh's permissions grant the node no camera topics, and a node that
+    # cannot create one exits.
+    cameras = None if args.gifs and not args.secure else "none"
+    proc = process.start_node(None, None, *node_args, exe=exe, stdout=node_log, env=dict(os.environ), cameras=cameras)
     log(f"[setup] starting {' '.join(proc.args[1:])} (log: {node_log.name})")
     return proc
 
