@@ -35,7 +35,7 @@ def run_fleet(args) -> int:
     for i in range(1, args.robots + 1):
         cmd = [sys.executable, str(script), "--backend", args.backend, "--build", args.build, "--domain",
                str(args.domain), "--rate", str(args.rate), "--namespace", f"/robot{i}", "--out", str(out / f"robot{i}"),
-               "--no-frames", "--max-seconds", str(args.max_seconds)]
+               "--no-frames", "--no-gifs", "--max-seconds", str(args.max_seconds)]
         cmd += ["--no-plot"] if args.no_plot else []
         cmd += ["--lockstep"] if getattr(args, "lockstep", False) else []
         cmd += ["--record", f"{args.record}-robot{i}"] if args.record else []

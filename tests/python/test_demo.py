@@ -37,6 +37,13 @@ def test_pick_demo_lifts_the_kettle_with_one_step_per_tick_and_no_drops(build_di
     for phase in ("DRIVE", "ALIGN", "DESCEND", "CLOSE", "LIFT", "HOLD", "RETURN"):
         assert f"phase {phase}" in out
     assert Path(s["plot"]).stat().st_size > 10_000
+    # The node's cameras, received like any client's: a GIF each, of frames across the episode.
+    from PIL import Image
+
+    assert set(s["gifs"]) == {"robot0_eye_in_hand", "robot0_agentview_left"}
+    for g in s["gifs"].values():
+        with Image.open(g["path"]) as gif:
+            assert gif.n_frames == g["frames"] > 20 and gif.size == (128, 128)
 
     # The recording reads back with rosbags: one joint_states per recorded tick.
     from openral_client.bag import typestore
