@@ -1,9 +1,8 @@
 """Rendered frames of the MuJoCo scene at the grasp and at the lift, through the headless
-renderer tool (sim_backend/tools, `panda_mobile_render` under xvfb-run)."""
+renderer tool (sim_backend/tools, `panda_mobile_render`: EGL or OSMesa, no X server)."""
 
 from __future__ import annotations
 
-import shutil
 import subprocess
 from pathlib import Path
 
@@ -22,8 +21,6 @@ def render_at_phases(args, run, out_dir: Path) -> dict:
     exe = Path(args.build) / "sim_backend" / "tools" / "panda_mobile_render"
     if not exe.exists():
         return {"rendered": False, "why": f"{exe} not built"}
-    # Under xvfb-run the tool uses GLFW; without it, EGL or OSMesa (no X server needed).
-    xvfb = shutil.which("xvfb-run")
     frames = {"grasp": _pick(run, "CLOSE", last=True), "lift": _pick(run, "HOLD", last=False)}
     csv = out_dir / "frames.csv"
     header = ["name", *JOINTS, "obj_x", "obj_y", "obj_z", "obj_qx", "obj_qy", "obj_qz", "obj_qw"]
@@ -33,8 +30,7 @@ def render_at_phases(args, run, out_dir: Path) -> dict:
             lines.append(",".join([name, *(f"{v:.6f}" for v in tick.position + tick.object_pose)]))
     csv.write_text("\n".join(lines) + "\n")
     model = REPO / "sim_backend" / "models" / "panda_mobile.xml"
-    cmd = ([xvfb, "-a"] if xvfb else []) + [str(exe), "--model", str(model), "--states", str(csv),
-                                            "--out", str(out_dir), "--check"]
+    cmd = [str(exe), "--model", str(model), "--states", str(csv), "--out", str(out_dir), "--check"]
     r = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
     if r.returncode != 0:
         return {"rendered": False, "why": (r.stderr or r.stdout).strip()[-400:]}
