@@ -1,5 +1,5 @@
-"""Issue 9 over the wire: the watchdog stops, cmd_vel is its own input, stamps are checked, and
-config that would weaken the envelope never starts the node. Real node process, loopback DDS."""
+"""The safety envelope over the wire: the watchdog stops, cmd_vel is its own input, stamps
+are checked, and config that would weaken the envelope never starts the node. Real node process, loopback DDS."""
 
 from __future__ import annotations
 
@@ -15,7 +15,7 @@ pytestmark = pytest.mark.timeout(120)
 
 
 def test_a_joint_trajectory_stops_at_the_trip_where_the_arm_is(build_dir):
-    """Issue 9, reproduction 1: 40 rows, joint1 +1.6 rad over 2 s, command_timeout 1 s."""
+    """40 rows, joint1 +1.6 rad over 2 s, command_timeout 1 s."""
     domain = fresh_domain()
     with connected_node(build_dir, domain, "--backend", "mujoco", "--rate", "20") as (client, _):
         q0 = list(client.latest_joint_state().position[3:10])
@@ -36,7 +36,7 @@ def test_a_joint_trajectory_stops_at_the_trip_where_the_arm_is(build_dir):
 
 
 def test_a_zero_cmd_vel_after_the_trip_revives_nothing(build_dir):
-    """Issue 9, reproduction 2: a 60-row dz = +1 trace, tripped; 0.5 s of zero cmd_vel."""
+    """A 60-row dz = +1 trace, tripped; 0.5 s of zero cmd_vel."""
     domain = fresh_domain()
     with connected_node(build_dir, domain, "--backend", "mujoco", "--rate", "20") as (client, _):
         trace = client.latest_status().last_applied_trace_id + 1
@@ -60,7 +60,7 @@ def test_a_zero_cmd_vel_after_the_trip_revives_nothing(build_dir):
 
 
 def test_a_cmd_vel_flood_leaves_the_chunk_counters_untouched(build_dir):
-    """Issue 9, reproduction 5: cmd_vel refused or lost is never booked as a chunk."""
+    """cmd_vel refused or lost is never booked as a chunk."""
     from openral_client.client import conserved
 
     domain = fresh_domain()
@@ -83,7 +83,7 @@ def test_a_cmd_vel_flood_leaves_the_chunk_counters_untouched(build_dir):
 
 
 def test_old_and_future_stamps_are_refused(build_dir):
-    """Issue 9, reproduction 6 (node.yaml: max_command_age 0.5 s, max_clock_skew 0.05 s)."""
+    """node.yaml: max_command_age 0.5 s, max_clock_skew 0.05 s."""
     from openral_client.client import DROP_REASONS, conserved
 
     domain = fresh_domain()

@@ -184,7 +184,7 @@ TEST(RobotDescriptionParse, the_valid_test_description_parses_with_defaults_fill
 
 // ---------------------------------------------------------------- malformed files
 
-// Issue 9: config that would weaken the safety envelope is refused, one case each.
+// Config that would weaken the safety envelope is refused, one case each.
 TEST(RobotDescriptionParse, misspelt_key_is_refused_not_ignored)
 {
   expect_refused(edit("  max_linear_speed: 0.5", "  max_linear_sped: 0.2"),

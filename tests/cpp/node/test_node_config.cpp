@@ -129,7 +129,7 @@ TEST(NodeConfig, broken_yaml_and_missing_file_are_refused_with_the_path)
   }
 }
 
-// Issue 9: numbers are range-checked as numbers, before any integer conversion can wrap them.
+// Numbers are range-checked as numbers, before any integer conversion can wrap them.
 struct BadNumber
 {
   const char * line;

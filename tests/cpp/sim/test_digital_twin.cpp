@@ -92,7 +92,7 @@ TEST(DigitalTwin, gripper_travels_to_its_target_at_its_velocity_limit_inside_its
   ASSERT_TRUE(testing::run(t, make.gripper(0.0314), 10));
   EXPECT_DOUBLE_EQ(snap(t).position[10], 0.0314);
   EXPECT_DOUBLE_EQ(snap(t).gripper_opening, 0.0314);
-  // The issue-9 envelope: even an opening the decoder would refuse stays inside [0, 0.08].
+  // The safety envelope: even an opening the decoder would refuse stays inside [0, 0.08].
   ASSERT_TRUE(testing::run(t, make.gripper(0.09), 20));
   EXPECT_DOUBLE_EQ(snap(t).position[10], 0.08);
   ASSERT_TRUE(testing::run(t, make.gripper(-0.01), 20));
