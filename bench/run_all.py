@@ -6,7 +6,8 @@ Figures (bench/README.md explains each): backend step vs bare mj_step; robosuite
 PandaOmron env.step; closed-loop episode throughput (lockstep node over DDS vs a plain
 robosuite loop); end-to-end latency from C++ and Python vs the ddsperf round trip; tick
 lateness at 500 Hz and 1 kHz, idle and under stress-ng; flood throughput; RSS and heap calls
-per tick of the node process.
+per tick of the node process; rendered cameras; openral-eval's episodes per hour; the same 12-D
+actions on robosuite PandaOmron and on OpenRalEnv.
 """
 
 from __future__ import annotations
@@ -270,6 +271,32 @@ def lateness(build: Path, domain: int, rate: int, seconds: int, load: bool, extr
             stress.wait(timeout=15)
 
 
+def eval_rows(build: Path, episodes: int, res: dict) -> None:
+    """openral-eval's episodes per hour with K = 1 and 2 lockstep nodes (bench/eval_throughput.py)."""
+    import eval_throughput
+
+    res["eval"] = [eval_throughput.run(episodes, k, 0, str(build), "none") for k in (1, 2)]
+    for r in res["eval"]:
+        row(f"openral-eval, K = {r['robots']}, {r['episodes']} scripted picks", f"{r['episodes_per_hour']:.0f} episodes/h",
+            f"{r['steps_per_s']:.0f} steps/s, wall {r['command_wall_s']:.0f} s", f"{r['successes']}/{r['episodes']} succeeded")
+
+
+def motion_rows(build: Path, res: dict) -> None:
+    """bench/robosuite_motion.py: one open-loop 12-D sequence on robosuite PandaOmron and OpenRalEnv."""
+    import robosuite_motion
+
+    venv = robosuite_motion.robosuite_venv()
+    if not (venv / "bin" / "python").exists():
+        row("same actions, same motion as robosuite", "no .venv-robosuite: bash bench/setup_peers.sh", "", "SKIPPED")
+        return
+    rows = res["robosuite_motion"] = robosuite_motion.compare(venv, str(build))
+    checked = [r for r in rows if r["checked"]]
+    bad = [r["segment"] for r in checked if not (r["sign_ok"] and r["magnitude_ok"])]
+    signs = sum(r["sign_ok"] for r in checked)
+    row("same actions as robosuite: segments within ±20 %", f"{len(checked) - len(bad)}/{len(checked)}",
+        f"sign agrees in {signs}/{len(checked)}", ("outside: " + ", ".join(bad)) if bad else "all")
+
+
 def camera_rows(build: Path, domain: int, seconds: float, res: dict) -> None:
     import camera_bench
 
@@ -299,7 +326,8 @@ def main() -> int:
     ap.add_argument("--domain", type=int, default=180)
     ap.add_argument("--json", default=str(REPO / "out" / "bench.json"))
     ap.add_argument("--quick", action="store_true", help="short runs (lateness 5 s, 100 traces): a smoke test")
-    ap.add_argument("--only", default="", help="comma list of sections to run: step,episode,memory,e2e,lateness,flood,cameras")
+    ap.add_argument("--only", default="",
+                    help="comma list of sections to run: step,episode,memory,e2e,lateness,flood,cameras,eval,motion")
     a = ap.parse_args()
     want = lambda name: not a.only or name in a.only.split(",")  # noqa: E731
     build, out = Path(a.build), Path(a.json).parent
@@ -374,6 +402,15 @@ def main() -> int:
 
     if want("cameras"):
         camera_rows(build, a.domain + 7, 5.0 if a.quick else 20.0, res)
+
+    if want("eval"):
+        eval_rows(build, 4 if a.quick else 40, res)
+
+    if want("motion"):
+        from openral_client.process import use_loopback_dds
+
+        use_loopback_dds()
+        motion_rows(build, res)
 
     res["table"] = [dict(zip(("figure", "ours", "peer_or_floor", "verdict"), r)) for r in ROWS]
     Path(a.json).write_text(json.dumps(res, indent=2, default=str))

@@ -269,11 +269,36 @@ def section_cameras(res: dict) -> list[str]:
     return out + (table(header, rows) if rows else missing(header))
 
 
+def section_eval(res: dict) -> list[str]:
+    out = ["### openral-eval: episodes per hour", "",
+           "The built-in scripted pick, lockstep MuJoCo nodes without cameras, K nodes in parallel; wall time of the "
+           "whole command, node start-up included (`bench/eval_throughput.py`):", ""]
+    header = ["robots (K)", "episodes", "successes", "wall [s]", "episodes/hour", "steps/s"]
+    rows = [[num(r["robots"]), num(r["episodes"]), num(r["successes"]), num(r["command_wall_s"], 1),
+             num(r["episodes_per_hour"]), num(r["steps_per_s"])] for r in res.get("eval") or []]
+    return out + (table(header, rows) if rows else missing(header))
+
+
+def section_motion(res: dict) -> list[str]:
+    out = ["### Same actions, same motion as robosuite PandaOmron", "",
+           "One open-loop 12-D sequence on robosuite 1.5.2 and on `OpenRalEnv` (`bench/robosuite_motion.py`; "
+           "[robosuite-motion.md](robosuite-motion.md) explains each row and where the base differs):", ""]
+    header = ["segment", "slot = value", "steps", "measured", "robosuite 1.5.2", "OpenRalEnv", "ratio", "sign", "±20 %"]
+    unit = {"gripper": "mm", "base_forward": "mm", "base_yaw": "mrad"}
+    rows = []
+    for r in res.get("robosuite_motion") or []:
+        u = unit.get(r["measure"], "mrad" if r["measure"][-2] == "r" else "mm")
+        ok = ("yes" if r["sign_ok"] else "NO", "yes" if r["magnitude_ok"] else "NO") if r["checked"] else ("–", "–")
+        rows.append([r["segment"], f"{r['slot']} = {r['value']:+g}", r["steps"], f"{r['measure']} [{u}]",
+                     f"{r['robosuite'] * 1000:+.1f}", f"{r['openral'] * 1000:+.1f}", num(r["ratio"], 2), *ok])
+    return out + (table(header, rows) if rows else missing(header))
+
+
 def render(res: dict) -> str:
     lines = [BEGIN, "<!-- written by bench/write_figures.py from docs/benchmarks.json; do not edit by hand -->", ""]
     lines += machine_line(res)
     for section in (section_step, section_episode, section_memory, section_e2e, section_lateness, section_flood,
-                    section_cameras):
+                    section_cameras, section_eval, section_motion):
         lines += [""] + section(res)
     lines += ["", END]
     return "\n".join(lines)
