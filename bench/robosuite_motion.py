@@ -10,7 +10,9 @@ action (arm holds its pose, base stops, gripper holds its last command):
 Measured over a segment (active + settle), in the base frame at the segment's start: the EE
 displacement along the commanded axis (rotations: that component of the rotation vector), the
 change of the finger opening (robot0_gripper_qpos[0] - [1]), the base's forward displacement
-and its yaw change. The check: per segment, same sign and |openral| within 20 % of |robosuite|. Both arms start
+and its yaw change. The check: per segment, same sign and |openral| within 20 % of |robosuite|, with OpenRalEnv's
+base_response="robosuite" (robosuite's base friction dead band); the table also gives the node's
+own base (base_response="direct"). Both arms start
 from the same joints (the node's home; --robosuite-home: PandaOmron's own, where the EE's
 z-rotation response differs by 25-35 % from the node's home).
 
@@ -136,11 +138,11 @@ def run_robosuite(actions, venv: Path, arm_qpos=None) -> list[dict]:
     return json.loads(r.stdout.strip().splitlines()[-1])["observations"]
 
 
-def run_openral(actions, build_dir=None) -> list[dict]:
+def run_openral(actions, build_dir=None, base_response="robosuite") -> list[dict]:
     from openral_client.env import OpenRalEnv
 
     keys = ("robot0_eef_pos", "robot0_eef_quat", "robot0_base_pos", "robot0_base_quat", "robot0_gripper_qpos")
-    with OpenRalEnv(build_dir=build_dir, task=None, cameras=()) as env:
+    with OpenRalEnv(build_dir=build_dir, task=None, cameras=(), base_response=base_response) as env:
         obs, _ = env.reset(seed=0)
         out = [{k: obs[k].tolist() for k in keys}]
         for a in actions:
@@ -151,16 +153,19 @@ def run_openral(actions, build_dir=None) -> list[dict]:
 
 def compare(venv: Path, build_dir=None, arm_qpos=NODE_HOME) -> list[dict]:
     """arm_qpos: robosuite's arm starts from these joints (default: the node's home, so both
-    arms start alike; None: PandaOmron's own home)."""
+    arms start alike; None: PandaOmron's own home). `openral` is OpenRalEnv with
+    base_response="robosuite" (the one checked), `openral_direct` with the node's own base."""
     segs = sequence()
     actions, bounds = all_actions(segs)
-    ours, theirs = run_openral(actions, build_dir), run_robosuite(actions, venv, arm_qpos)
+    theirs = run_robosuite(actions, venv, arm_qpos)
+    ours, direct = run_openral(actions, build_dir, "robosuite"), run_openral(actions, build_dir, "direct")
     rows = []
     for seg, (a, b) in zip(segs, bounds):
         rs, oral = measure(seg, theirs[a], theirs[b]), measure(seg, ours[a], ours[b])
         ratio = oral / rs if rs else math.nan
         rows.append({"segment": seg.name, "slot": seg.slot, "value": seg.value, "steps": f"{seg.active}+{seg.settle}",
-                     "measure": seg.measure, "robosuite": rs, "openral": oral, "ratio": ratio, "checked": seg.checked,
+                     "measure": seg.measure, "robosuite": rs, "openral": oral,
+                     "openral_direct": measure(seg, direct[a], direct[b]), "ratio": ratio, "checked": seg.checked,
                      "sign_ok": math.copysign(1, rs) == math.copysign(1, oral),
                      "magnitude_ok": abs(ratio - 1) <= TOLERANCE if rs else False})
     return rows
@@ -168,13 +173,14 @@ def compare(venv: Path, build_dir=None, arm_qpos=NODE_HOME) -> list[dict]:
 
 def table(rows: list[dict]) -> str:
     unit = {"gripper": "mm", "base_forward": "mm", "base_yaw": "mrad"}
-    lines = ["| segment | slot = value | steps | measured | robosuite 1.5.2 | OpenRalEnv | ratio | sign | ±20 % |",
-             "|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| segment | slot = value | steps | measured | robosuite 1.5.2 | OpenRalEnv | ratio | sign | ±20 % | "
+             "base_response direct |", "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         u = unit.get(r["measure"], "mrad" if r["measure"][-2] == "r" else "mm")
         ok = ("yes" if r["sign_ok"] else "NO", "yes" if r["magnitude_ok"] else "NO") if r["checked"] else ("-", "-")
         lines.append(f"| {r['segment']} | {r['slot']} = {r['value']:+g} | {r['steps']} | {r['measure']} [{u}] | "
-                     f"{r['robosuite'] * 1000:+.1f} | {r['openral'] * 1000:+.1f} | {r['ratio']:.2f} | {ok[0]} | {ok[1]} |")
+                     f"{r['robosuite'] * 1000:+.1f} | {r['openral'] * 1000:+.1f} | {r['ratio']:.2f} | {ok[0]} | {ok[1]} | "
+                     f"{r['openral_direct'] * 1000:+.1f} |")
     return "\n".join(lines)
 
 

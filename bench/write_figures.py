@@ -281,16 +281,19 @@ def section_eval(res: dict) -> list[str]:
 
 def section_motion(res: dict) -> list[str]:
     out = ["### Same actions, same motion as robosuite PandaOmron", "",
-           "One open-loop 12-D sequence on robosuite 1.5.2 and on `OpenRalEnv` (`bench/robosuite_motion.py`; "
+           "One open-loop 12-D sequence on robosuite 1.5.2 and on `OpenRalEnv(base_response=\"robosuite\")`, "
+           "the last column with the node's own base (`bench/robosuite_motion.py`; "
            "[robosuite-motion.md](robosuite-motion.md) explains each row and where the base differs):", ""]
-    header = ["segment", "slot = value", "steps", "measured", "robosuite 1.5.2", "OpenRalEnv", "ratio", "sign", "±20 %"]
+    header = ["segment", "slot = value", "steps", "measured", "robosuite 1.5.2", "OpenRalEnv", "ratio", "sign", "±20 %",
+              "base_response direct"]
     unit = {"gripper": "mm", "base_forward": "mm", "base_yaw": "mrad"}
     rows = []
     for r in res.get("robosuite_motion") or []:
         u = unit.get(r["measure"], "mrad" if r["measure"][-2] == "r" else "mm")
         ok = ("yes" if r["sign_ok"] else "NO", "yes" if r["magnitude_ok"] else "NO") if r["checked"] else ("–", "–")
         rows.append([r["segment"], f"{r['slot']} = {r['value']:+g}", r["steps"], f"{r['measure']} [{u}]",
-                     f"{r['robosuite'] * 1000:+.1f}", f"{r['openral'] * 1000:+.1f}", num(r["ratio"], 2), *ok])
+                     f"{r['robosuite'] * 1000:+.1f}", f"{r['openral'] * 1000:+.1f}", num(r["ratio"], 2), *ok,
+                     f"{r['openral_direct'] * 1000:+.1f}" if "openral_direct" in r else "–"])
     return out + (table(header, rows) if rows else missing(header))
 
 

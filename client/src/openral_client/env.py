@@ -33,6 +33,7 @@ import numpy as np
 from gymnasium import spaces
 
 from openral_client import process
+from openral_client.base_response import apply_to_action as with_robosuite_base
 from openral_client.dispatcher import Dispatcher
 from openral_client.observation import OBJECT_KEYS, VECTOR_KEYS, observation
 from openral_client.tasks import Task
@@ -52,7 +53,7 @@ class OpenRalEnv(gym.Env):
                  backend: str = "mujoco", rate: int = 20, lockstep: bool = True, node_args=(),
                  task: str | Path | Task | None = "pick_kettle", cameras="auto", image_convention: str = "opencv",
                  robot_yaml: Path | str = ROBOT_YAML, render_mode: str | None = None, timeout: float = 10.0,
-                 node_log: Path | str | None = None) -> None:
+                 node_log: Path | str | None = None, base_response: str = "direct") -> None:
         """client None: start a node (`backend`, `rate`, `lockstep`, `node_args`) on `domain`
         (None: process.fresh_domain()) through openral_client.process, stopped by close().
         client given: drive that HalClient's node (`lockstep` must say how it runs).
@@ -60,7 +61,10 @@ class OpenRalEnv(gym.Env):
         renders node.yaml's selection), a list of names (rendered and read), or () (none: a
         node the env starts renders none, which saves its rendering time).
         image_convention: "opencv" (row 0 at the top, as ROS images) or "opengl" (flipped, as
-        robosuite's default macros.IMAGE_CONVENTION)."""
+        robosuite's default macros.IMAGE_CONVENTION).
+        base_response: "direct" (the node's base tracks the commanded twist) or "robosuite"
+        (each twist component less robosuite 1.5 Omron base's friction dead band, so a policy
+        trained there gets its base motion; openral_client.base_response)."""
         super().__init__()
         process.use_loopback_dds()
         self.lockstep = lockstep
@@ -71,7 +75,11 @@ class OpenRalEnv(gym.Env):
         if image_convention not in ("opencv", "opengl"):
             raise ValueError("image_convention is 'opencv' or 'opengl'")
         self._flip = image_convention == "opengl"
+        if base_response not in ("direct", "robosuite"):
+            raise ValueError("base_response is 'direct' or 'robosuite'")
         self.dispatcher = Dispatcher.from_robot_yaml(robot_yaml, LAYOUT, check_constants=False)
+        base = next(s for s in self.dispatcher.layout.slices if s.source == "body_twist")
+        self._base_slots = (base.start, base.scale) if base_response == "robosuite" else None
         self._recorder = None
         self._stack = contextlib.ExitStack()
         self._proc = None
@@ -209,6 +217,8 @@ class OpenRalEnv(gym.Env):
             raise ValueError(f"action of shape {np.shape(action)}: expected ({self.dispatcher.size},)")
         if self._check is None and self.task is not None:
             raise gym.error.ResetNeeded("call reset() before step()")
+        if self._base_slots is not None:
+            a = with_robosuite_base(a, *self._base_slots)
         trace = self.dispatcher.dispatch(a)
         self._trace += 1
         seen = int(self._link.status.sim_time_ns)

@@ -100,7 +100,8 @@ def _worker(robot: int, args: dict, jobs, results) -> None:
         cams = args["cameras"]
         cameras = "auto" if cams == "auto" else () if cams == "none" else cams.split(",")
         env = OpenRalEnv(build_dir=args["build"], domain=args["domain"], namespace=f"/robot{robot}",
-                         backend=args["backend"], rate=args["rate"], lockstep=True, task=args["task"], cameras=cameras)
+                         backend=args["backend"], rate=args["rate"], lockstep=True, task=args["task"], cameras=cameras,
+                         base_response=args["base_response"])
     except Exception as e:  # noqa: BLE001 (reported to the parent, which owns the output)
         results.put({"robot": robot, "fatal": f"{type(e).__name__}: {e}", "trace": traceback.format_exc()})
         return
@@ -146,7 +147,8 @@ def evaluate(args) -> dict:
     for i in range(args.episodes):
         jobs.put(i)
     shared = {"policy": args.policy, "build": args.build, "domain": domain, "backend": args.backend,
-              "rate": args.rate, "task": args.task, "seed": args.seed, "record": args.record, "cameras": args.cameras}
+              "rate": args.rate, "task": args.task, "seed": args.seed, "record": args.record, "cameras": args.cameras,
+              "base_response": args.base_response}
     if args.record:
         Path(args.record).mkdir(parents=True, exist_ok=True)
     t0 = time.monotonic()
@@ -183,6 +185,7 @@ def evaluate(args) -> dict:
     lo, hi = wilson_interval(ok, n)
     return {
         "policy": args.policy, "task": args.task, "backend": args.backend, "rate_hz": args.rate, "cameras": args.cameras,
+        "base_response": args.base_response,
         "seed": args.seed, "robots": robots, "domain": domain,
         "episodes_requested": args.episodes, "episodes_run": n, "successes": ok,
         "success_rate": ok / n if n else 0.0, "wilson_95": [lo, hi],
@@ -216,6 +219,8 @@ def main(argv=None) -> int:
     ap.add_argument("--task", default="pick_kettle", help="a task file, or a name in config/panda_mobile/tasks")
     ap.add_argument("--cameras", default="auto",
                     help="auto (node.yaml's selection: every image in the observation and the bags), none, or a,b")
+    ap.add_argument("--base-response", choices=["direct", "robosuite"], default="direct",
+                    help="robosuite: apply robosuite's Omron base dead band to the base action (OpenRalEnv)")
     ap.add_argument("--backend", choices=["mujoco", "twin"], default="mujoco")
     ap.add_argument("--rate", type=int, default=20, help="tick rate [Hz]")
     ap.add_argument("--build", default=str(process.default_build_dir()), help="the node's build directory")
