@@ -135,7 +135,9 @@ def test_lockstep_frames_come_before_the_next_tick_and_repeat_bit_for_bit(build_
     b, _ = lockstep_run(build_dir, 15)
     assert a == b
     assert list(status.frames_skipped) == [0, 0]
-    assert all(r >= 16 for r in status.frames_rendered)  # tick 0 (re-sent while waiting) and 1..15
+    # Tick 15's status is written before its frames are: only ticks 0..14 are sure to be counted
+    # (the loop above received the frames of every tick 0..15).
+    assert all(r >= 15 for r in status.frames_rendered), list(status.frames_rendered)
 
 
 def test_twin_says_it_renders_no_cameras(build_dir):

@@ -171,12 +171,17 @@ def test_hal_status(ts):
     fields = set(om.HalStatus_.__annotations__) - {"header"}
     extra = set(ts.types["openral_msgs/msg/HalStatus"].__dataclass_fields__) - {"header", "__msgtype__"}
     assert fields == extra, "HalStatus.idl and HalStatus.msg disagree on field names"
-    v.update({k: 0 for k in fields - set(v)})  # fields added later default to 0 here
+    # Sequences by name, every other field not set above is a number: 0.
+    v.update(camera_names=["robot0_eye_in_hand", "robot0_agentview_left"], frames_rendered=[2**40 + 1, 7],
+             frames_skipped=[0, 3])
+    v.update({k: 0 for k in fields - set(v)})
     c = om.HalStatus_(header=c_header(7, 8, ""), **v)
     rv = dict(v)
     rv["dropped"] = np.array(v["dropped"], dtype=np.uint64)
     rv["cmd_vel_dropped"] = np.array(v["cmd_vel_dropped"], dtype=np.uint64)
     rv["last_cartesian_delta"] = np.array(v["last_cartesian_delta"])
+    rv["frames_rendered"] = np.array(v["frames_rendered"], dtype=np.uint64)
+    rv["frames_skipped"] = np.array(v["frames_skipped"], dtype=np.uint64)
     r = ts.types["openral_msgs/msg/HalStatus"](header=r_header(ts, 7, 8, ""), **rv)
     same_bytes(ts, c, r, "openral_msgs/msg/HalStatus")
 
