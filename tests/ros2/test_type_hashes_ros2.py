@@ -37,7 +37,8 @@ def ros2_generator_hashes(tmp_path: Path) -> dict[str, str]:
 
 def test_ros2s_generator_gives_every_build_hash(tmp_path, build_hashes_all):
     theirs = ros2_generator_hashes(tmp_path)
-    assert len(theirs) == len(build_hashes_all) == 29
+    # One type per .msg file: none lost and none extra.
+    assert len(theirs) == len(build_hashes_all) == len(list((REPO / "idl").glob("*/msg/*.msg")))
     assert theirs == build_hashes_all
 
 
