@@ -115,8 +115,23 @@ def connected_node(build_dir: Path | str | None, domain: int, *args: str, first_
     with hal_node(build_dir, domain, *args, env=env) as proc:
         client = HalClient(domain, **client_kwargs)
         try:
-            client.wait_matched()
-            client.wait_status(lambda s: s.tick >= first_tick)
+            try:
+                client.wait_matched()
+                client.wait_status(lambda s: s.tick >= first_tick)
+            except TimeoutError as e:
+                raise TimeoutError(f"{e}; {_node_report(proc)}") from e
             yield client, proc
         finally:
             client.close()
+
+
+def _node_report(proc: subprocess.Popen) -> str:
+    """What a node that did not come up said: its exit status and the tail of its output (a node
+    still running is stopped first, so that its piped output can be read to the end)."""
+    if proc.poll() is None:
+        stop_node(proc, timeout=2.0)
+        state = f"still running after the timeout (stopped: exit {proc.returncode})"
+    else:
+        state = f"exited with {proc.returncode}"
+    out = proc.stdout.read() if proc.stdout is not None else ""
+    return f"the node {state}; its output ends: {out[-3000:]!r}"
