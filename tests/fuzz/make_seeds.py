@@ -11,25 +11,13 @@ from pathlib import Path
 
 from builtin_interfaces.msg.dds_ import Time_
 from cyclonedds.idl._support import Endianness
-from openral_msgs.msg.dds_ import (
-    ActionChunk_,
-    BodyTwistChunk_,
-    BodyTwistRow_,
-    CartesianDeltaChunk_,
-    CartesianDeltaRow_,
-    ChunkHeader_,
-    GripperPositionChunk_,
-    JointPositionChunk_,
-    JointRow7_,
-    JointRow10_,
-    JointRow11_,
-)
+from openral_msgs.msg import dds_ as m
 
 REPO = Path(__file__).resolve().parents[2]
 
 
-def header(trace: int, count: int = 1, frame: str = "base_link", ee: str = "panda_hand") -> ChunkHeader_:
-    return ChunkHeader_(trace_id=trace, seq=trace, chunk_count=count, stamp=Time_(sec=1, nanosec=5), frame_id=frame,
+def header(trace: int, count: int = 1, frame: str = "base_link", ee: str = "panda_hand") -> m.ChunkHeader_:
+    return m.ChunkHeader_(trace_id=trace, seq=trace, chunk_count=count, stamp=Time_(sec=1, nanosec=5), frame_id=frame,
                         ee_name=ee)
 
 
@@ -41,21 +29,21 @@ def samples() -> dict[str, list]:
     h = header(7, 2)
     return {
         "fuzz_cdr_CartesianDeltaChunk": [
-            CartesianDeltaChunk_(header=h, rows=[CartesianDeltaRow_(delta=[0.1, 0, 0, 0, 0, 0.2])] * k) for k in (1, 3, 64)],
+            m.CartesianDeltaChunk_(header=h, rows=[m.CartesianDeltaRow_(delta=[0.1, 0, 0, 0, 0, 0.2])] * k) for k in (1, 3, 64)],
         "fuzz_cdr_BodyTwistChunk": [
-            BodyTwistChunk_(header=h, rows=[BodyTwistRow_(twist=[0.2, 0.1, 0, 0, 0, 0.3])] * k) for k in (1, 4)],
+            m.BodyTwistChunk_(header=h, rows=[m.BodyTwistRow_(twist=[0.2, 0.1, 0, 0, 0, 0.3])] * k) for k in (1, 4)],
         "fuzz_cdr_GripperPositionChunk": [
-            GripperPositionChunk_(header=h, opening=[0.04] * k) for k in (1, 8)],
+            m.GripperPositionChunk_(header=h, opening=[0.04] * k) for k in (1, 8)],
         "fuzz_cdr_JointPositionChunk": [
-            JointPositionChunk_(header=h, rows7=[JointRow7_(q=ARM)] * 2, rows10=[], rows11=[]),
-            JointPositionChunk_(header=h, rows7=[], rows10=[JointRow10_(q=BASE + ARM)], rows11=[]),
-            JointPositionChunk_(header=h, rows7=[], rows10=[], rows11=[JointRow11_(q=BASE + ARM + [0.04])] * 3)],
+            m.JointPositionChunk_(header=h, rows7=[m.JointRow7_(q=ARM)] * 2, rows10=[], rows11=[]),
+            m.JointPositionChunk_(header=h, rows7=[], rows10=[m.JointRow10_(q=BASE + ARM)], rows11=[]),
+            m.JointPositionChunk_(header=h, rows7=[], rows10=[], rows11=[m.JointRow11_(q=BASE + ARM + [0.04])] * 3)],
         "fuzz_cdr_ActionChunk": [
-            ActionChunk_(header=h, control_mode=2, n_dof=6, data=[0.01] * 12),
-            ActionChunk_(header=h, control_mode=3, n_dof=1, data=[0.04] * 4),
-            ActionChunk_(header=h, control_mode=4, n_dof=6, data=[0.1, 0, 0, 0, 0, 0.1]),
-            ActionChunk_(header=h, control_mode=1, n_dof=7, data=ARM * 2),
-            ActionChunk_(header=h, control_mode=1, n_dof=11, data=BASE + ARM + [0.04])],
+            m.ActionChunk_(header=h, control_mode=2, n_dof=6, data=[0.01] * 12),
+            m.ActionChunk_(header=h, control_mode=3, n_dof=1, data=[0.04] * 4),
+            m.ActionChunk_(header=h, control_mode=4, n_dof=6, data=[0.1, 0, 0, 0, 0, 0.1]),
+            m.ActionChunk_(header=h, control_mode=1, n_dof=7, data=ARM * 2),
+            m.ActionChunk_(header=h, control_mode=1, n_dof=11, data=BASE + ARM + [0.04])],
     }
 
 

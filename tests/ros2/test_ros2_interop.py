@@ -7,7 +7,24 @@ from __future__ import annotations
 import time
 
 import pytest
+from builtin_interfaces.msg import Time
 from conftest import DISTRO, NAMES, wheel_hash
+from geometry_msgs.msg import PoseStamped, Twist
+from openral_msgs.msg import (
+    ActionChunk,
+    BodyTwistChunk,
+    BodyTwistRow,
+    CartesianDeltaChunk,
+    CartesianDeltaRow,
+    ChunkHeader,
+    DropEvent,
+    GripperPositionChunk,
+    HalStatus,
+    JointPositionChunk,
+    JointRow7,
+)
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState
 
 pytestmark = pytest.mark.timeout(120)
 
@@ -16,9 +33,6 @@ WRONG_TYPE = 15
 
 
 def header(trace: int, count: int = 1):
-    from builtin_interfaces.msg import Time
-    from openral_msgs.msg import ChunkHeader
-
     ns = time.time_ns()
     return ChunkHeader(trace_id=trace, chunk_count=count, stamp=Time(sec=ns // 10**9, nanosec=ns % 10**9),
                        frame_id="base_link", ee_name="panda_hand")
@@ -41,17 +55,6 @@ def received(s) -> int:
 
 def nan_probe(kind):
     """A chunk of `kind` the node refuses NON_FINITE: counted, never applied, no trace kept."""
-    from openral_msgs.msg import (
-        ActionChunk,
-        BodyTwistChunk,
-        BodyTwistRow,
-        CartesianDeltaChunk,
-        CartesianDeltaRow,
-        GripperPositionChunk,
-        JointPositionChunk,
-        JointRow7,
-    )
-
     h = header(0)
     return {JointPositionChunk: lambda: JointPositionChunk(header=h, rows7=[JointRow7(q=[NAN] * 7)]),
             CartesianDeltaChunk: lambda: CartesianDeltaChunk(header=h, rows=[CartesianDeltaRow(delta=[NAN] * 6)]),
@@ -61,8 +64,6 @@ def nan_probe(kind):
 
 
 def test_joint_states_at_tick_rate_with_the_11_names(peer_and_node):
-    from sensor_msgs.msg import JointState
-
     peer, _ = peer_and_node
     got = peer.subscribe("/joint_states", JointState, depth=500)
     peer.spin_until(lambda: len(got) > 0, what="first joint_states")
@@ -74,10 +75,6 @@ def test_joint_states_at_tick_rate_with_the_11_names(peer_and_node):
 
 
 def test_clock_poses_status_and_drops_reach_rclpy(peer_and_node):
-    from geometry_msgs.msg import PoseStamped
-    from openral_msgs.msg import ActionChunk, DropEvent, HalStatus
-    from rosgraph_msgs.msg import Clock
-
     peer, _ = peer_and_node
     clock = peer.subscribe("/clock", Clock)
     ee = peer.subscribe("/openral/hal/ee_pose", PoseStamped)
@@ -98,10 +95,6 @@ def test_clock_poses_status_and_drops_reach_rclpy(peer_and_node):
 
 
 def test_cmd_vel_from_rclpy_moves_the_base(peer_and_node):
-    from geometry_msgs.msg import Twist
-    from openral_msgs.msg import HalStatus
-    from sensor_msgs.msg import JointState
-
     peer, _ = peer_and_node
     js = peer.subscribe("/joint_states", JointState, depth=500)
     status = peer.subscribe("/openral/hal/status", HalStatus, depth=500)
@@ -120,19 +113,6 @@ def test_cmd_vel_from_rclpy_moves_the_base(peer_and_node):
 
 
 def test_rclpy_typed_chunks_and_legacy_chunk_move_arm_gripper_and_base_exactly(peer_and_node):
-    from openral_msgs.msg import (
-        ActionChunk,
-        BodyTwistChunk,
-        BodyTwistRow,
-        CartesianDeltaChunk,
-        CartesianDeltaRow,
-        GripperPositionChunk,
-        HalStatus,
-        JointPositionChunk,
-        JointRow7,
-    )
-    from sensor_msgs.msg import JointState
-
     peer, _ = peer_and_node
     js = peer.subscribe("/joint_states", JointState, depth=500)
     status = peer.subscribe("/openral/hal/status", HalStatus, depth=500)
@@ -188,9 +168,6 @@ def test_rclpy_typed_chunks_and_legacy_chunk_move_arm_gripper_and_base_exactly(p
 
 @pytest.mark.node_args("--backend", "mujoco", "--rate", "50")
 def test_rclpy_cartesian_delta_moves_the_simulated_arm(peer_and_node):
-    from geometry_msgs.msg import PoseStamped
-    from openral_msgs.msg import CartesianDeltaChunk, CartesianDeltaRow, HalStatus
-
     peer, _ = peer_and_node
     ee = peer.subscribe("/openral/hal/ee_pose", PoseStamped, depth=500)
     obj = peer.subscribe("/openral/hal/object_pose", PoseStamped, depth=500)

@@ -72,14 +72,6 @@ TEST(DeadlineTimer, a_spinning_wait_never_returns_before_its_deadline)
   }
 }
 
-}  // namespace
-}  // namespace openral::hal
-
-namespace openral::hal
-{
-namespace
-{
-
 TEST(DeadlineTimer, restart_moves_the_grid_and_keeps_the_counts)
 {
   DeadlineTimer t(kPeriod, 0);

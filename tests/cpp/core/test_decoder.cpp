@@ -1072,14 +1072,6 @@ TEST(DecoderSetup, description_without_eleven_joints_is_refused_at_construction)
   EXPECT_THROW(Decoder{d}, ConfigError);
 }
 
-}  // namespace
-}  // namespace openral::hal
-
-namespace openral::hal
-{
-namespace
-{
-
 TEST(DecoderCheckTwist, teleop_twist_follows_the_body_twist_row_rules)
 {
   const Decoder decoder(

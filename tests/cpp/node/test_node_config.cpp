@@ -194,14 +194,6 @@ TEST(NodeConfig, seconds_round_up_to_whole_ticks)
   EXPECT_EQ(a.cmd_vel_timeout_ticks, 1u);
 }
 
-}  // namespace
-}  // namespace openral::hal
-
-namespace openral::hal
-{
-namespace
-{
-
 TEST(NodeConfig, a_tick_spin_must_be_shorter_than_the_period)
 {
   NodeConfig c;

@@ -112,14 +112,6 @@ TEST_F(TickLoopTest, mujoco_backend_also_steps_exactly_once_per_tick)
   }
 }
 
-}  // namespace
-}  // namespace openral::hal
-
-namespace openral::hal
-{
-namespace
-{
-
 TEST(TickLoopWithFake, the_backend_gets_the_merged_trace_packed_by_the_configured_layout)
 {
   const RobotDescription d = testing::shipped_description();

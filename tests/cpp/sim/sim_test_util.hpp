@@ -65,6 +65,21 @@ private:
   hal::Packer packer_;
 };
 
+/// A JOINT_POSITION command to `q` (wire order) as wide as a chunk of `width` values: 7 the arm,
+/// 10 the base too, 11 the gripper too (its value travels in the gripper slot).
+inline hal::TickCommand joint_targets(const std::array<double, hal::kJointCount> & q, int width = 7)
+{
+  hal::TickCommand c;
+  c.joints.arm = true;
+  c.joints.base = width >= 10;
+  c.joints.q = q;
+  if (width == 11) {
+    c.gripper_commanded = true;
+    c.gripper_opening = q[10];
+  }
+  return c;
+}
+
 inline Snapshot snap(const Backend & b)
 {
   Snapshot s;

@@ -32,9 +32,7 @@ TEST(DigitalTwin, seven_wide_joint_targets_write_the_arm_qpos_only)
   const auto d = testing::description();
   const ActionMaker make(d);
   DigitalTwin t(d, "", k20Hz);
-  hal::TickCommand c;
-  c.joints.arm = true;
-  c.joints.q = some_q();
+  hal::TickCommand c = testing::joint_targets(some_q());
   ASSERT_TRUE(testing::run(t, make(c), kArrive));
   const Snapshot s = snap(t);
   for (std::size_t i = 3; i < 10; ++i) {
@@ -51,10 +49,7 @@ TEST(DigitalTwin, ten_wide_joint_targets_write_base_and_arm_qpos)
   const auto d = testing::description();
   const ActionMaker make(d);
   DigitalTwin t(d, "", k20Hz);
-  hal::TickCommand c;
-  c.joints.arm = true;
-  c.joints.base = true;
-  c.joints.q = some_q();
+  hal::TickCommand c = testing::joint_targets(some_q(), 10);
   c.base_twist.twist = {0.3, 0, 0, 0, 0, 0.2};  // overridden: the pose is set this tick
   ASSERT_TRUE(testing::run(t, make(c), kArrive));
   const Snapshot s = snap(t);
@@ -69,12 +64,8 @@ TEST(DigitalTwin, eleven_wide_joint_targets_write_all_qpos_with_the_gripper_thro
   const auto d = testing::description();
   const ActionMaker make(d);
   DigitalTwin t(d, "", k20Hz);
-  hal::TickCommand c;
-  c.joints.arm = true;
-  c.joints.base = true;
-  c.joints.q = some_q();
-  c.gripper_commanded = true;
-  c.gripper_opening = c.joints.q[10];
+  const hal::TickCommand c =
+      testing::joint_targets(some_q(), 11);  // the 11th value travels in the gripper slot
   ASSERT_TRUE(testing::run(t, make(c), kArrive));
   const Snapshot s = snap(t);
   for (std::size_t i = 0; i < 11; ++i) {
@@ -174,9 +165,7 @@ TEST(DigitalTwin, bad_action_is_refused_and_writes_nothing)
   const auto d = testing::description();
   const ActionMaker make(d);
   DigitalTwin t(d, "", k20Hz);
-  hal::TickCommand c;
-  c.joints.arm = true;
-  c.joints.q = some_q();
+  hal::TickCommand c = testing::joint_targets(some_q());
   c.joints.q[4] = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(t.step(make(c)), StepResult::kRejectedAction);
   hal::EnvAction wrong = make.gripper(0.01);

@@ -150,9 +150,7 @@ TEST(JointEnvelope, watchdog_hold_latches_the_measured_position_not_the_target)
   const auto d = testing::description();
   const ActionMaker make(d);
   MujocoBackend b(d, "", k20Hz);
-  hal::TickCommand c;
-  c.joints.arm = true;
-  c.joints.q = snap(b).position;
+  hal::TickCommand c = testing::joint_targets(snap(b).position);
   c.joints.q[3] += 1.5;  // far ahead: the arm is still on its way after 5 ticks
   ASSERT_TRUE(testing::run(b, make(c), 5));
   const double at_trip = snap(b).position[3];

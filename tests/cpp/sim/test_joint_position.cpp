@@ -38,9 +38,7 @@ TEST(JointPosition, seven_wide_targets_converge_within_2_degrees_in_40_ticks)
   const ActionMaker make(d);
   MujocoBackend b(d, "", k20Hz);
   const Snapshot home = snap(b);
-  hal::TickCommand c;
-  c.joints.arm = true;
-  c.joints.q = targets(home);
+  hal::TickCommand c = testing::joint_targets(targets(home));
   ASSERT_TRUE(testing::run(b, make(c), 40));
   const Snapshot s = snap(b);
   for (std::size_t i = 3; i < 10; ++i) {
@@ -57,10 +55,7 @@ TEST(JointPosition, ten_wide_targets_move_the_base_too)
   const auto d = testing::description();
   const ActionMaker make(d);
   MujocoBackend b(d, "", k20Hz);
-  hal::TickCommand c;
-  c.joints.arm = true;
-  c.joints.base = true;
-  c.joints.q = targets(snap(b));
+  hal::TickCommand c = testing::joint_targets(targets(snap(b)), 10);
   ASSERT_TRUE(testing::run(b, make(c), 40));
   const Snapshot s = snap(b);
   for (std::size_t i = 3; i < 10; ++i) {
@@ -76,12 +71,8 @@ TEST(JointPosition, eleven_wide_targets_move_base_arm_and_gripper)
   const auto d = testing::description();
   const ActionMaker make(d);
   MujocoBackend b(d, "", k20Hz);
-  hal::TickCommand c;
-  c.joints.arm = true;
-  c.joints.base = true;
-  c.joints.q = targets(snap(b));
-  c.gripper_commanded = true;  // the 11th value travels in the gripper slot
-  c.gripper_opening = c.joints.q[10];
+  const hal::TickCommand c =
+      testing::joint_targets(targets(snap(b)), 11);  // the 11th value travels in the gripper slot
   ASSERT_TRUE(testing::run(b, make(c), 40));
   const Snapshot s = snap(b);
   for (std::size_t i = 3; i < 10; ++i) {

@@ -92,57 +92,52 @@ TEST(MujocoBackend, non_integer_period_over_timestep_is_a_config_error)
   }
 }
 
-TEST(MujocoBackend, missing_model_file_error_names_the_path)
+/// What the ConfigError of a backend on the model file `path` says ("" if none is thrown).
+std::string model_error(const std::filesystem::path & path)
 {
-  auto d = testing::description();
-  d.model_path = "/nonexistent/dir/panda_mobile.xml";
-  try {
-    MujocoBackend b(d, "", k20Hz);
-    FAIL() << "expected ConfigError";
-  } catch (const hal::ConfigError & e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/dir/panda_mobile.xml"), std::string::npos)
-        << e.what();
-  }
-}
-
-TEST(MujocoBackend, broken_model_file_error_names_the_path_and_mujocos_error)
-{
-  const auto path = std::filesystem::temp_directory_path() / "openral_broken_model.xml";
-  {
-    std::ofstream f(path);
-    f << "<mujoco><worldbody><body><geom type=\"sphere\" size=\"0.1\"></body></worldbody>";
-  }
   auto d = testing::description();
   d.model_path = path;
   try {
     MujocoBackend b(d, "", k20Hz);
-    FAIL() << "expected ConfigError";
   } catch (const hal::ConfigError & e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find(path.string()), std::string::npos) << what;
-    EXPECT_NE(what.find("XML"), std::string::npos) << what;  // MuJoCo's parser message
+    return e.what();
   }
+  return "";
+}
+
+/// `xml` written to a file of the temp directory named `name`.
+std::filesystem::path model_file(const char * name, const std::string & xml)
+{
+  const auto path = std::filesystem::temp_directory_path() / name;
+  std::ofstream(path) << xml;
+  return path;
+}
+
+TEST(MujocoBackend, missing_model_file_error_names_the_path)
+{
+  const std::string what = model_error("/nonexistent/dir/panda_mobile.xml");
+  EXPECT_NE(what.find("/nonexistent/dir/panda_mobile.xml"), std::string::npos) << what;
+}
+
+TEST(MujocoBackend, broken_model_file_error_names_the_path_and_mujocos_error)
+{
+  const auto path =
+      model_file("openral_broken_model.xml",
+                 "<mujoco><worldbody><body><geom type=\"sphere\" size=\"0.1\"></body></worldbody>");
+  const std::string what = model_error(path);
+  EXPECT_NE(what.find(path.string()), std::string::npos) << what;
+  EXPECT_NE(what.find("XML"), std::string::npos) << what;  // MuJoCo's parser message
   std::filesystem::remove(path);
 }
 
 TEST(MujocoBackend, model_without_the_described_joints_is_a_config_error)
 {
-  const auto path = std::filesystem::temp_directory_path() / "openral_empty_model.xml";
-  {
-    std::ofstream f(path);
-    f << "<mujoco><worldbody><body><joint name=\"base_x\" type=\"slide\"/>"
-         "<geom type=\"sphere\" size=\"0.1\"/></body></worldbody></mujoco>";
-  }
-  auto d = testing::description();
-  d.model_path = path;
-  try {
-    MujocoBackend b(d, "", k20Hz);
-    FAIL() << "expected ConfigError";
-  } catch (const hal::ConfigError & e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find(path.string()), std::string::npos) << what;
-    EXPECT_NE(what.find("base_x"), std::string::npos) << what;  // has no actuator
-  }
+  const auto path = model_file("openral_empty_model.xml",
+                               "<mujoco><worldbody><body><joint name=\"base_x\" type=\"slide\"/>"
+                               "<geom type=\"sphere\" size=\"0.1\"/></body></worldbody></mujoco>");
+  const std::string what = model_error(path);
+  EXPECT_NE(what.find(path.string()), std::string::npos) << what;
+  EXPECT_NE(what.find("base_x"), std::string::npos) << what;  // has no actuator
   std::filesystem::remove(path);
 }
 
@@ -225,14 +220,6 @@ TEST(MujocoBackend, reset_returns_to_home_and_time_zero)
   }
 }
 
-}  // namespace
-}  // namespace openral::sim
-
-namespace openral::sim
-{
-namespace
-{
-
 TEST(MujocoBackend, diverging_physics_is_rolled_back_to_the_last_good_state)
 {
   // A copy of the shipped model with an absurd explicit base velocity gain: Euler blows up.
@@ -243,11 +230,7 @@ TEST(MujocoBackend, diverging_physics_is_rolled_back_to_the_last_good_state)
   const auto at = xml.find(from);
   ASSERT_NE(at, std::string::npos);
   xml.replace(at, from.size(), "kv=\"1e12\"");
-  const auto path = std::filesystem::temp_directory_path() / "openral_unstable_model.xml";
-  {
-    std::ofstream out(path);
-    out << xml;
-  }
+  const auto path = model_file("openral_unstable_model.xml", xml);
   auto d = d0;
   d.model_path = path;
   const testing::ActionMaker make(d);

@@ -60,14 +60,6 @@ TEST(ScriptedPick, picks_the_kettle_by_its_handle_and_holds_it_10_cm_up)
   EXPECT_LT(end.gripper_opening, 0.03);
 }
 
-}  // namespace
-}  // namespace openral::sim
-
-namespace openral::sim
-{
-namespace
-{
-
 TEST(ScriptedPick, tolerates_one_tick_of_observation_latency_as_over_dds)
 {
   // The demo client sees the snapshot published after tick k while tick k+1 is already under
