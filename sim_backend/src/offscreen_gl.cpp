@@ -1,12 +1,14 @@
 #include "openral_sim/offscreen_gl.hpp"
 
 #include <dlfcn.h>
+#include <link.h>
 
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <initializer_list>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace openral::sim
@@ -15,7 +17,29 @@ namespace
 {
 
 // dlopen with RTLD_GLOBAL: MuJoCo's GL loader looks up eglGetProcAddress / OSMesaGetProcAddress
-// in the global symbol table.
+// in the global symbol table. RTLD_NODELETE: GL drivers register atexit handlers and thread-local
+// state that outlive a dlclose, and a driver left mapped keeps its name in sanitizer reports.
+/// Keeps every DRI driver that is loaded now mapped until the process ends. Mesa unloads its
+/// driver at eglTerminate and loads it again at the next eglInitialize; the driver's allocations
+/// it never frees then show in LeakSanitizer reports from a module without a name. Not tick-safe.
+void pin_loaded_dri_drivers()
+{
+  std::vector<std::string> drivers;
+  ::dl_iterate_phdr(
+      [](dl_phdr_info * info, std::size_t, void * out) {
+        const std::string_view name = info->dlpi_name != nullptr ? info->dlpi_name : "";
+        constexpr std::string_view kSuffix = "_dri.so";
+        if (name.size() > kSuffix.size() && name.substr(name.size() - kSuffix.size()) == kSuffix) {
+          static_cast<std::vector<std::string> *>(out)->emplace_back(name);
+        }
+        return 0;
+      },
+      &drivers);
+  for (const auto & d : drivers) {
+    (void)::dlopen(d.c_str(), RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);  // never closed: pinned
+  }
+}
+
 class Library
 {
 public:
@@ -23,7 +47,7 @@ public:
   {
     std::string tried;
     for (const char * n : names) {
-      handle_ = ::dlopen(n, RTLD_NOW | RTLD_GLOBAL);
+      handle_ = ::dlopen(n, RTLD_NOW | RTLD_GLOBAL | RTLD_NODELETE);
       if (handle_ != nullptr) return;
       const char * e = ::dlerror();
       tried += std::string(tried.empty() ? "" : "; ") + (e ? e : n);
@@ -106,6 +130,7 @@ public:
         lib_.sym<Initialize>("eglInitialize")(display_, &major, &minor) == 0) {
       throw fail("cannot initialise the surfaceless display");
     }
+    pin_loaded_dri_drivers();
     const int attribs[] = {kSurfaceType, kPbufferBit, kRenderableType, kOpenGlBit, kRedSize,   8,
                            kGreenSize,   8,           kBlueSize,       8,          kDepthSize, 24,
                            kNone};
