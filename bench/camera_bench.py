@@ -2,10 +2,12 @@
 
 For each (tick rate, camera rate) the MuJoCo node runs real-time for `--seconds` with cameras off
 and with two 128² cameras (robot0_eye_in_hand, robot0_agentview_left); a client subscribes to
-both image topics. Reported: tick lateness p50/p99 (the node's own histogram), node CPU [% of
-one core], frames/s each camera published and skipped (HalStatus), and the share of the frames
-due that the subscriber received. Goals: lateness p99 with the cameras on within 1.2x of off at
-20 Hz, >= 95 % of frames delivered.
+both image topics. Reported: tick lateness p50/p99 over the measured window (from each tick's
+HalStatus: tick_start_ns - tick_deadline_ns), and since start (the node's own histogram, which
+also holds the GL set-up and the renderer's first frames), node CPU [% of one core], frames/s
+each camera published and skipped (HalStatus), and the share of the frames due that the
+subscriber received. Goals: lateness p99 over the window with the cameras on within 1.2x of off
+at 20 Hz, >= 95 % of frames delivered.
 
 Reproduce: bash bench/run_all.sh --only cameras   (or .venv/bin/python bench/camera_bench.py)
 """
@@ -45,11 +47,27 @@ def config_with_camera_rate(rate_hz: float, tmp: Path) -> Path:
     return tmp / "node.yaml"
 
 
-def run(build: Path, domain: int, rate: int, seconds: float, cameras: bool, camera_rate: float) -> dict:
+def percentile(values: list[float], q: float) -> float:
+    """The nearest-rank q-th percentile (0 for none)."""
+    if not values:
+        return 0.0
+    ranked = sorted(values)
+    return ranked[min(len(ranked) - 1, max(0, int(round(q / 100 * len(ranked) + 0.5)) - 1))]
+
+
+def window_lateness_us(statuses: list, first_tick: int, last_tick: int) -> list[float]:
+    """Wake-up lateness [us] of each tick in (first_tick, last_tick] that has a status (one per tick
+    with status_every_ticks 1), from the tick's own phase stamps."""
+    seen = {s.tick: s for s in statuses if first_tick < s.tick <= last_tick}
+    return [(s.tick_start_ns - s.tick_deadline_ns) / 1e3 for s in seen.values()]
+
+
+def run(build: Path, domain: int, rate: int, seconds: float, cameras: bool, camera_rate: float,
+        extra: tuple[str, ...] = ()) -> dict:
     with tempfile.TemporaryDirectory() as tmp:
         config = config_with_camera_rate(camera_rate, Path(tmp))
         proc = process.start_node(build, domain, "--config", str(config), "--backend", "mujoco", "--rate", str(rate),
-                                  "--duration", str(seconds + 3), cameras=",".join(CAMERAS) if cameras else "none")
+                                  "--duration", str(seconds + 3), *extra, cameras=",".join(CAMERAS) if cameras else "none")
         client = HalClient(domain)
         readers = [CameraReader(client.participant, n, history=256) for n in CAMERAS] if cameras else []
         try:
@@ -59,20 +77,26 @@ def run(build: Path, domain: int, rate: int, seconds: float, cameras: bool, came
                 r.poll()
                 r.frames.images.clear()
             while time.monotonic() - t0 < seconds:
+                client.poll()  # every tick's status, for the window's lateness
                 for r in readers:
                     r.poll()
                 time.sleep(0.05)
             last, cpu1, t1 = client.latest_status(), cpu_seconds(proc.pid), time.monotonic()
             for r in readers:
                 r.poll()
+            statuses = list(client.received["status"].samples)
         finally:
             client.close()
             process.stop_node(proc)
     wall = t1 - t0
+    late = window_lateness_us(statuses, first.tick, last.tick)
     out = {"rate_hz": rate, "camera_rate_hz": camera_rate if cameras else 0, "cameras": len(readers),
-           "seconds": wall, "ticks": last.tick - first.tick,
-           "lateness_p50_us": last.lateness_p50_ns / 1e3, "lateness_p99_us": last.lateness_p99_ns / 1e3,
-           "lateness_max_us": last.lateness_max_ns / 1e3, "overruns": last.overruns,
+           "seconds": wall, "window_lateness_us": late, "ticks": last.tick - first.tick, "ticks_with_status": len(late),
+           "lateness_p50_us": percentile(late, 50), "lateness_p99_us": percentile(late, 99),
+           "lateness_max_us": max(late, default=0.0),
+           "since_start_lateness_p50_us": last.lateness_p50_ns / 1e3,
+           "since_start_lateness_p99_us": last.lateness_p99_ns / 1e3,
+           "since_start_lateness_max_us": last.lateness_max_ns / 1e3, "overruns": last.overruns,
            "node_cpu_pct": 100 * (cpu1 - cpu0) / wall, "per_camera": []}
     due = (last.tick - first.tick) * camera_rate / rate
     for i, r in enumerate(readers):
@@ -83,32 +107,68 @@ def run(build: Path, domain: int, rate: int, seconds: float, cameras: bool, came
     return out
 
 
-def measure(build: Path, domain: int, seconds: float) -> dict:
-    res = {}
-    for rate, camera_rate in ((20, 20), (100, 20), (100, 100)):
-        for cams in (False, True):
-            if camera_rate == 100 and not cams:
-                continue  # the same as (100, 20) off
-            key = f"{rate}Hz_{'cams' + str(camera_rate) if cams else 'off'}"
-            res[key] = run(build, domain, rate, seconds, cams, camera_rate)
-            domain += 1
-    return res
+def pooled(runs: list[dict]) -> dict:
+    """One row from interleaved runs of the same setting: lateness percentiles over every run's
+    ticks together, CPU and frame figures averaged, each run's p99 kept."""
+    late = [v for r in runs for v in r.pop("window_lateness_us")]
+    out = dict(runs[0])
+    out.update(seconds=sum(r["seconds"] for r in runs), ticks=sum(r["ticks"] for r in runs),
+               ticks_with_status=len(late), lateness_p50_us=percentile(late, 50),
+               lateness_p99_us=percentile(late, 99), lateness_max_us=max(late, default=0.0),
+               since_start_lateness_p99_us=max(r["since_start_lateness_p99_us"] for r in runs),
+               node_cpu_pct=sum(r["node_cpu_pct"] for r in runs) / len(runs),
+               runs_lateness_p99_us=[r["lateness_p99_us"] for r in runs],
+               per_camera=[{"name": c[0]["name"], **{k: sum(x[k] for x in c) / len(c) for k in
+                                                     ("frames_per_s", "skipped_per_s", "delivered_pct")}}
+                           for c in zip(*(r["per_camera"] for r in runs))])
+    return out
+
+
+FIFO = ("--rt-priority", "80", "--require-rt")  # the tick as a real-time host runs it
+
+
+def measure(build: Path, domain: int, seconds: float, pairs: int = 4) -> dict:
+    """The 20 Hz goal's two settings run as `pairs` interleaved off/on pairs of `seconds` each
+    and are pooled: this host's wake-up noise comes in bursts of seconds (a cameras-off p99
+    moved 1.2 -> 2.1 ms between two runs of the same node), and interleaving spreads them over
+    both arms. They run twice: with the node's default scheduling, and with the tick thread
+    SCHED_FIFO 80 (keys ending _fifo; skipped where the node cannot get it). The 100 Hz settings
+    run once, default scheduling."""
+    plan = [(20, 20, cams, sched) for _ in range(pairs) for sched in ("", "_fifo") for cams in (False, True)]
+    plan += [(100, 20, False, ""), (100, 20, True, ""), (100, 100, True, "")]
+    runs: dict[str, list[dict]] = {}
+    fifo = True
+    for rate, camera_rate, cams, sched in plan:
+        if sched and not fifo:
+            continue
+        key = f"{rate}Hz_{'cams' + str(camera_rate) if cams else 'off'}{sched}"
+        try:
+            runs.setdefault(key, []).append(run(build, domain, rate, seconds, cams, camera_rate, FIFO if sched else ()))
+        except TimeoutError as e:
+            if not sched:
+                raise
+            print(f"camera_bench: no SCHED_FIFO rows (the node exits without it): {e}")
+            fifo = False
+        domain += 1
+    return {key: pooled(rs) for key, rs in runs.items() if rs and (fifo or not key.endswith("_fifo"))}
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--build", default=os.environ.get("OPENRAL_BUILD_DIR", str(REPO / "build")))
     ap.add_argument("--domain", type=int, default=190)
-    ap.add_argument("--seconds", type=float, default=20)
+    ap.add_argument("--seconds", type=float, default=15, help="each run's window")
+    ap.add_argument("--pairs", type=int, default=4, help="interleaved off/on pairs at 20 Hz")
     a = ap.parse_args()
-    res = measure(Path(a.build), a.domain, a.seconds)
+    res = measure(Path(a.build), a.domain, a.seconds, a.pairs)
     for key, r in res.items():
         cams = ", ".join(f"{c['name']} {c['frames_per_s']:.1f}/s (skipped {c['skipped_per_s']:.1f}/s, "
                          f"delivered {c['delivered_pct']:.1f} %)" for c in r["per_camera"]) or "cameras off"
-        print(f"{key:16s} lateness p50 {r['lateness_p50_us']:.0f} p99 {r['lateness_p99_us']:.0f} us, "
+        print(f"{key:16s} lateness p50 {r['lateness_p50_us']:.0f} p99 {r['lateness_p99_us']:.0f} us "
+              f"(runs' p99 {', '.join(f'{v:.0f}' for v in r['runs_lateness_p99_us'])} us), "
               f"node CPU {r['node_cpu_pct']:.0f} %, {cams}")
     print(json.dumps(res))
-    print("reproduce: .venv/bin/python bench/camera_bench.py --seconds", a.seconds)
+    print(f"reproduce: .venv/bin/python bench/camera_bench.py --seconds {a.seconds:g} --pairs {a.pairs}")
 
 
 if __name__ == "__main__":

@@ -297,26 +297,29 @@ def motion_rows(build: Path, res: dict) -> None:
         f"sign agrees in {signs}/{len(checked)}", ("outside: " + ", ".join(bad)) if bad else "all")
 
 
-def camera_rows(build: Path, domain: int, seconds: float, res: dict) -> None:
+def camera_rows(build: Path, domain: int, seconds: float, pairs: int, res: dict) -> None:
     import camera_bench
 
     out = subprocess.run([str(build / "bench" / "bench_camera_render"), "30"], capture_output=True, text=True, check=True)
     render = [json.loads(line) for line in out.stderr.splitlines() if line.startswith("{")]
-    node = camera_bench.measure(build, domain, seconds)
+    node = camera_bench.measure(build, domain, seconds, pairs)
     res["cameras"] = {"render": render, "node": node}
     for r in render:
         row(f"render {r['width']}x{r['height']}, {r['quality']}", f"{r['median_ms']:.1f} ms (p90 {r['p90_ms']:.1f})",
             f"GL {r['gl']}")
-    off, on = node["20Hz_off"], node["20Hz_cams20"]
-    ratio = on["lateness_p99_us"] / max(off["lateness_p99_us"], 1.0)
     for key, r in node.items():
         cams = r["per_camera"]
         row(f"cameras {key}: lateness p50/p99, node CPU", f"{r['lateness_p50_us']:.0f} / {r['lateness_p99_us']:.0f} us, "
             f"{r['node_cpu_pct']:.0f} %", ", ".join(f"{c['frames_per_s']:.1f} fps, {c['delivered_pct']:.1f} % delivered"
                                                      for c in cams) or "off")
-    delivered = min(c["delivered_pct"] for c in on["per_camera"])
-    row("cameras on vs off, 20 Hz: lateness p99", f"{ratio:.2f}x", "goal <= 1.2x",
-        "met" if ratio <= 1.2 else "NOT met")
+    for sched, what in (("", "default scheduling"), ("_fifo", "tick SCHED_FIFO 80")):
+        off, on = node.get("20Hz_off" + sched), node.get("20Hz_cams20" + sched)
+        if off and on:
+            ratio = on["lateness_p99_us"] / max(off["lateness_p99_us"], 1.0)
+            row(f"cameras on vs off, 20 Hz, {what}: lateness p99", f"{ratio:.2f}x",
+                f"goal <= 1.2x ({len(on['runs_lateness_p99_us'])} interleaved pairs pooled)",
+                "met" if ratio <= 1.2 else "NOT met")
+    delivered = min(c["delivered_pct"] for c in node["20Hz_cams20"]["per_camera"])
     row("frames delivered, 2 x 128² at 20 Hz", f"{delivered:.1f} %", "goal >= 95 %", "met" if delivered >= 95 else "NOT met")
 
 
@@ -401,7 +404,7 @@ def main() -> int:
         flood_rows(build, a.domain + 5, 3.0 if a.quick else 10.0, res)
 
     if want("cameras"):
-        camera_rows(build, a.domain + 7, 5.0 if a.quick else 20.0, res)
+        camera_rows(build, a.domain + 7, 5.0 if a.quick else 15.0, 1 if a.quick else 4, res)
 
     if want("eval"):
         eval_rows(build, 4 if a.quick else 40, res)
