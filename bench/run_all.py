@@ -83,7 +83,7 @@ def robosuite(mode: str, steps: int) -> dict | None:
 
 def lockstep_episode(build: Path, domain: int, out: Path) -> dict:
     r = subprocess.run([sys.executable, str(REPO / "demo" / "pick_demo.py"), "--lockstep", "--build", str(build),
-                        "--domain", str(domain), "--out", str(out), "--no-plot", "--no-frames"],
+                        "--domain", str(domain), "--out", str(out), "--no-plot", "--no-frames", "--no-gifs"],
                        capture_output=True, text=True, timeout=600)
     if r.returncode != 0:
         raise RuntimeError("lockstep demo failed:\n" + r.stdout[-3000:] + r.stderr[-2000:])
