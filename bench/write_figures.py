@@ -67,7 +67,9 @@ def machine_line(res: dict) -> list[str]:
     rt = "PREEMPT_RT" if m.get("preempt_rt") else "no PREEMPT_RT"
     return [f"Run of {m.get('date_utc', '?')}, git `{m.get('git', '?')}`, `{res.get('command', 'bash bench/run_all.sh')}`: "
             f"{m.get('cpu', '?')}, {m.get('cores', '?')} cores, kernel {m.get('kernel', '?')} ({rt}), "
-            f"load average {num(load[0], 1)} at the start."]
+            f"load average {num(load[0], 1)} at the start."] + [
+        f"Its {name} section was run again at git `{r.get('git', '?')}` ({r.get('date_utc', '?')}, `{r.get('command', '?')}`): "
+        f"{r.get('why', '')}." for name, r in (res.get("sections_rerun") or {}).items()]
 
 
 def section_step(res: dict) -> list[str]:
