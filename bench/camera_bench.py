@@ -24,16 +24,12 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[1]
 os.environ["CYCLONEDDS_URI"] = (REPO / "config" / "cyclonedds-loopback.xml").as_uri()
 
+from node_latency import cpu_seconds, percentile  # noqa: E402
 from openral_client import process  # noqa: E402
 from openral_client.cameras import CameraReader  # noqa: E402
 from openral_client.client import HalClient  # noqa: E402
 
 CAMERAS = ("robot0_eye_in_hand", "robot0_agentview_left")
-
-
-def cpu_seconds(pid: int) -> float:
-    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
-    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
 def config_with_camera_rate(rate_hz: float, tmp: Path) -> Path:
@@ -45,14 +41,6 @@ def config_with_camera_rate(rate_hz: float, tmp: Path) -> Path:
     node = (REPO / "config" / "panda_mobile" / "node.yaml").read_text()
     (tmp / "node.yaml").write_text(node.replace("robot_description: robot.yaml", f"robot_description: {tmp}/robot.yaml"))
     return tmp / "node.yaml"
-
-
-def percentile(values: list[float], q: float) -> float:
-    """The nearest-rank q-th percentile (0 for none)."""
-    if not values:
-        return 0.0
-    ranked = sorted(values)
-    return ranked[min(len(ranked) - 1, max(0, int(round(q / 100 * len(ranked) + 0.5)) - 1))]
 
 
 def window_lateness_us(statuses: list, first_tick: int, last_tick: int) -> list[float]:
@@ -92,11 +80,9 @@ def run(build: Path, domain: int, rate: int, seconds: float, cameras: bool, came
     late = window_lateness_us(statuses, first.tick, last.tick)
     out = {"rate_hz": rate, "camera_rate_hz": camera_rate if cameras else 0, "cameras": len(readers),
            "seconds": wall, "window_lateness_us": late, "ticks": last.tick - first.tick, "ticks_with_status": len(late),
-           "lateness_p50_us": percentile(late, 50), "lateness_p99_us": percentile(late, 99),
+           "lateness_p50_us": percentile(late, 0.50), "lateness_p99_us": percentile(late, 0.99),
            "lateness_max_us": max(late, default=0.0),
-           "since_start_lateness_p50_us": last.lateness_p50_ns / 1e3,
-           "since_start_lateness_p99_us": last.lateness_p99_ns / 1e3,
-           "since_start_lateness_max_us": last.lateness_max_ns / 1e3, "overruns": last.overruns,
+           "since_start_lateness_p99_us": last.lateness_p99_ns / 1e3, "overruns": last.overruns,
            "node_cpu_pct": 100 * (cpu1 - cpu0) / wall, "per_camera": []}
     due = (last.tick - first.tick) * camera_rate / rate
     for i, r in enumerate(readers):
@@ -113,8 +99,8 @@ def pooled(runs: list[dict]) -> dict:
     late = [v for r in runs for v in r.pop("window_lateness_us")]
     out = dict(runs[0])
     out.update(seconds=sum(r["seconds"] for r in runs), ticks=sum(r["ticks"] for r in runs),
-               ticks_with_status=len(late), lateness_p50_us=percentile(late, 50),
-               lateness_p99_us=percentile(late, 99), lateness_max_us=max(late, default=0.0),
+               ticks_with_status=len(late), lateness_p50_us=percentile(late, 0.50),
+               lateness_p99_us=percentile(late, 0.99), lateness_max_us=max(late, default=0.0),
                since_start_lateness_p99_us=max(r["since_start_lateness_p99_us"] for r in runs),
                node_cpu_pct=sum(r["node_cpu_pct"] for r in runs) / len(runs),
                runs_lateness_p99_us=[r["lateness_p99_us"] for r in runs],
