@@ -22,16 +22,7 @@ from sensor_msgs.msg.dds_ import CameraInfo_, Image_
 
 from openral_client.client import dds_topic
 from openral_client.digest import stamp_ns
-
-
-def image_array(msg: Image_) -> np.ndarray:
-    """An Image as an array: rgb8 → (h, w, 3) uint8, 32FC1 → (h, w) float32 [m]."""
-    if msg.encoding == "rgb8":
-        return np.frombuffer(bytes(msg.data), dtype=np.uint8).reshape(msg.height, msg.width, 3)
-    if msg.encoding == "32FC1":
-        order = ">" if msg.is_bigendian else "<"
-        return np.frombuffer(bytes(msg.data), dtype=f"{order}f4").reshape(msg.height, msg.width)
-    raise ValueError(f"unsupported image encoding {msg.encoding!r}")
+from openral_client.observation import image_array
 
 
 @dataclass

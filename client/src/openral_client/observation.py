@@ -80,12 +80,18 @@ def _pose(msg) -> tuple[np.ndarray, np.ndarray]:
 
 
 def image_array(msg) -> np.ndarray:
-    """A sensor_msgs/Image (rgb8) as H x W x 3 uint8 (a copy: the sample's buffer is not kept)."""
-    if msg.encoding != "rgb8":
-        raise ValueError(f"image encoding {msg.encoding!r}: only rgb8 is read")
+    """A sensor_msgs/Image as an array of its own (the sample's buffer is not kept): rgb8 ->
+    H x W x 3 uint8, 32FC1 -> H x W float32 [m]. Rows may be padded to `step` bytes."""
+    if msg.encoding == "rgb8":
+        dtype, channels = np.dtype(np.uint8), 3
+    elif msg.encoding == "32FC1":
+        dtype, channels = np.dtype(">f4" if msg.is_bigendian else "<f4"), 1
+    else:
+        raise ValueError(f"image encoding {msg.encoding!r}: only rgb8 and 32FC1 are read")
     h, w, step = int(msg.height), int(msg.width), int(msg.step)
-    raw = np.frombuffer(bytes(msg.data), dtype=np.uint8)
-    return raw.reshape(h, step)[:, : 3 * w].reshape(h, w, 3).copy()
+    rows = np.frombuffer(bytes(msg.data), dtype=np.uint8).reshape(h, step)[:, : w * channels * dtype.itemsize]
+    img = rows.copy().view(dtype)
+    return img.reshape(h, w, 3) if channels == 3 else img
 
 
 def observation(joint_state, ee_pose, object_pose=None, images: dict | None = None) -> dict[str, np.ndarray]:
