@@ -31,6 +31,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from openral_client.observation import quat_to_mat  # numpy only
 
 REPO = Path(__file__).resolve().parents[1]
 TOLERANCE = 0.20
@@ -87,13 +88,6 @@ def all_actions(segs: list[Segment]) -> tuple[list[list[float]], list[tuple[int,
     return actions, bounds
 
 
-def _quat_to_mat(q) -> np.ndarray:
-    x, y, z, w = q
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
-
-
 def _rotvec(r: np.ndarray) -> np.ndarray:
     angle = math.acos(max(-1.0, min(1.0, (np.trace(r) - 1) / 2)))
     if angle < 1e-12:
@@ -107,13 +101,13 @@ def _yaw(q) -> float:
 
 
 def measure(seg: Segment, before: dict, after: dict) -> float:
-    r_base = _quat_to_mat(before["robot0_base_quat"])
+    r_base = quat_to_mat(before["robot0_base_quat"])
     if seg.measure.startswith("eef_"):
         axis = ARM_AXES.index(seg.measure[4:])
         if axis < 3:
             d = np.asarray(after["robot0_eef_pos"]) - np.asarray(before["robot0_eef_pos"])
             return float((r_base.T @ d)[axis])
-        rel = _quat_to_mat(after["robot0_eef_quat"]) @ _quat_to_mat(before["robot0_eef_quat"]).T  # world frame
+        rel = quat_to_mat(after["robot0_eef_quat"]) @ quat_to_mat(before["robot0_eef_quat"]).T  # world frame
         return float((r_base.T @ _rotvec(rel))[axis - 3])
     if seg.measure == "gripper":
         return float((after["robot0_gripper_qpos"][0] - after["robot0_gripper_qpos"][1])
