@@ -18,10 +18,11 @@ from cyclonedds.sub import DataReader
 from cyclonedds.topic import Topic
 from cyclonedds.util import duration
 from openral_type_hashes import user_data  # build-time RIHS01 hashes (idl/cmake/rihs01.py)
-from sensor_msgs.msg.dds_ import CameraInfo_, Image_
+from sensor_msgs.msg.dds_ import CameraInfo_
 
 from openral_client.client import dds_topic
 from openral_client.digest import stamp_ns
+from openral_client.image_msg import ImageBytes_
 from openral_client.observation import image_array
 
 
@@ -29,8 +30,8 @@ from openral_client.observation import image_array
 class CameraFrames:
     """What one camera's readers took so far, by stamp (a re-sent frame counts once)."""
 
-    images: dict[int, Image_] = field(default_factory=dict)
-    depth: dict[int, Image_] = field(default_factory=dict)
+    images: dict[int, ImageBytes_] = field(default_factory=dict)
+    depth: dict[int, ImageBytes_] = field(default_factory=dict)
     info: CameraInfo_ | None = None
 
 
@@ -47,23 +48,23 @@ class CameraReader:
                       Policy.Userdata(user_data(kind.__idl_typename__)))
             return DataReader(participant, Topic(participant, dds_topic(namespace, base + relative), kind), qos=qos)
 
-        self._image = reader("image_raw", Image_)
+        self._image = reader("image_raw", ImageBytes_)
         self._info = reader("camera_info", CameraInfo_)
-        self._depth = reader("depth/image_raw", Image_) if depth else None
+        self._depth = reader("depth/image_raw", ImageBytes_) if depth else None
         self.frames = CameraFrames()
 
     def poll(self) -> int:
         """@return how many new image stamps arrived."""
         before = len(self.frames.images)
         for m in self._image.take(N=256):
-            if isinstance(m, Image_):
+            if isinstance(m, ImageBytes_):
                 self.frames.images.setdefault(stamp_ns(m), m)
         for m in self._info.take(N=256):
             if isinstance(m, CameraInfo_):
                 self.frames.info = m
         if self._depth is not None:
             for m in self._depth.take(N=256):
-                if isinstance(m, Image_):
+                if isinstance(m, ImageBytes_):
                     self.frames.depth.setdefault(stamp_ns(m), m)
         return len(self.frames.images) - before
 
@@ -73,7 +74,7 @@ class CameraReader:
         return None if m is None else image_array(m)
 
 
-def image_digest(frames: dict[int, Image_]) -> str:
+def image_digest(frames: dict[int, ImageBytes_]) -> str:
     """SHA-256 over the images in stamp order: the stamp as int64 ns, then the pixel bytes."""
     h = hashlib.sha256()
     for s in sorted(frames):

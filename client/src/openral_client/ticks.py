@@ -151,7 +151,7 @@ class TickReader:
         if not cameras:
             return
         try:
-            from sensor_msgs.msg.dds_ import Image_
+            from openral_client.image_msg import ImageBytes_
         except ImportError:  # a build without the camera types publishes no images
             if cameras != "auto":
                 raise NodeError(f"cameras {list(cameras)} asked for, but this build has no sensor_msgs/Image "
@@ -165,8 +165,8 @@ class TickReader:
 
         dp = self.client.participant
         for name in names:
-            reader = DataReader(dp, Topic(dp, dds_topic(self.namespace, f"camera/{name}/image_raw"), Image_),
-                                qos=_qos(4, Image_))
+            reader = DataReader(dp, Topic(dp, dds_topic(self.namespace, f"camera/{name}/image_raw"), ImageBytes_),
+                                qos=_qos(4, ImageBytes_))
             self._readers[name] = reader
             self.images[name] = {}
             self._waitset.attach(self._ReadCondition(reader, self._any))

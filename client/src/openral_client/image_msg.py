@@ -1,0 +1,47 @@
+"""sensor_msgs/Image as the node's image readers take it: the pixels as `bytes`.
+
+The cyclonedds binding decodes a sequence<uint8> into a list of Python ints, one per byte
+(0.45 ms for a 128 x 128 rgb8 frame, 15 ms at 640 x 480, and as long again to turn the list back
+into bytes), though it decodes an array of uint8 as bytes. A policy process taking two cameras at
+20 Hz spent that beside the node, and on a 2-core host it showed as the node's tick waking late.
+
+ImageBytes_ is sensor_msgs/Image with the same type name, fields and XTypes type information, so
+it matches the same writers, ROS 2's included, and carries the same RIHS01 hash; only `data`
+decodes with the binding's bytes machine, whose CDR (a uint32 length, then the bytes, 4-aligned)
+is that of a sequence<uint8>.
+"""
+
+from dataclasses import dataclass
+
+import cyclonedds.idl as idl
+import cyclonedds.idl.annotations as annotate
+import cyclonedds.idl.types as types
+from cyclonedds.idl._machinery import BytesMachine
+from sensor_msgs.msg.dds_ import Image_
+from std_msgs.msg.dds_ import Header_
+
+
+@dataclass
+@annotate.final
+@annotate.autoid("sequential")
+class ImageBytes_(idl.IdlStruct, typename=Image_.__idl_typename__):
+    header: Header_
+    height: types.uint32
+    width: types.uint32
+    encoding: str
+    is_bigendian: types.uint8
+    step: types.uint32
+    data: types.sequence[types.uint8]
+
+
+def _decode_data_as_bytes() -> None:
+    spec = ImageBytes_.__idl__
+    spec.populate()
+    if spec.get_type_info() != Image_.__idl__.get_type_info():
+        raise RuntimeError("ImageBytes_ no longer has sensor_msgs/Image's type information: "
+                           "its fields must follow the generated Image_")
+    for machine in (spec.v0_machine, spec.v2_machine):
+        machine.members_machines["data"] = BytesMachine()
+
+
+_decode_data_as_bytes()
