@@ -2,12 +2,14 @@
 
 For each (tick rate, camera rate) the MuJoCo node runs real-time for `--seconds` with cameras off
 and with two 128² cameras (robot0_eye_in_hand, robot0_agentview_left); a client subscribes to
-both image topics. Reported: tick lateness p50/p99 over the measured window (from each tick's
-HalStatus: tick_start_ns - tick_deadline_ns), and since start (the node's own histogram, which
-also holds the GL set-up and the renderer's first frames), node CPU [% of one core], frames/s
-each camera published and skipped (HalStatus), and the share of the frames due that the
-subscriber received. Goals: lateness p99 over the window with the cameras on within 1.2x of off
-at 20 Hz, >= 95 % of frames delivered.
+both image topics. The subscriber takes samples as they arrive (a WaitSet on the status and image
+readers, as openral_client's env does); rows ending _poll have it wake on a 50 ms clock of its
+own instead, which drifts against the tick's. Reported: tick lateness p50/p99 over the measured
+window (from each tick's HalStatus: tick_start_ns - tick_deadline_ns), and since start (the
+node's own histogram, which also holds the GL set-up and the renderer's first frames), node CPU
+[% of one core], frames/s each camera published and skipped (HalStatus), and the share of the
+frames due that the subscriber received. Goals: lateness p99 over the window with the cameras on
+within 1.2x of off at 20 Hz, >= 95 % of frames delivered.
 
 Reproduce: bash bench/run_all.sh --only cameras   (or .venv/bin/python bench/camera_bench.py)
 """
@@ -24,6 +26,8 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[1]
 os.environ["CYCLONEDDS_URI"] = (REPO / "config" / "cyclonedds-loopback.xml").as_uri()
 
+from cyclonedds.core import InstanceState, ReadCondition, SampleState, ViewState, WaitSet  # noqa: E402
+from cyclonedds.util import duration  # noqa: E402
 from node_latency import cpu_seconds, percentile  # noqa: E402
 from openral_client import process  # noqa: E402
 from openral_client.cameras import CameraReader  # noqa: E402
@@ -51,13 +55,18 @@ def window_lateness_us(statuses: list, first_tick: int, last_tick: int) -> list[
 
 
 def run(build: Path, domain: int, rate: int, seconds: float, cameras: bool, camera_rate: float,
-        extra: tuple[str, ...] = ()) -> dict:
+        extra: tuple[str, ...] = (), consumer: str = "event") -> dict:
+    """One node run; consumer "event" takes samples when they arrive, "poll" every 50 ms."""
     with tempfile.TemporaryDirectory() as tmp:
         config = config_with_camera_rate(camera_rate, Path(tmp))
         proc = process.start_node(build, domain, "--config", str(config), "--backend", "mujoco", "--rate", str(rate),
                                   "--duration", str(seconds + 3), *extra, cameras=",".join(CAMERAS) if cameras else "none")
         client = HalClient(domain)
         readers = [CameraReader(client.participant, n, history=256) for n in CAMERAS] if cameras else []
+        arrived = WaitSet(client.participant)
+        arrived.attach(ReadCondition(client.status, SampleState.Any | ViewState.Any | InstanceState.Any))
+        for r in readers:
+            r.attach(arrived)
         try:
             client.wait_status(lambda s: s.tick > rate)  # a second in: GL set up, readers matched
             first, cpu0, t0 = client.latest_status(), cpu_seconds(proc.pid), time.monotonic()
@@ -68,7 +77,10 @@ def run(build: Path, domain: int, rate: int, seconds: float, cameras: bool, came
                 client.poll()  # every tick's status, for the window's lateness
                 for r in readers:
                     r.poll()
-                time.sleep(0.05)
+                if consumer == "event":
+                    arrived.wait(duration(milliseconds=100))
+                else:
+                    time.sleep(0.05)
             last, cpu1, t1 = client.latest_status(), cpu_seconds(proc.pid), time.monotonic()
             for r in readers:
                 r.poll()
@@ -78,7 +90,7 @@ def run(build: Path, domain: int, rate: int, seconds: float, cameras: bool, came
             process.stop_node(proc)
     wall = t1 - t0
     late = window_lateness_us(statuses, first.tick, last.tick)
-    out = {"rate_hz": rate, "camera_rate_hz": camera_rate if cameras else 0, "cameras": len(readers),
+    out = {"rate_hz": rate, "consumer": consumer, "camera_rate_hz": camera_rate if cameras else 0, "cameras": len(readers),
            "seconds": wall, "window_lateness_us": late, "ticks": last.tick - first.tick, "ticks_with_status": len(late),
            "lateness_p50_us": percentile(late, 0.50), "lateness_p99_us": percentile(late, 0.99),
            "lateness_max_us": max(late, default=0.0),
@@ -110,32 +122,36 @@ def pooled(runs: list[dict]) -> dict:
     return out
 
 
+DOMAINS = 16  # runs take turns on this many domain ids from --domain (a DDS domain id is <= 232)
 FIFO = ("--rt-priority", "80", "--require-rt")  # the tick as a real-time host runs it
 
 
-def measure(build: Path, domain: int, seconds: float, pairs: int = 4) -> dict:
+def measure(build: Path, domain: int, seconds: float, pairs: int = 8) -> dict:
     """The 20 Hz goal's two settings run as `pairs` interleaved off/on pairs of `seconds` each
     and are pooled: this host's wake-up noise comes in bursts of seconds (a cameras-off p99
     moved 1.2 -> 2.1 ms between two runs of the same node), and interleaving spreads them over
     both arms. They run twice: with the node's default scheduling, and with the tick thread
     SCHED_FIFO 80 (keys ending _fifo; skipped where the node cannot get it). The 100 Hz settings
-    run once, default scheduling."""
-    plan = [(20, 20, cams, sched) for _ in range(pairs) for sched in ("", "_fifo") for cams in (False, True)]
+    run once, default scheduling. The 20 Hz pairs run a third time with the subscriber polling
+    on its own clock (keys ending _poll), default scheduling."""
+    plan = [(20, 20, cams, sched) for _ in range(pairs) for sched in ("", "_fifo", "_poll") for cams in (False, True)]
     plan += [(100, 20, False, ""), (100, 20, True, ""), (100, 100, True, "")]
     runs: dict[str, list[dict]] = {}
     fifo = True
-    for rate, camera_rate, cams, sched in plan:
-        if sched and not fifo:
+    for i, (rate, camera_rate, cams, sched) in enumerate(plan):
+        if sched == "_fifo" and not fifo:
             continue
         key = f"{rate}Hz_{'cams' + str(camera_rate) if cams else 'off'}{sched}"
         try:
-            runs.setdefault(key, []).append(run(build, domain, rate, seconds, cams, camera_rate, FIFO if sched else ()))
+            runs.setdefault(key, []).append(run(build, domain + i % DOMAINS, rate, seconds, cams, camera_rate,
+                                                FIFO if sched == "_fifo" else (), "poll" if sched == "_poll" else "event"))
+            print(f"camera_bench: run {i + 1}/{len(plan)} {key}: lateness p99 {runs[key][-1]['lateness_p99_us']:.0f} us",
+                  flush=True)
         except TimeoutError as e:
-            if not sched:
+            if sched != "_fifo":
                 raise
             print(f"camera_bench: no SCHED_FIFO rows (the node exits without it): {e}")
             fifo = False
-        domain += 1
     return {key: pooled(rs) for key, rs in runs.items() if rs and (fifo or not key.endswith("_fifo"))}
 
 
@@ -143,8 +159,8 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--build", default=os.environ.get("OPENRAL_BUILD_DIR", str(REPO / "build")))
     ap.add_argument("--domain", type=int, default=190)
-    ap.add_argument("--seconds", type=float, default=15, help="each run's window")
-    ap.add_argument("--pairs", type=int, default=4, help="interleaved off/on pairs at 20 Hz")
+    ap.add_argument("--seconds", type=float, default=10, help="each run's window")
+    ap.add_argument("--pairs", type=int, default=8, help="interleaved off/on pairs at 20 Hz")
     a = ap.parse_args()
     res = measure(Path(a.build), a.domain, a.seconds, a.pairs)
     for key, r in res.items():
@@ -153,6 +169,12 @@ def main() -> None:
         print(f"{key:16s} lateness p50 {r['lateness_p50_us']:.0f} p99 {r['lateness_p99_us']:.0f} us "
               f"(runs' p99 {', '.join(f'{v:.0f}' for v in r['runs_lateness_p99_us'])} us), "
               f"node CPU {r['node_cpu_pct']:.0f} %, {cams}")
+    for sched in ("", "_fifo", "_poll"):
+        off, on = res.get(f"20Hz_off{sched}"), res.get(f"20Hz_cams20{sched}")
+        if off and on:
+            ratio = on["lateness_p99_us"] / off["lateness_p99_us"]
+            print(f"goal 20 Hz{sched or ' (event consumer, default scheduling)'}: lateness p99 on/off "
+                  f"{ratio:.2f}x, {'met' if ratio <= 1.2 else 'NOT met'} (<= 1.2x)")
     print(json.dumps(res))
     print(f"reproduce: .venv/bin/python bench/camera_bench.py --seconds {a.seconds:g} --pairs {a.pairs}")
 

@@ -312,7 +312,8 @@ def camera_rows(build: Path, domain: int, seconds: float, pairs: int, res: dict)
         row(f"cameras {key}: lateness p50/p99, node CPU", f"{r['lateness_p50_us']:.0f} / {r['lateness_p99_us']:.0f} us, "
             f"{r['node_cpu_pct']:.0f} %", ", ".join(f"{c['frames_per_s']:.1f} fps, {c['delivered_pct']:.1f} % delivered"
                                                      for c in cams) or "off")
-    for sched, what in (("", "default scheduling"), ("_fifo", "tick SCHED_FIFO 80")):
+    for sched, what in (("", "default scheduling"), ("_fifo", "tick SCHED_FIFO 80"),
+                        ("_poll", "subscriber polling on its own clock")):
         off, on = node.get("20Hz_off" + sched), node.get("20Hz_cams20" + sched)
         if off and on:
             ratio = on["lateness_p99_us"] / max(off["lateness_p99_us"], 1.0)
@@ -404,7 +405,7 @@ def main() -> int:
         flood_rows(build, a.domain + 5, 3.0 if a.quick else 10.0, res)
 
     if want("cameras"):
-        camera_rows(build, a.domain + 7, 5.0 if a.quick else 15.0, 1 if a.quick else 4, res)
+        camera_rows(build, a.domain + 7, 5.0 if a.quick else 10.0, 1 if a.quick else 8, res)
 
     if want("eval"):
         eval_rows(build, 4 if a.quick else 40, res)

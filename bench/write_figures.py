@@ -255,14 +255,17 @@ def section_cameras(res: dict) -> list[str]:
             for q, v in by_quality.items()]
     out += table(header, rows) if rows else missing(header)
     out += ["", "The node with two 128² cameras (robot0_eye_in_hand, robot0_agentview_left) against cameras off, a "
-            "subscriber reading both; tick lateness over the measured windows (at 20 Hz, interleaved off/on pairs "
-            "pooled; `bench/camera_bench.py`):", ""]
+            "subscriber taking both as they arrive (a WaitSet, as `openral_client`'s env does; the _poll rows wake on "
+            "a 50 ms clock of their own instead); tick lateness over the measured windows (at 20 Hz, interleaved off/on "
+            "pairs pooled; `bench/camera_bench.py`):", ""]
     header = ["tick rate, cameras", "lateness p50 / p99 [µs]", "node CPU [% of a core]", "frames/s per camera",
               "skipped/s", "delivered to a subscriber"]
     rows = []
     for key, label in (("20Hz_off", "20 Hz, off"), ("20Hz_cams20", "20 Hz, 2 × 20 Hz"),
                        ("20Hz_off_fifo", "20 Hz, off, tick SCHED_FIFO 80"),
-                       ("20Hz_cams20_fifo", "20 Hz, 2 × 20 Hz, tick SCHED_FIFO 80"), ("100Hz_off", "100 Hz, off"),
+                       ("20Hz_cams20_fifo", "20 Hz, 2 × 20 Hz, tick SCHED_FIFO 80"),
+                       ("20Hz_off_poll", "20 Hz, off, subscriber polling every 50 ms"),
+                       ("20Hz_cams20_poll", "20 Hz, 2 × 20 Hz, subscriber polling every 50 ms"), ("100Hz_off", "100 Hz, off"),
                        ("100Hz_cams20", "100 Hz, 2 × 20 Hz"), ("100Hz_cams100", "100 Hz, 2 × 100 Hz")):
         r = (c.get("node") or {}).get(key)
         if not r:

@@ -12,7 +12,7 @@ import struct
 from dataclasses import dataclass, field
 
 import numpy as np
-from cyclonedds.core import Policy, Qos
+from cyclonedds.core import InstanceState, Policy, Qos, ReadCondition, SampleState, ViewState, WaitSet
 from cyclonedds.domain import DomainParticipant
 from cyclonedds.sub import DataReader
 from cyclonedds.topic import Topic
@@ -52,6 +52,13 @@ class CameraReader:
         self._info = reader("camera_info", CameraInfo_)
         self._depth = reader("depth/image_raw", ImageBytes_) if depth else None
         self.frames = CameraFrames()
+
+    def attach(self, waitset: WaitSet) -> None:
+        """Wake `waitset` when a frame (image or depth) arrives: a consumer that takes frames as
+        they come, instead of on a clock of its own, runs just after the node has written them."""
+        for r in (self._image, self._depth):
+            if r is not None:
+                waitset.attach(ReadCondition(r, SampleState.Any | ViewState.Any | InstanceState.Any))
 
     def poll(self) -> int:
         """@return how many new image stamps arrived."""
