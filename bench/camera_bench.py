@@ -47,6 +47,31 @@ def config_with_camera_rate(rate_hz: float, tmp: Path) -> Path:
     return tmp / "node.yaml"
 
 
+def decode_cost(sizes=((128, 128), (224, 224), (640, 480)), repeats: int = 50) -> list[dict]:
+    """Time to decode one rgb8 sensor_msgs/Image sample and get its pixels as bytes [ms], with
+    the binding's generated type (a Python int per byte) and with openral_client's ImageBytes_."""
+    import numpy as np
+    from builtin_interfaces.msg.dds_ import Time_
+    from openral_client.image_msg import ImageBytes_
+    from sensor_msgs.msg.dds_ import Image_
+    from std_msgs.msg.dds_ import Header_
+
+    def ms(decode) -> float:
+        t0 = time.perf_counter()
+        for _ in range(repeats):
+            decode()
+        return (time.perf_counter() - t0) / repeats * 1e3
+
+    rows = []
+    for w, h in sizes:
+        pixels = np.random.default_rng(0).integers(0, 256, size=w * h * 3, dtype=np.uint8)
+        wire = Image_(header=Header_(stamp=Time_(sec=1, nanosec=0), frame_id="camera_optical_frame"), height=h,
+                      width=w, encoding="rgb8", is_bigendian=0, step=3 * w, data=pixels.tolist()).serialize()
+        rows.append({"width": w, "height": h, "generated_ms": ms(lambda: bytes(Image_.deserialize(wire).data)),
+                     "image_bytes_ms": ms(lambda: bytes(ImageBytes_.deserialize(wire).data))})
+    return rows
+
+
 def window_lateness_us(statuses: list, first_tick: int, last_tick: int) -> list[float]:
     """Wake-up lateness [us] of each tick in (first_tick, last_tick] that has a status (one per tick
     with status_every_ticks 1), from the tick's own phase stamps."""
@@ -162,6 +187,9 @@ def main() -> None:
     ap.add_argument("--seconds", type=float, default=10, help="each run's window")
     ap.add_argument("--pairs", type=int, default=8, help="interleaved off/on pairs at 20 Hz")
     a = ap.parse_args()
+    for d in decode_cost():
+        print(f"decode {d['width']}x{d['height']} rgb8: generated Image_ {d['generated_ms']:.2f} ms, "
+              f"ImageBytes_ {d['image_bytes_ms']:.3f} ms")
     res = measure(Path(a.build), a.domain, a.seconds, a.pairs)
     for key, r in res.items():
         cams = ", ".join(f"{c['name']} {c['frames_per_s']:.1f}/s (skipped {c['skipped_per_s']:.1f}/s, "

@@ -302,8 +302,12 @@ def camera_rows(build: Path, domain: int, seconds: float, pairs: int, res: dict)
 
     out = subprocess.run([str(build / "bench" / "bench_camera_render"), "30"], capture_output=True, text=True, check=True)
     render = [json.loads(line) for line in out.stderr.splitlines() if line.startswith("{")]
+    decode = camera_bench.decode_cost()
     node = camera_bench.measure(build, domain, seconds, pairs)
-    res["cameras"] = {"render": render, "node": node}
+    res["cameras"] = {"render": render, "decode": decode, "node": node}
+    for d in decode:
+        row(f"decode {d['width']}x{d['height']} rgb8 image in Python", f"{d['image_bytes_ms']:.3f} ms (ImageBytes_)",
+            f"{d['generated_ms']:.2f} ms (generated Image_)")
     for r in render:
         row(f"render {r['width']}x{r['height']}, {r['quality']}", f"{r['median_ms']:.1f} ms (p90 {r['p90_ms']:.1f})",
             f"GL {r['gl']}")

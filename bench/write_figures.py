@@ -254,6 +254,13 @@ def section_cameras(res: dict) -> list[str]:
     rows = [[q] + [f"{num(v[k]['median_ms'], 1)} (p90 {num(v[k]['p90_ms'], 1)})" if k in v else "–" for k in size_keys]
             for q, v in by_quality.items()]
     out += table(header, rows) if rows else missing(header)
+    header = ["image", "generated `Image_` [ms]", "`ImageBytes_` [ms]"]
+    rows = [[f"{d['width']}×{d['height']} rgb8", num(d["generated_ms"], 2), num(d["image_bytes_ms"], 3)]
+            for d in c.get("decode") or []]
+    out += ["", "A Python subscriber's decoding of one image and getting its pixels as bytes, with the cyclonedds "
+            "binding's generated type (a Python int per byte) and with `openral_client`'s `ImageBytes_` "
+            "(`camera_bench.decode_cost`):", ""]
+    out += table(header, rows) if rows else missing(header)
     out += ["", "The node with two 128² cameras (robot0_eye_in_hand, robot0_agentview_left) against cameras off, a "
             "subscriber taking both as they arrive (a WaitSet, as `openral_client`'s env does; the _poll rows wake on "
             "a 50 ms clock of their own instead); tick lateness over the measured windows (at 20 Hz, interleaved off/on "
