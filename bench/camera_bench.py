@@ -67,8 +67,9 @@ def decode_cost(sizes=((128, 128), (224, 224), (640, 480)), repeats: int = 50) -
         pixels = np.random.default_rng(0).integers(0, 256, size=w * h * 3, dtype=np.uint8)
         wire = Image_(header=Header_(stamp=Time_(sec=1, nanosec=0), frame_id="camera_optical_frame"), height=h,
                       width=w, encoding="rgb8", is_bigendian=0, step=3 * w, data=pixels.tolist()).serialize()
-        rows.append({"width": w, "height": h, "generated_ms": ms(lambda: bytes(Image_.deserialize(wire).data)),
-                     "image_bytes_ms": ms(lambda: bytes(ImageBytes_.deserialize(wire).data))})
+        rows.append({"width": w, "height": h,
+                     "generated_ms": ms(lambda wire=wire: bytes(Image_.deserialize(wire).data)),
+                     "image_bytes_ms": ms(lambda wire=wire: bytes(ImageBytes_.deserialize(wire).data))})
     return rows
 
 
