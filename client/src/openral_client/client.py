@@ -270,7 +270,7 @@ class HalClient:
         new = {}
         for name in self.received:
             reader = getattr(self, name)
-            new[name] = got = valid(reader.take(N=4096))
+            new[name] = got = valid(take_all(reader))
             if got:
                 with self._lock:
                     self.received[name].samples.extend(got)
@@ -317,6 +317,17 @@ class HalClient:
 def joint_position(js: JointState_, name: str) -> float:
     """The position of joint `name` in a joint_states sample."""
     return js.position[list(js.name).index(name)]
+
+
+def take_all(reader, chunk: int = 256) -> list:
+    """Every sample the reader holds, `chunk` at a time: the binding sizes its buffers for N,
+    so take(N=4096) costs 32 us even when the reader is empty, take(N=256) 1.3 us."""
+    out = []
+    while True:
+        got = reader.take(N=chunk)
+        out.extend(got)
+        if len(got) < chunk:
+            return out
 
 
 def valid(samples: list) -> list:
