@@ -49,7 +49,9 @@ def test_rclpy_gets_the_frames_at_rate_stamped_like_joint_states(peer_and_node):
         frames = {stamp(m): m for _, m in images[name]}
         got = sum(1 for s in frames if s in window)
         assert got >= 0.95 * ticks, f"{DISTRO} {name}: {got} frames for {ticks} ticks"
-        assert set(frames) <= js_stamps
+        # Every frame shows a published tick. The joint_states reader matched after the image
+        # readers, so a frame of a tick before its first sample has nothing to compare with.
+        assert {s for s in frames if s >= min(js_stamps)} <= js_stamps
         m = next(iter(frames.values()))
         assert (m.encoding, m.height, m.width, m.step) == ("rgb8", 128, 128, 384)
         img = np.frombuffer(bytes(m.data), dtype=np.uint8).reshape(128, 128, 3)
