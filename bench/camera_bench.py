@@ -26,12 +26,12 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[1]
 os.environ["CYCLONEDDS_URI"] = (REPO / "config" / "cyclonedds-loopback.xml").as_uri()
 
-from cyclonedds.core import InstanceState, ReadCondition, SampleState, ViewState, WaitSet  # noqa: E402
+from cyclonedds.core import WaitSet  # noqa: E402
 from cyclonedds.util import duration  # noqa: E402
 from node_latency import cpu_seconds, percentile  # noqa: E402
 from openral_client import process  # noqa: E402
 from openral_client.cameras import CameraReader  # noqa: E402
-from openral_client.client import HalClient  # noqa: E402
+from openral_client.client import HalClient, arrival_condition  # noqa: E402
 
 CAMERAS = ("robot0_eye_in_hand", "robot0_agentview_left")
 
@@ -90,7 +90,7 @@ def run(build: Path, domain: int, rate: int, seconds: float, cameras: bool, came
         client = HalClient(domain)
         readers = [CameraReader(client.participant, n, history=256) for n in CAMERAS] if cameras else []
         arrived = WaitSet(client.participant)
-        arrived.attach(ReadCondition(client.status, SampleState.Any | ViewState.Any | InstanceState.Any))
+        arrived.attach(arrival_condition(client.status))
         for r in readers:
             r.attach(arrived)
         try:

@@ -12,7 +12,7 @@ import struct
 from dataclasses import dataclass, field
 
 import numpy as np
-from cyclonedds.core import InstanceState, Policy, Qos, ReadCondition, SampleState, ViewState, WaitSet
+from cyclonedds.core import Policy, Qos, WaitSet
 from cyclonedds.domain import DomainParticipant
 from cyclonedds.sub import DataReader
 from cyclonedds.topic import Topic
@@ -20,7 +20,7 @@ from cyclonedds.util import duration
 from openral_type_hashes import user_data  # build-time RIHS01 hashes (idl/cmake/rihs01.py)
 from sensor_msgs.msg.dds_ import CameraInfo_
 
-from openral_client.client import dds_topic
+from openral_client.client import arrival_condition, dds_topic, take_all
 from openral_client.digest import stamp_ns
 from openral_client.image_msg import ImageBytes_
 from openral_client.observation import image_array
@@ -58,19 +58,19 @@ class CameraReader:
         they come, instead of on a clock of its own, runs just after the node has written them."""
         for r in (self._image, self._depth):
             if r is not None:
-                waitset.attach(ReadCondition(r, SampleState.Any | ViewState.Any | InstanceState.Any))
+                waitset.attach(arrival_condition(r))
 
     def poll(self) -> int:
         """@return how many new image stamps arrived."""
         before = len(self.frames.images)
-        for m in self._image.take(N=256):
+        for m in take_all(self._image):
             if isinstance(m, ImageBytes_):
                 self.frames.images.setdefault(stamp_ns(m), m)
-        for m in self._info.take(N=256):
+        for m in take_all(self._info):
             if isinstance(m, CameraInfo_):
                 self.frames.info = m
         if self._depth is not None:
-            for m in self._depth.take(N=256):
+            for m in take_all(self._depth):
                 if isinstance(m, ImageBytes_):
                     self.frames.depth.setdefault(stamp_ns(m), m)
         return len(self.frames.images) - before

@@ -29,7 +29,7 @@ if not os.environ.get("CYCLONEDDS_URI"):
 
 import openral_topics as topics  # noqa: E402  (idl/topics.json)
 from builtin_interfaces.msg.dds_ import Time_  # noqa: E402
-from cyclonedds.core import DDSException, Policy, Qos  # noqa: E402
+from cyclonedds.core import DDSException, InstanceState, Policy, Qos, ReadCondition, SampleState, ViewState  # noqa: E402
 from cyclonedds.domain import DomainParticipant  # noqa: E402
 from cyclonedds.internal import InvalidSample, dds_c_t, load_cyclonedds  # noqa: E402
 from cyclonedds.pub import DataWriter  # noqa: E402
@@ -317,6 +317,12 @@ class HalClient:
 def joint_position(js: JointState_, name: str) -> float:
     """The position of joint `name` in a joint_states sample."""
     return js.position[list(js.name).index(name)]
+
+
+def arrival_condition(reader) -> ReadCondition:
+    """A condition that holds while `reader` has any sample: attached to a WaitSet, it wakes a
+    consumer when samples arrive (taking them clears it)."""
+    return ReadCondition(reader, SampleState.Any | ViewState.Any | InstanceState.Any)
 
 
 def take_all(reader, chunk: int = 256) -> list:

@@ -24,7 +24,9 @@ class TickReader:
     arrived (monotonic ns), for a run's summary, digest and latencies."""
 
     def __init__(self, client, namespace: str = "/", keep: int = 8, history: bool = False) -> None:
-        from cyclonedds.core import InstanceState, ReadCondition, SampleState, ViewState, WaitSet
+        from cyclonedds.core import WaitSet
+
+        from openral_client.client import arrival_condition
 
         self.client = client
         self.namespace = namespace
@@ -43,10 +45,8 @@ class TickReader:
         self.has_object = False
         self.stale_images = 0
         self._readers = {}
-        self._any = SampleState.Any | ViewState.Any | InstanceState.Any
         self._waitset = WaitSet(client.participant)
-        self._waitset.attach(ReadCondition(client.status, self._any))
-        self._ReadCondition = ReadCondition
+        self._waitset.attach(arrival_condition(client.status))
         self.reset_writer = self._reset_writer()
         self.recording = False
         self._unrecorded: list = []  # (bag key, sample, stamp) not yet written, while recording
@@ -161,7 +161,7 @@ class TickReader:
         from cyclonedds.sub import DataReader
         from cyclonedds.topic import Topic
 
-        from openral_client.client import _qos, dds_topic
+        from openral_client.client import _qos, arrival_condition, dds_topic
 
         dp = self.client.participant
         for name in names:
@@ -169,7 +169,7 @@ class TickReader:
                                 qos=_qos(4, ImageBytes_))
             self._readers[name] = reader
             self.images[name] = {}
-            self._waitset.attach(self._ReadCondition(reader, self._any))
+            self._waitset.attach(arrival_condition(reader))
         if names:
             # The image size, from the first frame of each camera (a lockstep node re-sends its
             # initial state, images included, until the first trace).
