@@ -181,6 +181,20 @@ def measure(build: Path, domain: int, seconds: float, pairs: int = 8) -> dict:
     return {key: pooled(rs) for key, rs in runs.items() if rs and (fifo or not key.endswith("_fifo"))}
 
 
+SCHEDULES = {"": "default scheduling", "_fifo": "tick SCHED_FIFO 80", "_poll": "subscriber polling on its own clock"}
+GOAL_RATIO = 1.2  # lateness p99 with two cameras at 20 Hz over cameras off
+
+
+def goal_ratios(res: dict) -> list[tuple[str, float]]:
+    """(setting, lateness p99 on/off at 20 Hz) of every setting `res` has both arms of."""
+    out = []
+    for sched, what in SCHEDULES.items():
+        off, on = res.get(f"20Hz_off{sched}"), res.get(f"20Hz_cams20{sched}")
+        if off and on:
+            out.append((what, on["lateness_p99_us"] / max(off["lateness_p99_us"], 1.0)))
+    return out
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--build", default=os.environ.get("OPENRAL_BUILD_DIR", str(REPO / "build")))
@@ -198,12 +212,9 @@ def main() -> None:
         print(f"{key:16s} lateness p50 {r['lateness_p50_us']:.0f} p99 {r['lateness_p99_us']:.0f} us "
               f"(runs' p99 {', '.join(f'{v:.0f}' for v in r['runs_lateness_p99_us'])} us), "
               f"node CPU {r['node_cpu_pct']:.0f} %, {cams}")
-    for sched in ("", "_fifo", "_poll"):
-        off, on = res.get(f"20Hz_off{sched}"), res.get(f"20Hz_cams20{sched}")
-        if off and on:
-            ratio = on["lateness_p99_us"] / off["lateness_p99_us"]
-            print(f"goal 20 Hz{sched or ' (event consumer, default scheduling)'}: lateness p99 on/off "
-                  f"{ratio:.2f}x, {'met' if ratio <= 1.2 else 'NOT met'} (<= 1.2x)")
+    for what, ratio in goal_ratios(res):
+        print(f"goal 20 Hz, {what}: lateness p99 on/off {ratio:.2f}x, "
+              f"{'met' if ratio <= GOAL_RATIO else 'NOT met'} (<= {GOAL_RATIO}x)")
     print(json.dumps(res))
     print(f"reproduce: .venv/bin/python bench/camera_bench.py --seconds {a.seconds:g} --pairs {a.pairs}")
 

@@ -316,14 +316,10 @@ def camera_rows(build: Path, domain: int, seconds: float, pairs: int, res: dict)
         row(f"cameras {key}: lateness p50/p99, node CPU", f"{r['lateness_p50_us']:.0f} / {r['lateness_p99_us']:.0f} us, "
             f"{r['node_cpu_pct']:.0f} %", ", ".join(f"{c['frames_per_s']:.1f} fps, {c['delivered_pct']:.1f} % delivered"
                                                      for c in cams) or "off")
-    for sched, what in (("", "default scheduling"), ("_fifo", "tick SCHED_FIFO 80"),
-                        ("_poll", "subscriber polling on its own clock")):
-        off, on = node.get("20Hz_off" + sched), node.get("20Hz_cams20" + sched)
-        if off and on:
-            ratio = on["lateness_p99_us"] / max(off["lateness_p99_us"], 1.0)
-            row(f"cameras on vs off, 20 Hz, {what}: lateness p99", f"{ratio:.2f}x",
-                f"goal <= 1.2x ({len(on['runs_lateness_p99_us'])} interleaved pairs pooled)",
-                "met" if ratio <= 1.2 else "NOT met")
+    for what, ratio in camera_bench.goal_ratios(node):
+        row(f"cameras on vs off, 20 Hz, {what}: lateness p99", f"{ratio:.2f}x",
+            f"goal <= {camera_bench.GOAL_RATIO}x ({pairs} interleaved pairs pooled)",
+            "met" if ratio <= camera_bench.GOAL_RATIO else "NOT met")
     delivered = min(c["delivered_pct"] for c in node["20Hz_cams20"]["per_camera"])
     row("frames delivered, 2 x 128² at 20 Hz", f"{delivered:.1f} %", "goal >= 95 %", "met" if delivered >= 95 else "NOT met")
 
