@@ -6,6 +6,7 @@
 #include <variant>
 
 #include "openral_hal/config_error.hpp"
+#include "wire_copy.hpp"
 
 namespace openral::hal
 {
@@ -14,10 +15,8 @@ namespace
 
 constexpr std::size_t kGripperJoint = kJointCount - 1;  // panda_gripper, last in wire order
 constexpr std::size_t kArmFirstJoint = 3;               // panda_joint1
-/// expected_width reported when a joint chunk's width is refused: the full 11-wide row.
-constexpr std::uint32_t kJointExpectedWidth = 11;
 
-/// The refusal every decode path fills up front; only `reason` is decided later.
+/// The refusal with everything but `reason`, which the failing rule decides.
 Refusal make_refusal(std::uint64_t trace_id, std::uint8_t mode, std::size_t expected,
                      std::size_t received) noexcept
 {
@@ -58,78 +57,39 @@ bool is_known(const std::vector<std::string> & accepted, const char * name) noex
   return false;
 }
 
-/// strlen capped at `cap + 1`: an unterminated or huge wire name costs O(cap), not O(length).
-std::size_t bounded_length(const char * s, std::size_t cap) noexcept
-{
-  std::size_t n = 0;
-  while (n <= cap && s[n] != '\0') {
-    ++n;
-  }
-  return n;
-}
-
-/// Wire names are unbounded C strings; null means "".
-const char * or_empty(const char * s) noexcept { return s == nullptr ? "" : s; }
-
-/// A typed Name must hold a NUL inside its array (Python-built chunks might not).
+/// A typed Name must hold a NUL inside its array: a longer wire name is copied without one, and
+/// a chunk built in Python might have none.
 bool terminated(const Name & n) noexcept
 {
   return std::memchr(n.text.data(), '\0', n.text.size()) != nullptr;
 }
 
-void copy_name(const char * src, Name & dst) noexcept
+/// Row values of each wire row type.
+const double * wire_values(const openral_msgs_msg_dds__JointRow7_ & r) noexcept { return r.q; }
+const double * wire_values(const openral_msgs_msg_dds__JointRow10_ & r) noexcept { return r.q; }
+const double * wire_values(const openral_msgs_msg_dds__JointRow11_ & r) noexcept { return r.q; }
+const double * wire_values(const openral_msgs_msg_dds__CartesianDeltaRow_ & r) noexcept
 {
-  const std::size_t n = std::strlen(src);  // already checked <= kMaxNameLength
-  std::memcpy(dst.text.data(), src, n);
-  dst.text[n] = '\0';
+  return r.delta;
 }
-
-void copy_header(const openral_msgs_msg_dds__ChunkHeader_ & in, ChunkHeader & out) noexcept
+const double * wire_values(const openral_msgs_msg_dds__BodyTwistRow_ & r) noexcept
 {
-  out.trace_id = in.trace_id;
-  out.chunk_count = in.chunk_count;
-  out.stamp_ns = static_cast<std::int64_t>(in.stamp.sec) * 1'000'000'000LL +
-                 static_cast<std::int64_t>(in.stamp.nanosec);
-  copy_name(or_empty(in.frame_id), out.frame_id);
-  copy_name(or_empty(in.ee_name), out.ee_name);
+  return r.twist;
 }
+const double * wire_values(const double & opening) noexcept { return &opening; }
 
-/// A wire sequence's length is a usable horizon: 1..kMaxHorizon and backed by a buffer.
-template <typename Seq>
-bool horizon_ok(const Seq & seq) noexcept
+/// A per-mode sample's header and row sequence copied into a Chunk<Row>.
+template <typename Row, typename Seq>
+AnyChunk copy_sample(const openral_msgs_msg_dds__ChunkHeader_ & header, const Seq & rows) noexcept
 {
-  return seq._length >= 1 && seq._length <= kMaxHorizon && seq._buffer != nullptr;
+  AnyChunk copy{std::in_place_type<Chunk<Row>>};
+  auto & c = std::get<Chunk<Row>>(copy);
+  wire_copy::copy_header(header, c.header);
+  wire_copy::copy_rows(
+      rows._buffer == nullptr ? 0 : rows._length,
+      [&rows](std::size_t k) { return wire_values(rows._buffer[k]); }, c);
+  return copy;
 }
-
-/// Copy `horizon` rows of `Chunk<Row>::kWidth` values into the chunk held by `out`.
-template <typename Row, typename RowAt>
-void emplace_chunk(const openral_msgs_msg_dds__ChunkHeader_ & header, std::size_t horizon,
-                   RowAt row_at, AnyChunk & out) noexcept
-{
-  auto & c = out.emplace<Chunk<Row>>();
-  copy_header(header, c.header);
-  c.horizon = horizon;
-  for (std::size_t k = 0; k < horizon; ++k) {
-    const double * src = row_at(k);
-    if constexpr (std::is_same_v<Row, GripperPosition>) {
-      c.rows[k].opening = src[0];
-    } else if constexpr (std::is_same_v<Row, CartesianDelta>) {
-      std::memcpy(c.rows[k].delta.data(), src, sizeof(c.rows[k].delta));
-    } else if constexpr (std::is_same_v<Row, BodyTwist>) {
-      std::memcpy(c.rows[k].twist.data(), src, sizeof(c.rows[k].twist));
-    } else {
-      std::memcpy(c.rows[k].q.data(), src, sizeof(c.rows[k].q));
-    }
-  }
-}
-
-/// Typed row -> pointer to its contiguous values.
-const double * row_values(const JointPositions7 & r) noexcept { return r.q.data(); }
-const double * row_values(const JointPositions10 & r) noexcept { return r.q.data(); }
-const double * row_values(const JointPositions11 & r) noexcept { return r.q.data(); }
-const double * row_values(const CartesianDelta & r) noexcept { return r.delta.data(); }
-const double * row_values(const GripperPosition & r) noexcept { return &r.opening; }
-const double * row_values(const BodyTwist & r) noexcept { return r.twist.data(); }
 
 }  // namespace
 
@@ -153,18 +113,15 @@ Decoder::Decoder(const RobotDescription & description)
   }
 }
 
-bool Decoder::check_header(std::uint64_t trace_id, std::uint8_t chunk_count, const char * frame_id,
-                           const char * ee_name, Refusal & why) const noexcept
+bool Decoder::check_header(const ChunkHeader & header, Refusal & why) const noexcept
 {
-  frame_id = or_empty(frame_id);
-  ee_name = or_empty(ee_name);
-  if (trace_id == 0 || chunk_count < 1 || chunk_count > kMaxChunksPerTrace) {
+  if (!terminated(header.frame_id) || !terminated(header.ee_name)) {
     return fail(why, DropReason::kBadHeader);
   }
-  if (bounded_length(frame_id, kMaxNameLength) > kMaxNameLength ||
-      bounded_length(ee_name, kMaxNameLength) > kMaxNameLength) {
+  if (header.trace_id == 0 || header.chunk_count < 1 || header.chunk_count > kMaxChunksPerTrace) {
     return fail(why, DropReason::kBadHeader);
   }
+  const char * frame_id = header.frame_id.text.data();
   if (!is_known(frames_, frame_id)) {
     return fail(why, DropReason::kUnknownFrame);
   }
@@ -177,20 +134,10 @@ bool Decoder::check_header(std::uint64_t trace_id, std::uint8_t chunk_count, con
       !is_known(*surface_frames, frame_id)) {
     return fail(why, DropReason::kUnknownFrame);
   }
-  if (!is_known(end_effectors_, ee_name)) {
+  if (!is_known(end_effectors_, header.ee_name.text.data())) {
     return fail(why, DropReason::kUnknownEe);
   }
   return true;
-}
-
-bool Decoder::check_wire_header(const openral_msgs_msg_dds__ChunkHeader_ & h,
-                                Refusal & why) const noexcept
-{
-  // A non-normalized stamp would let two different stamps alias and slip past INCONSISTENT.
-  if (h.stamp.nanosec >= 1'000'000'000U) {
-    return fail(why, DropReason::kBadHeader);
-  }
-  return check_header(h.trace_id, h.chunk_count, h.frame_id, h.ee_name, why);
 }
 
 template <typename RowAt>
@@ -254,168 +201,6 @@ bool Decoder::check_twist(const BodyTwist & twist, Refusal & why) const noexcept
       [&twist](std::size_t) { return twist.twist.data(); }, why);
 }
 
-bool Decoder::decode(const openral_msgs_msg_dds__JointPositionChunk_ & in, AnyChunk & out,
-                     Refusal & why) const noexcept
-{
-  const std::size_t present = (in.rows7._length > 0 ? 7U : 0U) +
-                              (in.rows10._length > 0 ? 10U : 0U) +
-                              (in.rows11._length > 0 ? 11U : 0U);
-  const bool one_width = present == 7 || present == 10 || present == 11;
-  Refusal r = make_refusal(in.header.trace_id, static_cast<std::uint8_t>(Mode::kJointPosition),
-                           one_width ? present : kJointExpectedWidth, present);
-  if (!check_wire_header(in.header, r)) {
-    return refuse(why, r, r.reason);
-  }
-  if (!one_width) {
-    return refuse(why, r, DropReason::kWrongWidth);
-  }
-  const auto decode_rows = [&](const auto & seq, auto row_tag) -> bool {
-    using Row = decltype(row_tag);
-    if (!horizon_ok(seq)) {
-      return refuse(why, r, DropReason::kBadHorizon);
-    }
-    const auto row_at = [&seq](std::size_t k) -> const double * { return seq._buffer[k].q; };
-    if (!check_rows(Mode::kJointPosition, Chunk<Row>::kWidth, seq._length, row_at, r)) {
-      return refuse(why, r, r.reason);
-    }
-    emplace_chunk<Row>(in.header, seq._length, row_at, out);
-    return true;
-  };
-  if (present == 7) {
-    return decode_rows(in.rows7, JointPositions7{});
-  }
-  if (present == 10) {
-    return decode_rows(in.rows10, JointPositions10{});
-  }
-  return decode_rows(in.rows11, JointPositions11{});
-}
-
-bool Decoder::decode(const openral_msgs_msg_dds__CartesianDeltaChunk_ & in, AnyChunk & out,
-                     Refusal & why) const noexcept
-{
-  Refusal r = make_refusal(in.header.trace_id, static_cast<std::uint8_t>(Mode::kCartesianDelta),
-                           CartesianDeltaChunk::kWidth, CartesianDeltaChunk::kWidth);
-  if (!check_wire_header(in.header, r)) {
-    return refuse(why, r, r.reason);
-  }
-  if (!horizon_ok(in.rows)) {
-    return refuse(why, r, DropReason::kBadHorizon);
-  }
-  const auto row_at = [&in](std::size_t k) -> const double * { return in.rows._buffer[k].delta; };
-  if (!check_rows(Mode::kCartesianDelta, CartesianDeltaChunk::kWidth, in.rows._length, row_at, r)) {
-    return refuse(why, r, r.reason);
-  }
-  emplace_chunk<CartesianDelta>(in.header, in.rows._length, row_at, out);
-  return true;
-}
-
-bool Decoder::decode(const openral_msgs_msg_dds__GripperPositionChunk_ & in, AnyChunk & out,
-                     Refusal & why) const noexcept
-{
-  Refusal r = make_refusal(in.header.trace_id, static_cast<std::uint8_t>(Mode::kGripperPosition),
-                           GripperPositionChunk::kWidth, GripperPositionChunk::kWidth);
-  if (!check_wire_header(in.header, r)) {
-    return refuse(why, r, r.reason);
-  }
-  if (!horizon_ok(in.opening)) {
-    return refuse(why, r, DropReason::kBadHorizon);
-  }
-  const auto row_at = [&in](std::size_t k) -> const double * { return &in.opening._buffer[k]; };
-  if (!check_rows(Mode::kGripperPosition, GripperPositionChunk::kWidth, in.opening._length, row_at,
-                  r)) {
-    return refuse(why, r, r.reason);
-  }
-  emplace_chunk<GripperPosition>(in.header, in.opening._length, row_at, out);
-  return true;
-}
-
-bool Decoder::decode(const openral_msgs_msg_dds__BodyTwistChunk_ & in, AnyChunk & out,
-                     Refusal & why) const noexcept
-{
-  Refusal r = make_refusal(in.header.trace_id, static_cast<std::uint8_t>(Mode::kBodyTwist),
-                           BodyTwistChunk::kWidth, BodyTwistChunk::kWidth);
-  if (!check_wire_header(in.header, r)) {
-    return refuse(why, r, r.reason);
-  }
-  if (!horizon_ok(in.rows)) {
-    return refuse(why, r, DropReason::kBadHorizon);
-  }
-  const auto row_at = [&in](std::size_t k) -> const double * { return in.rows._buffer[k].twist; };
-  if (!check_rows(Mode::kBodyTwist, BodyTwistChunk::kWidth, in.rows._length, row_at, r)) {
-    return refuse(why, r, r.reason);
-  }
-  emplace_chunk<BodyTwist>(in.header, in.rows._length, row_at, out);
-  return true;
-}
-
-bool Decoder::decode(const openral_msgs_msg_dds__ActionChunk_ & in, AnyChunk & out,
-                     Refusal & why) const noexcept
-{
-  const std::size_t n = in.n_dof;
-  Refusal r = make_refusal(in.header.trace_id, in.control_mode, 0, n);
-  if (!check_wire_header(in.header, r)) {
-    return refuse(why, r, r.reason);
-  }
-  // ADR-0028c per-mode width: 6 cartesian / twist, 1 gripper, 7 | 10 | 11 joints.
-  bool width_ok = false;
-  switch (in.control_mode) {
-    case static_cast<std::uint8_t>(Mode::kJointPosition):
-      width_ok = n == 7 || n == 10 || n == 11;
-      r.expected_width = width_ok ? r.received_width : kJointExpectedWidth;
-      break;
-    case static_cast<std::uint8_t>(Mode::kCartesianDelta):
-      r.expected_width = CartesianDeltaChunk::kWidth;
-      width_ok = n == CartesianDeltaChunk::kWidth;
-      break;
-    case static_cast<std::uint8_t>(Mode::kGripperPosition):
-      r.expected_width = GripperPositionChunk::kWidth;
-      width_ok = n == GripperPositionChunk::kWidth;
-      break;
-    case static_cast<std::uint8_t>(Mode::kBodyTwist):
-      r.expected_width = BodyTwistChunk::kWidth;
-      width_ok = n == BodyTwistChunk::kWidth;
-      break;
-    default:
-      return refuse(why, r, DropReason::kUnknownMode);
-  }
-  if (!width_ok) {
-    return refuse(why, r, DropReason::kWrongWidth);
-  }
-  // Whole rows only: a trailing partial row is refused, never truncated or padded.
-  const std::size_t len = in.data._length;
-  if (len == 0 || len % n != 0 || len / n > kMaxHorizon || in.data._buffer == nullptr) {
-    return refuse(why, r, DropReason::kBadHorizon);
-  }
-  const std::size_t horizon = len / n;
-  const Mode mode = static_cast<Mode>(in.control_mode);
-  const double * data = in.data._buffer;
-  const auto row_at = [data, n](std::size_t k) -> const double * { return data + k * n; };
-  if (!check_rows(mode, n, horizon, row_at, r)) {
-    return refuse(why, r, r.reason);
-  }
-  switch (mode) {
-    case Mode::kJointPosition:
-      if (n == 7) {
-        emplace_chunk<JointPositions7>(in.header, horizon, row_at, out);
-      } else if (n == 10) {
-        emplace_chunk<JointPositions10>(in.header, horizon, row_at, out);
-      } else {
-        emplace_chunk<JointPositions11>(in.header, horizon, row_at, out);
-      }
-      break;
-    case Mode::kCartesianDelta:
-      emplace_chunk<CartesianDelta>(in.header, horizon, row_at, out);
-      break;
-    case Mode::kGripperPosition:
-      emplace_chunk<GripperPosition>(in.header, horizon, row_at, out);
-      break;
-    case Mode::kBodyTwist:
-      emplace_chunk<BodyTwist>(in.header, horizon, row_at, out);
-      break;
-  }
-  return true;
-}
-
 bool Decoder::validate(const AnyChunk & chunk, Refusal & why) const noexcept
 {
   return std::visit(
@@ -423,23 +208,86 @@ bool Decoder::validate(const AnyChunk & chunk, Refusal & why) const noexcept
         using C = std::decay_t<decltype(c)>;
         Refusal r = make_refusal(c.header.trace_id, static_cast<std::uint8_t>(C::kMode), C::kWidth,
                                  C::kWidth);
-        if (!terminated(c.header.frame_id) || !terminated(c.header.ee_name)) {
-          return refuse(why, r, DropReason::kBadHeader);
-        }
-        if (!check_header(c.header.trace_id, c.header.chunk_count, c.header.frame_id.text.data(),
-                          c.header.ee_name.text.data(), r)) {
+        if (!check_header(c.header, r)) {
           return refuse(why, r, r.reason);
         }
         if (c.horizon < 1 || c.horizon > kMaxHorizon) {
           return refuse(why, r, DropReason::kBadHorizon);
         }
-        const auto row_at = [&c](std::size_t k) -> const double * { return row_values(c.rows[k]); };
+        const auto row_at = [&c](std::size_t k) { return wire_copy::row_data(c.rows[k]); };
         if (!check_rows(C::kMode, C::kWidth, c.horizon, row_at, r)) {
           return refuse(why, r, r.reason);
         }
         return true;
       },
       chunk);
+}
+
+bool Decoder::accept(const openral_msgs_msg_dds__ChunkHeader_ & wire, const AnyChunk & copy,
+                     AnyChunk & out, Refusal & why) const noexcept
+{
+  if (!wire_copy::stamp_is_normalized(wire)) {
+    why = refusal_of(copy, DropReason::kBadHeader);
+    return false;
+  }
+  if (!validate(copy, why)) {
+    return false;
+  }
+  out = copy;
+  return true;
+}
+
+bool Decoder::refuse_shape(const openral_msgs_msg_dds__ChunkHeader_ & wire, std::uint8_t mode,
+                           std::size_t expected_width, std::size_t received_width, DropReason shape,
+                           Refusal & why) const noexcept
+{
+  Refusal r = make_refusal(wire.trace_id, mode, expected_width, received_width);
+  ChunkHeader header;
+  wire_copy::copy_header(wire, header);
+  if (!wire_copy::stamp_is_normalized(wire)) {
+    return refuse(why, r, DropReason::kBadHeader);
+  }
+  if (!check_header(header, r)) {
+    return refuse(why, r, r.reason);
+  }
+  return refuse(why, r, shape);
+}
+
+bool Decoder::decode(const openral_msgs_msg_dds__JointPositionChunk_ & in, AnyChunk & out,
+                     Refusal & why) const noexcept
+{
+  const std::size_t present = (in.rows7._length > 0 ? 7U : 0U) +
+                              (in.rows10._length > 0 ? 10U : 0U) +
+                              (in.rows11._length > 0 ? 11U : 0U);
+  switch (present) {
+    case 7:
+      return accept(in.header, copy_sample<JointPositions7>(in.header, in.rows7), out, why);
+    case 10:
+      return accept(in.header, copy_sample<JointPositions10>(in.header, in.rows10), out, why);
+    case 11:
+      return accept(in.header, copy_sample<JointPositions11>(in.header, in.rows11), out, why);
+    default:  // expected: the full row
+      return refuse_shape(in.header, static_cast<std::uint8_t>(Mode::kJointPosition),
+                          JointPositionChunk11::kWidth, present, DropReason::kWrongWidth, why);
+  }
+}
+
+bool Decoder::decode(const openral_msgs_msg_dds__CartesianDeltaChunk_ & in, AnyChunk & out,
+                     Refusal & why) const noexcept
+{
+  return accept(in.header, copy_sample<CartesianDelta>(in.header, in.rows), out, why);
+}
+
+bool Decoder::decode(const openral_msgs_msg_dds__GripperPositionChunk_ & in, AnyChunk & out,
+                     Refusal & why) const noexcept
+{
+  return accept(in.header, copy_sample<GripperPosition>(in.header, in.opening), out, why);
+}
+
+bool Decoder::decode(const openral_msgs_msg_dds__BodyTwistChunk_ & in, AnyChunk & out,
+                     Refusal & why) const noexcept
+{
+  return accept(in.header, copy_sample<BodyTwist>(in.header, in.rows), out, why);
 }
 
 }  // namespace openral::hal

@@ -25,10 +25,15 @@
 namespace openral::hal
 {
 
+/// One validation path: every decode copies its wire sample into a typed chunk
+/// (hal_node/src/wire_copy.hpp) and runs validate() on the copy, the same check a chunk built in
+/// Python gets. Only what the typed form cannot express is checked on the wire: the stamp's form,
+/// and a joint chunk's or a legacy chunk's shape (which row type it is at all).
+///
 /// Checks run in a fixed order and the first failure is the reason:
-///   1. header: trace_id != 0, chunk_count 1..4, frame_id / ee_name at most kMaxNameLength
-///      (BAD_HEADER); frame_id "" or declared (UNKNOWN_FRAME); ee_name "" or declared
-///      (UNKNOWN_EE);
+///   1. header: stamp nanosec < 1e9, trace_id != 0, chunk_count 1..4, frame_id / ee_name at most
+///      kMaxNameLength (BAD_HEADER); frame_id "" or declared (UNKNOWN_FRAME); ee_name "" or
+///      declared (UNKNOWN_EE);
 ///   2. legacy only: control_mode 1..4 (UNKNOWN_MODE), n_dof the mode's width (WRONG_WIDTH);
 ///      per-mode joint chunk: exactly one of rows7 / rows10 / rows11 non-empty (WRONG_WIDTH);
 ///   3. horizon 1..kMaxHorizon rows; legacy data a nonzero whole number of n_dof rows
@@ -43,7 +48,7 @@ namespace openral::hal
 ///     widths present (0 = none; 17, 18, 21, 28 are unambiguous combinations);
 ///   - legacy: received = n_dof; expected = the mode's width (6 / 1 / 6), for JOINT_POSITION
 ///     n_dof itself when accepted and 11 (the full row) when not; 0 for an unknown mode.
-/// On refusal `out` is left untouched. stamp_ns = sec * 1e9 + nanosec (nanosec not range-checked).
+/// On refusal `out` is left untouched. stamp_ns = sec * 1e9 + nanosec.
 class Decoder
 {
 public:
@@ -51,7 +56,8 @@ public:
   explicit Decoder(const RobotDescription & description);
 
   /// Decode one per-mode sample. @return true and fill `out`, or false and fill `why`.
-  /// Every decode_* and validate() is noexcept and allocation-free (safe on any thread).
+  /// Every decode, check_twist and validate() is noexcept and allocation-free (safe on any
+  /// thread).
   [[nodiscard]] bool decode(const openral_msgs_msg_dds__JointPositionChunk_ & in, AnyChunk & out,
                             Refusal & why) const noexcept;
   [[nodiscard]] bool decode(const openral_msgs_msg_dds__CartesianDeltaChunk_ & in, AnyChunk & out,
@@ -60,7 +66,8 @@ public:
                             Refusal & why) const noexcept;
   [[nodiscard]] bool decode(const openral_msgs_msg_dds__BodyTwistChunk_ & in, AnyChunk & out,
                             Refusal & why) const noexcept;
-  /// Legacy flat chunk: control_mode + n_dof + data (horizon * n_dof values, row-major).
+  /// Legacy flat chunk: control_mode + n_dof + data (horizon * n_dof values, row-major),
+  /// reshaped by ADR-0028c's width rules (hal_node/src/legacy_decoder.cpp).
   [[nodiscard]] bool decode(const openral_msgs_msg_dds__ActionChunk_ & in, AnyChunk & out,
                             Refusal & why) const noexcept;
 
@@ -68,19 +75,25 @@ public:
   /// inside the speed limits. Fills only `why.reason` on refusal. Tick-safe.
   [[nodiscard]] bool check_twist(const BodyTwist & twist, Refusal & why) const noexcept;
 
-  /// Check an already-typed chunk (header, horizon, finiteness, ranges, names, planarity).
-  /// Used by every decode path and by chunks built in Python. Tick-safe.
+  /// Check a typed chunk (header, horizon, finiteness, ranges, names, planarity): the one check
+  /// every decode runs, and the one chunks built in Python get. Tick-safe.
   [[nodiscard]] bool validate(const AnyChunk & chunk, Refusal & why) const noexcept;
 
 private:
-  /// Header rules shared by the wire and typed paths; `frame_id` / `ee_name` may be null (= "").
-  bool check_header(std::uint64_t trace_id, std::uint8_t chunk_count, const char * frame_id,
-                    const char * ee_name, Refusal & why) const noexcept;
+  /// `copy`, a wire sample copied into its typed chunk, becomes `out` only if the stamp's wire
+  /// form and then validate() accept it.
+  bool accept(const openral_msgs_msg_dds__ChunkHeader_ & wire, const AnyChunk & copy,
+              AnyChunk & out, Refusal & why) const noexcept;
+  /// A wire sample with no typed form (no single joint width; a legacy mode or width off) is
+  /// refused for `shape`, but only after the header rules, which come first in every path.
+  bool refuse_shape(const openral_msgs_msg_dds__ChunkHeader_ & wire, std::uint8_t mode,
+                    std::size_t expected_width, std::size_t received_width, DropReason shape,
+                    Refusal & why) const noexcept;
+  /// Header rules; `why.mode` selects the surface's frame list.
+  bool check_header(const ChunkHeader & header, Refusal & why) const noexcept;
   /// Value rules for `horizon` rows of `width` values of `mode`: all finite, then planar
   /// (body twist), then inside the description's ranges. `row_at(k)` returns a pointer to the
   /// `width` contiguous values of row k. Defined (and only instantiated) in decoder.cpp.
-  bool check_wire_header(const openral_msgs_msg_dds__ChunkHeader_ & header,
-                         Refusal & why) const noexcept;
   template <typename RowAt>
   bool check_rows(Mode mode, std::size_t width, std::size_t horizon, RowAt row_at,
                   Refusal & why) const noexcept;
