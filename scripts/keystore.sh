@@ -11,6 +11,7 @@
 #
 # Enclaves and what their permissions allow (DDS topic names, `rt/...`):
 #   /panda_mobile_hal  the node: reads every command and request topic, writes every output topic
+#                      (the per-camera ones as patterns: rt/camera/*/image_raw, ...)
 #   /policy            writes every command and request topic (episode reset), reads the outputs
 #   /teleop            writes rt/cmd_vel only, reads the outputs
 #   /observer          reads the outputs only
@@ -56,6 +57,10 @@ table() { python3 "$ROOT/idl/cmake/topics.py" --json "$ROOT/idl/topics.json" --n
 mapfile -t COMMANDS < <(table commands)
 mapfile -t REQUESTS < <(table requests)
 mapfile -t OUTPUTS < <(table outputs)
+# Per camera (rt/camera/*/image_raw ...): every camera of any robot description, as the node
+# renders whichever its node.yaml selects.
+mapfile -t CAMERA_OUTPUTS < <(table camera_outputs)
+[[ ${#CAMERA_OUTPUTS[@]} -gt 0 ]] && OUTPUTS+=("${CAMERA_OUTPUTS[@]}")
 [[ ${#COMMANDS[@]} -gt 0 && ${#REQUESTS[@]} -gt 0 && ${#OUTPUTS[@]} -gt 0 ]] || { echo "keystore.sh: cannot read idl/topics.json" >&2; exit 1; }
 GRAPH=("ros_discovery_info")
 

@@ -13,7 +13,8 @@ add_library(openral_sim
   src/offscreen_gl.cpp
   src/osc_controller.cpp
   src/scene_renderer.cpp
-  src/scripted_pick.cpp)
+  src/scripted_pick.cpp
+  src/substep_plan.cpp)
 target_include_directories(openral_sim
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -9,6 +9,20 @@
 namespace openral::hal
 {
 
+std::uint32_t frame_interval_ticks(double tick_rate_hz, double camera_rate_hz)
+{
+  if (!(tick_rate_hz > 0.0) || !(camera_rate_hz > 0.0) || !std::isfinite(camera_rate_hz)) {
+    std::ostringstream why;
+    why << "cameras: expected positive tick and camera rates [Hz], got tick " << tick_rate_hz
+        << " Hz, camera " << camera_rate_hz << " Hz";
+    throw ConfigError(why.str());
+  }
+  // Rounded, not refused: robosuite likewise runs any control_freq against its own rates. A
+  // camera faster than the tick renders every tick.
+  const double ticks = std::round(tick_rate_hz / camera_rate_hz);
+  return ticks < 1.0 ? 1u : static_cast<std::uint32_t>(std::min(ticks, 4294967295.0));
+}
+
 std::vector<PlannedCamera> plan_cameras(const RobotDescription & description,
                                         const std::vector<std::string> & selection,
                                         double tick_rate_hz)
@@ -32,15 +46,7 @@ std::vector<PlannedCamera> plan_cameras(const RobotDescription & description,
                     [&](const PlannedCamera & p) { return p.spec.name == name; })) {
       throw ConfigError("cameras: '" + name + "' is selected twice");
     }
-    const double ratio = tick_rate_hz / spec->rate_hz;
-    const double whole = std::round(ratio);
-    if (whole < 1.0 || std::abs(ratio - whole) > 1e-9 * ratio) {
-      std::ostringstream why;
-      why << "camera '" << name << "' (robot description cameras): rate_hz " << spec->rate_hz
-          << " must be the tick rate " << tick_rate_hz << " Hz divided by a whole number";
-      throw ConfigError(why.str());
-    }
-    plan.push_back({*spec, static_cast<std::uint32_t>(whole)});
+    plan.push_back({*spec, frame_interval_ticks(tick_rate_hz, spec->rate_hz)});
   }
   return plan;
 }

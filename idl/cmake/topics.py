@@ -3,6 +3,8 @@
 
   topics.py --json idl/topics.json --cpp out.hpp --py out.py
   topics.py --json idl/topics.json --names commands|requests|outputs   (one ROS name per line, for shell)
+  topics.py --json idl/topics.json --names camera_outputs [--camera NAME] (the patterns with {camera}
+                                                                       = NAME, default *)
 """
 
 from __future__ import annotations
@@ -23,15 +25,24 @@ def header(path: str) -> str:
     return f"{path}.h"
 
 
+CAMERA = "{camera}"  # the camera_outputs entries' placeholder for a camera name
+
+
 def cpp(table: dict) -> str:
-    cmds, reqs, outs = table["commands"], table["requests"], table["outputs"]
+    cmds, reqs, outs, cams = table["commands"], table["requests"], table["outputs"], table["camera_outputs"]
     lines = ["// Generated from idl/topics.json by idl/cmake/topics.py: edit the table, not this file.",
-             "#pragma once", "", "#include <dds/dds.h>", "", "#include <cstdint>", ""]
-    lines += [f'#include "{header(t)}"' for t in sorted({e["type"] for e in cmds + reqs + outs})]
+             "#pragma once", "", "#include <dds/dds.h>", "", "#include <cstdint>", "#include <string>", ""]
+    lines += [f'#include "{header(t)}"' for t in sorted({e["type"] for e in cmds + reqs + outs + cams})]
     lines += ["", "namespace openral::topics", "{", "",
               "/// ROS names, relative to the node's namespace.",
               *[f'inline constexpr const char * k{e["id"]} = "{e["name"]}";  ///< {e["type"]}'
                 for e in cmds + reqs + outs],
+              "", f"/// Per camera: ROS names with {CAMERA} for the camera's name (camera_topic()).",
+              *[f'inline constexpr const char * k{e["id"]} = "{e["name"]}";  ///< {e["type"]}' for e in cams],
+              "", f"/// `pattern` (a per-camera name above) for camera `camera`: {CAMERA} replaced. Not tick-safe.",
+              "inline std::string camera_topic(const char * pattern, const std::string & camera)", "{",
+              "  std::string name(pattern);", f'  const std::size_t at = name.find("{CAMERA}");',
+              f"  return at == std::string::npos ? name : name.replace(at, {len(CAMERA)}, camera);", "}",
               "", "/// The node's command readers, in kCommandTopics' order.",
               "enum class CommandTopic : int", "{", *[f'  k{e["id"]},' for e in cmds], "  kCount,", "};", "",
               "struct CommandTopicSpec", "{", "  CommandTopic id;", "  const char * name;  ///< ROS name",
@@ -52,7 +63,11 @@ def py(table: dict) -> str:
         "", "Names are ROS names relative to the node's namespace.\"\"\"", "",
         *[f'{snake(e["id"])} = "{e["name"]}"  # {e["type"]}'
           for e in table["commands"] + table["requests"] + table["outputs"]],
-        ""])
+        "", f"# Per camera: {CAMERA} stands for the camera's name (camera_topic).",
+        *[f'{snake(e["id"])} = "{e["name"]}"  # {e["type"]}' for e in table["camera_outputs"]],
+        "", "", "def camera_topic(pattern: str, camera: str) -> str:",
+        f'    """A per-camera name above for camera `camera` ({CAMERA} replaced)."""',
+        f'    return pattern.replace("{CAMERA}", camera)', ""])
 
 
 def snake(ident: str) -> str:
@@ -71,11 +86,12 @@ def main() -> int:
     ap.add_argument("--json", required=True, type=Path)
     ap.add_argument("--cpp", type=Path)
     ap.add_argument("--py", type=Path)
-    ap.add_argument("--names", choices=("commands", "requests", "outputs"))
+    ap.add_argument("--names", choices=("commands", "requests", "outputs", "camera_outputs"))
+    ap.add_argument("--camera", default="*", help="camera_outputs: the name {camera} stands for")
     a = ap.parse_args()
     table = json.loads(a.json.read_text(encoding="utf-8"))
     if a.names:
-        print("\n".join(e["name"] for e in table[a.names]))
+        print("\n".join(e["name"].replace(CAMERA, a.camera) for e in table[a.names]))
     if a.cpp:
         write(a.cpp, cpp(table))
     if a.py:

@@ -15,6 +15,7 @@
 #include "openral_hal/packer.hpp"
 #include "openral_sim/joint_limiter.hpp"
 #include "osc_controller.hpp"
+#include "substep_plan.hpp"
 
 namespace openral::sim
 {
@@ -34,25 +35,6 @@ constexpr std::array<int, 3> kWarningsThatReset{mjWARN_BADQPOS, mjWARN_BADQVEL, 
 constexpr int kWarningSentinel = 1 << 20;
 constexpr double kFingerStopMargin = 0.0005;  ///< [m], see control()
 
-/// Substeps per tick; @throws hal::ConfigError unless period = n * timestep exactly (in ns).
-/// Not tick-safe (setup).
-int substeps_for(const mjModel * m, std::int64_t period_ns, const std::filesystem::path & path)
-{
-  const double ts_ns_real = m->opt.timestep * 1e9;
-  const auto ts_ns = static_cast<std::int64_t>(std::llround(ts_ns_real));
-  if (ts_ns <= 0 || std::abs(ts_ns_real - static_cast<double>(ts_ns)) > 1e-6) {
-    throw hal::ConfigError("MuJoCo model '" + path.string() + "': option timestep " +
-                           std::to_string(m->opt.timestep) +
-                           " s is not a whole number of nanoseconds");
-  }
-  if (period_ns <= 0 || period_ns % ts_ns != 0) {
-    throw hal::ConfigError("tick period " + std::to_string(period_ns) +
-                           " ns is not a positive integer multiple of " + "the timestep " +
-                           std::to_string(ts_ns) + " ns of MuJoCo model '" + path.string() + "'");
-  }
-  return static_cast<int>(period_ns / ts_ns);
-}
-
 }  // namespace
 
 struct MujocoBackend::Impl
@@ -63,6 +45,7 @@ struct MujocoBackend::Impl
   hal::Packer packer;
   detail::ModelMap map;
   std::int64_t period_ns;
+  detail::SubstepPlan substep_plan;
   int substeps;
   detail::BaseLimits base_limits;
   double base_kp;
@@ -109,13 +92,14 @@ struct MujocoBackend::Impl
         packer(description.layout(layout_name)),
         map(detail::resolve_model(model.get(), description, options, path)),
         period_ns(period),
-        substeps(substeps_for(model.get(), period, path)),
+        substep_plan(detail::plan_substeps(period, model->opt.timestep)),
+        substeps(substep_plan.count),
         base_limits{description.max_linear_speed, description.max_angular_speed},
         base_kp(description.gains.base_kp),
         joint_gains{description.gains.joint_kp, 2.0 * description.gains.joint_damping_ratio *
                                                     std::sqrt(description.gains.joint_kp)},
         limiter(description),
-        substep_s(model->opt.timestep),
+        substep_s(substep_plan.substep_s),
         posture(home_posture(model.get(), map)),
         osc(model.get(), map, description.gains, posture),
         saved_qpos(static_cast<std::size_t>(model->nq)),
@@ -123,6 +107,8 @@ struct MujocoBackend::Impl
         saved_act(static_cast<std::size_t>(model->na)),
         saved_warmstart(static_cast<std::size_t>(model->nv))
   {
+    // This backend owns its model copy: its substeps sum to the tick (the renderer loads its own).
+    model->opt.timestep = substep_plan.substep_s;
     reset();
   }
 
@@ -436,6 +422,13 @@ void MujocoBackend::snapshot(Snapshot & out) const noexcept { impl_->snapshot(ou
 std::int64_t MujocoBackend::period_ns() const noexcept { return impl_->period_ns; }
 
 int MujocoBackend::substeps() const noexcept { return impl_->substeps; }
+
+double MujocoBackend::substep_s() const noexcept { return impl_->substep_s; }
+
+double MujocoBackend::model_timestep_s() const noexcept
+{
+  return impl_->substep_plan.model_timestep_s;
+}
 double MujocoBackend::mujoco_time() const noexcept { return impl_->data->time; }
 
 std::size_t MujocoBackend::visual_state_size() const noexcept

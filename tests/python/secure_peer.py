@@ -5,6 +5,7 @@ line: which writers its permissions refused, whether the allowed ones matched, h
 joint_states it saw, base_x seen first/last/max and the last status counters.
 
   python secure_peer.py --domain N [--enclave /policy] [--cmd-vel VX] [--traces VX] [--seconds S]
+                        [--cameras NAME,NAME]   (also count the frames of these cameras)
 """
 
 from __future__ import annotations
@@ -26,9 +27,13 @@ def main() -> None:
     ap.add_argument("--cmd-vel", type=float, default=None, help="send cmd_vel linear.x [m/s] at 20 Hz")
     ap.add_argument("--traces", type=float, default=None, help="send body-twist traces vx [m/s] at 20 Hz")
     ap.add_argument("--seconds", type=float, default=2.0)
+    ap.add_argument("--cameras", default="", help="comma list: read these cameras' images")
     args = ap.parse_args()
 
     client = HalClient(args.domain, enclave=args.enclave)
+    from openral_client.cameras import CameraReader
+
+    cameras = [CameraReader(client.participant, n) for n in args.cameras.split(",") if n]
     matched = True
     try:
         client.wait_matched(timeout=args.match_timeout)
@@ -45,6 +50,8 @@ def main() -> None:
             client.send_trace(trace, body_twist=[[args.traces, 0, 0, 0, 0, 0]] * 4)
         for js in client.poll()["joint_states"]:
             base_x.append(js.position[BASE_X])
+        for c in cameras:
+            c.poll()
         time.sleep(0.05)
     status = client.latest_status()
     print(json.dumps({
@@ -55,6 +62,7 @@ def main() -> None:
         "base_x_last": base_x[-1] if base_x else None,
         "base_x_max_abs": max((abs(x) for x in base_x), default=None),
         "traces_sent": trace,
+        "frames": {c.name: len(c.frames.images) for c in cameras},
         "status": None if status is None else {
             "received": int(status.received), "applied": int(status.applied),
             "cmd_vel_received": int(status.cmd_vel_received)},

@@ -56,9 +56,10 @@ def secure_env(keystore: Path | None, strategy: str = "Enforce", **extra: str) -
 
 
 @contextmanager
-def secure_node(build_dir, domain, keystore, strategy="Enforce"):
-    with hal_node(build_dir, domain, "--backend", "twin", "--rate", "50",
-                  env=secure_env(keystore, strategy)) as proc:
+def secure_node(build_dir, domain, keystore, strategy="Enforce", backend="twin", cameras="none"):
+    """`cameras` None: node.yaml's selection (a MuJoCo node renders its default cameras)."""
+    with hal_node(build_dir, domain, "--backend", backend, "--rate", "50",
+                  env=secure_env(keystore, strategy), cameras=cameras) as proc:
         yield proc
 
 
@@ -91,6 +92,20 @@ def test_policy_enclave_commands_the_secured_node(build_dir, keystore):
     assert r["refused"] == [] and r["matched"], r
     assert r["status"]["applied"] > 0
     assert r["base_x_last"] - r["base_x_first"] > 0.2, r  # 0.3 m/s for ~2 s
+
+
+def test_policy_enclave_gets_the_images_of_a_secured_mujoco_node_with_its_default_cameras(build_dir, keystore):
+    """Camera topics come from the one topic table, so the keystore grants them: the node's
+    enclave may create its image writers and /policy may read them."""
+    domain = fresh_domain()
+    with secure_node(build_dir, domain, keystore, backend="mujoco", cameras=None) as node:
+        r = peer(domain, secure_env(keystore), "--enclave", "/policy", "--traces", "0.2", "--seconds", "3",
+                 "--cameras", "robot0_eye_in_hand,robot0_agentview_left")
+        assert node.poll() is None
+    assert r["refused"] == [] and r["matched"], r
+    assert r["status"]["applied"] > 0
+    # 20 Hz cameras on a 50 Hz tick (every 3rd tick, 2.5 rounded: 16.7 Hz) for about 3 s.
+    assert all(n >= 20 for n in r["frames"].values()) and len(r["frames"]) == 2, r
 
 
 def test_unauthenticated_participant_neither_discovers_nor_commands(build_dir, keystore):

@@ -12,6 +12,7 @@ import struct
 from dataclasses import dataclass, field
 
 import numpy as np
+import openral_topics as topics  # idl/topics.json's camera_outputs
 from cyclonedds.core import Policy, Qos, WaitSet
 from cyclonedds.domain import DomainParticipant
 from cyclonedds.sub import DataReader
@@ -41,16 +42,16 @@ class CameraReader:
     def __init__(self, participant: DomainParticipant, name: str, namespace: str = "/",
                  depth: bool = False, history: int = 64) -> None:
         self.name = name
-        base = f"camera/{name}/"
 
-        def reader(relative: str, kind):
+        def reader(pattern: str, kind):
             qos = Qos(Policy.Reliability.Reliable(duration(milliseconds=100)), Policy.History.KeepLast(history),
                       Policy.Userdata(user_data(kind.__idl_typename__)))
-            return DataReader(participant, Topic(participant, dds_topic(namespace, base + relative), kind), qos=qos)
+            topic = Topic(participant, dds_topic(namespace, topics.camera_topic(pattern, name)), kind)
+            return DataReader(participant, topic, qos=qos)
 
-        self._image = reader("image_raw", ImageBytes_)
-        self._info = reader("camera_info", CameraInfo_)
-        self._depth = reader("depth/image_raw", ImageBytes_) if depth else None
+        self._image = reader(topics.CAMERA_IMAGE, ImageBytes_)
+        self._info = reader(topics.CAMERA_INFO, CameraInfo_)
+        self._depth = reader(topics.CAMERA_DEPTH, ImageBytes_) if depth else None
         self.frames = CameraFrames()
 
     def attach(self, waitset: WaitSet) -> None:

@@ -158,6 +158,7 @@ class TickReader:
                                 "type") from None
             return
         names = self._discover_cameras() if cameras == "auto" else list(cameras)
+        import openral_topics as topics
         from cyclonedds.sub import DataReader
         from cyclonedds.topic import Topic
 
@@ -165,8 +166,8 @@ class TickReader:
 
         dp = self.client.participant
         for name in names:
-            reader = DataReader(dp, Topic(dp, dds_topic(self.namespace, f"camera/{name}/image_raw"), ImageBytes_),
-                                qos=_qos(4, ImageBytes_))
+            topic = Topic(dp, dds_topic(self.namespace, topics.camera_topic(topics.CAMERA_IMAGE, name)), ImageBytes_)
+            reader = DataReader(dp, topic, qos=_qos(4, ImageBytes_))
             self._readers[name] = reader
             self.images[name] = {}
             self._waitset.attach(arrival_condition(reader))
@@ -185,11 +186,13 @@ class TickReader:
         now (its status reached us), and a short grace lets the rest of its announcements in."""
         import re
 
+        import openral_topics as topics
         from cyclonedds.builtin import BuiltinDataReader, BuiltinTopicDcpsPublication
 
         from openral_client.client import dds_topic
 
-        pattern = re.compile(re.escape(dds_topic(self.namespace, "camera/")) + r"([^/]+)/image_raw$")
+        before, _, after = topics.CAMERA_IMAGE.partition("{camera}")
+        pattern = re.compile(re.escape(dds_topic(self.namespace, before)) + r"([^/]+)" + re.escape(after) + "$")
         reader = BuiltinDataReader(self.client.participant, BuiltinTopicDcpsPublication)
         found: set[str] = set()
         end = time.monotonic() + grace

@@ -68,7 +68,7 @@ struct CameraSpec
   std::string mjcf_camera;  ///< the MJCF camera it renders from
   int width{128};           ///< [px]
   int height{128};          ///< [px]
-  double rate_hz{20.0};     ///< frames per second: the tick rate divided by a whole number
+  double rate_hz{20.0};     ///< frames per second asked for; rounded to a whole tick interval
   bool depth{false};        ///< also publish depth/image_raw (32FC1, metres)
 };
 

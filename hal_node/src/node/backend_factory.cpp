@@ -1,5 +1,7 @@
 #include "openral_hal/node/backend_factory.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include "openral_hal/config_error.hpp"
 #include "openral_sim/digital_twin.hpp"
 #include "openral_sim/mujoco_backend.hpp"
@@ -32,7 +34,15 @@ std::unique_ptr<sim::Backend> make_backend(const std::string & name,
                                            const std::string & layout, std::int64_t period_ns)
 {
   if (name == kBackendNames[0]) {
-    return std::make_unique<sim::MujocoBackend>(description, layout, period_ns);
+    auto backend = std::make_unique<sim::MujocoBackend>(description, layout, period_ns);
+    spdlog::info("MuJoCo: {} substeps of {:.9g} s per tick of {} ns{}", backend->substeps(),
+                 backend->substep_s(), period_ns,
+                 backend->substep_s() < backend->model_timestep_s()
+                     ? fmt::format(" (the period is not a whole number of the model's {:.9g} s "
+                                   "timestep: shorter substeps, never longer)",
+                                   backend->model_timestep_s())
+                     : "");
+    return backend;
   }
   if (name == kBackendNames[1]) {
     sim::check_description_against_model(description);  // the same limits as the physics

@@ -14,6 +14,7 @@
 #include "openral_hal/config_error.hpp"
 #include "openral_hal/node/dds_qos.hpp"
 #include "openral_hal/ros_names.hpp"
+#include "openral_msgs/topics.hpp"
 #include "openral_sim/offscreen_gl.hpp"
 #include "openral_sim/scene_renderer.hpp"
 #include "sensor_msgs/msg/CameraInfo.h"
@@ -163,11 +164,14 @@ void CameraPublisher::create_writers(dds_entity_t participant, const std::string
     return w;
   };
   for (auto & c : cameras_) {
-    const std::string base = "camera/" + c->planned.spec.name + "/";
-    c->image_writer = writer(&sensor_msgs_msg_dds__Image__desc, base + "image_raw");
-    c->info_writer = writer(&sensor_msgs_msg_dds__CameraInfo__desc, base + "camera_info");
+    const std::string & name = c->planned.spec.name;
+    c->image_writer =
+        writer(&sensor_msgs_msg_dds__Image__desc, topics::camera_topic(topics::kCameraImage, name));
+    c->info_writer = writer(&sensor_msgs_msg_dds__CameraInfo__desc,
+                            topics::camera_topic(topics::kCameraInfo, name));
     if (c->planned.spec.depth) {
-      c->depth_writer = writer(&sensor_msgs_msg_dds__Image__desc, base + "depth/image_raw");
+      c->depth_writer = writer(&sensor_msgs_msg_dds__Image__desc,
+                               topics::camera_topic(topics::kCameraDepth, name));
     }
   }
 }
@@ -176,6 +180,13 @@ std::vector<std::string> CameraPublisher::names() const
 {
   std::vector<std::string> out;
   for (const auto & c : cameras_) out.push_back(c->planned.spec.name);
+  return out;
+}
+
+std::vector<double> CameraPublisher::published_rates_hz(double tick_rate_hz) const
+{
+  std::vector<double> out;
+  for (const auto & c : cameras_) out.push_back(c->planned.published_rate_hz(tick_rate_hz));
   return out;
 }
 

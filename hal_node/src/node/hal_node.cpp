@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <numeric>
 #include <stdexcept>
@@ -125,7 +126,8 @@ void HalNode::configure()
   if (cameras_) {
     cameras_->create_writers(graph_->participant(), config_.node_namespace);
     loop_->set_camera_feed(camera_feed_.get());
-    publisher_->set_cameras(camera_feed_.get(), cameras_->names());
+    publisher_->set_cameras(camera_feed_.get(), cameras_->names(),
+                            cameras_->published_rates_hz(config_.rate_hz));
   }
   announce_ros_node(*graph_, config_.node_name, config_.node_namespace,
                     cameras_ ? cameras_->writers() : std::vector<dds_entity_t>{});
@@ -134,16 +136,16 @@ void HalNode::configure()
 
 void HalNode::start_cameras()
 {
-  const std::vector<PlannedCamera> plan =
-      plan_cameras(*description_, config_.cameras, config_.rate_hz);
-  if (plan.empty()) return;
-  std::string names;
-  for (const PlannedCamera & p : plan) names += (names.empty() ? "" : ", ") + p.spec.name;
+  if (config_.cameras.empty()) return;
   if (backend_->visual_state_size() == 0) {
-    spdlog::info("cameras: backend {} renders no cameras ({} not published)", backend_->name(),
-                 names);
+    // Checked before the plan: a backend without a scene has no cameras to be wrong about.
+    spdlog::info("cameras: backend {} renders no cameras (none published)", backend_->name());
     return;
   }
+  const std::vector<PlannedCamera> plan =
+      plan_cameras(*description_, config_.cameras, config_.rate_hz);
+  std::string names;
+  for (const PlannedCamera & p : plan) names += (names.empty() ? "" : ", ") + p.spec.name;
   std::vector<std::uint32_t> every;
   for (const PlannedCamera & p : plan) every.push_back(p.every_ticks);
   camera_feed_ = std::make_unique<CameraFeed>(*backend_, every);
@@ -155,9 +157,14 @@ void HalNode::start_cameras()
                       " (install Mesa's EGL or OSMesa, or run with --cameras none)");
   }
   for (const PlannedCamera & p : plan) {
-    spdlog::info("camera {}: {}x{} at {:.4g} Hz (every {} ticks){}", p.spec.name, p.spec.width,
-                 p.spec.height, config_.rate_hz / p.every_ticks, p.every_ticks,
-                 p.spec.depth ? ", with depth" : "");
+    const double published = p.published_rate_hz(config_.rate_hz);
+    const bool rounded = std::abs(published - p.spec.rate_hz) > 1e-9 * p.spec.rate_hz;
+    spdlog::info("camera {}: {}x{} at {:.6g} Hz (every {} ticks){}{}", p.spec.name, p.spec.width,
+                 p.spec.height, published, p.every_ticks, p.spec.depth ? ", with depth" : "",
+                 rounded ? fmt::format(" (robot description asks {:.6g} Hz: the nearest whole "
+                                       "tick interval at {:.6g} Hz)",
+                                       p.spec.rate_hz, config_.rate_hz)
+                         : "");
   }
   spdlog::info("cameras: rendering with {}", cameras_->gl_description());
 }

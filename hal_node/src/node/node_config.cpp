@@ -185,7 +185,6 @@ void NodeConfig::validate()
   };
   if (!is_backend_name(backend)) fail("backend", backend_names_text() + ", got '" + backend + "'");
   check(kRate, rate_hz, where);
-  (void)period_ns();
   check(kMaxWait, max_wait_s, where);
   check(kCmdVelTimeout, cmd_vel_timeout_s, where);
   check(kCommandTimeout, command_timeout_s, where);
@@ -209,15 +208,9 @@ void NodeConfig::validate()
 
 std::int64_t NodeConfig::period_ns() const
 {
-  const double ns = 1e9 / rate_hz;
-  const double rounded = std::round(ns);
-  if (std::abs(ns - rounded) > 1e-6) {
-    throw ConfigError(
-        "node config: field 'rate_hz': expected a rate whose period is a whole number of "
-        "nanoseconds, got " +
-        std::to_string(rate_hz));
-  }
-  return static_cast<std::int64_t>(rounded);
+  // The nearest whole nanosecond: sim time is ticks x period exactly, so a rate like 30 Hz runs
+  // at 33 333 333 ns rather than being refused.
+  return std::max<std::int64_t>(1, std::llround(1e9 / rate_hz));
 }
 
 AccumulatorConfig NodeConfig::accumulator() const

@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <stdexcept>
+
 #include "geometry_msgs/msg/PoseStamped.h"
 #include "openral_hal/deadline_timer.hpp"
 #include "openral_msgs/msg/DropEvent.h"
@@ -71,8 +73,12 @@ StatePublisher::StatePublisher(const DdsGraph & graph, const RobotDescription & 
   }
 }
 
-void StatePublisher::set_cameras(const CameraFeed * feed, std::vector<std::string> names)
+void StatePublisher::set_cameras(const CameraFeed * feed, std::vector<std::string> names,
+                                 std::vector<double> rates_hz)
 {
+  if (rates_hz.size() != names.size())
+    throw std::invalid_argument("StatePublisher::set_cameras: one rate per camera name");
+  camera_rates_hz_ = std::move(rates_hz);
   cameras_ = feed;
   camera_names_ = std::move(names);
   camera_name_ptrs_.clear();
@@ -177,6 +183,8 @@ void StatePublisher::publish_status(const TickRecord & rec)
     st.frames_rendered._length = st.frames_rendered._maximum = count;
     st.frames_skipped._buffer = frames_skipped_.data();
     st.frames_skipped._length = st.frames_skipped._maximum = count;
+    st.camera_rate_hz._buffer = camera_rates_hz_.data();
+    st.camera_rate_hz._length = st.camera_rate_hz._maximum = count;
   }
   (void)dds_write(graph_.status, &st);
 }

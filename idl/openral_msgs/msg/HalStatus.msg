@@ -53,3 +53,6 @@ int64 joint_states_written_ns # that dds_write returned
 string[] camera_names
 uint64[] frames_rendered
 uint64[] frames_skipped
+# The rate each camera is published at [Hz]: the tick rate / its whole tick interval, which is
+# the robot description's rate_hz rounded when that does not divide the tick rate.
+float64[] camera_rate_hz

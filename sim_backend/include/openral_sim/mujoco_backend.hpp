@@ -2,7 +2,7 @@
 #define OPENRAL_SIM__MUJOCO_BACKEND_HPP_
 
 /// @file
-/// MuJoCo 2.2 physics backend for panda_mobile: per tick, T / timestep substeps of
+/// MuJoCo 2.2 physics backend for panda_mobile: per tick, T / timestep substeps (see substeps()) of
 /// mj_step1 -> controller -> mj_step2, with OSC_POSE (robosuite 1.5) for the cartesian delta,
 /// joint-space PD for joint targets, finger position servos and a base velocity servo.
 /// MuJoCo and Eigen stay behind a pimpl so this header pulls in neither.
@@ -67,8 +67,14 @@ public:
   /// The MJCF this backend loaded (a renderer loads its own copy). Not tick-safe.
   std::filesystem::path model_path() const;
 
-  /// Physics substeps per tick (period / timestep). @note Tick-safe.
+  /// Physics substeps per tick: period / timestep, or ceil(period / timestep) substeps of
+  /// period / substeps when the period is not a whole number of the model's timestep.
+  /// @note Tick-safe.
   int substeps() const noexcept;
+  /// Length of each substep [s]: the model's timestep, or less (see substeps()). Tick-safe.
+  double substep_s() const noexcept;
+  /// The MJCF's own option timestep [s]. Tick-safe.
+  double model_timestep_s() const noexcept;
   /// MuJoCo's own clock (mjData::time) [s]: advances only through mj_step2, so it tells
   /// whether T / timestep substeps really ran (the snapshot's sim_time_ns is the tick count
   /// times T by construction). @note Tick-safe.

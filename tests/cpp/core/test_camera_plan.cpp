@@ -39,13 +39,28 @@ TEST(CameraPlan, refuses_what_cannot_be_rendered_as_asked)
   const RobotDescription d = with_cameras();
   EXPECT_THROW((void)plan_cameras(d, {"nope"}, 20.0), ConfigError);
   EXPECT_THROW((void)plan_cameras(d, {"eye", "eye"}, 20.0), ConfigError);
-  EXPECT_THROW((void)plan_cameras(d, {"odd"}, 20.0), ConfigError);  // 20 / 7 is not whole
-  EXPECT_THROW((void)plan_cameras(d, {"eye"}, 10.0), ConfigError);  // faster than the tick
   try {
     (void)plan_cameras(d, {"nope"}, 20.0);
   } catch (const ConfigError & e) {
     EXPECT_NE(std::string(e.what()).find("it has: eye, left, odd"), std::string::npos) << e.what();
   }
+}
+
+TEST(CameraPlan, a_rate_off_the_tick_grid_is_rounded_to_whole_ticks_never_refused)
+{
+  const RobotDescription d = with_cameras();
+  EXPECT_EQ(plan_cameras(d, {"odd"}, 20.0)[0].every_ticks, 3u);  // 20 / 7 = 2.86
+  EXPECT_EQ(plan_cameras(d, {"eye"}, 10.0)[0].every_ticks, 1u);  // faster than the tick
+  EXPECT_EQ(plan_cameras(d, {"eye"}, 25.0)[0].every_ticks, 1u);  // 1.25
+  EXPECT_EQ(plan_cameras(d, {"eye"}, 50.0)[0].every_ticks, 3u);  // 2.5, half away from zero
+  EXPECT_EQ(plan_cameras(d, {"eye"}, 1000.0)[0].every_ticks, 50u);
+  EXPECT_EQ(plan_cameras(d, {"eye"}, 30.0)[0].every_ticks, 2u);  // 1.5
+  const PlannedCamera p = plan_cameras(d, {"eye"}, 25.0)[0];
+  EXPECT_DOUBLE_EQ(p.published_rate_hz(25.0), 25.0);
+  EXPECT_DOUBLE_EQ(plan_cameras(d, {"eye"}, 1000.0)[0].published_rate_hz(1000.0), 20.0);
+  EXPECT_THROW((void)frame_interval_ticks(20.0, 0.0), ConfigError);
+  EXPECT_THROW((void)frame_interval_ticks(20.0, -1.0), ConfigError);
+  EXPECT_THROW((void)frame_interval_ticks(0.0, 20.0), ConfigError);
 }
 
 TEST(CameraPlan, command_line_list)

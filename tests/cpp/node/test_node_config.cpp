@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <fstream>
 #include <string>
+#include <utility>
 
 #include "openral_hal/config_error.hpp"
 
@@ -107,9 +108,18 @@ TEST(NodeConfig, unknown_backend_names_the_field)
             std::string::npos);
 }
 
-TEST(NodeConfig, rate_without_whole_nanosecond_period_is_refused)
+TEST(NodeConfig, any_rate_runs_at_the_nearest_whole_nanosecond_period)
 {
-  EXPECT_NE(error_of("robot_description: r.yaml\nrate_hz: 3\n").find("'rate_hz'"),
+  NodeConfig c = NodeConfig::load(OPENRAL_SOURCE_DIR "/config/panda_mobile/node.yaml");
+  for (const auto & [rate, period] :
+       {std::pair{30.0, 33333333}, std::pair{3.0, 333333333}, std::pair{60.0, 16666667},
+        std::pair{7.0, 142857143}, std::pair{1000.0, 1000000}, std::pair{125.0, 8000000}}) {
+    c.rate_hz = rate;
+    EXPECT_NO_THROW(c.validate()) << rate;
+    EXPECT_EQ(c.period_ns(), period) << rate;
+  }
+  EXPECT_EQ(error_of("robot_description: r.yaml\nrate_hz: 3\n"), "");
+  EXPECT_NE(error_of("robot_description: r.yaml\nrate_hz: 0\n").find("'rate_hz'"),
             std::string::npos);
 }
 

@@ -8,11 +8,13 @@ set(OPENRAL_SIM_TEST_SOURCES
   test_joint_position.cpp
   test_mujoco_backend.cpp
   test_osc_controller.cpp
-  test_scripted_pick.cpp)
+  test_scripted_pick.cpp
+  test_substep_plan.cpp)
 add_executable(openral_sim_tests ${OPENRAL_SIM_TEST_SOURCES})
 target_link_libraries(openral_sim_tests PRIVATE openral::sim mujoco::mujoco GTest::gtest_main openral::warnings)
 target_compile_definitions(openral_sim_tests PRIVATE OPENRAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_include_directories(openral_sim_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench)  # random_commands.hpp
+# random_commands.hpp; the backend's own headers for its plain parts (substep_plan.hpp)
+target_include_directories(openral_sim_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench ${PROJECT_SOURCE_DIR}/sim_backend/src)
 gtest_discover_tests(openral_sim_tests TEST_PREFIX "sim."
   PROPERTIES ENVIRONMENT "${OPENRAL_TEST_ENV}" DISCOVERY_TIMEOUT 30)
 

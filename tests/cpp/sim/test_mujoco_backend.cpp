@@ -34,11 +34,26 @@ TEST(MujocoBackend, loads_the_shipped_model_at_20_and_500_hz)
   EXPECT_EQ(b500.substeps(), 1);
 }
 
+TEST(MujocoBackend, a_period_off_the_timestep_grid_runs_shorter_substeps_that_sum_to_it)
+{
+  const auto d = testing::description();
+  MujocoBackend b30(d, "", 33'333'333);  // 30 Hz
+  EXPECT_EQ(b30.substeps(), 17);
+  EXPECT_LT(b30.substep_s(), b30.model_timestep_s());
+  EXPECT_NEAR(b30.substep_s() * 17, 0.033333333, 1e-15);
+  MujocoBackend b1000(d, "", 1'000'000);  // faster than the model's 2 ms
+  EXPECT_EQ(b1000.substeps(), 1);
+  EXPECT_DOUBLE_EQ(b1000.substep_s(), 0.001);
+  MujocoBackend b20(d, "", k20Hz);
+  EXPECT_EQ(b20.substep_s(), b20.model_timestep_s());
+}
+
 TEST(MujocoBackend, sim_time_is_exactly_ticks_times_period_whatever_was_commanded)
 {
   const auto d = testing::description();
   const ActionMaker make(d);
-  for (const std::int64_t period : {k20Hz, k500Hz}) {
+  for (const std::int64_t period :
+       {k20Hz, k500Hz, std::int64_t{33'333'333}, std::int64_t{1'000'000}}) {
     MujocoBackend b(d, "", period);
     hal::EnvAction bad = make.idle();
     bad.size = 3;
@@ -51,8 +66,8 @@ TEST(MujocoBackend, sim_time_is_exactly_ticks_times_period_whatever_was_commande
     EXPECT_EQ(s.ticks, 137u);
     EXPECT_EQ(s.physics_steps, 137u);
     EXPECT_EQ(s.sim_time_ns, 137 * period);
-    // MuJoCo's own clock agrees: exactly period / timestep substeps ran per tick, refused
-    // actions included.
+    // MuJoCo's own clock agrees: substeps summing to the period ran per tick, refused actions
+    // included.
     EXPECT_NEAR(b.mujoco_time(), 137 * static_cast<double>(period) * 1e-9, 1e-9);
   }
 }
@@ -78,17 +93,17 @@ TEST(MujocoBackend, snapshot_starts_at_home_with_the_object_on_the_table)
   EXPECT_NEAR(s.ee_position[2], 0.887, 2e-3);
 }
 
-TEST(MujocoBackend, non_integer_period_over_timestep_is_a_config_error)
+TEST(MujocoBackend, a_period_that_is_not_positive_is_a_config_error_naming_it)
 {
   const auto d = testing::description();
-  EXPECT_THROW(MujocoBackend(d, "", 3'000'001), hal::ConfigError);
+  EXPECT_NO_THROW(MujocoBackend(d, "", 3'000'001));  // off the grid: 2 substeps of 1.5 ms
   EXPECT_THROW(MujocoBackend(d, "", 0), hal::ConfigError);
   EXPECT_THROW(MujocoBackend(d, "", -k20Hz), hal::ConfigError);
   try {
-    MujocoBackend b(d, "", 3'000'001);
+    MujocoBackend b(d, "", -k20Hz);
     FAIL();
   } catch (const hal::ConfigError & e) {
-    EXPECT_NE(std::string(e.what()).find("3000001"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("-50000000"), std::string::npos) << e.what();
   }
 }
 

@@ -47,6 +47,8 @@ public:
   /// The GL back end and renderer, for the start-up log.
   const std::string & gl_description() const noexcept { return gl_; }
   std::vector<std::string> names() const;
+  /// Each camera's published rate [Hz] on a tick of `tick_rate_hz`, in names()' order.
+  std::vector<double> published_rates_hz(double tick_rate_hz) const;
 
 private:
   struct Camera;

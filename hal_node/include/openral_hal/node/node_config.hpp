@@ -93,7 +93,7 @@ struct NodeConfig
   /// Check ranges after CLI overrides and normalize the namespace. @throws ConfigError
   /// naming the field.
   void validate();
-  /// Tick period [ns]. @throws ConfigError if 1e9 / rate_hz is not a whole number of ns.
+  /// Tick period [ns]: 1e9 / rate_hz rounded to the nearest whole nanosecond (rate_hz checked).
   std::int64_t period_ns() const;
   /// Seconds → ticks (rounded up, at least one) into the accumulator's config.
   AccumulatorConfig accumulator() const;

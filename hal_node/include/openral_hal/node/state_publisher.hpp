@@ -29,8 +29,10 @@ public:
   StatePublisher(const DdsGraph & graph, const RobotDescription & description, Channels & channels,
                  std::string backend_name, std::int64_t period_ns);
 
-  /// Setup, before run(): report `feed`'s frame counters in HalStatus under `names`.
-  void set_cameras(const CameraFeed * feed, std::vector<std::string> names);
+  /// Setup, before run(): report `feed`'s frame counters in HalStatus under `names`, with each
+  /// camera's published rate `rates_hz` (the same order).
+  void set_cameras(const CameraFeed * feed, std::vector<std::string> names,
+                   std::vector<double> rates_hz);
 
   /// Thread body: publishes until stop() and then drains what is left. Not tick-safe.
   void run();
@@ -64,6 +66,7 @@ private:
   std::vector<char *> camera_name_ptrs_;
   std::vector<std::uint64_t> frames_rendered_;
   std::vector<std::uint64_t> frames_skipped_;
+  std::vector<double> camera_rates_hz_;
 
   struct Throttle
   {
