@@ -20,10 +20,10 @@ RATES = (10, 20, 25, 30, 40, 50, 60, 100, 125, 200, 250, 500, 1000)
 DEFAULT_CAMERAS = ("robot0_eye_in_hand", "robot0_agentview_left")  # node.yaml's selection
 
 
-def run_for_a_second(build_dir, backend: str, rate: int) -> str:
+def run_for_a_second(build_dir, backend: str, rate: int, *args: str) -> str:
     """The node with only --backend and --rate (and a fresh domain), for one second of ticks."""
     out = subprocess.run([str(node_executable(build_dir)), "--backend", backend, "--rate", str(rate),
-                          "--duration", "1", "--domain", str(fresh_domain())],
+                          "--duration", "1", "--domain", str(fresh_domain()), *args],
                          env=child_env(), capture_output=True, text=True, timeout=60)
     log = out.stdout + out.stderr
     assert out.returncode == 0, log
@@ -35,6 +35,12 @@ def test_twin_runs_any_rate_with_the_shipped_defaults(build_dir, rate):
     log = run_for_a_second(build_dir, "twin", rate)
     assert "backend twin renders no cameras" in log
     assert "camera robot0" not in log  # nothing planned, nothing rendered
+    assert f"{rate} Hz (period {round(1e9 / rate)} ns)" in log
+
+
+def test_nothing_about_cameras_makes_a_twin_exit(build_dir):
+    log = run_for_a_second(build_dir, "twin", 50, "--cameras", "robot0_eye_in_hand,not_a_camera")
+    assert "backend twin renders no cameras" in log
 
 
 @pytest.mark.parametrize("rate", RATES)

@@ -181,11 +181,14 @@ void HalNode::activate()
   input_thread_ = std::thread([this] { reader_->run(); });
   state_ = State::kActive;
   const std::uint64_t max_ticks = config_.max_ticks();
-  spdlog::info("panda_mobile_hal: backend {}, layout {}, {} Hz{}, domain {}, namespace {}, {}",
-               backend_->name(), description_->layout(config_.layout).name, config_.rate_hz,
-               config_.lockstep ? " lockstep (ticks when a trace is ready; sim time only)" : "",
-               config_.domain, config_.node_namespace,
-               max_ticks ? std::to_string(max_ticks) + " ticks" : "until signalled");
+  spdlog::info(
+      "panda_mobile_hal: backend {}, layout {}, {} Hz (period {} ns){}, domain {}, "
+      "namespace {}, {}",
+      backend_->name(), description_->layout(config_.layout).name, config_.rate_hz,
+      config_.period_ns(),
+      config_.lockstep ? " lockstep (ticks when a trace is ready; sim time only)" : "",
+      config_.domain, config_.node_namespace,
+      max_ticks ? std::to_string(max_ticks) + " ticks" : "until signalled");
   try {
     start_tick_thread();
   } catch (...) {
