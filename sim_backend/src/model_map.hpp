@@ -9,10 +9,12 @@
 
 #include <array>
 #include <filesystem>
+#include <tuple>
 #include <vector>
 
 #include "openral_hal/robot_description.hpp"
 #include "openral_sim/mujoco_backend.hpp"
+#include "openral_sim/ros_mujoco_state.hpp"
 
 namespace openral::sim::detail
 {
@@ -22,12 +24,13 @@ inline constexpr int kArmJoints = 7;
 inline constexpr int kBodyJoints =
     kBaseJoints + kArmJoints;  ///< wire joints 0..9 (not the gripper)
 
-struct ModelMap
+static_assert(kBodyJoints == std::tuple_size_v<decltype(QposLayout::qpos)>);
+
+/// The qpos of the wire's state (QposLayout) and everything else the controllers address.
+struct ModelMap : QposLayout
 {
-  std::array<int, kBodyJoints> qpos{};      ///< qpos address of wire joint i (i < 10)
   std::array<int, kBodyJoints> dof{};       ///< dof address of wire joint i
   std::array<int, kBodyJoints> actuator{};  ///< the one actuator driving wire joint i
-  std::array<int, 2> finger_qpos{};
   std::array<int, 2> finger_dof{};
   std::array<int, 2> finger_actuator{};
   std::array<double, 2> finger_ctrl_lo{};
@@ -38,7 +41,6 @@ struct ModelMap
   std::vector<int> arm_index_of_dof;  ///< nv entries: 0..6 for arm dofs, -1 otherwise (read-only)
   int ee_site{-1};
   int mount_body{-1};
-  int object_qpos{-1};  ///< qpos address of the object's free joint, -1 = no object
   int home_key{-1};
 };
 

@@ -4,16 +4,19 @@
 #include <algorithm>
 #include <cmath>
 
+#include "openral_sim/ros_mujoco_state.hpp"
+
 namespace openral::sim
 {
 
 namespace
 {
 
-/// (x, y, z, w) -> Eigen quaternion. Tick-safe.
+/// A ROS quaternion (x, y, z, w) as Eigen's, whose constructor takes MuJoCo's order. Tick-safe.
 Eigen::Quaterniond to_quat(const std::array<double, 4> & xyzw) noexcept
 {
-  return Eigen::Quaterniond(xyzw[3], xyzw[0], xyzw[1], xyzw[2]);
+  const std::array<double, 4> q = wxyz_from_xyzw(xyzw);
+  return Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
 }
 
 /// Tick-safe.

@@ -8,6 +8,7 @@ set(OPENRAL_SIM_TEST_SOURCES
   test_joint_position.cpp
   test_mujoco_backend.cpp
   test_osc_controller.cpp
+  test_ros_mujoco_state.cpp
   test_scripted_pick.cpp
   test_substep_plan.cpp)
 add_executable(openral_sim_tests ${OPENRAL_SIM_TEST_SOURCES})
