@@ -3,8 +3,8 @@
 # openral_sim's (offscreen_gl, scene_renderer): EGL and OSMesa are opened at run time.
 find_package(PNG REQUIRED)
 
-add_executable(panda_mobile_render render_frames.cpp)
-target_link_libraries(panda_mobile_render PRIVATE openral::sim mujoco::mujoco PNG::PNG
+add_executable(panda_mobile_render render_frames.cpp state_csv.cpp png_writer.cpp)
+target_link_libraries(panda_mobile_render PRIVATE openral::sim mujoco::mujoco PNG::PNG CLI11::CLI11
   openral::warnings)
 
 # Smoke test: render the two frames of testdata/smoke_states.csv headless and let the tool's

@@ -1,15 +1,11 @@
-// panda_mobile_render: render PNG frames of the panda_mobile MuJoCo scene from joint states.
+// panda_mobile_render: render PNG frames of the panda_mobile MuJoCo scene from robot states.
 //
 //   panda_mobile_render --model sim_backend/models/panda_mobile.xml
 //       --states frames.csv --out out_dir [--width 640 --height 480] [--gl auto|egl|osmesa]
 //
-// One CSV row per frame (header row first; columns are found by name, extra columns are
-// ignored):
-//   name,base_x,base_y,base_yaw,panda_joint1..panda_joint7,panda_gripper,
-//   obj_x,obj_y,obj_z,obj_qx,obj_qy,obj_qz,obj_qw
-// `name` is the output file stem (DIR/<name>.png), `panda_gripper` the finger opening [m]
-// (each finger gets half), obj_* the pose of the graspable body's free joint with the
-// quaternion in ROS order (x, y, z, w).
+// One CSV row per frame (state_csv.hpp); each frame is the home keyframe (or the model's qpos0)
+// with the row's state set on it through the backend's own ROS <-> MuJoCo mapping
+// (openral_sim/ros_mujoco_state.hpp), and is written to DIR/<name>.png (png_writer.hpp).
 //
 // GL context (--gl auto): EGL without a surface (Mesa surfaceless), else OSMesa; both are opened
 // at run time (openral_sim/offscreen_gl.hpp, the same unit the node's cameras use). Visual
@@ -19,12 +15,11 @@
 // 3 MuJoCo error, 4 output error or a failed --check. On failure the last stderr line says why.
 
 #include <mujoco/mujoco.h>
-#include <png.h>
-
 #include <sys/stat.h>
+
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <array>
-#include <cctype>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -32,21 +27,23 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
-#include <map>
+#include <initializer_list>
 #include <memory>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "openral_sim/offscreen_gl.hpp"
+#include "openral_sim/ros_mujoco_state.hpp"
 #include "openral_sim/scene_renderer.hpp"
+#include "png_writer.hpp"
+#include "state_csv.hpp"
 
 namespace
 {
+
+using openral::sim::tools::StateRow;
 
 constexpr int kExitUsage = 1;
 constexpr int kExitNoGl = 2;
@@ -73,111 +70,7 @@ void on_mujoco_warning(const char * msg)
 }
 
 // ---------------------------------------------------------------------------------------------
-// Input: the CSV of states.
-
-constexpr std::array<const char *, 10> kScalarJoints = {
-    "base_x",       "base_y",       "base_yaw",     "panda_joint1", "panda_joint2",
-    "panda_joint3", "panda_joint4", "panda_joint5", "panda_joint6", "panda_joint7"};
-constexpr std::array<const char *, 7> kObjectColumns = {"obj_x",  "obj_y",  "obj_z", "obj_qx",
-                                                        "obj_qy", "obj_qz", "obj_qw"};
-constexpr const char * kGripperColumn = "panda_gripper";
-
-struct FrameState
-{
-  std::string name;
-  std::array<double, kScalarJoints.size()> joints{};
-  double gripper = 0.0;
-  std::array<double, kObjectColumns.size()> object{};  // x y z qx qy qz qw (ROS order)
-};
-
-std::vector<std::string> split_csv_line(const std::string & line)
-{
-  std::vector<std::string> out;
-  std::string cell;
-  std::istringstream in(line);
-  while (std::getline(in, cell, ',')) {
-    const auto b = cell.find_first_not_of(" \t\r");
-    const auto e = cell.find_last_not_of(" \t\r");
-    out.push_back(b == std::string::npos ? std::string() : cell.substr(b, e - b + 1));
-  }
-  if (!line.empty() && line.back() == ',') out.emplace_back();
-  return out;
-}
-
-bool valid_stem(const std::string & s)
-{
-  if (s.empty() || s == "." || s == "..") return false;
-  return std::all_of(s.begin(), s.end(), [](char c) {
-    return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_' || c == '-' || c == '.';
-  });
-}
-
-std::vector<FrameState> read_states(const std::string & path)
-{
-  std::ifstream in(path);
-  if (!in)
-    throw Failure(kExitUsage, "cannot open states CSV " + path + ": " + std::strerror(errno));
-  std::string line;
-  if (!std::getline(in, line)) throw Failure(kExitUsage, "states CSV " + path + " is empty");
-  const std::vector<std::string> header = split_csv_line(line);
-  std::map<std::string, std::size_t> col;
-  for (std::size_t i = 0; i < header.size(); ++i) {
-    if (!col.emplace(header[i], i).second) {
-      throw Failure(kExitUsage, path + ": duplicate column '" + header[i] + "'");
-    }
-  }
-  auto need = [&](const char * c) {
-    auto it = col.find(c);
-    if (it == col.end())
-      throw Failure(kExitUsage, path + ": missing column '" + std::string(c) + "'");
-    return it->second;
-  };
-  const std::size_t name_col = need("name");
-  std::array<std::size_t, kScalarJoints.size()> joint_cols{};
-  for (std::size_t j = 0; j < kScalarJoints.size(); ++j) joint_cols[j] = need(kScalarJoints[j]);
-  const std::size_t gripper_col = need(kGripperColumn);
-  std::array<std::size_t, kObjectColumns.size()> object_cols{};
-  for (std::size_t j = 0; j < kObjectColumns.size(); ++j) object_cols[j] = need(kObjectColumns[j]);
-
-  std::vector<FrameState> frames;
-  int line_no = 1;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    const std::vector<std::string> cells = split_csv_line(line);
-    const std::string where = path + ":" + std::to_string(line_no);
-    if (cells.size() != header.size()) {
-      throw Failure(kExitUsage, where + ": " + std::to_string(cells.size()) +
-                                    " cells, header has " + std::to_string(header.size()));
-    }
-    auto number = [&](std::size_t c) {
-      const std::string & s = cells[c];
-      char * end = nullptr;
-      errno = 0;
-      const double v = std::strtod(s.c_str(), &end);
-      if (s.empty() || end != s.c_str() + s.size() || errno == ERANGE || !std::isfinite(v)) {
-        throw Failure(kExitUsage,
-                      where + ": column '" + header[c] + "' is not a finite number: '" + s + "'");
-      }
-      return v;
-    };
-    FrameState f;
-    f.name = cells[name_col];
-    if (!valid_stem(f.name)) {
-      throw Failure(kExitUsage,
-                    where + ": name '" + f.name + "' is not a plain file stem ([A-Za-z0-9_.-]+)");
-    }
-    for (std::size_t j = 0; j < joint_cols.size(); ++j) f.joints[j] = number(joint_cols[j]);
-    f.gripper = number(gripper_col);
-    for (std::size_t j = 0; j < object_cols.size(); ++j) f.object[j] = number(object_cols[j]);
-    frames.push_back(std::move(f));
-  }
-  if (frames.empty()) throw Failure(kExitUsage, "states CSV " + path + " has a header but no rows");
-  return frames;
-}
-
-// ---------------------------------------------------------------------------------------------
-// State → qpos, by joint name.
+// Where the CSV's state goes in the model's qpos, by joint name.
 
 int joint_qpos(const mjModel * m, const char * name, std::initializer_list<int> types)
 {
@@ -191,74 +84,30 @@ int joint_qpos(const mjModel * m, const char * name, std::initializer_list<int> 
   return m->jnt_qposadr[id];
 }
 
-struct QposMap
+openral::sim::QposLayout resolve_layout(const mjModel * m, const std::string & object_joint)
 {
-  QposMap(const mjModel * m, const std::string & object_joint)
-  {
-    for (std::size_t j = 0; j < kScalarJoints.size(); ++j) {
-      joints[j] = joint_qpos(m, kScalarJoints[j], {mjJNT_SLIDE, mjJNT_HINGE});
-    }
-    finger1 = joint_qpos(m, "panda_finger_joint1", {mjJNT_SLIDE});
-    finger2 = joint_qpos(m, "panda_finger_joint2", {mjJNT_SLIDE});
-    object = joint_qpos(m, object_joint.c_str(), {mjJNT_FREE});
+  openral::sim::QposLayout layout;
+  for (std::size_t j = 0; j < layout.qpos.size(); ++j) {
+    layout.qpos[j] =
+        joint_qpos(m, openral::sim::tools::kBodyJointColumns[j], {mjJNT_SLIDE, mjJNT_HINGE});
   }
-  void apply(const FrameState & f, double * qpos) const
-  {
-    for (std::size_t j = 0; j < joints.size(); ++j) qpos[joints[j]] = f.joints[j];
-    qpos[finger1] = 0.5 * f.gripper;
-    qpos[finger2] = 0.5 * f.gripper;
-    const auto & o = f.object;
-    const double n = std::sqrt(o[3] * o[3] + o[4] * o[4] + o[5] * o[5] + o[6] * o[6]);
-    if (!(n > 1e-9)) throw Failure(kExitUsage, "frame '" + f.name + "': object quaternion is zero");
-    qpos[object + 0] = o[0];
-    qpos[object + 1] = o[1];
-    qpos[object + 2] = o[2];
-    qpos[object + 3] = o[6] / n;  // MuJoCo: w x y z
-    qpos[object + 4] = o[3] / n;
-    qpos[object + 5] = o[4] / n;
-    qpos[object + 6] = o[5] / n;
-  }
-  std::array<int, kScalarJoints.size()> joints{};
-  int finger1 = -1;
-  int finger2 = -1;
-  int object = -1;
-};
+  layout.finger_qpos = {joint_qpos(m, "panda_finger_joint1", {mjJNT_SLIDE}),
+                        joint_qpos(m, "panda_finger_joint2", {mjJNT_SLIDE})};
+  layout.object_qpos = joint_qpos(m, object_joint.c_str(), {mjJNT_FREE});
+  return layout;
+}
 
-// ---------------------------------------------------------------------------------------------
-// Output.
-
-void write_png(const std::string & path, const std::vector<unsigned char> & rgb_top_down, int w,
-               int h)
+/// `row`'s state onto `qpos`; the object's quaternion is normalized first.
+void apply_state(const openral::sim::QposLayout & layout, const StateRow & row, double * qpos)
 {
-  std::FILE * fp = std::fopen(path.c_str(), "wb");
-  if (fp == nullptr)
-    throw Failure(kExitOutput, "cannot write " + path + ": " + std::strerror(errno));
-  std::unique_ptr<std::FILE, int (*)(std::FILE *)> file(fp, &std::fclose);
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
-  png_infop info = png != nullptr ? png_create_info_struct(png) : nullptr;
-  if (info == nullptr) {
-    png_destroy_write_struct(&png, nullptr);
-    throw Failure(kExitOutput, "libpng: out of memory");
-  }
-  std::vector<png_bytep> rows(static_cast<std::size_t>(h));
-  for (int y = 0; y < h; ++y) {
-    rows[static_cast<std::size_t>(y)] = const_cast<png_bytep>(
-        rgb_top_down.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(w) * 3U);
-  }
-  // libpng reports errors by longjmp; nothing with a destructor lives between here and there.
-  if (setjmp(png_jmpbuf(png))) {  // NOLINT(cert-err52-cpp)
-    png_destroy_write_struct(&png, &info);
-    throw Failure(kExitOutput, "libpng: failed to write " + path);
-  }
-  png_init_io(png, fp);
-  png_set_IHDR(png, info, static_cast<png_uint_32>(w), static_cast<png_uint_32>(h), 8,
-               PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
-               PNG_FILTER_TYPE_DEFAULT);
-  png_set_rows(png, info, rows.data());
-  png_write_png(png, info, PNG_TRANSFORM_IDENTITY, nullptr);
-  png_destroy_write_struct(&png, &info);
-  if (std::fflush(fp) != 0)
-    throw Failure(kExitOutput, "cannot write " + path + ": " + std::strerror(errno));
+  std::array<double, 7> object = row.object;
+  const double n = std::sqrt(object[3] * object[3] + object[4] * object[4] + object[5] * object[5] +
+                             object[6] * object[6]);
+  if (!(n > 1e-9)) throw Failure(kExitUsage, "frame '" + row.name + "': object quaternion is zero");
+  for (std::size_t i = 3; i < object.size(); ++i) object[i] /= n;
+  openral::sim::write_base_and_arm(layout, row.base_pose, row.arm, qpos);
+  openral::sim::write_gripper(layout, row.gripper, qpos);
+  openral::sim::write_object_pose(layout, object, qpos);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -274,7 +123,7 @@ struct Options
   std::string gl = "auto";
   openral::sim::RenderQuality quality{-1, -1};  // -1: the model's own
   std::string camera;  // a named model camera; empty = the free camera below
-  std::array<double, 3> lookat = {0.78, 0.0, 0.74};
+  std::vector<double> lookat = {0.78, 0.0, 0.74};
   double distance = 1.35;
   double azimuth = 130.0;    // degrees; 90 = looking along +y, 180 = along -x (from in front)
   double elevation = -18.0;  // degrees; negative = looking down
@@ -282,88 +131,55 @@ struct Options
   bool check = false;
 };
 
-constexpr const char * kUsage =
-    "usage: panda_mobile_render --model MJCF --states CSV --out DIR [options]\n"
-    "  --width N, --height N      image size (default 640 x 480)\n"
-    "  --gl auto|egl|osmesa       GL context (auto: egl, then osmesa)\n"
-    "  --shadow-size N            shadow map side, 0 = no shadows (default: the model's)\n"
-    "  --multisamples N           offscreen multisampling, 0 = none (default: the model's)\n"
-    "  --camera NAME              render from a camera defined in the model\n"
-    "  --lookat X,Y,Z             free camera target [m]      (default 0.78,0,0.74)\n"
-    "  --distance D               free camera distance [m]    (default 1.35)\n"
-    "  --azimuth DEG              free camera azimuth         (default 130)\n"
-    "  --elevation DEG            free camera elevation       (default -18)\n"
-    "  --object-joint NAME        free joint of the object    (default kettle_free)\n"
-    "  --check                    fail (exit 4) if an image has fewer than 16 distinct colours\n"
-    "CSV columns: name,base_x,base_y,base_yaw,panda_joint1..panda_joint7,panda_gripper,\n"
-    "             obj_x,obj_y,obj_z,obj_qx,obj_qy,obj_qz,obj_qw  (quaternion x,y,z,w)\n";
+/// A number CLI11 parses but a camera cannot use: nan, inf.
+const CLI::Validator kFinite(
+    [](std::string & s) {
+      return std::isfinite(std::strtod(s.c_str(), nullptr)) ? std::string()
+                                                            : "not a finite number: " + s;
+    },
+    "FINITE");
 
-double parse_double(const std::string & flag, const std::string & s)
-{
-  char * end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(v)) {
-    throw Failure(kExitUsage, flag + " expects a number, got '" + s + "'");
-  }
-  return v;
-}
-
-Options parse_args(int argc, char ** argv)
+/// @return the options, or the exit code when the program is done (--help: 0, bad arguments).
+std::optional<Options> parse_args(int argc, char ** argv, int & exit_code)
 {
   Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw Failure(kExitUsage, a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      std::fputs(kUsage, stdout);
-      std::exit(0);
-    } else if (a == "--model") {
-      o.model = value();
-    } else if (a == "--states") {
-      o.states = value();
-    } else if (a == "--out") {
-      o.out = value();
-    } else if (a == "--width" || a == "--height") {
-      const double v = parse_double(a, value());
-      if (v < 16 || v > 8192 || v != std::floor(v))
-        throw Failure(kExitUsage, a + " must be an integer in [16, 8192]");
-      (a == "--width" ? o.width : o.height) = static_cast<int>(v);
-    } else if (a == "--gl") {
-      o.gl = value();
-      if (o.gl != "auto" && o.gl != "egl" && o.gl != "osmesa") {
-        throw Failure(kExitUsage, "--gl must be auto, egl or osmesa (got '" + o.gl + "')");
-      }
-    } else if (a == "--shadow-size" || a == "--multisamples") {
-      const double v = parse_double(a, value());
-      if (v < 0 || v > 16384 || v != std::floor(v))
-        throw Failure(kExitUsage, a + " must be an integer in [0, 16384]");
-      (a == "--shadow-size" ? o.quality.shadow_size : o.quality.multisamples) = static_cast<int>(v);
-    } else if (a == "--camera") {
-      o.camera = value();
-    } else if (a == "--lookat") {
-      const std::vector<std::string> xyz = split_csv_line(value());
-      if (xyz.size() != 3) throw Failure(kExitUsage, "--lookat expects X,Y,Z");
-      for (std::size_t k = 0; k < 3; ++k) o.lookat[k] = parse_double(a, xyz[k]);
-    } else if (a == "--distance") {
-      o.distance = parse_double(a, value());
-      if (!(o.distance > 0)) throw Failure(kExitUsage, "--distance must be positive");
-    } else if (a == "--azimuth") {
-      o.azimuth = parse_double(a, value());
-    } else if (a == "--elevation") {
-      o.elevation = parse_double(a, value());
-    } else if (a == "--object-joint") {
-      o.object_joint = value();
-    } else if (a == "--check") {
-      o.check = true;
-    } else {
-      throw Failure(kExitUsage, "unknown argument '" + a + "' (see --help)");
-    }
-  }
-  if (o.model.empty() || o.states.empty() || o.out.empty()) {
-    throw Failure(kExitUsage, "--model, --states and --out are required (see --help)");
+  CLI::App app{"panda_mobile_render: PNG frames of the panda_mobile MuJoCo scene, one per CSV row"};
+  app.add_option("--model", o.model, "MJCF file")->required();
+  app.add_option("--states", o.states, "CSV of states, one frame a row")->required();
+  app.add_option("--out", o.out, "output directory (made if missing)")->required();
+  app.add_option("--width", o.width, "image width (default 640)")->check(CLI::Range(16, 8192));
+  app.add_option("--height", o.height, "image height (default 480)")->check(CLI::Range(16, 8192));
+  app.add_option("--gl", o.gl, "GL context (auto: egl, then osmesa)")
+      ->check(CLI::IsMember({"auto", "egl", "osmesa"}));
+  app.add_option("--shadow-size", o.quality.shadow_size,
+                 "shadow map side, 0 = no shadows (default: the model's)")
+      ->check(CLI::Range(0, 16384));
+  app.add_option("--multisamples", o.quality.multisamples,
+                 "offscreen multisampling, 0 = none (default: the model's)")
+      ->check(CLI::Range(0, 16384));
+  app.add_option("--camera", o.camera, "render from a camera defined in the model");
+  app.add_option("--lookat", o.lookat, "free camera target X,Y,Z [m] (default 0.78,0,0.74)")
+      ->delimiter(',')
+      ->expected(3)
+      ->check(kFinite);
+  app.add_option("--distance", o.distance, "free camera distance [m] (default 1.35)")
+      ->check(CLI::PositiveNumber & kFinite);
+  app.add_option("--azimuth", o.azimuth, "free camera azimuth [deg] (default 130)")->check(kFinite);
+  app.add_option("--elevation", o.elevation, "free camera elevation [deg] (default -18)")
+      ->check(kFinite);
+  app.add_option("--object-joint", o.object_joint,
+                 "free joint of the object (default kettle_free)");
+  app.add_flag("--check", o.check, "fail (exit 4) if an image has fewer than 16 distinct colours");
+  app.footer(
+      "CSV columns: name,base_x,base_y,base_yaw,panda_joint1..panda_joint7,panda_gripper,\n"
+      "             obj_x,obj_y,obj_z,obj_qx,obj_qy,obj_qz,obj_qw  (quaternion x,y,z,w)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success & e) {  // --help
+    exit_code = app.exit(e);
+    return std::nullopt;
+  } catch (const CLI::ParseError & e) {
+    throw Failure(kExitUsage, std::string(e.what()) + " (see --help)");
   }
   return o;
 }
@@ -384,12 +200,20 @@ std::size_t distinct_colours(const std::vector<unsigned char> & rgb, std::size_t
 
 int run(int argc, char ** argv)
 {
-  const Options opt = parse_args(argc, argv);
+  int exit_code = 0;
+  const std::optional<Options> parsed = parse_args(argc, argv, exit_code);
+  if (!parsed) return exit_code;
+  const Options & opt = *parsed;
   mju_user_error = on_mujoco_error;
   mju_user_warning = on_mujoco_warning;
 
   // Input first: a bad CSV or model fails before any GL work.
-  const std::vector<FrameState> frames = read_states(opt.states);
+  std::vector<StateRow> frames;
+  try {
+    frames = openral::sim::tools::read_state_csv(opt.states);
+  } catch (const std::invalid_argument & e) {
+    throw Failure(kExitUsage, e.what());
+  }
   struct stat st
   {
   };
@@ -416,7 +240,7 @@ int run(int argc, char ** argv)
     throw Failure(kExitUsage, e.what());
   }
   const mjModel * model = &renderer->model();
-  const QposMap qmap(model, opt.object_joint);
+  const openral::sim::QposLayout layout = resolve_layout(model, opt.object_joint);
   int camera_id = -1;
   if (!opt.camera.empty()) {
     camera_id = mj_name2id(model, mjOBJ_CAMERA, opt.camera.c_str());
@@ -431,24 +255,28 @@ int run(int argc, char ** argv)
   std::printf("panda_mobile_render: %s (setup %.0f ms)\n", gl->describe().c_str(), setup_ms);
 
   openral::sim::FreeView free_view;
-  free_view.lookat = opt.lookat;
+  free_view.lookat = {opt.lookat[0], opt.lookat[1], opt.lookat[2]};
   free_view.distance = opt.distance;
   free_view.azimuth = opt.azimuth;
   free_view.elevation = opt.elevation;
   std::vector<unsigned char> rgb(static_cast<std::size_t>(opt.width) *
                                  static_cast<std::size_t>(opt.height) * 3U);
 
-  for (const FrameState & f : frames) {
+  for (const StateRow & f : frames) {
     const auto t0 = std::chrono::steady_clock::now();
     std::copy(base_qpos, base_qpos + model->nq, qpos.begin());
-    qmap.apply(f, qpos.data());
+    apply_state(layout, f, qpos.data());
     if (camera_id >= 0) {
       renderer->render(qpos.data(), camera_id, opt.width, opt.height, rgb.data(), nullptr);
     } else {
       renderer->render(qpos.data(), free_view, opt.width, opt.height, rgb.data(), nullptr);
     }
     const std::string path = opt.out + "/" + f.name + ".png";
-    write_png(path, rgb, opt.width, opt.height);
+    try {
+      openral::sim::tools::write_png(path, rgb, opt.width, opt.height);
+    } catch (const std::runtime_error & e) {
+      throw Failure(kExitOutput, e.what());
+    }
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     std::printf("panda_mobile_render: wrote %s (%dx%d, %.1f ms)\n", path.c_str(), opt.width,
