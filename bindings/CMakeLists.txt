@@ -10,7 +10,10 @@ set_target_properties(openral_hal_py PROPERTIES
   OUTPUT_NAME openral_hal
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
 target_include_directories(openral_hal_py PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(openral_hal_py PRIVATE openral::hal_core openral::sim openral::warnings)
+# hal_node: the policy link builds its participant as the node does (participant_security.cpp).
+target_link_libraries(openral_hal_py PRIVATE openral::hal_node openral::hal_core openral::sim openral::warnings)
+# The slot inverse must round as the packer and Python do: no fused multiply-adds.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/slot_inverse.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 if(OPENRAL_PCH)
   target_precompile_headers(openral_hal_py PRIVATE <pybind11/pybind11.h> <pybind11/stl.h> <pybind11/numpy.h>)
 endif()

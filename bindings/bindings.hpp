@@ -34,6 +34,8 @@ void bind_accumulator(py::module_ & m);
 void bind_backends(py::module_ & m);
 /// EpisodeRules (the seeded draw of an episode's initial state).
 void bind_episode(py::module_ & m);
+/// SlotInverse, LinkStatus, TickState, PolicyLink (a policy's DDS link to one node).
+void bind_policy_link(py::module_ & m);
 
 /// A C-contiguous float64 array, converted from any sequence of numbers.
 using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;

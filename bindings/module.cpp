@@ -19,4 +19,5 @@ PYBIND11_MODULE(openral_hal, m)
   b::bind_accumulator(m);
   b::bind_backends(m);
   b::bind_episode(m);
+  b::bind_policy_link(m);
 }
