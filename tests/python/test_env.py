@@ -11,10 +11,7 @@ import time
 
 import numpy as np
 import pytest
-from openral_client.client import conserved
-from openral_client.digest import stamp_ns
 from openral_client.env import NodeError, OpenRalEnv
-from openral_client.observation import image_array
 from openral_client.policies import ScriptedPick
 
 pytestmark = pytest.mark.timeout(180)
@@ -47,12 +44,12 @@ def test_lockstep_step_is_one_trace_and_the_tick_that_applied_it(env):
         assert (reward, terminated, truncated) == (0.0, False, False)
         seen.append(env.trace_id)
         assert env.observation_space.contains(obs)
-    status = env._link.status
+    status = env.status
     assert status.trace_id == seen[-1] == status.last_applied_trace_id
-    assert conserved(status) and status.pending == 0 and sum(status.dropped) == 0
+    assert status.conserved() and status.pending == 0 and sum(status.dropped) == 0
     # The observation is the node's own joint_states of that tick, mapped.
-    js = env._link.js[env.sim_time_ns]
-    assert stamp_ns(js) == env.sim_time_ns
+    js = env.link.wait_tick(env.sim_time_ns, 1.0)
+    assert js.stamp_ns == env.sim_time_ns
     np.testing.assert_array_equal(obs["robot0_joint_pos"], js.position[3:10])
     assert obs["robot0_gripper_qpos"][0] == js.position[10] / 2 == -obs["robot0_gripper_qpos"][1]
     # robosuite's meanings: base slot 7 forward, arm slot 2 up, gripper +1 closes.
@@ -66,20 +63,23 @@ def test_out_of_range_actions_are_clipped_and_constant_slots_ignored(env):
     a = np.array([3, -3, 0, 0, 0, 0, 0.7, 5, 0, 0, 2, 0.9], dtype=np.float32)  # torso 0.7, mode +0.9
     _, _, _, _, info = env.step(a)
     assert info["dropped"] == {}
-    assert list(env._link.status.last_cartesian_delta) == [1.0, -1.0, 0, 0, 0, 0]
+    assert list(env.status.last_cartesian_delta) == [1.0, -1.0, 0, 0, 0, 0]
 
 
 def test_drop_counters_of_the_step_are_in_info(env):
     env.reset(seed=5)
     env.step(_action())
-    # A chunk of an old trace (an id the node has applied already) is refused STALE: the next
-    # step's info carries it, the one after does not.
-    env.client.send_trace(1, gripper=[0.04])
-    env._link.wait_status(lambda s: sum(s.dropped) > 0, 5, lambda: None)
+    # A trace of an old id (one the node has applied already) is refused STALE, its three
+    # chunks: the next step's info carries them, the one after does not.
+    env.link.send(_action(), 1)
+    for _ in range(500):
+        if sum(env.status.dropped):
+            break
+        time.sleep(0.01)
     _, _, _, _, info = env.step(_action())
-    assert info["dropped"] == {"STALE": 1} == info["dropped_episode"]
+    assert info["dropped"] == {"STALE": 3} == info["dropped_episode"]
     _, _, _, _, info = env.step(_action())
-    assert info["dropped"] == {} and info["dropped_episode"] == {"STALE": 1}
+    assert info["dropped"] == {} and info["dropped_episode"] == {"STALE": 3}
 
 
 def test_scripted_pick_terminates_with_success(env):
@@ -138,7 +138,13 @@ def test_reset_to_a_given_initial_state(env):
 
 def test_camera_images_are_the_frames_of_the_tick(build_dir):
     with OpenRalEnv(build_dir=build_dir) as e:  # node.yaml's cameras
-        assert e.cameras and e.cameras == sorted(e._link.status.camera_names)
+        assert e.cameras and e.cameras == sorted(e.status.camera_names)
+        # The independent client (the pure-Python binding) reads the same frames.
+        from openral_client.cameras import CameraReader
+        from openral_client.client import HalClient
+
+        witness = HalClient(e.domain)
+        readers = {c: CameraReader(witness.participant, c) for c in e.cameras}
         obs, _ = e.reset(seed=2)
         first = {c: obs[f"{c}_image"] for c in e.cameras}
         for _ in range(10):
@@ -148,7 +154,13 @@ def test_camera_images_are_the_frames_of_the_tick(build_dir):
                 assert e.observation_space[f"{c}_image"].contains(img)
                 assert img.std() > 5  # a rendered scene, not a blank frame
                 # the image the node stamped with this tick's joint_states stamp
-                np.testing.assert_array_equal(img, image_array(e._link.images[c][e.sim_time_ns]))
+                theirs = None
+                for _ in range(300):
+                    theirs = readers[c].image_at(e.sim_time_ns)
+                    if theirs is not None:
+                        break
+                    time.sleep(0.01)
+                np.testing.assert_array_equal(img, theirs)
             assert info["stale_images"] == 0 and info["frames_skipped"] == 0
         for c in e.cameras:  # the hand rose and the base drove: every view changed
             assert np.abs(obs[f"{c}_image"].astype(int) - first[c]).mean() > 2, c
@@ -196,5 +208,5 @@ def test_openral_eval_two_robots_records_and_summarizes(build_dir, tmp_path):
         assert counts["/openral/safe_action/cartesian_delta"] == e["steps"]
         # node.yaml's cameras: a frame per tick each, in the bag too
         cameras = [t for t in counts if t.startswith("/camera/")]
-        assert cameras and all(counts[t] == e["steps"] + 1 for t in cameras), counts
+        assert cameras and all(counts[t] == e["steps"] + 1 for t in cameras), (e["steps"], counts)
         assert stamps == sorted(set(stamps))

@@ -61,6 +61,16 @@ class BagRecorder:
             self.counts[key] = 0
         self.write(key, sample, stamp_ns)
 
+    def write_cdr(self, key: str, cdr: bytes, stamp_ns: int) -> None:
+        """A sample as the CDR bytes it travelled in (openral_hal.PolicyLink's recording), under
+        a key of TOPICS or camera/<name>."""
+        if key.startswith("camera/") and key not in self._connections:
+            self._connections[key] = self._writer.add_connection(
+                f"/{key}/image_raw", "sensor_msgs/msg/Image", typestore=self._store)
+            self.counts[key] = 0
+        self._writer.write(self._connections[key], stamp_ns, cdr)
+        self.counts[key] += 1
+
     def write(self, key: str, sample, stamp_ns: int) -> None:
         self._writer.write(self._connections[key], stamp_ns, bytes(sample.serialize()))
         self.counts[key] += 1

@@ -1,7 +1,7 @@
 """OpenRalEnv: the HAL node as a Gymnasium env with robosuite 1.5 PandaOmron's conventions.
 
   from openral_client.env import OpenRalEnv
-  with OpenRalEnv(seed_base=0) as env:          # starts a lockstep MuJoCo node on a fresh domain
+  with OpenRalEnv() as env:                     # starts a lockstep MuJoCo node on a fresh domain
       obs, info = env.reset(seed=1)
       obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
 
@@ -18,7 +18,10 @@ Observations: openral_client.observation (robosuite keys and conventions), plus
 Lockstep node: step() sends one trace and returns the observation of the tick that applied it.
 Real-time node: step() sends one trace and waits for the tick that applied it, so a loop of
 step() runs at the node's tick rate. reset() is the node's episode reset (topic
-openral/hal/reset); a node without it runs one episode, and a second reset() raises.
+openral/hal/reset).
+
+Transport: one openral_hal.PolicyLink (C++ on the project's Cyclone DDS, docs/design.md §16):
+the trace is inverted from the flat action in C++ and every wait releases the GIL.
 """
 
 from __future__ import annotations
@@ -26,6 +29,7 @@ from __future__ import annotations
 import contextlib
 import os
 import tempfile
+import time
 from pathlib import Path
 
 import gymnasium as gym
@@ -34,14 +38,16 @@ from gymnasium import spaces
 
 from openral_client import process
 from openral_client.base_response import apply_to_action as with_robosuite_base
-from openral_client.dispatcher import Dispatcher
-from openral_client.observation import OBJECT_KEYS, VECTOR_KEYS, observation
+from openral_client.dispatcher import Layout
+from openral_client.observation import OBJECT_KEYS, VECTOR_KEYS, state_observation
 from openral_client.tasks import Task
-from openral_client.ticks import NodeError, TickReader
+from openral_client.ticks import NodeError
 
 ROBOT_YAML = process.REPO / "config" / "panda_mobile" / "robot.yaml"
 LAYOUT = "robosuite_panda_omron"
 RESULT_DONE = 1  # ResetRequest.RESULT_DONE (the build's openral_reset_results names them all)
+COUNTERS = ("publish_dropped", "drop_events_lost", "cmd_vel_dropped", "frames_skipped")  # besides `dropped`
+_SLICE_S = 0.25  # a wait gives the node's process a look this often
 
 
 class OpenRalEnv(gym.Env):
@@ -49,17 +55,19 @@ class OpenRalEnv(gym.Env):
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 20}
 
-    def __init__(self, *, client=None, build_dir=None, domain: int | None = None, namespace: str = "/",
+    def __init__(self, *, link=None, build_dir=None, domain: int | None = None, namespace: str = "/",
                  backend: str = "mujoco", rate: int = 20, lockstep: bool = True, node_args=(),
                  task: str | Path | Task | None = "pick_kettle", cameras="auto", image_convention: str = "opencv",
                  robot_yaml: Path | str = ROBOT_YAML, render_mode: str | None = None, timeout: float = 10.0,
                  node_log: Path | str | None = None, base_response: str = "direct") -> None:
-        """client None: start a node (`backend`, `rate`, `lockstep`, `node_args`) on `domain`
-        (None: process.fresh_domain()) through openral_client.process, stopped by close().
-        client given: drive that HalClient's node (`lockstep` must say how it runs).
-        cameras: "auto" (every camera/<name>/image_raw the node publishes; a node the env starts
-        renders node.yaml's selection), a list of names (rendered and read), or () (none: a
-        node the env starts renders none, which saves its rendering time).
+        """link None: start a node (`backend`, `rate`, `lockstep`, `node_args`) on `domain`
+        (None: process.fresh_domain()) through openral_client.process, stopped by close(), and
+        connect to it with an openral_hal.PolicyLink (enclave /policy).
+        link given: drive that PolicyLink's node (`lockstep` must say how it runs); see
+        OpenRalEnv.connect for a node that runs already.
+        cameras: "auto" (every camera the node renders, from its status' camera_names; a node
+        the env starts renders node.yaml's selection), a list of names (rendered and read), or
+        () (none: a node the env starts renders none, which saves its rendering time).
         image_convention: "opencv" (row 0 at the top, as ROS images) or "opengl" (flipped, as
         robosuite's default macros.IMAGE_CONVENTION).
         base_response: "direct" (the node's base tracks the commanded twist) or "robosuite"
@@ -77,45 +85,55 @@ class OpenRalEnv(gym.Env):
         self._flip = image_convention == "opengl"
         if base_response not in ("direct", "robosuite"):
             raise ValueError("base_response is 'direct' or 'robosuite'")
-        self.dispatcher = Dispatcher.from_robot_yaml(robot_yaml, LAYOUT, check_constants=False)
-        base = next(s for s in self.dispatcher.layout.slices if s.source == "body_twist")
-        self._base_slots = (base.start, base.scale) if base_response == "robosuite" else None
-        self._recorder = None
+        self._robot_yaml = Path(robot_yaml)
         self._stack = contextlib.ExitStack()
         self._proc = None
         self._log_path = None
+        self._recorder = None
         try:
-            if client is None:
-                client = self._start(build_dir, domain, backend, rate, lockstep, tuple(node_args), node_log,
-                                     _node_cameras(cameras))
-            self.client = client
-            self._link = TickReader(client, namespace)
-            self._link.wait_first_tick(self.timeout, self._alive)
-            self._link.open_cameras(cameras, self.timeout, self._alive)
+            if link is None:
+                link = self._start(build_dir, domain, backend, rate, lockstep, tuple(node_args), node_log,
+                                   _node_cameras(cameras))
+            self.link = link
+            status = self._first_tick()
+            self._open_cameras(cameras, status)
         except BaseException:
             self._stack.close()
             raise
-        self.cameras = list(self._link.cameras)
-        self.has_object = self._link.has_object
-        status = self._link.status
+        from openral_hal import RobotDescription
+
+        # The node's own parse of the layout (the link inverts it in C++); only its base slots here.
+        layout = Layout.from_hal(RobotDescription.load(self._robot_yaml).layout(LAYOUT))
+        base = next(s for s in layout.slices if s.source == "body_twist")
+        self._base_slots = (base.start, base.scale) if base_response == "robosuite" else None
+        self.has_object = self.link.has_object
+        status = self.link.status
         self._trace = int(status.last_applied_trace_id)
-        self._request = int(getattr(status, "reset_request_id", 0))
-        self.reset_supported = self._link.reset_writer is not None
+        self._request = int(status.reset_request_id)
+        self.reset_supported = True
         self._counters = _counters(status)
         self._steps_since_start = 0
-        self.episode_id = int(getattr(status, "episode_id", 0))
+        self.episode_id = int(status.episode_id)
         self.tick, self.sim_time_ns = int(status.tick), int(status.sim_time_ns)  # the last observation's
+        self.stale_images = 0  # observations so far with an earlier tick's image of some camera
         self._check = None
         self._last_obs = None
-
-        self.action_space = spaces.Box(-1.0, 1.0, shape=(self.dispatcher.size,), dtype=np.float32)
+        self._recorded: set = set()  # (key, stamp or tick) this episode's bag has
+        self._held: list = []  # recorded samples of ticks after the last observation
+        self.action_space = spaces.Box(-1.0, 1.0, shape=(self.link.action_size,), dtype=np.float32)
         obs_spaces = {k: spaces.Box(-np.inf, np.inf, shape=(n,), dtype=np.float64) for k, n in VECTOR_KEYS.items()}
         if self.has_object:
             obs_spaces.update({k: spaces.Box(-np.inf, np.inf, shape=(n,), dtype=np.float64)
                                for k, n in OBJECT_KEYS.items()})
-        for name, (h, w) in self._link.camera_shapes.items():
+        for name, (h, w) in self.camera_shapes.items():
             obs_spaces[f"{name}_image"] = spaces.Box(0, 255, shape=(h, w, 3), dtype=np.uint8)
         self.observation_space = spaces.Dict(obs_spaces)
+
+    @classmethod
+    def connect(cls, domain: int, namespace: str = "/", *, robot_yaml: Path | str = ROBOT_YAML, **kwargs):
+        """An env on a node that runs already (on `domain`, under `namespace`)."""
+        return cls(link=make_link(domain, namespace, robot_yaml, kwargs.get("timeout", 10.0)), domain=domain,
+                   namespace=namespace, robot_yaml=robot_yaml, **kwargs)
 
     @property
     def recorder(self):
@@ -126,7 +144,7 @@ class OpenRalEnv(gym.Env):
     @recorder.setter
     def recorder(self, value) -> None:
         self._recorder = value
-        self._link.recording = value is not None
+        self.link.recording = value is not None
 
     @property
     def trace_id(self) -> int:
@@ -134,15 +152,12 @@ class OpenRalEnv(gym.Env):
         return self._trace
 
     @property
-    def stale_images(self) -> int:
-        """Observations so far whose image of some camera was not the tick's own (skipped by a
-        real-time node's renderer): the newest earlier frame stood in."""
-        return self._link.stale_images
+    def status(self):
+        """The node's newest status (openral_hal.LinkStatus)."""
+        return self.link.status
 
     # --- node life -------------------------------------------------------------------------
     def _start(self, build_dir, domain, backend, rate, lockstep, node_args, node_log, cameras):
-        from openral_client.client import HalClient
-
         domain = process.fresh_domain() if domain is None else domain
         args = ["--backend", backend, "--rate", str(rate), "--namespace", self.namespace]
         if lockstep:
@@ -157,15 +172,51 @@ class OpenRalEnv(gym.Env):
         log = self._stack.enter_context(open(self._log_path, "w"))
         self._proc = self._stack.enter_context(process.hal_node(build_dir, domain, *args, *node_args, stdout=log,
                                                                 cameras=cameras))
-        client = HalClient(domain, namespace=self.namespace)
-        self._stack.callback(client.close)
-        client.wait_matched(timeout=self.timeout)
+        link = make_link(domain, self.namespace, self._robot_yaml, self.timeout, self._alive)
+        self._stack.callback(link.close)
         self.domain = domain
-        return client
+        return link
 
     def _alive(self) -> None:
         if self._proc is not None and self._proc.poll() is not None:
             raise NodeError(f"the node exited with {self._proc.returncode}: {self.node_log_tail()}")
+
+    def _await(self, call, what: str):
+        """call(slice_s) until it returns something, the node's process checked between slices."""
+        end = time.monotonic() + self.timeout
+        while True:
+            got = call(min(_SLICE_S, max(0.0, end - time.monotonic())))
+            if got is not None:
+                return got
+            self._alive()
+            if time.monotonic() >= end:
+                raise NodeError(f"no {what} within {self.timeout:.1f} s")
+
+    def _first_tick(self):
+        """A status and its tick; then whether object poses come (the node writes a tick's
+        object pose before its status: one status later, a backend with an object has shown it)."""
+        status = self._await(lambda t: self.link.wait_status("any", 0, t), "status from the node")
+        self._await(lambda t: self.link.wait_tick(status.sim_time_ns, t, False, 0.0), "first tick from the node")
+        self.link.wait_status("after_tick", status.tick, 0.5)
+        return self.link.status
+
+    def _open_cameras(self, cameras, status) -> None:
+        names = sorted(status.camera_names) if cameras == "auto" else list(cameras or ())
+        self.camera_shapes: dict[str, tuple[int, int]] = {}
+        self.cameras = names
+        if not names:
+            return
+        self.link.open_cameras(names)
+
+        def any_frames(t):
+            # The image size, from the first frame of each camera (a lockstep node re-sends its
+            # initial state, images included, until the first trace).
+            tick = self.link.wait_tick(self.link.status.sim_time_ns, t, False, t)
+            return tick
+
+        tick = self._await(any_frames, f"images from {names}")
+        for name, img in zip(names, tick.images):
+            self.camera_shapes[name] = (int(img.shape[0]), int(img.shape[1]))
 
     def node_log_tail(self, n: int = 2000) -> str:
         if self._log_path is None or not self._log_path.exists():
@@ -190,43 +241,43 @@ class OpenRalEnv(gym.Env):
         instead of drawing it. @return (obs, info)."""
         super().reset(seed=seed)
         node_seed = int(seed) if seed is not None else int(self.np_random.integers(0, 2**63 - 1))
-        if self.reset_supported:
-            status = self._node_reset(node_seed, (options or {}).get("initial_state"))
-            stamp = int(status.episode_start_ns)
-        else:
-            if self._steps_since_start or (options or {}).get("initial_state"):
-                raise NodeError("this node has no episode reset (no openral/hal/reset in its build): "
-                                "the env runs one episode, from the node's initial state")
-            status = self._link.status
-            stamp = int(status.sim_time_ns)
-        self._link.forget_before(stamp)  # a bag holds this episode, from its first tick
+        status = self._node_reset(node_seed, (options or {}).get("initial_state"))
+        stamp = int(status.episode_start_ns)
+        self._recorded = set()
+        if self._recorder is not None:  # a bag holds this episode, from its first tick
+            self._record(stamp, drop_before=stamp)
         obs = self._observation(stamp)
         self._check = self.task.checker() if self.task else None
         if self._check:
             self._check.update(obs)
-        self._counters = self._episode_counters = _counters(self._link.status)
+        self._counters = self._episode_counters = _counters(self.link.status)
         self._last_obs = obs
-        self._episode_start_ns, self._episode_steps, self._stale0 = stamp, 0, self._link.stale_images
-        self.episode_id = int(getattr(status, "episode_id", 0))
+        self._episode_start_ns, self._episode_steps, self._stale0 = stamp, 0, self.stale_images
+        self.episode_id = int(status.episode_id)
         self.tick, self.sim_time_ns = int(status.tick), stamp
         return obs, {"seed": node_seed}
 
     def step(self, action):
         a = np.clip(np.asarray(action, dtype=np.float64).reshape(-1), -1.0, 1.0)
-        if a.shape != (self.dispatcher.size,):
-            raise ValueError(f"action of shape {np.shape(action)}: expected ({self.dispatcher.size},)")
+        if a.shape != (self.link.action_size,):
+            raise ValueError(f"action of shape {np.shape(action)}: expected ({self.link.action_size},)")
         if self._check is None and self.task is not None:
             raise gym.error.ResetNeeded("call reset() before step()")
         if self._base_slots is not None:
             a = with_robosuite_base(a, *self._base_slots)
-        trace = self.dispatcher.dispatch(a)
         self._trace += 1
-        seen = int(self._link.status.sim_time_ns)
-        record = (lambda topic, sample: self._recorder.write_chunk(topic, sample, seen)) if self._recorder else None
-        trace.send(self.client, self._trace, on_write=record)
-        status = self._link.wait_status(lambda s: s.last_applied_trace_id >= self._trace, self.timeout, self._alive)
+        got = self.link.step(a, self._trace, _SLICE_S, self.lockstep)
+        if got is None:
+            status = self._await(lambda t: self.link.wait_status("applied", self._trace, t),
+                                 f"status of the tick that applied trace {self._trace}")
+            tick = None
+        else:
+            status, tick = got
         self._steps_since_start += 1
-        obs = self._observation(int(status.sim_time_ns))
+        obs = self._observation(int(status.sim_time_ns), tick)
+        return self._finish_step(obs, status)
+
+    def _finish_step(self, obs, status):
         terminated = truncated = False
         reward = 0.0
         if self._check is not None:
@@ -241,9 +292,9 @@ class OpenRalEnv(gym.Env):
         info = {"episode_step": self._episode_steps, "episode_time_ns": self.sim_time_ns - self._episode_start_ns,
                 "dropped": _delta(counters["dropped"], self._counters["dropped"]),
                 "dropped_episode": _delta(counters["dropped"], self._episode_counters["dropped"]),
-                **{k: v - self._counters.get(k, 0) for k, v in counters.items() if k != "dropped"},
+                **{k: counters[k] - self._counters[k] for k in COUNTERS},
                 "watchdog_tripped": bool(status.watchdog_tripped),
-                "stale_images": self._link.stale_images - self._stale0}
+                "stale_images": self.stale_images - self._stale0}
         if self._check is not None:
             info.update({"success": self._check.success, "failure": self._check.failure,
                          "task_progress": dict(self._check.best)})
@@ -259,14 +310,16 @@ class OpenRalEnv(gym.Env):
 
     # --- internals -------------------------------------------------------------------------
     def _node_reset(self, seed: int, initial_state: dict | None):
-        link = self._link
+        link = self.link
         if not self.lockstep and not link.status.watchdog_tripped:
             # A real-time node resets only while its watchdog holds the robot: stay silent
             # until it does (command_timeout after the last trace).
-            link.wait_status(lambda s: s.watchdog_tripped, self.timeout, self._alive)
+            self._await(lambda t: link.wait_status("watchdog", 0, t), "watchdog hold")
         self._request += 1
-        link.send_reset(self._request, seed, initial_state)
-        status = link.wait_status(lambda s: s.reset_request_id >= self._request, self.timeout, self._alive)
+        if not link.send_reset(self._request, seed, initial_state):
+            raise NodeError(f"reset request {self._request} could not be written")
+        status = self._await(lambda t: link.wait_status("reset", self._request, t),
+                             f"answer to reset request {self._request}")
         if status.last_reset_result != RESULT_DONE:
             from openral_reset_results import NAMES
 
@@ -274,13 +327,55 @@ class OpenRalEnv(gym.Env):
                             f"{NAMES.get(status.last_reset_result, status.last_reset_result)}")
         return status
 
-    def _observation(self, stamp: int) -> dict:
-        js, ee, obj, images = self._link.tick(stamp, self.timeout, self._alive, exact_images=self.lockstep)
-        if self._recorder is not None:
-            self._link.record(self._recorder, stamp)
+    def _observation(self, stamp: int, tick=None) -> dict:
+        if tick is None:
+            tick = self._await(lambda t: self.link.wait_tick(stamp, t, self.lockstep, 0.05),
+                               f"state of the tick at {stamp} ns")
+        self.stale_images += bool(tick.stale_images)
+        images = dict(zip(self.cameras, tick.images))
         if self._flip:
             images = {k: v[::-1].copy() for k, v in images.items()}
-        return observation(js, ee, obj if self.has_object else None, images)
+        if self._recorder is not None:
+            self._record(stamp)
+        return state_observation(tick.position, tick.velocity, tick.ee, tick.obj if self.has_object else None, images)
+
+    def _record(self, up_to: int, drop_before: int | None = None) -> None:
+        """Write what the link recorded into the bag: each tick's samples once (a lockstep
+        node re-sends its initial state), the chunks as sent."""
+        rec = self._recorder
+        keep = []
+        for key, stamp, tick, cdr in self._held + self.link.take_recorded():
+            if drop_before is not None and (key in _CHUNK_KEYS or stamp < drop_before):
+                continue  # before this episode
+            if key not in _CHUNK_KEYS and stamp > up_to:
+                keep.append((key, stamp, tick, cdr))
+                continue
+            ident = (key, tick if key == "status" else stamp)
+            if key not in _CHUNK_KEYS and ident in self._recorded:
+                continue
+            self._recorded.add(ident)
+            rec.write_cdr(key, cdr, stamp)
+        self._held = keep
+
+
+_CHUNK_KEYS = ("cartesian_delta", "gripper_position", "body_twist")
+
+
+def make_link(domain: int, namespace: str = "/", robot_yaml: Path | str = ROBOT_YAML, timeout: float = 10.0,
+              alive=lambda: None):
+    """A PolicyLink (openral_hal) to the node on `domain` under `namespace`, its chunk writers
+    matched. Enclave /policy (ROS_SECURITY_ENCLAVE_OVERRIDE wins)."""
+    import openral_hal
+
+    link = openral_hal.PolicyLink(domain, namespace=namespace, robot_yaml=str(robot_yaml), layout=LAYOUT,
+                                  check_constants=False)
+    end = time.monotonic() + timeout
+    while not link.wait_matched(min(_SLICE_S, max(0.0, end - time.monotonic()))):
+        alive()
+        if time.monotonic() >= end:
+            link.close()
+            raise NodeError(f"the link's chunk writers matched no node on domain {domain} within {timeout:.1f} s")
+    return link
 
 
 def _node_cameras(cameras) -> str | None:
@@ -290,22 +385,25 @@ def _node_cameras(cameras) -> str | None:
     return ",".join(cameras) if cameras else "none"
 
 
-def _delta(now: dict, then: dict) -> dict:
+def _drop_reasons() -> list[str]:
+    from openral_drop_reasons import NAMES
+
+    return [NAMES.get(i, f"REASON_{i}") for i in range(24)]
+
+
+DROP_REASONS = _drop_reasons()
+
+
+def _delta(now: np.ndarray, then: np.ndarray) -> dict:
     """The reasons whose count changed, by how much."""
-    return {k: v - then.get(k, 0) for k, v in now.items() if v != then.get(k, 0)}
+    d = now.astype(np.int64) - then.astype(np.int64)
+    return {DROP_REASONS[i]: int(d[i]) for i in np.flatnonzero(d)}
 
 
 def _counters(status) -> dict:
-    """The node's loss counters in a status: drops by reason, and every other *dropped* /
-    *skipped* / *lost* count it has (e.g. tick records the publisher missed, frames not rendered)."""
-    from openral_client.client import DROP_REASONS
-
-    out: dict = {"dropped": {DROP_REASONS[i]: int(n) for i, n in enumerate(status.dropped) if i < len(DROP_REASONS)}}
-    for name in vars(status):
-        if name != "dropped" and any(w in name for w in ("dropped", "skipped", "lost")):
-            value = getattr(status, name)
-            if isinstance(value, int):
-                out[name] = value
-            elif isinstance(value, (list, tuple)) and all(isinstance(v, int) for v in value):
-                out[name] = int(sum(value))
+    """The node's loss counters in a status: drops by reason, and every other dropped /
+    skipped / lost count (tick records the publisher missed, frames not rendered, ...)."""
+    out: dict = {"dropped": status.dropped}
+    for name in COUNTERS:
+        out[name] = int(getattr(status, name))
     return out

@@ -100,11 +100,24 @@ def observation(joint_state, ee_pose, object_pose=None, images: dict | None = No
     names = list(joint_state.name)
     pos = dict(zip(names, joint_state.position))
     vel = dict(zip(names, joint_state.velocity)) if len(joint_state.velocity) == len(names) else {}
-    arm = np.array([pos[j] for j in ARM_JOINTS], dtype=np.float64)
-    arm_vel = np.array([vel.get(j, 0.0) for j in ARM_JOINTS], dtype=np.float64)
-    opening, opening_vel = float(pos[GRIPPER_JOINT]), float(vel.get(GRIPPER_JOINT, 0.0))
-    x, y, yaw = (float(pos[j]) for j in BASE_JOINTS)
-    eef_pos, eef_quat = _pose(ee_pose)
+    order = (*BASE_JOINTS, *ARM_JOINTS, GRIPPER_JOINT)
+    position = np.array([pos[j] for j in order], dtype=np.float64)
+    velocity = np.array([vel.get(j, 0.0) for j in order], dtype=np.float64)
+    ee = np.concatenate(_pose(ee_pose))
+    obj = None if object_pose is None else np.concatenate(_pose(object_pose))
+    imgs = {name: msg if isinstance(msg, np.ndarray) else image_array(msg) for name, msg in (images or {}).items()}
+    return state_observation(position, velocity, ee, obj, imgs)
+
+
+def state_observation(position, velocity, ee, obj=None, images: dict | None = None) -> dict[str, np.ndarray]:
+    """The same from arrays in the robot description's wire order (openral_hal.TickState):
+    `position`, `velocity` (11: base_x, base_y, base_yaw, panda_joint1..7, panda_gripper), `ee`
+    and `obj` (x, y, z, qx, qy, qz, qw), {camera: H x W x 3 uint8}."""
+    arm = np.asarray(position[3:10], dtype=np.float64)
+    arm_vel = np.asarray(velocity[3:10], dtype=np.float64)
+    opening, opening_vel = float(position[10]), float(velocity[10])
+    x, y, yaw = float(position[0]), float(position[1]), float(position[2])
+    eef_pos, eef_quat = np.asarray(ee[:3], dtype=np.float64), np.asarray(ee[3:7], dtype=np.float64)
     base_pos, base_quat = np.array([x, y, 0.0]), yaw_quat(yaw)
     base_to_eef_pos, base_to_eef_quat = pose_in(base_pos, base_quat, eef_pos, eef_quat)
     obs = {
@@ -121,14 +134,14 @@ def observation(joint_state, ee_pose, object_pose=None, images: dict | None = No
         "robot0_base_to_eef_pos": base_to_eef_pos,
         "robot0_base_to_eef_quat": base_to_eef_quat,
     }
-    if object_pose is not None:
-        obj_pos, obj_quat = _pose(object_pose)
+    if obj is not None:
+        obj_pos, obj_quat = np.asarray(obj[:3], dtype=np.float64), np.asarray(obj[3:7], dtype=np.float64)
         rel_pos, rel_quat = pose_in(eef_pos, eef_quat, obj_pos, obj_quat)
         obs.update({"obj_pos": obj_pos, "obj_quat": obj_quat,
                     "obj_to_robot0_eef_pos": rel_pos, "obj_to_robot0_eef_quat": rel_quat})
-    for name, msg in (images or {}).items():
-        obs[f"{name}_image"] = msg if isinstance(msg, np.ndarray) else image_array(msg)
-    return {k: (v if v.dtype == np.uint8 else v.astype(np.float64)) for k, v in obs.items()}
+    for name, img in (images or {}).items():
+        obs[f"{name}_image"] = img
+    return obs
 
 
 VECTOR_KEYS = {  # key -> length, for the observation space
