@@ -239,13 +239,38 @@ class OpenRalEnv(gym.Env):
         generator, which reset(seed=...) seeds). options["initial_state"] = {"base_pose": [x,
         y, yaw], "arm_joints": [7], "object_pose": [x, y, z, qx, qy, qz, qw]} sets the state
         instead of drawing it. @return (obs, info)."""
+        self._send_reset(seed, options)
+        return self._await_reset()
+
+    def _send_reset(self, seed: int | None, options: dict | None) -> None:
+        """reset() in two halves, for the vector env: the request written, ..."""
         super().reset(seed=seed)
-        node_seed = int(seed) if seed is not None else int(self.np_random.integers(0, 2**63 - 1))
-        status = self._node_reset(node_seed, (options or {}).get("initial_state"))
+        self._reset_seed = int(seed) if seed is not None else int(self.np_random.integers(0, 2**63 - 1))
+        initial_state = (options or {}).get("initial_state")
+        link = self.link
+        if not self.lockstep and not link.status.watchdog_tripped:
+            # A real-time node resets only while its watchdog holds the robot: stay silent
+            # until it does (command_timeout after the last trace).
+            self._await(lambda t: link.wait_status("watchdog", 0, t), "watchdog hold")
+        self._request += 1
+        if not link.send_reset(self._request, self._reset_seed, initial_state):
+            raise NodeError(f"reset request {self._request} could not be written")
+
+    def _await_reset(self):
+        """... then its answer and the episode's first tick, as reset()'s (obs, info)."""
+        link = self.link
+        status = self._await(lambda t: link.wait_status("reset", self._request, t),
+                             f"answer to reset request {self._request}")
+        if status.last_reset_result != RESULT_DONE:
+            from openral_reset_results import NAMES
+
+            raise NodeError(f"the node refused reset {self._request}: "
+                            f"{NAMES.get(status.last_reset_result, status.last_reset_result)}")
         stamp = int(status.episode_start_ns)
         self._recorded = set()
+        self._episode_start_ns = stamp
         if self._recorder is not None:  # a bag holds this episode, from its first tick
-            self._record(stamp, drop_before=stamp)
+            self._record(stamp, new_episode=True)
         obs = self._observation(stamp)
         self._check = self.task.checker() if self.task else None
         if self._check:
@@ -255,9 +280,17 @@ class OpenRalEnv(gym.Env):
         self._episode_start_ns, self._episode_steps, self._stale0 = stamp, 0, self.stale_images
         self.episode_id = int(status.episode_id)
         self.tick, self.sim_time_ns = int(status.tick), stamp
-        return obs, {"seed": node_seed}
+        return obs, {"seed": self._reset_seed}
 
     def step(self, action):
+        a = self._prepared(action)
+        self._trace += 1
+        got = self.link.step(a, self._trace, _SLICE_S, self.lockstep)  # send and both waits in one call
+        if got is None:
+            return self._await_step()
+        return self._step_result(*got)
+
+    def _prepared(self, action) -> np.ndarray:
         a = np.clip(np.asarray(action, dtype=np.float64).reshape(-1), -1.0, 1.0)
         if a.shape != (self.link.action_size,):
             raise ValueError(f"action of shape {np.shape(action)}: expected ({self.link.action_size},)")
@@ -265,14 +298,21 @@ class OpenRalEnv(gym.Env):
             raise gym.error.ResetNeeded("call reset() before step()")
         if self._base_slots is not None:
             a = with_robosuite_base(a, *self._base_slots)
+        return a
+
+    def _send_step(self, action) -> None:
+        """step() in two halves, for the vector env: every env's trace sent first, ..."""
+        a = self._prepared(action)
         self._trace += 1
-        got = self.link.step(a, self._trace, _SLICE_S, self.lockstep)
-        if got is None:
-            status = self._await(lambda t: self.link.wait_status("applied", self._trace, t),
-                                 f"status of the tick that applied trace {self._trace}")
-            tick = None
-        else:
-            status, tick = got
+        self.link.send(a, self._trace)
+
+    def _await_step(self):
+        """... then each env's tick that applied it, as step()'s 5-tuple."""
+        status = self._await(lambda t: self.link.wait_status("applied", self._trace, t),
+                             f"status of the tick that applied trace {self._trace}")
+        return self._step_result(status, None)
+
+    def _step_result(self, status, tick):
         self._steps_since_start += 1
         obs = self._observation(int(status.sim_time_ns), tick)
         return self._finish_step(obs, status)
@@ -309,24 +349,6 @@ class OpenRalEnv(gym.Env):
         return self._last_obs[f"{self.cameras[0]}_image"]
 
     # --- internals -------------------------------------------------------------------------
-    def _node_reset(self, seed: int, initial_state: dict | None):
-        link = self.link
-        if not self.lockstep and not link.status.watchdog_tripped:
-            # A real-time node resets only while its watchdog holds the robot: stay silent
-            # until it does (command_timeout after the last trace).
-            self._await(lambda t: link.wait_status("watchdog", 0, t), "watchdog hold")
-        self._request += 1
-        if not link.send_reset(self._request, seed, initial_state):
-            raise NodeError(f"reset request {self._request} could not be written")
-        status = self._await(lambda t: link.wait_status("reset", self._request, t),
-                             f"answer to reset request {self._request}")
-        if status.last_reset_result != RESULT_DONE:
-            from openral_reset_results import NAMES
-
-            raise NodeError(f"the node refused reset {self._request}: "
-                            f"{NAMES.get(status.last_reset_result, status.last_reset_result)}")
-        return status
-
     def _observation(self, stamp: int, tick=None) -> dict:
         if tick is None:
             tick = self._await(lambda t: self.link.wait_tick(stamp, t, self.lockstep, 0.05),
@@ -339,13 +361,13 @@ class OpenRalEnv(gym.Env):
             self._record(stamp)
         return state_observation(tick.position, tick.velocity, tick.ee, tick.obj if self.has_object else None, images)
 
-    def _record(self, up_to: int, drop_before: int | None = None) -> None:
-        """Write what the link recorded into the bag: each tick's samples once (a lockstep
-        node re-sends its initial state), the chunks as sent."""
+    def _record(self, up_to: int, new_episode: bool = False) -> None:
+        """Write what the link recorded into the bag: this episode's ticks, each once (a
+        lockstep node re-sends its initial state, which may arrive late), the chunks as sent."""
         rec = self._recorder
         keep = []
         for key, stamp, tick, cdr in self._held + self.link.take_recorded():
-            if drop_before is not None and (key in _CHUNK_KEYS or stamp < drop_before):
+            if (new_episode and key in _CHUNK_KEYS) or (key not in _CHUNK_KEYS and stamp < self._episode_start_ns):
                 continue  # before this episode
             if key not in _CHUNK_KEYS and stamp > up_to:
                 keep.append((key, stamp, tick, cdr))
