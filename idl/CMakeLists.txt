@@ -44,14 +44,21 @@ endfunction()
 openral_generate(openral_type_hashes rihs01.py type_hashes.hpp openral_type_hashes.py
   "Computing RIHS01 type hashes from the .msg files"
   ARGS --root ${CMAKE_CURRENT_SOURCE_DIR} ${OPENRAL_MSG_FILES} INPUTS ${OPENRAL_MSG_FILES})
-# The drop reasons, declared once as DropEvent.msg's constants, for C++ (DropReason) and Python.
-set(_drop_event ${CMAKE_CURRENT_SOURCE_DIR}/openral_msgs/msg/DropEvent.msg)
-openral_generate(openral_drop_reasons msg_constants.py drop_event_constants.hpp openral_drop_reasons.py
-  "Drop reasons from DropEvent.msg's constants" ARGS --msg ${_drop_event} INPUTS ${_drop_event})
-# The episode reset's result codes, declared once as ResetRequest.msg's constants.
-set(_reset_request ${CMAKE_CURRENT_SOURCE_DIR}/openral_msgs/msg/ResetRequest.msg)
-openral_generate(openral_reset_results msg_constants.py reset_request_constants.hpp openral_reset_results.py
-  "Reset results from ResetRequest.msg's constants" ARGS --msg ${_reset_request} INPUTS ${_reset_request})
+# Constants declared once in a .msg of openral_msgs, for C++ and Python, as rosidl gives them.
+function(openral_msg_constants name msg hpp py comment)
+  set(msg_file ${CMAKE_CURRENT_SOURCE_DIR}/openral_msgs/msg/${msg})
+  openral_generate(${name} msg_constants.py ${hpp} ${py} "${comment}" ARGS --msg ${msg_file} INPUTS ${msg_file})
+endfunction()
+# The drop reasons (DropReason), the episode reset's result codes, the control modes (Mode) and
+# the chunk limits (chunk count, name length, horizon).
+openral_msg_constants(openral_drop_reasons DropEvent.msg drop_event_constants.hpp openral_drop_reasons.py
+  "Drop reasons from DropEvent.msg's constants")
+openral_msg_constants(openral_reset_results ResetRequest.msg reset_request_constants.hpp openral_reset_results.py
+  "Reset results from ResetRequest.msg's constants")
+openral_msg_constants(openral_modes ActionChunk.msg action_chunk_constants.hpp openral_modes.py
+  "Control modes from ActionChunk.msg's constants")
+openral_msg_constants(openral_chunk_limits ChunkHeader.msg chunk_header_constants.hpp openral_chunk_limits.py
+  "Chunk limits from ChunkHeader.msg's constants")
 # The topic table for the node and the benchmark client (C++), and the clients (Python).
 set(_topics ${CMAKE_CURRENT_SOURCE_DIR}/topics.json)
 openral_generate(openral_topics topics.py topics.hpp openral_topics.py
@@ -62,7 +69,8 @@ openral_generate(openral_topics topics.py topics.hpp openral_topics.py
 add_library(openral_msgs STATIC)
 target_link_libraries(openral_msgs PRIVATE openral_msgs_idl PUBLIC CycloneDDS::ddsc)
 target_include_directories(openral_msgs PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>)
-add_dependencies(openral_msgs openral_type_hashes openral_drop_reasons openral_reset_results openral_topics)
+add_dependencies(openral_msgs openral_type_hashes openral_drop_reasons openral_reset_results
+  openral_modes openral_chunk_limits openral_topics)
 add_library(openral::msgs ALIAS openral_msgs)
 
 set(OPENRAL_IDL_FILES ${OPENRAL_IDL_FILES} PARENT_SCOPE)

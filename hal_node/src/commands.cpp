@@ -6,15 +6,8 @@ namespace openral::hal
 
 const char * mode_name(Mode mode) noexcept
 {
-  switch (mode) {
-    case Mode::kJointPosition:
-      return "JOINT_POSITION";
-    case Mode::kCartesianDelta:
-      return "CARTESIAN_DELTA";
-    case Mode::kGripperPosition:
-      return "GRIPPER_POSITION";
-    case Mode::kBodyTwist:
-      return "BODY_TWIST";
+  for (const auto & c : action_chunk::kAll) {
+    if (c.value == static_cast<std::uint8_t>(mode)) return c.name;
   }
   return "UNKNOWN";
 }

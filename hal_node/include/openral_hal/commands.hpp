@@ -8,24 +8,35 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <iterator>
 #include <variant>
+
+#include "openral_msgs/action_chunk_constants.hpp"
+#include "openral_msgs/chunk_header_constants.hpp"
 
 namespace openral::hal
 {
 
-/// Control surfaces, numbered as the legacy `ActionChunk.control_mode` constants.
+namespace action_chunk = openral_msgs::msg::ActionChunk_Constants;
+namespace chunk_limits = openral_msgs::msg::ChunkHeader_Constants;
+
+/// Control surfaces; the values are ActionChunk.msg's constants (idl/openral_msgs/msg/).
 enum class Mode : std::uint8_t
 {
-  kJointPosition = 1,
-  kCartesianDelta = 2,
-  kGripperPosition = 3,
-  kBodyTwist = 4,
+  kJointPosition = action_chunk::JOINT_POSITION,
+  kCartesianDelta = action_chunk::CARTESIAN_DELTA,
+  kGripperPosition = action_chunk::GRIPPER_POSITION,
+  kBodyTwist = action_chunk::BODY_TWIST,
 };
-inline constexpr std::size_t kModeCount = 4;
-inline constexpr std::size_t kMaxHorizon = 64;
-inline constexpr std::size_t kMaxChunksPerTrace = kModeCount;
+inline constexpr std::size_t kModeCount = std::size(action_chunk::kAll);
+static_assert(kModeCount == 4 && static_cast<std::size_t>(Mode::kBodyTwist) == kModeCount,
+              "mode_index() and the typed chunks need the modes 1..4 of ActionChunk.msg");
+/// The chunk limits are ChunkHeader.msg's constants.
+inline constexpr std::size_t kMaxHorizon = chunk_limits::MAX_HORIZON;
+inline constexpr std::size_t kMaxChunksPerTrace = chunk_limits::MAX_CHUNK_COUNT;
+static_assert(kMaxChunksPerTrace == kModeCount, "a trace holds at most one chunk per mode");
 /// Bounded names so a chunk stays a plain fixed-size struct that can cross a wait-free queue.
-inline constexpr std::size_t kMaxNameLength = 32;
+inline constexpr std::size_t kMaxNameLength = chunk_limits::MAX_NAME_LENGTH;
 
 /// @return stable upper-case name, e.g. "CARTESIAN_DELTA". Tick-safe.
 const char * mode_name(Mode mode) noexcept;
