@@ -157,7 +157,9 @@ void Accumulator::offer(const AnyChunk & chunk) noexcept
   const Mode mode = chunk_mode(chunk);
   const std::size_t horizon = std::visit([](const auto & c) { return c.horizon; }, chunk);
   if (horizon < 1 || horizon > kMaxHorizon) {
-    // The decoder never lets one through; chunks built by hand (Python, tests) can.
+    // A second check for a different layer: offer() takes any AnyChunk, and the bindings hand
+    // it Python's chunks without the decoder. Past kMaxHorizon a row would be read beyond the
+    // chunk's array; a chunk from the node's decoder never fails here.
     drop(DropReason::kBadHorizon, refusal_of(chunk, DropReason::kBadHorizon));
     return;
   }

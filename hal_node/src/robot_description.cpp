@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "camera_specs.hpp"
+#include "openral_hal/commands.hpp"
 #include "openral_hal/config_error.hpp"
 #include "yaml_fields.hpp"
 
@@ -289,7 +290,9 @@ RobotDescription parse_checked(const std::string & yaml_text,
   d.end_effectors = as_strings(require(root, "end_effectors", "", ctx), "end_effectors", ctx);
   if (const YAML::Node cams = root["cameras"]) d.cameras = parse_camera_specs(cams, ctx);
   const auto check_name = [&](const std::string & n, const std::string & f) {
-    if (n.size() > 32) ctx.fail(f, "a name of at most 32 characters");
+    if (n.size() > kMaxNameLength) {
+      ctx.fail(f, "a name of at most " + std::to_string(kMaxNameLength) + " characters");
+    }
   };
   for (std::size_t i = 0; i < d.frames.size(); ++i)
     check_name(d.frames[i], "frames[" + std::to_string(i) + "]");
