@@ -1,6 +1,7 @@
 // Per-frame cost of the camera path's renderer (SceneRenderer on headless GL) for each visual
-// quality and image size: median and p90 over a moving arm, after a warm-up frame. One JSON
-// object per line, then a table.
+// quality and image size: median and p90 over a moving arm, after a warm-up frame, on the
+// physics model's own geometry and (at the node's default quality) on robosuite's look where
+// scripts/fetch_robosuite_assets.sh made it. One JSON object per line, then a table.
 //   cmake --build <build> --target bench_camera_render && <build>/bench/bench_camera_render
 //   [frames]
 // MUJOCO_GL=egl|osmesa picks the GL back end (default: EGL, then OSMesa).
@@ -38,44 +39,60 @@ double quantile(std::vector<double> v, double q)
 int main(int argc, char ** argv)
 {
   const int frames = argc > 1 ? std::max(5, std::atoi(argv[1])) : 40;
-  const char * model = OPENRAL_SOURCE_DIR "/sim_backend/models/panda_mobile.xml";
+  struct Scene
+  {
+    const char * name;
+    std::string path;
+    bool every_quality;
+  };
+  std::vector<Scene> scenes{
+      {"primitive", OPENRAL_SOURCE_DIR "/sim_backend/models/panda_mobile.xml", true}};
+  const std::string look = OPENRAL_SOURCE_DIR "/.deps/robosuite-look/panda_mobile_look.xml";
+  if (std::FILE * f = std::fopen(look.c_str(), "r")) {
+    std::fclose(f);
+    scenes.push_back({"robosuite", look, false});
+  }
   const Quality qualities[] = {{"model default (shadow 4096, 4x MSAA)", {-1, -1}},
                                {"shadow 512, no MSAA", {512, 0}},
                                {"no shadow, no MSAA (node default)", {0, 0}}};
   const int sizes[][2] = {{128, 128}, {224, 224}, {640, 480}};
   auto gl = openral::sim::make_offscreen_gl("", 640, 480);
   std::printf("# %s\n", gl->describe().c_str());
-  std::printf("%-40s %-9s %9s %9s\n", "quality", "size", "med ms", "p90 ms");
-  for (const Quality & quality : qualities) {
-    openral::sim::SceneRenderer renderer(model, 640, 480, quality.q);
-    const mjModel & m = renderer.model();
-    const int home = mj_name2id(&m, mjOBJ_KEY, "home");
-    std::vector<double> qpos(m.key_qpos + home * m.nq, m.key_qpos + (home + 1) * m.nq);
-    const int cam = renderer.camera_id("robot0_agentview_left");
-    for (const auto & s : sizes) {
-      std::vector<std::uint8_t> rgb(static_cast<std::size_t>(s[0] * s[1] * 3));
-      std::vector<double> ms;
-      for (int i = 0; i <= frames; ++i) {
-        qpos[3] = 0.5 * std::sin(0.1 * i);  // panda_joint1 swings: every frame differs
-        const auto t0 = std::chrono::steady_clock::now();
-        renderer.render(qpos.data(), cam, s[0], s[1], rgb.data(), nullptr);
-        const double t =
-            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
-                .count();
-        if (i > 0) ms.push_back(t);  // frame 0 warms up the shaders
+  std::printf("%-10s %-40s %-9s %9s %9s\n", "scene", "quality", "size", "med ms", "p90 ms");
+  for (const Scene & scene : scenes)
+    for (const Quality & quality : qualities) {
+      if (!scene.every_quality && quality.q.shadow_size != 0) continue;
+      openral::sim::SceneRenderer renderer(scene.path, 640, 480, quality.q);
+      const mjModel & m = renderer.model();
+      const int home = mj_name2id(&m, mjOBJ_KEY, "home");
+      std::vector<double> qpos(m.key_qpos + home * m.nq, m.key_qpos + (home + 1) * m.nq);
+      const int cam = renderer.camera_id("robot0_agentview_left");
+      for (const auto & s : sizes) {
+        std::vector<std::uint8_t> rgb(static_cast<std::size_t>(s[0] * s[1] * 3));
+        std::vector<double> ms;
+        for (int i = 0; i <= frames; ++i) {
+          qpos[3] = 0.5 * std::sin(0.1 * i);  // panda_joint1 swings: every frame differs
+          const auto t0 = std::chrono::steady_clock::now();
+          renderer.render(qpos.data(), cam, s[0], s[1], rgb.data(), nullptr);
+          const double t =
+              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                  .count();
+          if (i > 0) ms.push_back(t);  // frame 0 warms up the shaders
+        }
+        const double med = quantile(ms, 0.5);
+        const double p90 = quantile(ms, 0.9);
+        std::printf("%-10s %-40s %4dx%-4d %9.1f %9.1f\n", scene.name, quality.name, s[0], s[1], med,
+                    p90);
+        std::fprintf(
+            stderr,
+            "{\"scene\": \"%s\", \"quality\": \"%s\", \"shadow_size\": %d, \"multisamples\": %d, "
+            "\"width\": %d, "
+            "\"height\": %d, \"median_ms\": %.3f, \"p90_ms\": %.3f, \"frames\": %d, \"gl\": "
+            "\"%s\"}\n",
+            scene.name, quality.name, quality.q.shadow_size, quality.q.multisamples, s[0], s[1],
+            med, p90, frames, gl->name());
       }
-      const double med = quantile(ms, 0.5);
-      const double p90 = quantile(ms, 0.9);
-      std::printf("%-40s %4dx%-4d %9.1f %9.1f\n", quality.name, s[0], s[1], med, p90);
-      std::fprintf(
-          stderr,
-          "{\"quality\": \"%s\", \"shadow_size\": %d, \"multisamples\": %d, \"width\": %d, "
-          "\"height\": %d, \"median_ms\": %.3f, \"p90_ms\": %.3f, \"frames\": %d, \"gl\": "
-          "\"%s\"}\n",
-          quality.name, quality.q.shadow_size, quality.q.multisamples, s[0], s[1], med, p90, frames,
-          gl->name());
     }
-  }
   std::printf(
       "reproduce: cmake --build build --target bench_camera_render && "
       "build/bench/bench_camera_render %d\n",

@@ -309,7 +309,8 @@ def camera_rows(build: Path, domain: int, seconds: float, pairs: int, res: dict)
         row(f"decode {d['width']}x{d['height']} rgb8 image in Python", f"{d['image_bytes_ms']:.3f} ms (ImageBytes_)",
             f"{d['generated_ms']:.2f} ms (generated Image_)")
     for r in render:
-        row(f"render {r['width']}x{r['height']}, {r['quality']}", f"{r['median_ms']:.1f} ms (p90 {r['p90_ms']:.1f})",
+        row(f"render {r.get('scene', 'primitive')} {r['width']}x{r['height']}, {r['quality']}",
+            f"{r['median_ms']:.1f} ms (p90 {r['p90_ms']:.1f})",
             f"GL {r['gl']}")
     for key, r in node.items():
         cams = r["per_camera"]

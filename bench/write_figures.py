@@ -245,11 +245,12 @@ def section_flood(res: dict) -> list[str]:
 def section_cameras(res: dict) -> list[str]:
     out = ["### Cameras (MuJoCo backend, headless software GL)", "",
            "Render time per frame, by visual quality and size (`bench_camera_render`):", ""]
-    header = ["quality", "128×128 [ms]", "224×224 [ms]", "640×480 [ms]"]
+    header = ["scene, quality", "128×128 [ms]", "224×224 [ms]", "640×480 [ms]"]
     c = res.get("cameras") or {}
     by_quality: dict[str, dict] = {}
     for r in c.get("render") or []:
-        by_quality.setdefault(r["quality"], {})[f"{r['width']}x{r['height']}"] = r
+        key = f"{r.get('scene', 'primitive')}, {r['quality']}"
+        by_quality.setdefault(key, {})[f"{r['width']}x{r['height']}"] = r
     size_keys = ("128x128", "224x224", "640x480")
     rows = [[q] + [f"{num(v[k]['median_ms'], 1)} (p90 {num(v[k]['p90_ms'], 1)})" if k in v else "–" for k in size_keys]
             for q, v in by_quality.items()]

@@ -46,14 +46,17 @@ set(OPENRAL_PACKAGE_LIBDIR lib/openral-panda-mobile-hal CACHE INTERNAL "private 
 if(OPENRAL_INSTALL_LAYOUT)
   set(_openral_node_config ${OPENRAL_PACKAGE_SYSCONFDIR}/panda_mobile/node.yaml)
   set(_openral_loopback_config ${OPENRAL_PACKAGE_SYSCONFDIR}/cyclonedds-loopback.xml)
+  set(_openral_robosuite_scene ${CMAKE_INSTALL_PREFIX}/share/openral/robosuite-look/panda_mobile_look.xml)
   set_target_properties(panda_mobile_hal PROPERTIES
     INSTALL_RPATH ${CMAKE_INSTALL_PREFIX}/${OPENRAL_PACKAGE_LIBDIR})
 else()
   set(_openral_node_config ${PROJECT_SOURCE_DIR}/config/panda_mobile/node.yaml)
   set(_openral_loopback_config ${PROJECT_SOURCE_DIR}/config/cyclonedds-loopback.xml)
+  # scripts/fetch_robosuite_assets.sh's scene (setup.sh runs it).
+  set(_openral_robosuite_scene ${PROJECT_SOURCE_DIR}/.deps/robosuite-look/panda_mobile_look.xml)
 endif()
 # Only default_paths.cpp sees the layout, so main.cpp's object is the same in both layouts (and
 # ccache gives the package build the one of the source-tree build).
 set_source_files_properties(app/default_paths.cpp PROPERTIES COMPILE_DEFINITIONS
-  "OPENRAL_DEFAULT_NODE_CONFIG=\"${_openral_node_config}\";OPENRAL_LOOPBACK_CYCLONE_CONFIG=\"${_openral_loopback_config}\"")
+  "OPENRAL_DEFAULT_NODE_CONFIG=\"${_openral_node_config}\";OPENRAL_LOOPBACK_CYCLONE_CONFIG=\"${_openral_loopback_config}\";OPENRAL_ROBOSUITE_SCENE=\"${_openral_robosuite_scene}\"")
 install(TARGETS panda_mobile_hal RUNTIME DESTINATION bin)

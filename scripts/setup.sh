@@ -92,7 +92,7 @@ VENV="$ROOT/.venv"
 PY="$VENV/bin/python"
 PY_REQUIREMENTS=(
   "numpy" "pytest" "pytest-timeout" "hypothesis" "rosbags" "matplotlib" "mcap"
-  "colcon-common-extensions" "ruff==0.17.7"
+  "colcon-common-extensions" "ruff==0.17.7" "fast-simplification"
 )
 # The binding is an sdist built against CDDS_PREFIX (its C extension links that libddsc, found
 # through RPATH; its idlc plugin matches that idlc). It records the library's path, so it is
@@ -126,6 +126,11 @@ echo "import os; os.environ.setdefault('CYCLONEDDS_HOME', '$CDDS_PREFIX')" >"$SI
 # Fail now, not in the middle of the build, if the binding or its idlc plugin is unusable.
 "$PY" -c "import cyclonedds.idl, cyclonedds.__idlc__, numpy, pytest, hypothesis, rosbags, gymnasium, tqdm" \
   || { echo "setup.sh: the venv is broken; remove $VENV and re-run" >&2; exit 1; }
+
+# ---- 3b. The cameras' robosuite look ------------------------------------------------------------
+# robosuite 1.5.2's meshes and textures from its wheel (checksum-verified, cached), and the render
+# scene built from them: the node's cameras render it (.deps/robosuite-look).
+log "robosuite look: $(PYTHON="$PY" bash "$ROOT/scripts/fetch_robosuite_assets.sh")"
 
 # ---- 4. Build -----------------------------------------------------------------------------------
 if [[ $DO_BUILD == 1 ]]; then

@@ -21,3 +21,5 @@ camera_render:                  # the camera path's own visual quality (docs/cam
   shadow_size: 0                # shadow map side [px]; 0 = no shadows (MuJoCo's default 4096 costs ~60 ms/frame in software GL)
   multisamples: 0               # offscreen multisampling; 0 = none
   gl: auto                      # auto (EGL, then OSMesa) | egl | osmesa
+  scene: robosuite              # robosuite: robosuite 1.5.2's meshes and textures where installed
+                                # (scripts/fetch_robosuite_assets.sh), else the model's own; primitive

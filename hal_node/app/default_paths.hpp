@@ -10,5 +10,7 @@ namespace openral::hal::app
 extern const char * const kDefaultNodeConfig;
 /// The loopback-only Cyclone DDS config used when CYCLONEDDS_URI is unset.
 extern const char * const kLoopbackCycloneConfig;
+/// The cameras' scene with robosuite's look (scripts/fetch_robosuite_assets.sh), if installed.
+extern const char * const kRobosuiteScene;
 
 }  // namespace openral::hal::app

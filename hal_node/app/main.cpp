@@ -36,6 +36,7 @@ int run(const std::string & config_file, const NodeOverrides & overrides)
 
   NodeConfig config = NodeConfig::load(config_file, overrides);
   config.fallback_cyclone_config = openral::hal::app::kLoopbackCycloneConfig;
+  config.robosuite_scene = openral::hal::app::kRobosuiteScene;
   HalNode node(std::move(config));
   node.configure();
   node.activate();

@@ -124,9 +124,11 @@
                               size="0.02 0.1 0.025" pos="0 0 0.0334"/>
                         <!-- Grasp point (TCP): 0.1034 m from the flange, between the pads. -->
                         <site name="grip_site" pos="0 0 0.1034" size="0.005" rgba="1 0 0 1"/>
-                        <!-- Wrist camera: looks along the fingers (the hand's +z), offset from the
-                             palm so the fingers frame the view. -->
-                        <camera name="robot0_eye_in_hand" pos="0.05 0 0.04" quat="0 0.7071068 0.7071068 0"
+                        <!-- Wrist camera: robosuite 1.5.2 PandaOmron's eye_in_hand (robots/panda/
+                             robot.xml): 0.05 m along the hand's x from its right_hand frame, which
+                             sits 0.1065 m from the flange (this hand 0.107), looking along the
+                             fingers, fovy 75. -->
+                        <camera name="robot0_eye_in_hand" pos="0.05 0 -0.0005" quat="0 0.707108 0.707108 0"
                                 fovy="75"/>
 
                         <body name="panda_leftfinger" pos="0 0 0.0584">

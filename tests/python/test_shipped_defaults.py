@@ -83,8 +83,9 @@ def test_cameras_render_every_nearest_whole_tick_interval(build_dir, rate, every
     assert list(status.camera_rate_hz) == [rate / every] * len(DEFAULT_CAMERAS)
     due = status.tick // every + 1  # ticks 0, every, 2 every, ... up to this one
     for seen in (r + s for r, s in zip(status.frames_rendered, status.frames_skipped)):
-        # The status is written before the frames of its own tick: one due frame may be uncounted.
-        assert due - 2 <= seen <= due + 1, (seen, due, status.tick)
+        # The status is written before the frames of its own tick, and frames in the renderer are
+        # not counted yet: the newest few due frames may be uncounted.
+        assert due - 3 <= seen <= due + 1, (seen, due, status.tick)
     log = proc.stdout.read() if proc.stdout is not None else ""
     if rate == 25:
         assert "robot description asks 20 Hz" in log, log

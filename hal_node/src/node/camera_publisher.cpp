@@ -91,6 +91,12 @@ CameraPublisher::CameraPublisher(const std::filesystem::path & model_path,
       gl = sim::make_offscreen_gl(render.gl, w, h);
       renderer = std::make_unique<sim::SceneRenderer>(
           model_path, w, h, sim::RenderQuality{render.shadow_size, render.multisamples});
+      if (renderer->qpos_size() != feed_.state_size()) {
+        throw ConfigError("cameras: scene '" + model_path.string() + "' has " +
+                          std::to_string(renderer->qpos_size()) +
+                          " qpos entries, the physics model " + std::to_string(feed_.state_size()) +
+                          " (a scene is the physics model's bodies and joints, restyled)");
+      }
       for (auto & c : cameras_) {
         c->camera_id = renderer->camera_id(c->planned.spec.mjcf_camera);
         const CameraSpec & s = c->planned.spec;

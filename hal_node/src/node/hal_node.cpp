@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <numeric>
 #include <stdexcept>
 #include <utility>
@@ -149,9 +150,21 @@ void HalNode::start_cameras()
   std::vector<std::uint32_t> every;
   for (const PlannedCamera & p : plan) every.push_back(p.every_ticks);
   camera_feed_ = std::make_unique<CameraFeed>(*backend_, every);
+  std::filesystem::path scene = description_->model_path;
+  if (config_.camera_render.scene == "robosuite") {
+    std::error_code missing;
+    if (std::filesystem::exists(config_.robosuite_scene, missing)) {
+      scene = config_.robosuite_scene;
+    } else {
+      spdlog::warn(
+          "cameras: robosuite's look is not installed ({}: scripts/fetch_robosuite_assets.sh "
+          "makes it); rendering the model's own geometry",
+          config_.robosuite_scene.string());
+    }
+  }
+  spdlog::info("cameras: scene {}", scene.string());
   try {
-    cameras_ = std::make_unique<CameraPublisher>(description_->model_path, plan,
-                                                 config_.camera_render, *camera_feed_);
+    cameras_ = std::make_unique<CameraPublisher>(scene, plan, config_.camera_render, *camera_feed_);
   } catch (const sim::GlUnavailable & e) {
     throw ConfigError("cameras " + names + ": " + e.what() +
                       " (install Mesa's EGL or OSMesa, or run with --cameras none)");

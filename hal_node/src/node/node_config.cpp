@@ -137,8 +137,14 @@ NodeConfig NodeConfig::load(const std::filesystem::path & path)
         as_bool(root["allow_hashless_writers"], "allow_hashless_writers", src);
   if (root["cameras"]) c.cameras = as_strings(root["cameras"], "cameras", src);
   if (const YAML::Node r = root["camera_render"]) {
-    if (!r.IsMap()) src.fail("camera_render", "a mapping {shadow_size, multisamples, gl}");
-    only_keys(r, {"shadow_size", "multisamples", "gl"}, "camera_render", src);
+    if (!r.IsMap()) src.fail("camera_render", "a mapping {shadow_size, multisamples, gl, scene}");
+    only_keys(r, {"shadow_size", "multisamples", "gl", "scene"}, "camera_render", src);
+    if (r["scene"]) {
+      c.camera_render.scene = as_string(r["scene"], "camera_render.scene", src);
+      if (c.camera_render.scene != "robosuite" && c.camera_render.scene != "primitive") {
+        src.fail("camera_render.scene", "robosuite or primitive");
+      }
+    }
     const auto count = [&](const char * key, int & out, std::size_t max) {
       if (!r[key]) return;
       const std::size_t v = as_size(r[key], std::string("camera_render.") + key, src);

@@ -123,6 +123,18 @@ TEST(NodeConfig, any_rate_runs_at_the_nearest_whole_nanosecond_period)
             std::string::npos);
 }
 
+TEST(NodeConfig, camera_scene_is_robosuite_by_default_or_primitive)
+{
+  const NodeConfig c = NodeConfig::load(OPENRAL_SOURCE_DIR "/config/panda_mobile/node.yaml");
+  EXPECT_EQ(c.camera_render.scene, "robosuite");
+  const NodeConfig p = NodeConfig::load(write_config(
+      "scene_primitive", "robot_description: r.yaml\ncamera_render: {scene: primitive}\n"));
+  EXPECT_EQ(p.camera_render.scene, "primitive");
+  EXPECT_NE(error_of("robot_description: r.yaml\ncamera_render: {scene: fancy}\n")
+                .find("'camera_render.scene'"),
+            std::string::npos);
+}
+
 TEST(NodeConfig, missing_robot_description_is_refused)
 {
   EXPECT_NE(error_of("rate_hz: 20\n").find("'robot_description'"), std::string::npos);

@@ -38,6 +38,8 @@ public:
   CameraFeed(const sim::Backend & backend, const std::vector<std::uint32_t> & every_ticks);
 
   std::size_t cameras() const noexcept { return every_.size(); }
+  /// Values in a frame's state (the backend's visual_state_size()). Tick-safe.
+  std::size_t state_size() const noexcept { return backend_.visual_state_size(); }
 
   /// Tick side, after the tick's snapshot; `all`: every camera is due (an episode's first tick).
   /// @return true if a camera was due and the state was handed over. Tick-safe: a copy into a

@@ -52,6 +52,9 @@ struct CameraRender
   int shadow_size{0};   ///< shadow map side [px]; 0 = no shadows
   int multisamples{0};  ///< offscreen multisampling; 0 = none
   std::string gl;       ///< egl | osmesa | auto; "" = MUJOCO_GL, else auto (EGL, then OSMesa)
+  /// robosuite: NodeConfig::robosuite_scene's meshes and materials, where installed (else the
+  /// model's own geometry, said at start); primitive: the physics model's own geometry.
+  std::string scene{"robosuite"};
 };
 
 struct NodeConfig
@@ -84,6 +87,10 @@ struct NodeConfig
   /// The Cyclone config the node sets as CYCLONEDDS_URI when that is unset (the executable's
   /// loopback-only default); never Cyclone's own default, which multicasts on every interface.
   std::filesystem::path fallback_cyclone_config;
+  /// The render scene with robosuite's look (the executable's default): the same bodies and
+  /// joints as the physics model, robosuite's visual meshes. Missing: cameras render the
+  /// physics model's own geometry and the node says so.
+  std::filesystem::path robosuite_scene;
 
   /// Load a node.yaml: unknown keys refused, every number range-checked before it is converted.
   /// @throws ConfigError naming the file and field.
