@@ -163,10 +163,12 @@ PolicyLink::PolicyLink(const LinkOptions & options)
     const auto writer = [&](const dds_topic_descriptor_t * d, const char * ros_name,
                             const dds_qos_t * base) {
       const std::string name = hal::dds_topic_name(ns_, ros_name);
-      const dds_entity_t topic =
-          must(dds_create_topic(participant_, d, name.c_str(), nullptr, nullptr), name);
+      const dds_entity_t topic = dds_create_topic(participant_, d, name.c_str(), nullptr, nullptr);
       const hal::QosPtr q = hal::with_type_hash(base, d);
-      const dds_entity_t w = dds_create_writer(participant_, topic, q.get(), nullptr);
+      const dds_entity_t w =
+          topic == DDS_RETCODE_NOT_ALLOWED_BY_SECURITY
+              ? topic
+              : dds_create_writer(participant_, must(topic, name), q.get(), nullptr);
       if (w == DDS_RETCODE_NOT_ALLOWED_BY_SECURITY) {
         refused_.push_back(name);  // the enclave's permissions: this link cannot write it
         return dds_entity_t{0};

@@ -234,3 +234,50 @@ def test_client_resolves_the_same_variables(monkeypatch, keystore, tmp_path, cap
     monkeypatch.setenv("ROS_SECURITY_ENABLE", "True")  # not "true": refused, not read as off
     with pytest.raises(sros2_qos.SecurityConfigError, match="ROS_SECURITY_ENABLE"):
         sros2_qos.participant_qos("/policy")
+
+
+LINK_PEER = """
+import json, sys, time
+import numpy as np, openral_hal
+link = openral_hal.PolicyLink(int(sys.argv[1]), robot_yaml=sys.argv[2], layout="robosuite_panda_omron",
+                              check_constants=False)
+matched = link.wait_matched(8.0)
+first = link.wait_status("any", 0, 8.0)
+sent, error = 0, ""
+a = np.zeros(12); a[7], a[11] = 0.3, -1.0  # base forward 0.3 m/s
+end = time.monotonic() + 2.0
+while time.monotonic() < end and first is not None:
+    sent += 1
+    try:
+        link.send(a, first.last_applied_trace_id + sent)
+    except ValueError as e:
+        error = str(e)
+        break
+    time.sleep(0.05)
+s = link.wait_status("any", 0, 1.0)
+tick = link.wait_tick(s.sim_time_ns, 1.0) if s is not None else None
+print(json.dumps({"refused": sorted(link.refused), "matched": matched, "status": s is not None,
+                  "applied": s.applied if s else 0, "error": error,
+                  "base_x": float(tick.position[0]) if tick else None}))
+"""
+
+
+def link_peer(domain: int, env: dict) -> dict:
+    done = subprocess.run([sys.executable, "-c", LINK_PEER, str(domain), str(REPO / "config" / "panda_mobile" / "robot.yaml")],
+                          env=env, capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0, done.stdout + done.stderr
+    return json.loads(done.stdout.strip().splitlines()[-1])
+
+
+def test_the_policy_link_commands_the_secured_node_as_policy_and_is_refused_as_observer(build_dir, keystore):
+    """openral_hal.PolicyLink's participant reads ROS_SECURITY_* as the node does, enclave /policy."""
+    domain = fresh_domain()
+    with secure_node(build_dir, domain, keystore):
+        policy = link_peer(domain, secure_env(keystore))
+        observer = link_peer(domain, secure_env(keystore, ROS_SECURITY_ENCLAVE_OVERRIDE="/observer"))
+    assert policy["refused"] == [] and policy["matched"] and policy["status"], policy
+    assert policy["applied"] > 0 and policy["base_x"] > 0.2, policy  # 0.3 m/s for ~2 s
+    chunks = ["rt/openral/safe_action/body_twist", "rt/openral/safe_action/cartesian_delta",
+              "rt/openral/safe_action/gripper_position"]
+    assert all(t in observer["refused"] for t in chunks), observer
+    assert observer["status"] and "refused" in observer["error"], observer  # reads, cannot command
