@@ -2,7 +2,9 @@
 robots in parallel, for each K given: the wall time of the whole command, node start-up and
 process start included, as a user sees it.
 
-  .venv/bin/python bench/eval_throughput.py [--episodes 8] [--robots 1,2] [--seed 0]
+  .venv/bin/python bench/eval_throughput.py [--episodes 8] [--robots 1,2] [--seed 0] [--batch-sizes 2]
+  # paired against another checkout's client (e.g. the parent commit's, `git worktree add`):
+  .venv/bin/python bench/eval_throughput.py --robots 1 --pairs 3 --baseline /tmp/parent/client/src
 """
 
 from __future__ import annotations
@@ -17,20 +19,30 @@ import time
 from pathlib import Path
 
 
-def run(episodes: int, robots: int, seed: int, build: str | None, cameras: str) -> dict:
+def run(episodes: int, robots: int, seed: int, build: str | None, cameras: str, batch_size: int = 1,
+        policy: str | None = None, pythonpath: str | None = None) -> dict:
+    """One openral-eval command: K robots (processes) or, batch_size > 1, one process with that many
+    nodes; `policy` its --policy; `pythonpath` first on the command's PYTHONPATH (another
+    checkout's client, for a paired A/B)."""
     with tempfile.TemporaryDirectory(prefix="openral-eval-bench-") as tmp:
         summary = Path(tmp) / "summary.json"
         cmd = [sys.executable, "-m", "openral_client.eval", "--episodes", str(episodes), "--seed", str(seed),
                "--robots", str(robots), "--summary", str(summary), "--no-progress", "--cameras", cameras]
         cmd += ["--build", build] if build else []
+        cmd += ["--batch-size", str(batch_size)] if batch_size > 1 else []
+        cmd += ["--policy", policy] if policy else []
+        env = dict(os.environ)
+        if pythonpath:
+            env["PYTHONPATH"] = pythonpath + os.pathsep + env.get("PYTHONPATH", "")
         t0 = time.monotonic()
-        r = subprocess.run(cmd, capture_output=True, text=True, timeout=3600)
+        r = subprocess.run(cmd, capture_output=True, text=True, timeout=3600, env=env)
         wall = time.monotonic() - t0
         if r.returncode != 0 or not summary.exists():
             raise RuntimeError(f"openral-eval failed ({r.returncode}): {r.stdout[-1500:]} {r.stderr[-1500:]}")
         s = json.loads(summary.read_text())
     steps = sum(e["steps"] for e in s["episodes"])
-    return {"robots": robots, "episodes": s["episodes_run"], "successes": s["successes"], "command_wall_s": wall,
+    return {"robots": robots, "batch_size": batch_size, "policy": policy or "ScriptedPick",
+            "episodes": s["episodes_run"], "successes": s["successes"], "command_wall_s": wall,
             "episodes_per_hour": s["episodes_run"] / wall * 3600, "eval_wall_s": s["wall_s"],
             "episodes_per_hour_after_start": s["episodes_per_hour"], "steps": steps, "steps_per_s": steps / wall}
 
@@ -44,17 +56,30 @@ def main() -> int:
     ap.add_argument("--cameras", default="none",
                     help="openral-eval --cameras: none (the scripted pick reads no images), auto, or a,b")
     ap.add_argument("--json", type=Path, default=None, help="also write the rows here")
+    ap.add_argument("--batch-sizes", default="", help="comma-separated B values: also one process with B nodes, "
+                    "the batched scripted pick")
+    ap.add_argument("--baseline", default=None, metavar="SRC",
+                    help="a client source tree (.../client/src) to run in turn with this one, K = 1")
+    ap.add_argument("--pairs", type=int, default=1, help="with --baseline: rounds of (baseline, this)")
     args = ap.parse_args()
-    rows = [run(args.episodes, int(k), args.seed, args.build, args.cameras) for k in args.robots.split(",")]
+    rows = []
+    for _ in range(args.pairs if args.baseline else 1):
+        if args.baseline:
+            base = run(args.episodes, 1, args.seed, args.build, args.cameras, pythonpath=args.baseline)
+            rows.append(base | {"variant": "baseline"})
+        rows += [run(args.episodes, int(k), args.seed, args.build, args.cameras) | {"variant": "this"}
+                 for k in args.robots.split(",")]
+    rows += [run(args.episodes, 1, args.seed, args.build, args.cameras, int(b),
+                 "openral_client.policies:BatchedScriptedPick") | {"variant": "this"}
+             for b in args.batch_sizes.split(",") if b]
     print(f"openral-eval throughput: {args.episodes} episodes of the scripted pick, lockstep MuJoCo, cameras "
           f"{args.cameras}, {os.cpu_count()} cores, load {os.getloadavg()[0]:.1f}")
-    print("| robots (K) | episodes | successes | wall [s] | episodes/hour | steps/s |")
-    print("|---|---|---|---|---|---|")
+    print("| client | robots (K) | batch | episodes | successes | wall [s] | episodes/hour | steps/s |")
+    print("|---|---|---|---|---|---|---|---|")
     for r in rows:
-        print(f"| {r['robots']} | {r['episodes']} | {r['successes']} | {r['command_wall_s']:.1f} | "
-              f"{r['episodes_per_hour']:.0f} | {r['steps_per_s']:.0f} |")
-    print(f"reproduce: .venv/bin/python bench/eval_throughput.py --episodes {args.episodes} --robots {args.robots} "
-          f"--cameras {args.cameras}")
+        print(f"| {r['variant']} | {r['robots']} | {r['batch_size']} | {r['episodes']} | {r['successes']} | "
+              f"{r['command_wall_s']:.1f} | {r['episodes_per_hour']:.0f} | {r['steps_per_s']:.0f} |")
+    print("reproduce: .venv/bin/python bench/eval_throughput.py " + " ".join(sys.argv[1:]))
     if args.json:
         args.json.write_text(json.dumps(rows, indent=2))
     return 0

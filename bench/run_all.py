@@ -6,8 +6,9 @@ Figures (bench/README.md explains each): backend step vs bare mj_step; robosuite
 PandaOmron env.step; closed-loop episode throughput (lockstep node over DDS vs a plain
 robosuite loop); end-to-end latency from C++ and Python vs the ddsperf round trip; tick
 lateness at 500 Hz and 1 kHz, idle and under stress-ng; flood throughput; RSS and heap calls
-per tick of the node process; rendered cameras; openral-eval's episodes per hour; the same 12-D
-actions on robosuite PandaOmron and on OpenRalEnv.
+per tick of the node process; rendered cameras; openral-eval's episodes per hour; OpenRalEnv.step
+and the K = 2 vector env against the in-process floors; the same 12-D actions on robosuite
+PandaOmron and on OpenRalEnv.
 """
 
 from __future__ import annotations
@@ -276,9 +277,28 @@ def eval_rows(build: Path, episodes: int, res: dict) -> None:
     import eval_throughput
 
     res["eval"] = [eval_throughput.run(episodes, k, 0, str(build), "none") for k in (1, 2)]
+    res["eval"].append(eval_throughput.run(episodes, 1, 0, str(build), "none", 2, "openral_client.policies:BatchedScriptedPick"))
     for r in res["eval"]:
-        row(f"openral-eval, K = {r['robots']}, {r['episodes']} scripted picks", f"{r['episodes_per_hour']:.0f} episodes/h",
+        how = f"B = {r['batch_size']} (one batched policy)" if r["batch_size"] > 1 else f"K = {r['robots']}"
+        row(f"openral-eval, {how}, {r['episodes']} scripted picks", f"{r['episodes_per_hour']:.0f} episodes/h",
             f"{r['steps_per_s']:.0f} steps/s, wall {r['command_wall_s']:.0f} s", f"{r['successes']}/{r['episodes']} succeeded")
+
+
+def policy_rows(build: Path, steps: int, rounds: int, res: dict) -> None:
+    """bench/env_step.py: OpenRalEnv.step and the K = 2 vector env against the in-process floors."""
+    import env_step
+
+    r = res["policy_loop"] = env_step.measure(build, steps, rounds)
+    m = r["median_steps_per_s"]
+    row("OpenRalEnv.step, no cameras (PolicyLink)", f"{m['env']:.0f} steps/s",
+        f"MujocoBackend.step in-process {m['floor']:.0f} steps/s",
+        f"{r['env_vs_floor']:.2f} of the floor ({'>= 0.7: met' if r['env_vs_floor'] >= 0.7 else '< 0.7: NOT met'})")
+    row(f"OpenRalEnv.step, {r['cameras']} x 128² cameras", f"{m['env_cameras']:.0f} steps/s",
+        f"physics + render floor {r['render_floor_steps_per_s']:.0f} steps/s",
+        f"{r['env_cameras_vs_render_floor']:.2f} of the floor "
+        f"({'>= 0.6: met' if r['env_cameras_vs_render_floor'] >= 0.6 else '< 0.6: NOT met'})")
+    row("OpenRalVectorEnv K = 2, total", f"{m['vector2']:.0f} steps/s", f"one env beside it {m['env_beside_vector']:.0f}",
+        f"{r['vector2_vs_one_env']:.2f}x ({'>= 1.6x: met' if r['vector2_vs_one_env'] >= 1.6 else '< 1.6x: NOT met'})")
 
 
 def motion_rows(build: Path, res: dict) -> None:
@@ -332,7 +352,8 @@ def main() -> int:
     ap.add_argument("--json", default=str(REPO / "out" / "bench.json"))
     ap.add_argument("--quick", action="store_true", help="short runs (lateness 5 s, 100 traces): a smoke test")
     ap.add_argument("--only", default="",
-                    help="comma list of sections to run: step,episode,memory,e2e,lateness,flood,cameras,eval,motion")
+                    help="comma list of sections to run: step,episode,memory,e2e,lateness,flood,cameras,eval,policy,"
+                    "motion")
     a = ap.parse_args()
     want = lambda name: not a.only or name in a.only.split(",")  # noqa: E731
     build, out = Path(a.build), Path(a.json).parent
@@ -410,6 +431,9 @@ def main() -> int:
 
     if want("eval"):
         eval_rows(build, 4 if a.quick else 40, res)
+
+    if want("policy"):
+        policy_rows(build, 100 if a.quick else 300, 1 if a.quick else 3, res)
 
     if want("motion"):
         from openral_client.process import use_loopback_dds

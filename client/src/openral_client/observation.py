@@ -24,6 +24,8 @@ RoboCasa's object observables:
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 ARM_JOINTS = tuple(f"panda_joint{i}" for i in range(1, 8))
@@ -69,9 +71,32 @@ def yaw_quat(yaw: float) -> np.ndarray:
 
 
 def pose_in(frame_pos, frame_quat, pos, quat) -> tuple[np.ndarray, np.ndarray]:
-    """The pose (pos, quat) given in the world frame, expressed in the frame (frame_pos, frame_quat)."""
-    r = quat_to_mat(frame_quat)
-    return r.T @ (np.asarray(pos, float) - np.asarray(frame_pos, float)), mat_to_quat(r.T @ quat_to_mat(quat))
+    """The pose (pos, quat) given in the world frame, expressed in the frame (frame_pos, frame_quat):
+    R_f^T (p - p_f) and conj(q_f) q_f, as (x, y, z, w) with w >= 0. Float arithmetic, not numpy:
+    on 3-vectors numpy's per-call cost is most of the observation's time."""
+    fx, fy, fz, fw = _unit(frame_quat)
+    x, y, z, w = _unit(quat)
+    dx, dy, dz = (float(pos[0]) - float(frame_pos[0]), float(pos[1]) - float(frame_pos[1]),
+                  float(pos[2]) - float(frame_pos[2]))
+    # R_f^T d, R_f from the unit quaternion (the rows of R_f^T are the columns of R_f).
+    r00, r01, r02 = 1 - 2 * (fy * fy + fz * fz), 2 * (fx * fy - fz * fw), 2 * (fx * fz + fy * fw)
+    r10, r11, r12 = 2 * (fx * fy + fz * fw), 1 - 2 * (fx * fx + fz * fz), 2 * (fy * fz - fx * fw)
+    r20, r21, r22 = 2 * (fx * fz - fy * fw), 2 * (fy * fz + fx * fw), 1 - 2 * (fx * fx + fy * fy)
+    rel = np.array([r00 * dx + r10 * dy + r20 * dz, r01 * dx + r11 * dy + r21 * dz, r02 * dx + r12 * dy + r22 * dz])
+    # conj(q_f) * q
+    qx = fw * x - fx * w - fy * z + fz * y
+    qy = fw * y + fx * z - fy * w - fz * x
+    qz = fw * z - fx * y + fy * x - fz * w
+    qw = fw * w + fx * x + fy * y + fz * z
+    s = -1.0 if qw < 0 else 1.0
+    n = s / math.sqrt(qx * qx + qy * qy + qz * qz + qw * qw)
+    return rel, np.array([qx * n, qy * n, qz * n, qw * n])
+
+
+def _unit(q) -> tuple[float, float, float, float]:
+    x, y, z, w = (float(v) for v in q)
+    n = math.sqrt(x * x + y * y + z * z + w * w)
+    return (x / n, y / n, z / n, w / n) if n > 0 else (0.0, 0.0, 0.0, 1.0)
 
 
 def _pose(msg) -> tuple[np.ndarray, np.ndarray]:
