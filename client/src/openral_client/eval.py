@@ -8,12 +8,13 @@ rate with its 95 % Wilson interval, and write a summary JSON (and one MCAP bag p
 class whose instances are one (made once per robot; its `reset(seed)`, if any, runs before every episode). Episode i
 uses seed S + i, whichever robot runs it, so a run's episodes do not depend on K or the batch size.
 
---robots K: each robot is a process of its own with its own node under /robot<k> on one DDS
-domain. --batch-size B: one process drives B nodes through B links (openral_hal.PolicyLink,
-every trace sent, then every tick awaited) and calls one policy instance on the B observations
-at once, stacked with a leading B, if the policy says it is batched (`batched = True`; its
-`reset_env(index, seed)`, if any, starts env `index`'s episode); a per-observation policy gets
-an instance per env, called once per observation, as with --robots.
+--robots K > 1: each robot is a process of its own with its own node under /robot<k> on one
+DDS domain (K = 1 runs in the command's own process). --batch-size B: one process drives B
+nodes through B links (openral_hal.PolicyLink, every trace sent, then every tick awaited) and
+calls one policy instance on the B observations at once, stacked with a leading B, if the policy
+says it is batched (`batched = True`; its `reset_env(index, seed)`, if any, starts env
+`index`'s episode); a per-observation policy gets an instance per env, called once per
+observation, as with --robots.
 """
 
 from __future__ import annotations
@@ -246,7 +247,9 @@ def evaluate(args) -> dict:
 
     process.use_loopback_dds()  # inherited by the workers
     domain = args.domain if args.domain is not None else process.fresh_domain()
-    if args.batch_size > 1:
+    if args.batch_size > 1 or args.robots == 1 or args.episodes == 1:
+        # One process is enough for one robot (or a batch): the links release the GIL, and a
+        # worker process would only add its start-up.
         return _evaluate_batched(args, domain)
     robots = max(1, min(args.robots, args.episodes))
     ctx = mp.get_context("spawn")  # no fork of a process that holds DDS threads
@@ -306,7 +309,10 @@ def _evaluate_batched(args, domain: int) -> dict:
             bar.set_postfix_str(f"success {sum(e['success'] for e in episodes)}/{len(episodes)}")
 
     t0 = time.monotonic()
-    fatal = run_batched(shared, args.episodes, done)
+    try:
+        fatal = run_batched(shared, args.episodes, done)
+    except Exception as e:  # noqa: BLE001 (a node that dies mid-run: the episodes so far are reported)
+        fatal = [{"robot": 0, "fatal": f"{type(e).__name__}: {e}", "trace": traceback.format_exc()}]
     wall = time.monotonic() - t0
     if bar is not None:
         bar.close()
