@@ -3,7 +3,8 @@ second of
 
   floor          openral_hal.MujocoBackend.step in-process, robosuite's 12-D action, 20 Hz (25 substeps)
   env            OpenRalEnv.step on a lockstep 20 Hz node over DDS (one openral_hal.PolicyLink), no cameras
-  render floor   the same physics step plus two 128x128 renders (bench_camera_render's node-default row)
+  render floor   the same physics step plus two 128x128 renders (bench_camera_render's node-default row of
+                 the scene the node renders)
   env cameras    OpenRalEnv.step with two 128x128 cameras (node.yaml's), each step's frames in the observation
   vector K=2     OpenRalVectorEnv with 2 nodes, total env steps per second, against one env's
 
@@ -47,13 +48,19 @@ def physics_floor(steps: int) -> float:
     return steps / (time.perf_counter() - t0)
 
 
-def render_ms(build: Path) -> float:
-    """Median ms of one 128x128 frame at the node's default quality (bench_camera_render)."""
+def render_ms(build: Path) -> tuple[float, str]:
+    """Median ms of one 128x128 frame at the node's default quality (bench_camera_render), of the
+    scene the node renders: robosuite's look where it is installed (node.yaml camera_render.scene),
+    else the model's own primitives. @return (ms, scene)."""
     out = subprocess.run([str(build / "bench" / "bench_camera_render"), "20"], capture_output=True, text=True,
                          check=True, timeout=600).stdout
+    rows = {}
     for line in out.splitlines():
-        if line.startswith("primitive") and "node default" in line and "128x128" in line:
-            return float(re.split(r"\s+", line.strip())[-2])
+        if "node default" in line and "128x128" in line:
+            rows[line.split()[0]] = float(re.split(r"\s+", line.strip())[-2])
+    for scene in ("robosuite", "primitive"):
+        if scene in rows:
+            return rows[scene], scene
     raise RuntimeError("bench_camera_render printed no node-default 128x128 row:\n" + out)
 
 
@@ -98,12 +105,13 @@ def measure(build: Path, steps: int, rounds: int) -> dict:
                 rates["env_beside_vector"].append(env_rate(one, steps))
     finally:
         envs.close()
-    frame_ms = render_ms(build)
+    frame_ms, scene = render_ms(build)
     med = {k: statistics.median(v) for k, v in rates.items()}
     render_floor = 1.0 / (1.0 / med["floor"] + n_cams * frame_ms / 1e3)
     return {
         "steps": steps, "rounds": rounds, "cores": os.cpu_count(), "load_avg": os.getloadavg()[0],
         "rounds_steps_per_s": rates, "median_steps_per_s": med, "cameras": n_cams, "render_128_ms": frame_ms,
+        "render_scene": scene,
         "render_floor_steps_per_s": render_floor,
         "env_vs_floor": med["env"] / med["floor"],
         "env_cameras_vs_render_floor": med["env_cameras"] / render_floor,
@@ -119,7 +127,7 @@ def print_table(r: dict) -> None:
     print("|---|---|---|")
     print(f"| in-process physics floor: `openral_hal.MujocoBackend.step`, 12-D action, 25 substeps | {m['floor']:.0f} | 1 |")
     print(f"| `OpenRalEnv.step` (lockstep node over a PolicyLink), no cameras | {m['env']:.0f} | {r['env_vs_floor']:.2f} |")
-    print(f"| physics + {r['cameras']} x 128² render floor (render {r['render_128_ms']:.1f} ms a frame) | "
+    print(f"| physics + {r['cameras']} x 128² render floor ({r['render_scene']} scene, {r['render_128_ms']:.1f} ms a frame) | "
           f"{r['render_floor_steps_per_s']:.0f} | 1 |")
     print(f"| `OpenRalEnv.step`, {r['cameras']} 128² cameras | {m['env_cameras']:.0f} | "
           f"{r['env_cameras_vs_render_floor']:.2f} |")
