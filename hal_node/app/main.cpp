@@ -14,6 +14,7 @@
 #include "openral_hal/config_error.hpp"
 #include "openral_hal/node/backend_factory.hpp"
 #include "openral_hal/node/hal_node.hpp"
+#include "openral_hal/node/malloc_policy.hpp"
 #include "openral_hal/node/version.hpp"
 
 #include "default_paths.hpp"
@@ -57,6 +58,8 @@ int run(const std::string & config_file, const NodeOverrides & overrides)
 
 int main(int argc, char ** argv)
 {
+  // Before anything allocates much, and before any thread exists (malloc_policy.hpp says why).
+  const MallocPolicyResult malloc_policy = apply_malloc_policy();
   std::string config_file = openral::hal::app::kDefaultNodeConfig;
   NodeOverrides o;
   std::string log_level{"info"};
@@ -110,6 +113,11 @@ int main(int argc, char ** argv)
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
   CLI11_PARSE(app, argc, argv);
   spdlog::set_level(spdlog::level::from_str(log_level));
+  if (malloc_policy.ok) {
+    spdlog::debug("{}", malloc_policy.message);
+  } else {
+    spdlog::warn("{}; RSS may creep over days", malloc_policy.message);
+  }
   try {
     if (app.count("--cameras") > 0) o.cameras = parse_camera_list(cameras);
     return run(config_file, o);

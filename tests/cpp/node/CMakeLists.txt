@@ -7,6 +7,7 @@ add_executable(openral_node_tests
   test_lockstep_loop.cpp
   test_tick_sources.cpp
   test_realtime.cpp
+  test_malloc_policy.cpp
   test_participant_security.cpp
   test_command_reader.cpp
   test_dds_library.cpp
