@@ -29,3 +29,16 @@ target_include_directories(openral_tick_alloc_test PRIVATE ${PROJECT_SOURCE_DIR}
 gtest_discover_tests(openral_tick_alloc_test PROPERTIES ENVIRONMENT "${OPENRAL_TEST_ENV}" RESOURCE_LOCK openral_node
   DISCOVERY_TIMEOUT 30)
 add_dependencies(openral_test_programs openral_tick_alloc_test)
+
+# Its own binary: it runs the node executable under tests/cpp/tools/live_heap.c (LD_PRELOAD) and
+# is its policy, to check that the node's live heap does not grow with traffic.
+add_executable(openral_live_heap_test test_live_heap.cpp)
+target_link_libraries(openral_live_heap_test PRIVATE openral::hal_core GTest::gtest_main openral::warnings)
+target_compile_definitions(openral_live_heap_test PRIVATE
+  OPENRAL_NODE_EXE="$<TARGET_FILE:panda_mobile_hal>" OPENRAL_LIVE_HEAP_SO="$<TARGET_FILE:openral_live_heap>")
+target_include_directories(openral_live_heap_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/cpp/support
+  ${PROJECT_SOURCE_DIR}/tests/cpp/tools)
+add_dependencies(openral_live_heap_test panda_mobile_hal openral_live_heap)
+gtest_discover_tests(openral_live_heap_test PROPERTIES ENVIRONMENT "${OPENRAL_TEST_ENV}" RESOURCE_LOCK openral_node
+  DISCOVERY_TIMEOUT 30)
+add_dependencies(openral_test_programs openral_live_heap_test)

@@ -1,0 +1,19 @@
+#ifndef OPENRAL_TESTS__LIVE_HEAP_H_
+#define OPENRAL_TESTS__LIVE_HEAP_H_
+
+/* The shared file of live_heap.c (LD_PRELOAD): what a reader maps to watch another process's
+ * live heap. Little-endian 64-bit fields in this order; bench/soak.py reads them with
+ * struct.unpack("<qqQQQ"). */
+
+#include <stdint.h>
+
+struct LiveHeap
+{
+  int64_t bytes;        /* in live malloc blocks (usable size), since the counter started */
+  int64_t blocks;       /* live malloc blocks, since the counter started */
+  uint64_t allocations; /* malloc & co. calls (realloc included) */
+  uint64_t frees;
+  uint64_t pid; /* the counted process: a reader can tell it mapped the right file */
+};
+
+#endif /* OPENRAL_TESTS__LIVE_HEAP_H_ */
