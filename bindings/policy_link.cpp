@@ -3,6 +3,7 @@
 #include <dds/ddsi/ddsi_serdata.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstring>
 #include <deque>
@@ -355,7 +356,11 @@ void PolicyLink::on_data(dds_entity_t reader, const ReaderSlot & slot)
     }
     if (static_cast<std::uint32_t>(n) < kBatch) break;
   }
-  if (any) arrived_.notify_all();
+  // A tick's joint_states and poses come before its status: a waiter for the status (the step
+  // path) is not woken by them, only one waiting for the tick's state is.
+  const bool state = slot.output == Output::kJointStates || slot.output == Output::kEePose ||
+                     slot.output == Output::kObjectPose;
+  if (any && (!state || tick_waiters_.load(std::memory_order_relaxed) > 0)) arrived_.notify_all();
 }
 
 bool PolicyLink::wait_matched(double timeout_s)
@@ -505,9 +510,12 @@ std::optional<TickState> PolicyLink::wait_tick(std::int64_t stamp, double timeou
 {
   const auto end = deadline_after(timeout_s);
   std::unique_lock<std::mutex> lock(mutex_);
-  if (!arrived_.wait_until(lock, end, [&] { return tick_ready_locked(stamp); })) {
-    return std::nullopt;
-  }
+  // Counted under the lock: a listener that stores the awaited sample after this check takes
+  // the lock to do so, so it sees the count and notifies.
+  tick_waiters_.fetch_add(1, std::memory_order_relaxed);
+  const bool ready = arrived_.wait_until(lock, end, [&] { return tick_ready_locked(stamp); });
+  tick_waiters_.fetch_sub(1, std::memory_order_relaxed);
+  if (!ready) return std::nullopt;
   TickState t;
   t.stamp_ns = stamp;
   const Joints & j = joints_.at(stamp);

@@ -17,6 +17,7 @@
 #include <dds/dds.h>
 
 #include <array>
+#include <atomic>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
@@ -247,6 +248,7 @@ private:
 
   mutable std::mutex mutex_;
   std::condition_variable arrived_;
+  std::atomic<int> tick_waiters_{0};  ///< threads in wait_tick (the state listeners wake only them)
   std::optional<LinkStatus> status_;
   std::map<std::int64_t, Joints> joints_;
   std::map<std::int64_t, Pose7> ee_;
