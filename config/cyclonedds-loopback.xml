@@ -17,6 +17,13 @@
         <Peer address="127.0.0.1"/>
       </Peers>
     </Discovery>
+    <Sizing>
+      <!-- Each receive thread fills one buffer, message after message, then takes a new one and
+           frees the old. Its pages become resident as it fills, so the RSS of a quiet thread climbs
+           until its buffer is replaced: Cyclone's 1 MiB took over an hour at the node and looked
+           like a leak (docs/benchmarks.md, "Memory over hours"); 256 KiB bounds the climb. -->
+      <ReceiveBufferSize>256KiB</ReceiveBufferSize>
+    </Sizing>
     <Tracing>
       <Verbosity>warning</Verbosity>
       <OutputFile>stderr</OutputFile>
