@@ -15,7 +15,7 @@ node's conservation (received = applied + pending + sum dropped), overruns, miss
 frames/s the node rendered per camera and the subscriber received over the window, and one JSON
 line with all of it (--json also writes it to a file).
 
-Reproduce: .venv/bin/python bench/soak.py --duration 3660   (not CI; 2 cores: ~1.1 cores busy)
+Reproduce: .venv/bin/python bench/soak.py --duration 3720   (not CI)
 """
 
 from __future__ import annotations
