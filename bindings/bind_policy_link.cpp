@@ -133,7 +133,33 @@ void bind_policy_link(py::module_ & m)
       .def_property_readonly("size", &SlotInverse::size)
       .def_property_readonly("chunk_count", &SlotInverse::chunk_count);
 
+  py::class_<JointStatesRecord>(m, "JointStatesRecord", "One joint_states of a link's history.")
+      .def_readonly("stamp_ns", &JointStatesRecord::stamp_ns)
+      .def_readonly("arrival_ns", &JointStatesRecord::arrival_ns)
+      .def_property_readonly("position",
+                             [](const JointStatesRecord & r) { return to_numpy(r.position); })
+      .def_property_readonly("velocity",
+                             [](const JointStatesRecord & r) { return to_numpy(r.velocity); });
+
   py::class_<LinkStatus>(m, "LinkStatus", "The HalStatus fields a policy reads.")
+      .def_readonly("backend", &LinkStatus::backend)
+      .def_readonly("physics_steps", &LinkStatus::physics_steps)
+      .def_readonly("overruns", &LinkStatus::overruns)
+      .def_readonly("missed_ticks", &LinkStatus::missed_ticks)
+      .def_readonly("lateness_p50_ns", &LinkStatus::lateness_p50_ns)
+      .def_readonly("lateness_p99_ns", &LinkStatus::lateness_p99_ns)
+      .def_readonly("lateness_max_ns", &LinkStatus::lateness_max_ns)
+      .def_readonly("work_p50_ns", &LinkStatus::work_p50_ns)
+      .def_readonly("work_p99_ns", &LinkStatus::work_p99_ns)
+      .def_readonly("work_max_ns", &LinkStatus::work_max_ns)
+      .def_readonly("cmd_vel_received", &LinkStatus::cmd_vel_received)
+      .def_readonly("cmd_vel_applied", &LinkStatus::cmd_vel_applied)
+      .def_readonly("traces_taken", &LinkStatus::traces_taken)
+      .def_readonly("rejected_actions", &LinkStatus::rejected_actions)
+      .def_readonly("diverged_steps", &LinkStatus::diverged_steps)
+      .def_readonly("active_source", &LinkStatus::active_source)
+      .def_readonly("source_takeovers", &LinkStatus::source_takeovers)
+      .def_readonly("cmd_vel_active", &LinkStatus::cmd_vel_active)
       .def_readonly("tick", &LinkStatus::tick)
       .def_readonly("sim_time_ns", &LinkStatus::sim_time_ns)
       .def_readonly("period_ns", &LinkStatus::period_ns)
@@ -193,8 +219,9 @@ void bind_policy_link(py::module_ & m)
       "cameras. Safe to use from several Python threads at once; every wait releases the GIL.")
       .def(py::init([](int domain, const std::string & ns, const std::filesystem::path & robot_yaml,
                        const std::string & layout, const std::string & enclave,
-                       bool check_constants, std::size_t keep) {
+                       bool check_constants, std::size_t keep, bool history) {
              LinkOptions o;
+             o.history = history;
              o.domain = domain;
              o.ns = ns;
              o.robot_yaml = robot_yaml;
@@ -206,7 +233,7 @@ void bind_policy_link(py::module_ & m)
            }),
            py::arg("domain"), py::arg("namespace") = "/", py::arg("robot_yaml"),
            py::arg("layout") = "", py::arg("enclave") = "/policy",
-           py::arg("check_constants") = true, py::arg("keep") = 8,
+           py::arg("check_constants") = true, py::arg("keep") = 8, py::arg("history") = false,
            py::call_guard<py::gil_scoped_release>())
       .def("close", &PolicyLink::close, py::call_guard<py::gil_scoped_release>())
       .def("wait_matched", &PolicyLink::wait_matched, py::arg("timeout"),
@@ -286,6 +313,8 @@ void bind_policy_link(py::module_ & m)
           "(status, tick or None), or None if no such status came within timeout.")
       .def_property_readonly("status", &PolicyLink::status)
       .def_property_readonly("has_object", &PolicyLink::has_object)
+      .def("take_history", &PolicyLink::take_history,
+           "history=True: (statuses, joint_states records) since the last call, in arrival order.")
       .def(
           "take_drops",
           [](PolicyLink & l) {

@@ -70,7 +70,25 @@ bool meets(const LinkStatus & s, StatusCondition c, std::uint64_t value)
 LinkStatus to_status(const openral_msgs_msg_dds__HalStatus_ & m)
 {
   LinkStatus s;
+  s.backend = m.backend ? m.backend : "";
   s.tick = m.tick;
+  s.physics_steps = m.physics_steps;
+  s.overruns = m.overruns;
+  s.missed_ticks = m.missed_ticks;
+  s.lateness_p50_ns = m.lateness_p50_ns;
+  s.lateness_p99_ns = m.lateness_p99_ns;
+  s.lateness_max_ns = m.lateness_max_ns;
+  s.work_p50_ns = m.work_p50_ns;
+  s.work_p99_ns = m.work_p99_ns;
+  s.work_max_ns = m.work_max_ns;
+  s.cmd_vel_received = m.cmd_vel_received;
+  s.cmd_vel_applied = m.cmd_vel_applied;
+  s.traces_taken = m.traces_taken;
+  s.rejected_actions = m.rejected_actions;
+  s.diverged_steps = m.diverged_steps;
+  s.active_source = m.active_source;
+  s.source_takeovers = m.source_takeovers;
+  s.cmd_vel_active = m.cmd_vel_active;
   s.sim_time_ns = m.sim_time_ns;
   s.period_ns = m.period_ns;
   s.received = m.received;
@@ -280,6 +298,7 @@ void PolicyLink::on_data(dds_entity_t reader, const ReaderSlot & slot)
                 }
                 const std::int64_t stamp = stamp_ns(m.header.stamp);
                 const std::lock_guard<std::mutex> lock(mutex_);
+                if (options_.history) js_history_.push_back({stamp, now, j.position, j.velocity});
                 keep(joints_, stamp, j);
                 if (recording_) record_locked(slot.key, stamp, 0, sd);
               });
@@ -307,6 +326,7 @@ void PolicyLink::on_data(dds_entity_t reader, const ReaderSlot & slot)
                 const std::lock_guard<std::mutex> lock(mutex_);
                 const bool newer = !status_ || s.tick > status_->tick;
                 if (recording_ && newer) record_locked(slot.key, s.sim_time_ns, s.tick, sd);
+                if (options_.history) status_history_.push_back(s);
                 if (!status_ || s.tick >= status_->tick) status_ = std::move(s);
               });
           break;
@@ -549,6 +569,15 @@ bool PolicyLink::has_object() const
 {
   const std::lock_guard<std::mutex> lock(mutex_);
   return has_object_;
+}
+
+std::pair<std::vector<LinkStatus>, std::vector<JointStatesRecord>> PolicyLink::take_history()
+{
+  const std::lock_guard<std::mutex> lock(mutex_);
+  std::pair<std::vector<LinkStatus>, std::vector<JointStatesRecord>> out;
+  out.first.swap(status_history_);
+  out.second.swap(js_history_);
+  return out;
 }
 
 std::vector<LinkDrop> PolicyLink::take_drops()

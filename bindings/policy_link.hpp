@@ -44,12 +44,20 @@ struct LinkOptions
   bool check_constants{true};        ///< a constant slot off its default is refused
   int command_depth{16};             ///< chunk writers' KEEP_LAST depth
   std::size_t keep{8};               ///< ticks kept per output, by stamp
+  bool history{false};  ///< also keep every status and joint_states (a run's summary and digest)
 };
 
 /// The HalStatus fields a policy reads, copied out of one sample.
 struct LinkStatus
 {
+  std::string backend;
   std::uint64_t tick{0};
+  std::uint64_t physics_steps{0}, overruns{0}, missed_ticks{0};
+  std::int64_t lateness_p50_ns{0}, lateness_p99_ns{0}, lateness_max_ns{0};
+  std::int64_t work_p50_ns{0}, work_p99_ns{0}, work_max_ns{0};
+  std::uint64_t cmd_vel_received{0}, cmd_vel_applied{0}, traces_taken{0}, rejected_actions{0};
+  std::uint64_t diverged_steps{0}, active_source{0}, source_takeovers{0};
+  bool cmd_vel_active{false};
   std::int64_t sim_time_ns{0};
   std::int64_t period_ns{0};
   std::uint64_t received{0}, applied{0}, pending{0};
@@ -102,6 +110,15 @@ struct TickState
   bool has_object{false};
   std::vector<std::shared_ptr<const Frame>> images;  ///< in camera_names() order
   int stale_images{0};  ///< images that are an earlier tick's (a real-time node skipped one)
+};
+
+/// One joint_states as a run's history keeps it.
+struct JointStatesRecord
+{
+  std::int64_t stamp_ns{0};
+  std::int64_t arrival_ns{0};  ///< CLOCK_MONOTONIC when the link took it
+  std::array<double, 11> position{};
+  std::array<double, 11> velocity{};
 };
 
 /// One refused chunk, from openral/hal/drops.
@@ -180,6 +197,9 @@ public:
   std::optional<LinkStatus> status() const;
   /// An object pose has arrived at least once (the backend has an object). Not tick-safe.
   bool has_object() const;
+  /// History (LinkOptions::history): every status and joint_states since the last call, in
+  /// arrival order. Not tick-safe.
+  std::pair<std::vector<LinkStatus>, std::vector<JointStatesRecord>> take_history();
   /// Drop events taken since the last call. Not tick-safe.
   std::vector<LinkDrop> take_drops();
 
@@ -257,6 +277,8 @@ private:
   std::vector<std::string> cameras_;
   std::vector<std::map<std::int64_t, std::shared_ptr<const Frame>>> frames_;
   std::vector<LinkDrop> drops_;
+  std::vector<LinkStatus> status_history_;
+  std::vector<JointStatesRecord> js_history_;
   bool recording_{false};
   bool chunk_readers_{false};
   std::array<std::deque<std::int64_t>, 3>

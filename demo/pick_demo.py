@@ -1,10 +1,11 @@
 """Closed-loop pick-up demo over DDS: the policy side of the panda_mobile HAL node.
 
 Every tick the policy outputs one flat env action in the node's default layout (robot.yaml), and
-the slot dispatcher (openral_client.dispatcher) splits it into one trace = three typed chunks on
-three topics (CARTESIAN_DELTA for the arm, GRIPPER_POSITION, BODY_TWIST for the base), sharing a
-trace_id — the ADR's 12-D RoboCasa split. It closes the loop on what the node publishes
-(rt/joint_states, rt/openral/hal/ee_pose, rt/openral/hal/object_pose) and runs the scripted task
+the policy link (openral_hal.PolicyLink: the slot dispatcher's exact inverse in C++) splits it
+into one trace = three typed chunks on three topics (CARTESIAN_DELTA for the arm,
+GRIPPER_POSITION, BODY_TWIST for the base), sharing a trace_id — the ADR's 12-D RoboCasa split.
+It closes the loop on what the node publishes (rt/joint_states, rt/openral/hal/ee_pose,
+rt/openral/hal/object_pose) and runs the scripted task
 (openral_hal.ScriptedPick, the same C++ script the sim tests run in-process): drive the base to
 the table, reach the kettle's handle, close the gripper, lift, hold, then drive back a little.
 
@@ -34,11 +35,9 @@ os.environ.setdefault("CYCLONEDDS_URI", (REPO / "config" / "cyclonedds-loopback.
 import numpy as np  # noqa: E402
 import openral_hal as hal  # noqa: E402
 from openral_client import process  # noqa: E402
-from openral_client.client import HalClient, conserved, dropped_by_reason, first_tick_stamps, trace_latencies_ms  # noqa: E402
-from openral_client.digest import stamp_ns, trajectory_digest  # noqa: E402
-from openral_client.dispatcher import Dispatcher, Trace  # noqa: E402
+from openral_client.digest import trajectory_digest  # noqa: E402
 from openral_client.sros2_qos import security_env  # noqa: E402
-from openral_client.ticks import TickReader  # noqa: E402
+from openral_client.ticks import NodeError  # noqa: E402
 
 RETURN_TICKS = 30          # drive back this long after the hold
 RETURN_SPEED = -0.15       # [m/s]
@@ -99,88 +98,144 @@ def start_node(args, out_dir: Path) -> subprocess.Popen:
 
 
 class Observer:
-    """One Snapshot per tick (openral_client.ticks.TickReader: joint_states, ee_pose,
-    object_pose and camera images by tick stamp), and the camera frames for the GIFs."""
+    """One Snapshot per tick from the policy link (openral_hal.PolicyLink: joint_states, ee_pose,
+    object_pose and camera images by tick stamp), the run's history (every status and
+    joint_states, for the summary, the digest and the latencies) and the frames for the GIFs."""
 
     GIF_FRAMES = 150  # frames kept per camera at most
+    CHUNKS = ("cartesian_delta", "gripper_position", "body_twist")
 
-    def __init__(self, client: HalClient, namespace: str, lockstep: bool) -> None:
-        self.reader = TickReader(client, namespace, history=True)
+    def __init__(self, link, lockstep: bool) -> None:
+        self.link = link
         self.lockstep = lockstep
         self.last_stamp = -1
         self.recorder = None
         self.record_from = None  # first stamp the bag holds
+        self.cameras: list[str] = []
         self.frames: dict[str, list] = {}  # camera -> [(stamp, H x W x 3)]
         self.stride: dict[str, int] = {}   # camera -> ticks between two kept frames
-
-    @property
-    def js(self) -> dict:
-        return self.reader.all_joint_states
-
-    @property
-    def js_arrival(self) -> dict:
-        return self.reader.arrivals
-
-    @property
-    def statuses(self) -> list:
-        return self.reader.statuses
+        self.statuses: list = []           # every status, in arrival order
+        self.js: dict[int, object] = {}    # stamp -> joint_states (position, velocity)
+        self.js_arrival: dict[int, int] = {}  # stamp -> when it arrived (monotonic ns)
+        self._recorded: set = set()
+        self._held: list = []
 
     def start(self, timeout: float, cameras: bool) -> list[str]:
         """Wait for the node's first tick; subscribe to every camera it publishes. @return them."""
-        self.reader.recording = self.recorder is not None
-        self.reader.wait_first_tick(timeout, lambda: None)
-        if cameras:
-            self.reader.open_cameras("auto", timeout, lambda: None)
-        self.frames = {name: [] for name in self.reader.cameras}
-        self.stride = {name: 2 for name in self.reader.cameras}  # 10 frames/s at 20 Hz
-        return self.reader.cameras
+        status = self._wait(lambda t: self.link.wait_status("any", 0, t), timeout, "a status from the node")
+        if cameras and status.camera_names:
+            self.cameras = sorted(status.camera_names)
+            self.link.open_cameras(self.cameras)
+        self.frames = {name: [] for name in self.cameras}
+        self.stride = {name: 2 for name in self.cameras}  # 10 frames/s at 20 Hz
+        return self.cameras
+
+    @staticmethod
+    def _wait(call, timeout: float, what: str):
+        end = time.monotonic() + timeout
+        while True:
+            got = call(min(0.25, max(0.0, end - time.monotonic())))
+            if got is not None:
+                return got
+            if time.monotonic() >= end:
+                raise NodeError(f"no {what} within {timeout:.1f} s")
 
     def drain(self) -> None:
-        self.reader.drain()
+        """Move the link's history (and, recording, its samples) into this run's."""
+        statuses, joint_states = self.link.take_history()
+        self.statuses += statuses
+        for r in joint_states:
+            self.js.setdefault(r.stamp_ns, _JointStates(r.stamp_ns, list(r.position), list(r.velocity)))
+            self.js_arrival.setdefault(r.stamp_ns, r.arrival_ns)
         if self.recorder is not None and self.record_from is not None:
-            self.reader.record(self.recorder, up_to=2**63 - 1)
+            self._record(2**63 - 1)
+
+    def _record(self, up_to: int) -> None:
+        """The bag gets each tick from the first complete one on, once (a lockstep node re-sends
+        its initial state), and every chunk sent."""
+        keep = []
+        for key, stamp, tick, cdr in self._held + self.link.take_recorded():
+            if key in self.CHUNKS:
+                self.recorder.write_cdr(key, cdr, stamp)
+                continue
+            if stamp < self.record_from:
+                continue
+            if stamp > up_to:
+                keep.append((key, stamp, tick, cdr))
+                continue
+            ident = (key, tick if key == "status" else stamp)
+            if ident not in self._recorded:
+                self._recorded.add(ident)
+                self.recorder.write_cdr(key, cdr, stamp)
+        self._held = keep
 
     def next_snapshot(self, timeout: float = 5.0, applied: int = 0):
         """Block until a newer tick has all its parts and the node has applied trace `applied`
         (so a trace sent just after a tick cannot be followed by a second one in the same tick,
         which would supersede it); @return (stamp, Snapshot)."""
-        status = self.reader.wait_status(
-            lambda st: st.sim_time_ns > self.last_stamp and st.last_applied_trace_id >= applied, timeout, lambda: None)
+        end = time.monotonic() + timeout
+        while True:
+            status = self._wait(lambda t: self.link.wait_status("applied", applied, t),
+                                max(0.0, end - time.monotonic()), "matching status")
+            if status.sim_time_ns > self.last_stamp:
+                break
+            self.link.wait_status("after_tick", status.tick, min(0.25, max(0.0, end - time.monotonic())))
         stamp = int(status.sim_time_ns)
         if self.record_from is None:
             # The bag starts at the first complete tick: before it, the output readers may have
             # matched the node at different ticks (a joint_states without its status).
             self.record_from = stamp
-            self.reader.forget_before(stamp)
-        js, ee, obj, images = self.reader.tick(stamp, timeout, lambda: None, exact_images=self.lockstep)
+        tick = self._wait(lambda t: self.link.wait_tick(stamp, t, self.lockstep, 0.05),
+                          max(0.0, end - time.monotonic()), f"state of the tick at {stamp} ns")
+        self.drain()
         if self.recorder is not None:
-            self.reader.record(self.recorder, stamp)
+            self._record(stamp)
         self.last_stamp = stamp
-        for name, image in images.items():
+        for name, image in zip(self.cameras, tick.images):
             frames = self.frames[name]
             if not frames or stamp - frames[-1][0] >= self.stride[name] * status.period_ns:
-                frames.append((stamp, image))
+                frames.append((stamp, np.array(image)))  # a copy: the GIF outlives the link's frame
             if len(frames) > self.GIF_FRAMES:  # a long run: every other frame, and half as many from now on
                 del frames[1::2]
                 self.stride[name] *= 2
-        return stamp, snapshot_from(js, ee, obj)
+        return stamp, snapshot_from(tick)
 
 
-def snapshot_from(js, ee, obj):
-    """The scripted pick's input (openral_hal.Snapshot) from one tick's samples."""
+@dataclass
+class _Stamp:
+    sec: int
+    nanosec: int
+
+
+@dataclass
+class _Header:
+    stamp: _Stamp
+
+
+class _JointStates:
+    """A joint_states of the link's history as trajectory_digest reads one."""
+
+    def __init__(self, stamp: int, position: list, velocity: list) -> None:
+        self.header = _Header(_Stamp(stamp // 1_000_000_000, stamp % 1_000_000_000))
+        self.position, self.velocity = position, velocity
+
+
+def snapshot_from(tick):
+    """The scripted pick's input (openral_hal.Snapshot) from one tick's state (openral_hal.TickState)."""
     snap = hal.Snapshot()
-    snap.sim_time_ns = stamp_ns(js)
-    snap.position = list(js.position)
-    snap.base_pose = list(js.position[0:3])
-    snap.gripper_opening = js.position[10]
-    p, q = ee.pose.position, ee.pose.orientation
-    snap.ee_position = [p.x, p.y, p.z]
-    snap.ee_orientation = [q.x, q.y, q.z, q.w]
-    if obj is not None:
-        o = obj.pose
+    snap.sim_time_ns = tick.stamp_ns
+    position = list(tick.position)
+    snap.position = position
+    snap.base_pose = position[0:3]
+    snap.gripper_opening = position[10]
+    ee = list(tick.ee)
+    snap.ee_position = ee[:3]
+    snap.ee_orientation = ee[3:]
+    if tick.obj is not None:
+        o = list(tick.obj)
         snap.has_object = True
-        snap.object_position = [o.position.x, o.position.y, o.position.z]
-        snap.object_orientation = [o.orientation.x, o.orientation.y, o.orientation.z, o.orientation.w]
+        snap.object_position = o[:3]
+        snap.object_orientation = o[3:]
     return snap
 
 
@@ -217,23 +272,24 @@ def carry_delta(snap, target_in_base: np.ndarray) -> list:
 
 class Policy:
     """The scripted pick as a policy with a flat action: the script's TickCommand packed into the
-    node's default (ADR 10-D) layout, the env action a learned policy would output; the
-    dispatcher splits it back into the typed chunks of one trace."""
+    node's default (ADR 10-D) layout, the env action a learned policy would output; the link
+    splits it back into the typed chunks of one trace."""
 
     def __init__(self, robot_yaml: Path) -> None:
-        self.packer = hal.Packer(hal.RobotDescription.load(str(robot_yaml)))
-        self.dispatcher = Dispatcher.from_robot_yaml(robot_yaml)
+        description = hal.RobotDescription.load(str(robot_yaml))
+        self.packer = hal.Packer(description)
+        # Chunks a trace carries: one per commanded surface of the layout.
+        self.chunk_count = len({s.source for s in description.layout("").slices} - {hal.SliceSource.CONSTANT})
 
     def action(self, cmd) -> np.ndarray:
         return self.packer.pack(cmd)
 
 
-def send(client: HalClient, run: Run, trace: int, chunks: Trace, recorder=None, seen_ns: int = 0) -> None:
-    """One trace; with a recorder, its chunks go into the bag stamped with the sim time of the
-    state the policy computed them from."""
-    record = (lambda topic, sample: recorder.write_chunk(topic, sample, seen_ns)) if recorder else None
-    run.sent_at[trace] = chunks.send(client, trace, on_write=record)
-    run.sent_chunks += chunks.chunk_count
+def send(link, run: Run, trace: int, action, chunk_count: int) -> None:
+    """One trace from the flat action (a recording link puts its chunks in the bag)."""
+    link.send(action, trace)
+    run.sent_at[trace] = time.monotonic_ns()
+    run.sent_chunks += chunk_count
 
 
 def twin_command(tick: int):
@@ -266,11 +322,16 @@ def run_demo(args) -> int:
     t_start = time.monotonic()
     node = None if args.no_node else start_node(args, out_dir)
     run = Run(args.backend)
-    client = HalClient(args.domain, namespace=args.namespace)
+    # Enclave /policy (ROS_SECURITY_* as the node reads them); the node's default layout.
+    link = hal.PolicyLink(args.domain, namespace=args.namespace, robot_yaml=str(ROBOT_YAML), history=True)
+    # Recording from before the node matches: the first samples come at once, and a lockstep node
+    # sends its initial tick again only until the first trace.
+    link.recording = bool(args.record)
     recorder = None
     try:
-        client.wait_matched(timeout=15)
-        obs = Observer(client, args.namespace, args.lockstep)
+        if not link.wait_matched(15.0):
+            raise NodeError(f"the link's chunk writers matched no node on domain {args.domain} within 15 s")
+        obs = Observer(link, args.lockstep)
         if args.record:
             from openral_client.bag import BagRecorder
             recorder = BagRecorder(Path(args.record), storage=args.record_storage)
@@ -318,7 +379,7 @@ def run_demo(args) -> int:
             if name in ("FAILED", "DONE"):
                 break
             trace += 1
-            send(client, run, trace, policy.dispatcher.dispatch(policy.action(cmd)), recorder, snap.sim_time_ns)
+            send(link, run, trace, policy.action(cmd), policy.chunk_count)
             run.ticks.append(Tick((snap.sim_time_ns - s0) / 1e9, name, list(snap.ee_position), snap.gripper_opening,
                                   list(snap.base_pose), snap.object_position[2] if snap.has_object else math.nan,
                                   list(snap.position[3:10]), list(snap.position),
@@ -363,8 +424,34 @@ def run_demo(args) -> int:
         (out_dir / f"summary-{tag(args)}.json").write_text(json.dumps(summary, indent=2))
         return 0 if summary["success"] else 1
     finally:
+        link.close()
         if node is not None and node.poll() is None:
             node.kill()
+
+
+def conserved(status) -> bool:
+    return status.conserved()
+
+
+def dropped_by_reason(status) -> dict[str, int]:
+    from openral_client.env import DROP_REASONS
+
+    return {DROP_REASONS[i]: int(n) for i, n in enumerate(status.dropped) if n}
+
+
+def first_tick_stamps(statuses) -> dict[int, int]:
+    """Trace id -> sim-time stamp of the first tick whose rows came from it."""
+    first: dict[int, int] = {}
+    for s in statuses:
+        if s.trace_id:
+            first.setdefault(s.trace_id, s.sim_time_ns)
+    return first
+
+
+def trace_latencies_ms(sent_at: dict, first_stamp: dict, js_arrival: dict) -> list:
+    """Last chunk written -> arrival of the joint_states of the tick that applied it [ms]."""
+    return [(js_arrival[first_stamp[t]] - sent) / 1e6 for t, sent in sent_at.items()
+            if t in first_stamp and first_stamp[t] in js_arrival]
 
 
 def summarize(args, run, last, statuses, lat, arm0, snap, lift_max, hold_lift, final_lift, wall) -> dict:
@@ -410,7 +497,8 @@ def summarize(args, run, last, statuses, lat, arm0, snap, lift_max, hold_lift, f
         summary["twin"] = {
             "arm_joint_change_max_rad": arm_moved,
             "cartesian_deltas_sent": sum(1 for t in run.ticks if t.phase in ("REACH", "LIFT")),
-            "cartesian_deltas_recorded": sorted({tuple(x.last_cartesian_delta) for x in statuses} - {(0.0,) * 6}),
+            "cartesian_deltas_recorded": sorted({tuple(map(float, x.last_cartesian_delta)) for x in statuses}
+                                                - {(0.0,) * 6}),
             "base_forward_m": base_span,
             "gripper_min_m": closed,
         }
@@ -496,7 +584,7 @@ def main() -> int:
         return run_demo(args)
     with tempfile.TemporaryDirectory(prefix="openral-keystore-") as keystore:
         subprocess.run(["bash", str(REPO / "scripts" / "keystore.sh"), keystore], check=True)
-        # The node runs as its default enclave /panda_mobile_hal, HalClient as /policy.
+        # The node runs as its default enclave /panda_mobile_hal, the policy link as /policy.
         os.environ.update(security_env(keystore))
         os.environ.pop("ROS_SECURITY_ENCLAVE_OVERRIDE", None)
         log(f"[setup] DDS Security on (Enforce): node /panda_mobile_hal, client /policy, keystore {keystore}")
