@@ -112,31 +112,50 @@ class Arrivals:
 
 def end_to_end(exe: Path, domain: int, rate: int, traces: int, cpu: dict | None = None,
                rows: list | None = None) -> list[float]:
-    """Latencies [ms]; `cpu` gets the node's and this process's CPU use [%] while traces flowed,
-    `rows` the per-trace timestamps for e2e_breakdown.breakdown()."""
+    """Latencies [ms] of the Python client (openral_hal.PolicyLink, the one transport the
+    project's clients use); `cpu` gets the node's and this process's CPU use [%] while traces
+    flowed, `rows` the per-trace timestamps for e2e_breakdown.breakdown(). As bench/e2e_client
+    does, joint_states is stamped where it is taken: in the link's listener."""
+    import openral_hal
+
     proc = start_node(exe, domain, rate)
     try:
-        client = HalClient(domain)
-        client.wait_matched()
-        arrivals = Arrivals(client)
+        link = openral_hal.PolicyLink(domain, robot_yaml=str(REPO / "config" / "panda_mobile" / "robot.yaml"),
+                                      history=True)
+        if not link.wait_matched(10.0):
+            raise TimeoutError("the link's chunk writers matched no node")
+        # The default layout: base (vx vy wz), arm OSC delta, gripper opening: three chunks.
+        action = [0.05, 0.0, 0.0, 0.1, 0.0, 0.0, 0.0, 0.0, 0.0, 0.04]
         period = 1.0 / rate
         sent: dict[int, int] = {}
         rng = random.Random(1)
         time.sleep(0.5)
+        link.take_history()
         t0, node0, own0 = time.monotonic(), cpu_seconds(proc.pid), time.process_time()
         for trace in range(1, traces + 1):
-            sent[trace] = client.send_trace(
-                trace, cartesian=[[0.1, 0, 0, 0, 0, 0]], gripper=[0.04], body_twist=[[0.05, 0, 0, 0, 0, 0]])
+            link.send(action, trace)
+            sent[trace] = time.monotonic_ns()
             time.sleep(period * (2 + rng.random()))  # a fresh trace every 2-3 ticks, random phase
         wall = time.monotonic() - t0
         if cpu is not None:
             cpu["node"] = 100 * (cpu_seconds(proc.pid) - node0) / wall
             cpu["client"] = 100 * (time.process_time() - own0) / wall
         time.sleep(0.5)
-        arrivals.stop()
+        statuses, joint_states = link.take_history()
+        link.close()
+        js_arrival: dict[int, int] = {}
+        for r in joint_states:
+            js_arrival.setdefault(r.stamp_ns, r.arrival_ns)
+        ticks = {s.tick: (s.sim_time_ns, list(s.phases)) for s in statuses}
+        tick_by_trace: dict[int, int] = {}
+        status_by_trace: dict[int, int] = {}
+        for s in statuses:
+            if s.trace_id:
+                tick_by_trace.setdefault(s.trace_id, s.tick)
+                status_by_trace.setdefault(s.trace_id, s.sim_time_ns)
         if rows is not None:
-            rows.extend(rows_from(sent, arrivals.tick_by_trace, arrivals.ticks, arrivals.joint_states))
-        return trace_latencies_ms(sent, arrivals.status_by_trace, arrivals.joint_states)
+            rows.extend(rows_from(sent, tick_by_trace, ticks, js_arrival))
+        return trace_latencies_ms(sent, status_by_trace, js_arrival)
     finally:
         stop_node(proc)
 

@@ -208,7 +208,7 @@ def e2e(a, build: Path, traces: int, res: dict) -> None:
         goal50, goal99 = goals(rate, rtt)
         res["e2e"][rate] = {"cpp": cpp, "python": py_r, "goal_p50_ms": goal50, "goal_p99_ms": goal99}
         report(f"e2e {rate} Hz, C++ client", cpp, rate, rtt)
-        report(f"e2e {rate} Hz, Python client", py_r, rate, rtt)
+        report(f"e2e {rate} Hz, Python client (PolicyLink)", py_r, rate, rtt)
     # The tick's wake-up lateness spun away (--spin-us): what it buys with the policy on the same 2 cores.
     spin = res["e2e"]["500_spin"] = cpp_run(a.domain + 7, 500, "--spin-us", str(SPIN_US))
     report(f"e2e 500 Hz, C++ client, node --spin-us {SPIN_US}", spin, 500, rtt)
