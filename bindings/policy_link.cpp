@@ -144,7 +144,7 @@ void with_sample(ddsi_serdata * sd, const dds_topic_descriptor_t & desc, F && us
 extern "C" void link_on_data(dds_entity_t reader, void * arg)
 {
   auto * slot = static_cast<PolicyLink::ReaderSlot *>(arg);
-  slot->link->on_data(reader, *slot);
+  if (slot->ready.load(std::memory_order_acquire)) slot->link->on_data(reader, *slot);
 }
 
 char kFrameId[] = "base_link";
@@ -204,8 +204,7 @@ PolicyLink::PolicyLink(const LinkOptions & options)
     // Readers last: their listeners may run as soon as they exist.
     const auto reader = [&](Output o, const dds_topic_descriptor_t * d, const char * ros_name,
                             const char * key) {
-      slots_.push_back(std::make_unique<ReaderSlot>(ReaderSlot{this, o, 0, key}));
-      make_reader(d, ros_name, slots_.back().get(), 64);
+      make_reader(d, ros_name, add_slot(o, 0, key), 64);
     };
     reader(Output::kJointStates, &sensor_msgs_msg_dds__JointState__desc, topics::kJointStates,
            "joint_states");
@@ -232,6 +231,19 @@ void PolicyLink::close()
   // Deleting the participant waits for listeners in progress (they take mutex_: not held here).
   if (dp > 0) dds_delete(dp);
   arrived_.notify_all();
+}
+
+PolicyLink::ReaderSlot * PolicyLink::add_slot(Output output, std::size_t index,
+                                              const std::string & key)
+{
+  auto slot = std::make_unique<ReaderSlot>();
+  slot->link = this;
+  slot->output = output;
+  slot->index = index;
+  slot->key = key;
+  slot->ready.store(true, std::memory_order_release);
+  slots_.push_back(std::move(slot));
+  return slots_.back().get();
 }
 
 dds_entity_t PolicyLink::make_reader(const dds_topic_descriptor_t * type, const std::string & ros,
@@ -411,8 +423,8 @@ void PolicyLink::open_cameras(const std::vector<std::string> & names)
   }
   for (std::size_t i = 0; i < names.size(); ++i) {
     const std::string key = "camera/" + names[i];
-    slots_.push_back(std::make_unique<ReaderSlot>(ReaderSlot{this, Output::kImage, i, key}));
-    make_reader(&sensor_msgs_msg_dds__Image__desc, key + "/image_raw", slots_.back().get(), 4);
+    make_reader(&sensor_msgs_msg_dds__Image__desc, key + "/image_raw",
+                add_slot(Output::kImage, i, key), 4);
   }
 }
 
@@ -616,9 +628,9 @@ void PolicyLink::set_recording(bool on)
   };
   for (std::size_t i = 0; i < 3; ++i) {
     const auto & c = chunks[i];
-    slots_.push_back(std::make_unique<ReaderSlot>(ReaderSlot{this, Output::kChunk, i, c.key}));
+    ReaderSlot * slot = add_slot(Output::kChunk, i, c.key);
     try {
-      make_reader(c.type, c.ros, slots_.back().get(), 64);
+      make_reader(c.type, c.ros, slot, 64);
     } catch (const std::runtime_error &) {
       slots_.pop_back();
     }

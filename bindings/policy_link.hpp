@@ -232,6 +232,9 @@ public:
     Output output{Output::kStatus};
     std::size_t index{0};  ///< camera index, or chunk writer index for kChunk
     std::string key;       ///< RecordedSample::key
+    /// Stored (release) once the fields are set, loaded (acquire) by the listener: the hand-off
+    /// goes through Cyclone, whose synchronisation ThreadSanitizer cannot see.
+    std::atomic<bool> ready{false};
   };
   /// Take everything `reader` holds (a listener's body, on Cyclone's receive thread). Not for
   /// callers; not tick-safe (allocates).
@@ -247,6 +250,8 @@ private:
     std::array<double, 11> position{};
     std::array<double, 11> velocity{};
   };
+  /// A reader's listener argument, owned by slots_. Setup, not tick-safe.
+  ReaderSlot * add_slot(Output output, std::size_t index, const std::string & key);
   dds_entity_t make_reader(const dds_topic_descriptor_t * type, const std::string & name,
                            ReaderSlot * slot, std::int32_t depth);
   template <class T>
