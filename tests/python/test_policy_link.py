@@ -300,3 +300,27 @@ def test_a_link_without_a_node_says_so():
         openral_hal.PolicyLink(fresh_domain(), robot_yaml=str(ROBOT_YAML), layout="no_such_layout")
     with pytest.raises(openral_hal.ConfigError, match="namespace"):
         openral_hal.PolicyLink(fresh_domain(), namespace="/bad//ns", robot_yaml=str(ROBOT_YAML))
+
+
+def test_history_keeps_every_status_and_joint_states_with_their_arrival(lockstep_node):
+    domain, _ = lockstep_node
+    link = _link(domain, history=True)
+    trace = link.wait_status("any", 0, 10.0).last_applied_trace_id
+    link.take_history()
+    for _ in range(6):
+        trace += 1
+        status, _ = link.step(_action(base=(0.2, 0, 0)), trace, 10.0)
+    link.wait_status("after_tick", 10**18, 0.2)
+    statuses, joint_states = link.take_history()
+    ticks = [s.tick for s in statuses]
+    assert ticks == sorted(ticks) and set(range(status.tick - 5, status.tick + 1)) <= set(ticks)
+    assert [s.trace_id for s in statuses if s.tick > status.tick - 6] == list(range(trace - 5, trace + 1))
+    assert all(s.physics_steps == s.tick and s.backend == "mujoco" for s in statuses)
+    stamps = {r.stamp_ns for r in joint_states}
+    assert {s.sim_time_ns for s in statuses} <= stamps
+    by_stamp = {r.stamp_ns: r for r in joint_states}
+    last = by_stamp[status.sim_time_ns]
+    assert list(last.position) == list(link.wait_tick(status.sim_time_ns, 1.0).position)
+    assert all(r.arrival_ns > 0 for r in joint_states)
+    assert link.take_history() == ([], [])  # taken once
+    link.close()
