@@ -14,6 +14,7 @@
 #include "openral_hal/config_error.hpp"
 #include "openral_hal/packer.hpp"
 #include "openral_sim/joint_limiter.hpp"
+#include "openral_sim/ros_mujoco_state.hpp"
 #include "osc_controller.hpp"
 #include "substep_plan.hpp"
 
@@ -148,24 +149,8 @@ struct MujocoBackend::Impl
       mj_resetData(m, d);
     }
     if (state != nullptr) {
-      for (std::size_t i = 0; i < static_cast<std::size_t>(kBaseJoints); ++i) {
-        d->qpos[map.qpos[i]] = state->base_pose[i];
-      }
-      for (std::size_t k = 0; k < static_cast<std::size_t>(kArmJoints); ++k) {
-        d->qpos[map.qpos[static_cast<std::size_t>(kBaseJoints) + k]] = state->arm[k];
-      }
-      if (map.object_qpos >= 0) {
-        // MuJoCo's free joint is x y z qw qx qy qz; the request's is ROS order (qw last).
-        const std::array<double, 7> & o = state->object_pose;
-        double * q = d->qpos + map.object_qpos;
-        q[0] = o[0];
-        q[1] = o[1];
-        q[2] = o[2];
-        q[3] = o[6];
-        q[4] = o[3];
-        q[5] = o[4];
-        q[6] = o[5];
-      }
+      write_base_and_arm(map, state->base_pose, state->arm, d->qpos);
+      write_object_pose(map, state->object_pose, d->qpos);
     }
     mj_forward(m, d);
     arm_joint_mode = false;
@@ -175,7 +160,7 @@ struct MujocoBackend::Impl
     base_twist = {};
     base_ctrl = {};
     last_delta = {};
-    gripper_opening = d->qpos[map.finger_qpos[0]] + d->qpos[map.finger_qpos[1]];
+    gripper_opening = read_gripper(map, d->qpos);
     gripper_reference = gripper_opening;
     for (int k = 0; k < kArmJoints; ++k) {
       arm_target[static_cast<std::size_t>(k)] =
@@ -375,7 +360,7 @@ struct MujocoBackend::Impl
       out.effort[i] = d->actuator_force[map.actuator[i]];
     }
     const std::size_t g = hal::kJointCount - 1;
-    out.position[g] = d->qpos[map.finger_qpos[0]] + d->qpos[map.finger_qpos[1]];
+    out.position[g] = read_gripper(map, d->qpos);
     out.velocity[g] = d->qvel[map.finger_dof[0]] + d->qvel[map.finger_dof[1]];
     // Force conjugate to the opening with symmetric fingers: the mean finger force.
     out.effort[g] = 0.5 * (d->actuator_force[map.finger_actuator[0]] +
@@ -388,13 +373,8 @@ struct MujocoBackend::Impl
     }
     mjtNum quat[4];
     mju_mat2Quat(quat, d->site_xmat + 9 * site);
-    out.ee_orientation = {quat[1], quat[2], quat[3], quat[0]};
-    if (map.object_qpos >= 0) {
-      const double * q = d->qpos + map.object_qpos;
-      out.has_object = true;
-      out.object_position = {q[0], q[1], q[2]};
-      out.object_orientation = {q[4], q[5], q[6], q[3]};
-    }
+    out.ee_orientation = xyzw_from_wxyz(quat);
+    out.has_object = read_object_pose(map, d->qpos, out.object_position, out.object_orientation);
     out.last_cartesian_delta = last_delta;
   }
 };
