@@ -17,10 +17,14 @@
 namespace openral::hal
 {
 
-namespace action_chunk = openral_msgs::msg::ActionChunk_Constants;
+/// The chunk limits are ChunkHeader.msg's constants (idl/openral_msgs/msg/).
 namespace chunk_limits = openral_msgs::msg::ChunkHeader_Constants;
+inline constexpr std::size_t kMaxHorizon = chunk_limits::MAX_HORIZON;
+inline constexpr std::size_t kMaxChunksPerTrace = chunk_limits::MAX_CHUNK_COUNT;
 
-/// Control surfaces; the values are ActionChunk.msg's constants (idl/openral_msgs/msg/).
+namespace action_chunk = openral_msgs::msg::ActionChunk_Constants;
+inline constexpr std::size_t kModeCount = std::size(action_chunk::kAll);
+/// Control surfaces; the values are ActionChunk.msg's constants.
 enum class Mode : std::uint8_t
 {
   kJointPosition = action_chunk::JOINT_POSITION,
@@ -28,12 +32,8 @@ enum class Mode : std::uint8_t
   kGripperPosition = action_chunk::GRIPPER_POSITION,
   kBodyTwist = action_chunk::BODY_TWIST,
 };
-inline constexpr std::size_t kModeCount = std::size(action_chunk::kAll);
 static_assert(kModeCount == 4 && static_cast<std::size_t>(Mode::kBodyTwist) == kModeCount,
               "mode_index() and the typed chunks need the modes 1..4 of ActionChunk.msg");
-/// The chunk limits are ChunkHeader.msg's constants.
-inline constexpr std::size_t kMaxHorizon = chunk_limits::MAX_HORIZON;
-inline constexpr std::size_t kMaxChunksPerTrace = chunk_limits::MAX_CHUNK_COUNT;
 static_assert(kMaxChunksPerTrace == kModeCount, "a trace holds at most one chunk per mode");
 /// Bounded names so a chunk stays a plain fixed-size struct that can cross a wait-free queue.
 inline constexpr std::size_t kMaxNameLength = chunk_limits::MAX_NAME_LENGTH;
