@@ -104,6 +104,11 @@ std::optional<std::array<double, 17>> initial_state(const py::object & state)
 
 void bind_policy_link(py::module_ & m)
 {
+  // pybind11 looks numpy's C API up once, in a function-local static whose initializer imports
+  // numpy: done first from two threads (envs built side by side), one waits on the static's guard
+  // holding the GIL while the other, inside the import, waits for the GIL. Look it up here, at
+  // import time, under the GIL and on one thread.
+  (void)py::dtype::of<std::uint64_t>();
   py::class_<InvertedRow>(m, "InvertedRow", "One action row as commands (SlotInverse.invert).")
       .def_property_readonly("cartesian",
                              [](const InvertedRow & r) { return to_numpy(r.cartesian); })
