@@ -1,4 +1,4 @@
-"""The policy loop against its floors, side by side in one run (issue 29's figures): steps per
+"""The policy loop against its floors, side by side in one run: steps per
 second of
 
   floor          openral_hal.MujocoBackend.step in-process, robosuite's 12-D action, 20 Hz (25 substeps)
