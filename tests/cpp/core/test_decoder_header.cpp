@@ -85,6 +85,7 @@ TEST_F(DecoderTest, undeclared_ee_name_is_refused_as_unknown_ee)
   GripperWire w;
   w.msg.header.ee_name = const_cast<char *>("left_hand");
   const Refusal why = expect_refused(w.msg, DropReason::kUnknownEe);
+  EXPECT_EQ(why.mode, static_cast<std::uint8_t>(Mode::kGripperPosition));
   EXPECT_EQ(why.trace_id, 42u);
 }
 
