@@ -198,7 +198,7 @@ class Bad:
     Bad(["--backend", "gazebo"], "--backend"),
     Bad(["--no-such-flag"], "--no-such-flag"),
     Bad(["--config", "/nonexistent/node.yaml"], "/nonexistent/node.yaml"),
-    Bad(["--rate", "3"], "rate_hz"),
+    Bad(["--rate", "0"], "not in range"),
     Bad(["--require-rt", "--cpu", "100000", "--duration", "1"], "CPU 100000"),
 ], ids=lambda b: " ".join(b.args))
 def test_bad_flags_exit_nonzero_naming_the_problem(build_dir, bad):

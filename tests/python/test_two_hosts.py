@@ -50,16 +50,21 @@ def test_pick_demo_across_two_hosts(hosts, build_dir, tmp_path):
 
 
 def test_nothing_crosses_without_the_peer(hosts, build_dir):
-    """The isolation is real: a policy whose config names no reachable peer finds no node."""
+    """The isolation is real: with neither side's config naming the other, no multicast or other
+    path lets them find each other. (One side naming the other is enough to match: discovery is
+    two-way, so the node must not name the policy either.)"""
     robot, policy = hosts
     domain = fresh_domain()
-    node = subprocess.Popen(robot.cmd(str(node_executable(build_dir)), "--domain", str(domain)),
-                            env=robot.env(child_env()), stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT)
+    nobody = "10.231.255.254"  # an address of the veth pair's subnet that no host has
+    node_env = robot.env(child_env())
+    node_env["OPENRAL_DDS_PEER"] = nobody
+    node = subprocess.Popen(robot.cmd(str(node_executable(build_dir)), "--domain", str(domain), "--cameras", "none"),
+                            env=node_env, stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT)
     try:
         probe = ("from openral_client.client import HalClient; "
                  f"c = HalClient({domain}); c.wait_matched(timeout=4)")
         env = policy.env(child_env())
-        env["OPENRAL_DDS_PEER"] = "10.231.255.254"  # nobody there
+        env["OPENRAL_DDS_PEER"] = nobody
         r = subprocess.run(policy.cmd(sys.executable, "-c", probe), env=env, capture_output=True, text=True, timeout=30)
     finally:
         node.send_signal(signal.SIGTERM)

@@ -173,7 +173,7 @@ def test_hal_status(ts):
     assert fields == extra, "HalStatus.idl and HalStatus.msg disagree on field names"
     # Sequences by name, every other field not set above is a number: 0.
     v.update(camera_names=["robot0_eye_in_hand", "robot0_agentview_left"], frames_rendered=[2**40 + 1, 7],
-             frames_skipped=[0, 3])
+             frames_skipped=[0, 3], camera_rate_hz=[20.0, 16.666666666666668])
     v.update({k: 0 for k in fields - set(v)})
     c = om.HalStatus_(header=c_header(7, 8, ""), **v)
     rv = dict(v)
@@ -182,6 +182,7 @@ def test_hal_status(ts):
     rv["last_cartesian_delta"] = np.array(v["last_cartesian_delta"])
     rv["frames_rendered"] = np.array(v["frames_rendered"], dtype=np.uint64)
     rv["frames_skipped"] = np.array(v["frames_skipped"], dtype=np.uint64)
+    rv["camera_rate_hz"] = np.array(v["camera_rate_hz"])
     r = ts.types["openral_msgs/msg/HalStatus"](header=r_header(ts, 7, 8, ""), **rv)
     same_bytes(ts, c, r, "openral_msgs/msg/HalStatus")
 
