@@ -42,7 +42,7 @@ from openral_client.cameras import CameraReader  # noqa: E402
 from openral_client.client import HalClient, conserved, take_all, valid  # noqa: E402
 
 MIB = 1024.0 * 1024.0
-LIVE_HEAP = struct.Struct("<qqQQQ")  # tests/cpp/tools/live_heap.h: bytes, blocks, allocations, frees, pid
+LIVE_HEAP = struct.Struct("<qqQQQq")  # tests/cpp/tools/live_heap.h: bytes, blocks, allocations, frees, pid, small
 
 
 def rss_bytes(pid: int) -> int:
@@ -74,8 +74,8 @@ class LiveHeap:
         self._m = mmap.mmap(self._f.fileno(), LIVE_HEAP.size)
 
     def read(self) -> dict:
-        b, blocks, allocs, frees, pid = LIVE_HEAP.unpack(self._m[:LIVE_HEAP.size])
-        return {"bytes": b, "blocks": blocks, "allocations": allocs, "frees": frees, "pid": pid}
+        b, blocks, allocs, frees, pid, small = LIVE_HEAP.unpack(self._m[:LIVE_HEAP.size])
+        return {"bytes": b, "blocks": blocks, "allocations": allocs, "frees": frees, "pid": pid, "small": small}
 
 
 class Policy(threading.Thread):
@@ -178,7 +178,7 @@ def main() -> int:
                     statuses.append(got[-1])
             status = policy.last_status if policy else (statuses[-1] if statuses else None)
             h = heap.read()
-            s = {"t": now, "rss": rss_bytes(proc.pid), "live": h["bytes"], "blocks": h["blocks"],
+            s = {"t": now, "rss": rss_bytes(proc.pid), "live": h["bytes"], "small": h["small"], "blocks": h["blocks"],
                  "frames_received": sub.frames if sub else 0,
                  "tick": status.tick if status else 0,
                  "rendered": list(status.frames_rendered) if status else []}
@@ -207,7 +207,7 @@ def main() -> int:
         "live_slope_mib_per_h": round(slope_per_hour([(s["t"], s["live"]) for s in window]), 4),
         "rss_after_warmup_mib": round(first["rss"] / MIB, 2), "rss_end_mib": round(last["rss"] / MIB, 2),
         "live_after_warmup_bytes": first["live"], "live_end_bytes": last["live"],
-        "live_growth_bytes": last["live"] - first["live"],
+        "live_growth_bytes": last["live"] - first["live"], "small_growth_bytes": last["small"] - first["small"],
         "live_blocks_after_warmup": first["blocks"], "live_blocks_end": last["blocks"],
         "ticks": int(final.tick), "overruns": int(final.overruns), "missed_ticks": int(final.missed_ticks),
         "received": int(final.received), "applied": int(final.applied), "pending": int(final.pending),
@@ -222,7 +222,8 @@ def main() -> int:
     print(f"  RSS        {result['rss_after_warmup_mib']:.2f} -> {result['rss_end_mib']:.2f} MiB, "
           f"slope {result['rss_slope_mib_per_h']:+.3f} MiB/h (goal <= 0.1)")
     print(f"  live heap  {first['live']} -> {last['live']} bytes ({result['live_growth_bytes']:+d}), "
-          f"slope {result['live_slope_mib_per_h']:+.4f} MiB/h; blocks {first['blocks']} -> {last['blocks']}")
+          f"slope {result['live_slope_mib_per_h']:+.4f} MiB/h; in blocks < 64 KiB {result['small_growth_bytes']:+d}; "
+          f"blocks {first['blocks']} -> {last['blocks']}")
     print(f"  chunks     sent {result['sent']}, received {result['received']}, applied {result['applied']}, "
           f"pending {result['pending']}, dropped {result['dropped']}, conservation "
           f"{'ok' if result['conserved'] else 'BROKEN'}")

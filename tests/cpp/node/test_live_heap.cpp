@@ -51,6 +51,7 @@ namespace
 struct Growth
 {
   std::int64_t bytes{0};
+  std::int64_t small_bytes{0};  ///< in blocks under LIVE_HEAP_SMALL
   std::int64_t blocks{0};
   std::uint64_t traces{0};  ///< traces sent after the warm-up
   std::uint64_t images{0};  ///< camera images the policy took
@@ -113,6 +114,10 @@ public:
     return __atomic_load_n(&heap_->pid, __ATOMIC_ACQUIRE) == std::uint64_t(pid_);
   }
   std::int64_t bytes() const { return __atomic_load_n(&heap_->bytes, __ATOMIC_RELAXED); }
+  std::int64_t small_bytes() const
+  {
+    return __atomic_load_n(&heap_->small_bytes, __ATOMIC_RELAXED);
+  }
   std::int64_t blocks() const { return __atomic_load_n(&heap_->blocks, __ATOMIC_RELAXED); }
   std::uint64_t allocations() const
   {
@@ -298,10 +303,13 @@ Growth live_heap_growth(const std::vector<std::string> & args, const char * came
     return g;
   }
   EXPECT_TRUE(node.counted()) << "live_heap.so is not counting the node";
-  std::int64_t first_bytes = INT64_MAX;
-  std::int64_t first_blocks = INT64_MAX;
-  std::int64_t last_bytes = INT64_MAX;
-  std::int64_t last_blocks = INT64_MAX;
+  Growth first{INT64_MAX, INT64_MAX, INT64_MAX};
+  Growth last{INT64_MAX, INT64_MAX, INT64_MAX};
+  const auto take_min = [&node](Growth & m) {
+    m.bytes = std::min(m.bytes, node.bytes());
+    m.small_bytes = std::min(m.small_bytes, node.small_bytes());
+    m.blocks = std::min(m.blocks, node.blocks());
+  };
   const std::uint64_t allocations_before = node.allocations();
   for (int t = 1; t <= ticks; ++t) {
     if (!policy.step(static_cast<std::uint64_t>(t))) {
@@ -309,11 +317,9 @@ Growth live_heap_growth(const std::vector<std::string> & args, const char * came
       return g;
     }
     if (t > warmup && t <= warmup + window) {
-      first_bytes = std::min(first_bytes, node.bytes());
-      first_blocks = std::min(first_blocks, node.blocks());
+      take_min(first);
     } else if (t > ticks - window) {
-      last_bytes = std::min(last_bytes, node.bytes());
-      last_blocks = std::min(last_blocks, node.blocks());
+      take_min(last);
     }
   }
   // The counter is live: the node allocates off the tick (DDS samples) all along.
@@ -323,13 +329,16 @@ Growth live_heap_growth(const std::vector<std::string> & args, const char * came
       std::accumulate(std::begin(s.dropped), std::end(s.dropped), std::uint64_t{0});
   EXPECT_EQ(s.received, s.applied + s.pending + dropped);
   EXPECT_EQ(s.applied, 3U * static_cast<std::uint64_t>(ticks));
-  g.bytes = last_bytes - first_bytes;
-  g.blocks = last_blocks - first_blocks;
+  g.bytes = last.bytes - first.bytes;
+  g.small_bytes = last.small_bytes - first.small_bytes;
+  g.blocks = last.blocks - first.blocks;
   g.traces = static_cast<std::uint64_t>(ticks - warmup - window);
   g.images = policy.images();
-  std::printf("live heap over %llu traces after the warm-up: %+lld bytes, %+lld blocks\n",
-              static_cast<unsigned long long>(g.traces), static_cast<long long>(g.bytes),
-              static_cast<long long>(g.blocks));
+  std::printf(
+      "live heap over %llu traces after the warm-up: %+lld bytes (%+lld in small blocks), %+lld "
+      "blocks\n",
+      static_cast<unsigned long long>(g.traces), static_cast<long long>(g.bytes),
+      static_cast<long long>(g.small_bytes), static_cast<long long>(g.blocks));
   return g;
 }
 
@@ -344,11 +353,13 @@ protected:
   }
 };
 
-// A block leaked per trace would be `traces` more blocks: the block bound is a small fraction of
-// that. Blocks in flight at the end of a window (an image's sample waiting for its reader's
-// acknowledgement, a frame's GL buffers: up to ~300 KB) make the byte figure the coarser one.
+// A block leaked per trace would be `traces` more blocks and at least 24 bytes each: both bounds
+// are a small fraction of that. Large blocks in flight at the end of a window (an image's sample
+// waiting for its reader's acknowledgement, a frame's GL buffers: up to ~600 KB) are why all
+// bytes get only a coarse bound, and why the fine one is on bytes in small blocks.
 constexpr std::int64_t kMaxBlocks = 64;
-constexpr std::int64_t kMaxBytes = 512 * 1024;
+constexpr std::int64_t kMaxSmallBytes = 16 * 1024;
+constexpr std::int64_t kMaxBytes = 2 * 1024 * 1024;
 
 TEST_F(LiveHeap_, twin_node_with_a_policy_does_not_grow_over_20000_ticks)
 {
@@ -357,8 +368,11 @@ TEST_F(LiveHeap_, twin_node_with_a_policy_does_not_grow_over_20000_ticks)
                        nullptr, 20000, 2000, 500);
   ASSERT_GT(g.traces, 15000U);
   EXPECT_LE(g.blocks, kMaxBlocks);
+  EXPECT_LE(g.small_bytes, kMaxSmallBytes);
   EXPECT_LE(g.bytes, kMaxBytes);
-  EXPECT_LT(kMaxBlocks, static_cast<std::int64_t>(g.traces) / 100);  // a leak per trace: fails
+  // A leak per trace breaks both fine bounds.
+  EXPECT_LT(kMaxBlocks, static_cast<std::int64_t>(g.traces) / 100);
+  EXPECT_LT(kMaxSmallBytes, 24 * static_cast<std::int64_t>(g.traces) / 10);
 }
 
 TEST_F(LiveHeap_, mujoco_node_with_cameras_and_a_subscriber_does_not_grow_over_5000_ticks)
@@ -369,8 +383,10 @@ TEST_F(LiveHeap_, mujoco_node_with_cameras_and_a_subscriber_does_not_grow_over_5
   ASSERT_GT(g.traces, 3000U);
   EXPECT_GE(g.images, 5000U / 5 - 10);  // every 5th tick renders (20 Hz of 100 Hz)
   EXPECT_LE(g.blocks, kMaxBlocks);
+  EXPECT_LE(g.small_bytes, kMaxSmallBytes);
   EXPECT_LE(g.bytes, kMaxBytes);
   EXPECT_LT(kMaxBlocks, static_cast<std::int64_t>(g.traces) / 40);
+  EXPECT_LT(kMaxSmallBytes, 24 * static_cast<std::int64_t>(g.traces) / 4);
 }
 
 }  // namespace

@@ -50,7 +50,9 @@ static inline void taken(void * p)
 {
   struct LiveHeap * h = __atomic_load_n(&heap, __ATOMIC_ACQUIRE);
   if (h == NULL || p == NULL) return;
-  __atomic_fetch_add(&h->bytes, (int64_t)malloc_usable_size(p), __ATOMIC_RELAXED);
+  const int64_t n = (int64_t)malloc_usable_size(p);
+  __atomic_fetch_add(&h->bytes, n, __ATOMIC_RELAXED);
+  if (n < LIVE_HEAP_SMALL) __atomic_fetch_add(&h->small_bytes, n, __ATOMIC_RELAXED);
   __atomic_fetch_add(&h->blocks, 1, __ATOMIC_RELAXED);
   __atomic_fetch_add(&h->allocations, 1, __ATOMIC_RELAXED);
 }
@@ -59,7 +61,9 @@ static inline void given_back(void * p)
 {
   struct LiveHeap * h = __atomic_load_n(&heap, __ATOMIC_ACQUIRE);
   if (h == NULL || p == NULL) return;
-  __atomic_fetch_sub(&h->bytes, (int64_t)malloc_usable_size(p), __ATOMIC_RELAXED);
+  const int64_t n = (int64_t)malloc_usable_size(p);
+  __atomic_fetch_sub(&h->bytes, n, __ATOMIC_RELAXED);
+  if (n < LIVE_HEAP_SMALL) __atomic_fetch_sub(&h->small_bytes, n, __ATOMIC_RELAXED);
   __atomic_fetch_sub(&h->blocks, 1, __ATOMIC_RELAXED);
   __atomic_fetch_add(&h->frees, 1, __ATOMIC_RELAXED);
 }
@@ -90,7 +94,12 @@ void * realloc(void * old, size_t n)
   const int64_t before = h ? (int64_t)malloc_usable_size(old) : 0;
   void * p = __libc_realloc(old, n);
   if (h != NULL && p != NULL) {
-    __atomic_fetch_add(&h->bytes, (int64_t)malloc_usable_size(p) - before, __ATOMIC_RELAXED);
+    const int64_t after = (int64_t)malloc_usable_size(p);
+    __atomic_fetch_add(&h->bytes, after - before, __ATOMIC_RELAXED);
+    __atomic_fetch_add(
+        &h->small_bytes,
+        (after < LIVE_HEAP_SMALL ? after : 0) - (before < LIVE_HEAP_SMALL ? before : 0),
+        __ATOMIC_RELAXED);
     __atomic_fetch_add(&h->allocations, 1, __ATOMIC_RELAXED);
   }
   return p;

@@ -3,9 +3,11 @@
 
 /* The shared file of live_heap.c (LD_PRELOAD): what a reader maps to watch another process's
  * live heap. Little-endian 64-bit fields in this order; bench/soak.py reads them with
- * struct.unpack("<qqQQQ"). */
+ * struct.unpack("<qqQQQq"). */
 
 #include <stdint.h>
+
+#define LIVE_HEAP_SMALL 65536 /* bytes */
 
 struct LiveHeap
 {
@@ -13,7 +15,10 @@ struct LiveHeap
   int64_t blocks;       /* live malloc blocks, since the counter started */
   uint64_t allocations; /* malloc & co. calls (realloc included) */
   uint64_t frees;
-  uint64_t pid; /* the counted process: a reader can tell it mapped the right file */
+  uint64_t pid;        /* the counted process: a reader can tell it mapped the right file */
+  int64_t small_bytes; /* the part of `bytes` in blocks under LIVE_HEAP_SMALL: what a leak of one
+                          small block per message grows, without the noise of large buffers in
+                          flight (an image's sample, a frame's GL buffers) */
 };
 
 #endif /* OPENRAL_TESTS__LIVE_HEAP_H_ */
