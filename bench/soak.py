@@ -1,6 +1,6 @@
 """Soak: does the node's memory stay flat under the full load, for as long as you let it run?
 
-The load (issue 28's first row): a real-time MuJoCo node at 100 Hz with node.yaml's cameras, a
+The full load: a real-time MuJoCo node at 100 Hz with node.yaml's cameras, a
 policy sending a three-chunk trace (CARTESIAN_DELTA, GRIPPER_POSITION, BODY_TWIST; 5 rows each,
 zero-mean motions, so the robot stays near home for hours) at 20 Hz, and a subscriber of one
 camera (openral_client.cameras.CameraReader on the Python cyclonedds binding: the same node code
