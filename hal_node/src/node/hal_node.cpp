@@ -86,14 +86,16 @@ void HalNode::configure()
   if (const auto warning = config_.horizon_warning()) {
     spdlog::warn("{}", *warning);
   }
+  std::string domain_config;  // "": Cyclone reads CYCLONEDDS_URI itself
   if (std::getenv("CYCLONEDDS_URI") == nullptr) {
-    // Never let Cyclone fall back to its default (multicast on the external interface).
+    // Never let Cyclone fall back to its default (multicast on the external interface). The
+    // fallback goes to this node's domain alone, not to the process environment.
     if (config_.fallback_cyclone_config.empty()) {
       throw ConfigError(
           "CYCLONEDDS_URI is unset and the node has no loopback-only Cyclone config to fall back "
           "to");
     }
-    setenv("CYCLONEDDS_URI", ("file://" + config_.fallback_cyclone_config.string()).c_str(), 1);
+    domain_config = "file://" + config_.fallback_cyclone_config.string();
     spdlog::info("CYCLONEDDS_URI unset: using the loopback-only config {}",
                  config_.fallback_cyclone_config.string());
   }
@@ -117,6 +119,13 @@ void HalNode::configure()
   loop_ = std::make_unique<TickLoop>(*backend_, layout, config_.accumulator(), *channels_,
                                      config_.status_every_ticks);
   loop_->set_spin_ns(std::int64_t{rt.spin_us} * 1000);
+  if (!domain_config.empty()) {
+    domain_ = dds_create_domain(config_.domain, domain_config.c_str());
+    if (domain_ < 0) {
+      throw ConfigError("DDS: cannot create domain " + std::to_string(config_.domain) + " with " +
+                        domain_config + ": " + dds_strretcode(domain_));
+    }
+  }
   graph_ = std::make_unique<DdsGraph>(config_.domain, config_.command_qos_depth,
                                       config_.node_namespace, participant_qos_.get());
   reader_ = std::make_unique<CommandReader>(*graph_, *description_, *channels_,
@@ -190,8 +199,8 @@ void HalNode::activate()
   activated_once_ = true;
   stop_.store(false);
   tick_done_.store(false);
-  output_thread_ = std::thread([this] { publisher_->run(); });
-  input_thread_ = std::thread([this] { reader_->run(); });
+  state_publisher_thread_ = std::thread([this] { publisher_->run(); });
+  command_reader_thread_ = std::thread([this] { reader_->run(); });
   state_ = State::kActive;
   const std::uint64_t max_ticks = config_.max_ticks();
   spdlog::info(
@@ -237,9 +246,9 @@ void HalNode::deactivate() noexcept
   if (tick_thread_.joinable()) tick_thread_.join();
   reader_->stop();
   resets_->stop();
-  if (input_thread_.joinable()) input_thread_.join();
+  if (command_reader_thread_.joinable()) command_reader_thread_.join();
   publisher_->stop();
-  if (output_thread_.joinable()) output_thread_.join();
+  if (state_publisher_thread_.joinable()) state_publisher_thread_.join();
   state_ = State::kInactive;
 }
 
@@ -252,6 +261,8 @@ void HalNode::shutdown() noexcept
   resets_.reset();
   reader_.reset();
   graph_.reset();
+  if (domain_ > 0) (void)dds_delete(domain_);
+  domain_ = 0;
   loop_.reset();
   channels_.reset();
   camera_feed_.reset();

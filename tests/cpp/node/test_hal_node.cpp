@@ -7,10 +7,13 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <stdexcept>
+#include <string>
 #include <thread>
 
 #include "dds_policy.hpp"
+#include "openral_hal/config_error.hpp"
 #include "openral_hal/node/channels.hpp"
 #include "openral_msgs/msg/HalStatus.h"
 #include "sensor_msgs/msg/JointState.h"
@@ -139,6 +142,26 @@ TEST(HalNode, its_steps_run_in_order_and_once)
   node.shutdown();
   node.shutdown();
   EXPECT_EQ(node.state(), HalNode::State::kFinalized);
+}
+
+TEST(HalNode, without_cyclonedds_uri_the_fallback_config_is_its_domains_not_the_environments)
+{
+  const char * uri = std::getenv("CYCLONEDDS_URI");
+  const std::string saved = uri != nullptr ? uri : "";
+  unsetenv("CYCLONEDDS_URI");
+  {
+    HalNode node(twin_config(testing::own_domain()));
+    node.configure();  // its domain on the loopback-only config
+    EXPECT_EQ(node.state(), HalNode::State::kInactive);
+    EXPECT_EQ(std::getenv("CYCLONEDDS_URI"),
+              nullptr);  // other participants of the process unchanged
+    node.shutdown();
+  }
+  NodeConfig c = twin_config(testing::own_domain());
+  c.fallback_cyclone_config.clear();
+  HalNode without_fallback(std::move(c));
+  EXPECT_THROW(without_fallback.configure(), ConfigError);
+  if (!saved.empty()) setenv("CYCLONEDDS_URI", saved.c_str(), 1);
 }
 
 TEST(HalNode, a_required_real_time_option_that_fails_stops_configure_before_dds)

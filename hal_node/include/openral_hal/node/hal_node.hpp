@@ -89,6 +89,8 @@ private:
   std::unique_ptr<Channels> channels_;
   std::unique_ptr<TickLoop> loop_;
   QosPtr participant_qos_;
+  /// The domain made with the fallback loopback config when CYCLONEDDS_URI is unset (0: none).
+  dds_entity_t domain_{0};
   std::unique_ptr<DdsGraph> graph_;
   std::unique_ptr<CommandReader> reader_;
   std::unique_ptr<ResetReader> resets_;
@@ -97,8 +99,8 @@ private:
   std::unique_ptr<CameraPublisher> cameras_;  ///< its render thread lives configure → shutdown
   std::atomic<bool> stop_{false};
   std::atomic<bool> tick_done_{false};
-  std::thread output_thread_;
-  std::thread input_thread_;
+  std::thread state_publisher_thread_;
+  std::thread command_reader_thread_;
   std::thread tick_thread_;
 };
 

@@ -84,8 +84,9 @@ struct NodeConfig
   bool lockstep{false};  ///< tick when a trace is ready, not on the wall clock (command line only)
   double lockstep_wait_s{
       -1.0};  ///< lockstep: wall wait for a partial trace's chunks [s], < 0 = max_wait
-  /// The Cyclone config the node sets as CYCLONEDDS_URI when that is unset (the executable's
-  /// loopback-only default); never Cyclone's own default, which multicasts on every interface.
+  /// The Cyclone config the node gives the domain it creates when CYCLONEDDS_URI is unset (the
+  /// executable's loopback-only default); never Cyclone's own default, which multicasts on
+  /// every interface. The process environment is left as it is.
   std::filesystem::path fallback_cyclone_config;
   /// The render scene with robosuite's look (the executable's default): the same bodies and
   /// joints as the physics model, robosuite's visual meshes. Missing: cameras render the
