@@ -145,6 +145,10 @@ def test_camera_images_are_the_frames_of_the_tick(build_dir):
 
         witness = HalClient(e.domain)
         readers = {c: CameraReader(witness.participant, c) for c in e.cameras}
+        for _ in range(1000):  # matched before the reset (until the first trace the node re-sends its frames)
+            if all(r.poll() or r.frames.images for r in readers.values()):
+                break
+            time.sleep(0.01)
         obs, _ = e.reset(seed=2)
         first = {c: obs[f"{c}_image"] for c in e.cameras}
         for _ in range(10):

@@ -85,6 +85,8 @@ def test_a_step_is_the_tick_that_applied_the_trace_as_the_python_client_sees_it(
     domain, _ = lockstep_node
     link = _link(domain)
     witness = HalClient(domain)  # the independent implementation reads the same tick
+    # Matched before the first trace: a lockstep node re-sends its initial tick only until then.
+    witness.wait_status(lambda s: True, timeout=10.0)
     first = link.wait_status("any", 0, 10.0)
     assert first is not None
     trace = first.last_applied_trace_id
@@ -191,6 +193,12 @@ def test_images_are_the_frames_of_the_tick_without_a_copy(build_dir):
         assert sorted(status.camera_names) == sorted(readers)
         link.open_cameras(sorted(readers))
         assert link.cameras == sorted(readers)
+        for _ in range(1000):  # both clients matched (the node re-sends its initial frames until the first trace)
+            for r in readers.values():
+                r.poll()
+            if all(r.frames.images for r in readers.values()) and link.wait_tick(status.sim_time_ns, 0.01, False, 0.0):
+                break
+            time.sleep(0.01)
         trace = status.last_applied_trace_id
         for _ in range(3):
             trace += 1
