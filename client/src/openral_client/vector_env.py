@@ -127,4 +127,12 @@ class OpenRalVectorEnv(VectorEnv):
             env.close()
 
     def _batch(self, observations: list[dict]) -> dict:
-        return {k: np.stack([o[k] for o in observations]) for k in observations[0]}
+        # Into arrays made once per key and step: np.stack's per-call cost on small vectors was
+        # most of a vector step's own time.
+        out = {}
+        for k, space in self.single_observation_space.spaces.items():
+            a = np.empty((self.num_envs, *space.shape), dtype=space.dtype)
+            for i, o in enumerate(observations):
+                a[i] = o[k]
+            out[k] = a
+        return out
