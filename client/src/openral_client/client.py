@@ -27,6 +27,7 @@ if not os.environ.get("CYCLONEDDS_URI"):
         "(Cyclone's default config multicasts on the external interface)"
     )
 
+import openral_modes  # noqa: E402  (ActionChunk.msg's mode codes)
 import openral_topics as topics  # noqa: E402  (idl/topics.json)
 from builtin_interfaces.msg.dds_ import Time_  # noqa: E402
 from cyclonedds.core import DDSException, InstanceState, Policy, Qos, ReadCondition, SampleState, ViewState  # noqa: E402
@@ -58,7 +59,7 @@ from sensor_msgs.msg.dds_ import JointState_  # noqa: E402
 
 from openral_client import sros2_qos  # noqa: E402
 
-MODES = {"JOINT_POSITION": 1, "CARTESIAN_DELTA": 2, "GRIPPER_POSITION": 3, "BODY_TWIST": 4}
+MODES = {name: code for code, name in openral_modes.NAMES.items()}  # ActionChunk.msg's constants
 # By HalStatus.dropped slot.
 DROP_REASONS = [DROP_REASON_NAMES.get(i, f"REASON_{i}") for i in range(max(DROP_REASON_NAMES) + 1)]
 

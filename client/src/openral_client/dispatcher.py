@@ -29,6 +29,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import openral_chunk_limits
+
 # The components of each source's row, in wire order (hal_node/src/robot_description.cpp).
 SOURCE_FIELDS = {
     "body_twist": ("vx", "vy", "vz", "wx", "wy", "wz"),
@@ -36,7 +38,7 @@ SOURCE_FIELDS = {
     "gripper": ("opening",),
     "constant": (),
 }
-MAX_HORIZON = 64  # rows per chunk the wire types hold
+MAX_HORIZON = openral_chunk_limits.MAX_HORIZON  # rows per chunk the wire types hold (ChunkHeader.msg)
 _SEARCH_STEPS = 4096  # float64 neighbours tried around (value - offset) / scale
 
 

@@ -35,6 +35,7 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
+from openral_reset_results import RESULT_DONE
 
 from openral_client import process
 from openral_client.base_response import apply_to_action as with_robosuite_base
@@ -45,7 +46,6 @@ from openral_client.ticks import NodeError
 
 ROBOT_YAML = process.REPO / "config" / "panda_mobile" / "robot.yaml"
 LAYOUT = "robosuite_panda_omron"
-RESULT_DONE = 1  # ResetRequest.RESULT_DONE (the build's openral_reset_results names them all)
 COUNTERS = ("publish_dropped", "drop_events_lost", "cmd_vel_dropped", "frames_skipped")  # besides `dropped`
 _SLICE_S = 0.25  # a wait gives the node's process a look this often
 
