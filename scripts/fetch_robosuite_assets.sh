@@ -18,7 +18,7 @@
 #   OPENRAL_ROBOSUITE_WHEEL  use this wheel instead of downloading it (still checksum-verified)
 #   PYTHON                   an interpreter with numpy and fast-simplification (default: .venv's)
 #   OPENRAL_LOOK_FACE_FRACTION  the fraction of a large mesh's triangles kept (default 0.03; 1 = all,
-#                            at about 5x the render time: docs/cameras.md)
+#                            at about 8x the render time: docs/cameras.md)
 set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
