@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "address_sanitizer.hpp"
 #include "openral_hal/node/malloc_policy.hpp"
 
 namespace openral::hal
@@ -17,8 +18,12 @@ namespace
 
 std::size_t mapped_bytes() { return mallinfo2().hblkhd; }
 
+constexpr const char * kAsanOwnsMalloc =
+    "ASan owns malloc: glibc's mallopt and mallinfo2 do not describe its allocator";
+
 TEST(MallocPolicy, a_block_like_a_receive_buffer_is_mapped_again_after_one_was_freed)
 {
+  if (OPENRAL_UNDER_ASAN) GTEST_SKIP() << kAsanOwnsMalloc;
   ASSERT_TRUE(apply_malloc_policy().ok);
   constexpr std::size_t kBuffer = (1U << 20) + 48;  // Cyclone's 1 MiB receive buffer + header
   for (int round = 0; round < 3; ++round) {
@@ -34,6 +39,7 @@ TEST(MallocPolicy, a_block_like_a_receive_buffer_is_mapped_again_after_one_was_f
 
 TEST(MallocPolicy, blocks_under_the_threshold_still_come_from_the_arenas)
 {
+  if (OPENRAL_UNDER_ASAN) GTEST_SKIP() << kAsanOwnsMalloc;
   ASSERT_TRUE(apply_malloc_policy().ok);
   const std::size_t before = mapped_bytes();
   void * p = std::malloc(kMmapThresholdBytes / 2);
