@@ -36,8 +36,9 @@ os.environ["CYCLONEDDS_URI"] = (REPO / "config" / "cyclonedds-loopback.xml").as_
 from cyclonedds.internal import InvalidSample  # noqa: E402
 from e2e_breakdown import phases_of, rows_from  # noqa: E402
 from openral_client import process  # noqa: E402
-from openral_client.client import HalClient, trace_latencies_ms  # noqa: E402
+from openral_client.client import HalClient  # noqa: E402
 from openral_client.digest import stamp_ns  # noqa: E402
+from openral_client.latency import trace_latencies_ms  # noqa: E402
 from openral_client.process import loopback_env  # noqa: E402
 from openral_client.sros2_qos import security_env  # noqa: E402
 

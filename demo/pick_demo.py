@@ -36,6 +36,7 @@ import numpy as np  # noqa: E402
 import openral_hal as hal  # noqa: E402
 from openral_client import process  # noqa: E402
 from openral_client.digest import trajectory_digest  # noqa: E402
+from openral_client.latency import first_tick_stamps, trace_latencies_ms  # noqa: E402
 from openral_client.sros2_qos import security_env  # noqa: E402
 from openral_client.ticks import NodeError  # noqa: E402
 
@@ -437,21 +438,6 @@ def dropped_by_reason(status) -> dict[str, int]:
     from openral_client.env import DROP_REASONS
 
     return {DROP_REASONS[i]: int(n) for i, n in enumerate(status.dropped) if n}
-
-
-def first_tick_stamps(statuses) -> dict[int, int]:
-    """Trace id -> sim-time stamp of the first tick whose rows came from it."""
-    first: dict[int, int] = {}
-    for s in statuses:
-        if s.trace_id:
-            first.setdefault(s.trace_id, s.sim_time_ns)
-    return first
-
-
-def trace_latencies_ms(sent_at: dict, first_stamp: dict, js_arrival: dict) -> list:
-    """Last chunk written -> arrival of the joint_states of the tick that applied it [ms]."""
-    return [(js_arrival[first_stamp[t]] - sent) / 1e6 for t, sent in sent_at.items()
-            if t in first_stamp and first_stamp[t] in js_arrival]
 
 
 def summarize(args, run, last, statuses, lat, arm0, snap, lift_max, hold_lift, final_lift, wall) -> dict:
