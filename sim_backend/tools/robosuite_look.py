@@ -72,21 +72,16 @@ class Wheel:
     def xml(self, relative: str) -> ET.Element:
         return ET.fromstring(self.zip.read(ASSETS + relative))
 
-    def mesh(self, relative: str) -> tuple[object, object, str]:
-        """A mesh file's (vertices, triangles, how), simplified when it has over KEEP_FACES."""
-        name = posixpath.normpath(relative)
-        vertices, faces = mesh_decimate.read_mesh(self.zip.read(ASSETS + name), posixpath.splitext(name)[1].lower())
-        return self.simplified(vertices, faces)
-
     def simplified(self, vertices, faces) -> tuple[object, object, str]:
+        """(vertices, triangles, how): simplified to face_fraction when over KEEP_FACES."""
         if len(faces) <= KEEP_FACES:
             return vertices, faces, "as in the wheel"
         v, f = mesh_decimate.simplify(vertices, faces, max(KEEP_FACES, int(len(faces) * self.face_fraction)))
         return v, f, f"simplified: {len(faces)} -> {len(f)} triangles"
 
     def merge(self, relatives: list[str], name: str) -> str:
-        """One OBJ of several mesh files (each simplified as mesh() does): software GL pays per
-        draw call, and robosuite's links are up to 17 meshes each."""
+        """One OBJ of several mesh files, simplified as a whole (simplified()): software GL pays
+        per draw call, and robosuite's links are up to 17 meshes each."""
         members = [ASSETS + posixpath.normpath(r) for r in relatives]
         parts = [mesh_decimate.read_mesh(self.zip.read(m), posixpath.splitext(m)[1].lower()) for m in members]
         vertices, faces, how = self.simplified(*mesh_decimate.concatenate(parts))
@@ -103,9 +98,11 @@ class Wheel:
         if member not in self.used:
             data = self.zip.read(member)
             target, note = "assets/" + name, "as in the wheel"
-            if posixpath.splitext(name)[1].lower() in (".obj", ".stl"):
-                v, f, note = self.mesh(name)
-                if note != "as in the wheel":
+            suffix = posixpath.splitext(name)[1].lower()
+            if suffix in (".obj", ".stl"):
+                vertices, faces = mesh_decimate.read_mesh(data, suffix)
+                if len(faces) > KEEP_FACES:
+                    v, f, note = self.simplified(vertices, faces)
                     data = mesh_decimate.obj_bytes(v, f)
                     target = "assets/" + posixpath.splitext(name)[0] + ".simplified.obj"
             self.used[member] = (target, data, note)
