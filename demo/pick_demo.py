@@ -457,6 +457,7 @@ def summarize(args, run, last, statuses, lat, arm0, snap, lift_max, hold_lift, f
         "chunks_pending": int(last.pending),
         "dropped": dropped,
         "partial_flushes": int(last.partial_flushes),
+        "watchdog_ticks": sorted({st.tick for st in statuses if st.watchdog_tripped and st.tick > 0}),
         "conserved": conserved(last),
         "overruns": int(last.overruns),
         "latency_ms": {"p50": statistics.median(lat) if lat else None,

@@ -105,6 +105,10 @@ int main(int argc, char ** argv)
          "--lockstep-wait", o.lockstep_wait_s,
          "lockstep: wall time [s] a partial trace waits for its missing chunks (default max_wait)")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--lockstep-watchdog", o.lockstep_watchdog_s,
+                 "lockstep: wall time [s] without a trace before a watchdog tick (base stops, arm "
+                 "holds); default 0 = none, the sim waits for its policy")
+      ->check(CLI::NonNegativeNumber);
   std::string cameras;
   app.add_option("--cameras", cameras,
                  "cameras to render, a comma list of the robot description's, or none "

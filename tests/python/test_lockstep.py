@@ -1,5 +1,6 @@
 """Over the wire: a --lockstep node ticks once per ready trace, never on the wall clock; a
-partial trace still flushes after max_wait of wall time; silence trips the watchdog."""
+partial trace still flushes after max_wait of wall time; silence trips the watchdog only when
+asked for (--lockstep-watchdog): by default the sim waits for a slow policy."""
 
 from __future__ import annotations
 
@@ -13,12 +14,21 @@ pytestmark = pytest.mark.timeout(120)
 PERIOD_NS = 50_000_000  # --rate 20
 
 
+def lockstep_node(build_dir, *extra):
+    # 0.5 s for a trace's missing chunks: a loaded CI host must not split a trace into a partial one.
+    return connected_node(build_dir, fresh_domain(), "--lockstep", "--lockstep-wait", "0.5", "--backend", "twin",
+                          "--rate", "20", *extra, first_tick=0)
+
+
 @pytest.fixture
 def lockstep(build_dir):
-    domain = fresh_domain()
-    # 0.5 s for a trace's missing chunks: a loaded CI host must not split a trace into a partial one.
-    with connected_node(build_dir, domain, "--lockstep", "--lockstep-wait", "0.5", "--backend", "twin", "--rate", "20",
-                        first_tick=0) as node:
+    with lockstep_node(build_dir) as node:
+        yield node
+
+
+@pytest.fixture
+def lockstep_watchdog(build_dir):
+    with lockstep_node(build_dir, "--lockstep-watchdog", "1.0") as node:
         yield node
 
 
@@ -61,13 +71,27 @@ def test_partial_trace_flushes_after_the_lockstep_wait_of_wall_time(lockstep):
     assert s.tick == 3
 
 
-def test_silence_steps_the_watchdog_command_and_says_so(lockstep):
-    client, proc = lockstep
+def test_a_slow_policy_is_waited_for_by_default(lockstep):
+    """A policy thinking longer than command_timeout (a VLA on a CPU) must not see the sim move on
+    its own: the trajectory would then depend on how long it thought."""
+    client, _ = lockstep
+    client.send_trace(1, body_twist=[[0.3, 0, 0, 0, 0, 0]] * 20)
+    client.wait_status(lambda s: s.last_applied_trace_id == 1)
+    time.sleep(1.6)  # command_timeout is 1 s (node.yaml)
+    client.poll()
+    assert max(s.tick for s in client.received["status"].samples) == 1
+    client.send_trace(2, body_twist=[[0.1, 0, 0, 0, 0, 0]])
+    s = client.wait_status(lambda s: s.last_applied_trace_id == 2)
+    assert s.tick == 2 and not s.watchdog_tripped
+
+
+def test_silence_steps_the_watchdog_command_and_says_so(lockstep_watchdog):
+    client, proc = lockstep_watchdog
     client.send_trace(1, body_twist=[[0.3, 0, 0, 0, 0, 0]] * 20)
     client.wait_status(lambda s: s.last_applied_trace_id == 1)
     t0 = time.monotonic()
     s = client.wait_status(lambda s: s.watchdog_tripped and s.tick > 1, timeout=5)
-    assert time.monotonic() - t0 > 0.8  # command_timeout 1 s of wall time (node.yaml)
+    assert time.monotonic() - t0 > 0.8  # --lockstep-watchdog 1.0 s of wall time
     assert s.tick == 2  # one watchdog tick, not a burst
     js = client.latest_joint_state()
     assert js.velocity[0] == pytest.approx(0.0)  # the twin's base stopped though rows remained

@@ -24,7 +24,7 @@ def test_lockstep_pick_is_bit_identical_twice_and_its_bag_replays_to_the_same_di
     for i, extra in enumerate(([], ["--record", str(bag)])):
         code, out, s = run_demo(build_dir, tmp_path / f"run{i}", "--lockstep", "--no-plot", *extra)
         assert code == 0, out
-        assert s["lockstep"] and s["dropped"] == {} and s["partial_flushes"] == 0
+        assert s["lockstep"] and s["dropped"] == {} and s["partial_flushes"] == 0 and s["watchdog_ticks"] == []
         assert s["episode"]["speed_x_real_time"] > 1.0  # the >= 10x figure is a benchmark (bench/run_all.sh)
         runs.append(s["joint_states_sha256"])
         assert DIGEST.search(out).group(1) == s["joint_states_sha256"]["digest"]

@@ -4,10 +4,13 @@
 /// @file
 /// When a lockstep node ticks (docs/design.md §10): not on the wall clock but when the next trace
 /// is complete, when a partial trace has waited `max_wait` of wall time since its first chunk, or,
-/// once a policy has spoken, when no trace came for `command_timeout` of wall time (then the
-/// tick runs the watchdog command). A plain class: it sees the chunks the tick drains and the
-/// wall clock as arguments, and only says *whether* to tick; what a tick does is the
-/// accumulator's business, with its time counted in ticks as always.
+/// only if the lockstep watchdog is on and once a policy has spoken, when no trace came for
+/// the watchdog's wall time (then the tick runs the watchdog command). It is off by
+/// default: a lockstep sim waits for a slow policy (a VLA thinking for seconds) instead of
+/// stepping on its own, which would make the trajectory depend on the policy's wall time.
+/// A plain class: it sees the chunks the tick drains and the wall clock as arguments, and only
+/// says *whether* to tick; what a tick does is the accumulator's business, with its time counted
+/// in ticks as always.
 ///
 /// A partial trace the accumulator does not flush on the first max_wait tick (it has then
 /// waited 0 ticks of its own max_wait_ticks) keeps the gate open, so the following ticks run
@@ -24,7 +27,7 @@ namespace openral::hal
 struct LockstepConfig
 {
   std::int64_t max_wait_ns{50000000};           ///< wall time a partial trace may wait
-  std::int64_t command_timeout_ns{1000000000};  ///< wall silence before a watchdog tick
+  std::int64_t command_timeout_ns{0};  ///< wall silence before a watchdog tick; 0 = never
 };
 
 enum class LockstepWake : std::uint8_t

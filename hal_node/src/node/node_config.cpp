@@ -178,6 +178,7 @@ NodeConfig NodeConfig::load(const std::filesystem::path & path, const NodeOverri
   c.enclave = overrides.enclave;
   c.lockstep = overrides.lockstep;
   c.lockstep_wait_s = overrides.lockstep_wait_s;
+  c.lockstep_watchdog_s = overrides.lockstep_watchdog_s;
   if (overrides.cameras) c.cameras = *overrides.cameras;
   c.validate();
   return c;
@@ -254,7 +255,7 @@ LockstepConfig NodeConfig::lockstep_waits() const
 {
   const double max_wait = max_wait_s < 0.0 ? 1.0 / rate_hz : max_wait_s;
   return {seconds_to_ns(lockstep_wait_s < 0.0 ? max_wait : lockstep_wait_s),
-          seconds_to_ns(command_timeout_s)};
+          seconds_to_ns(lockstep_watchdog_s)};
 }
 
 std::optional<std::string> NodeConfig::horizon_warning() const

@@ -85,6 +85,15 @@ TEST_F(LockstepGateTest,
   EXPECT_EQ(gate_.decide(2000 * kMs), LockstepWake::kWatchdog);
 }
 
+TEST(LockstepGate, without_a_watchdog_timeout_silence_after_a_trace_never_ticks)
+{
+  LockstepGate gate(LockstepConfig{50 * kMs, 0});
+  gate.observe(twist_chunk(1, 1, {0.1}), 0);
+  gate.ticked(1, 0);
+  EXPECT_EQ(gate.decide(3600000 * kMs), LockstepWake::kWait);
+  EXPECT_EQ(gate.next_expiry_ns(), std::numeric_limits<std::int64_t>::max());
+}
+
 TEST_F(LockstepGateTest,
        restart_forgets_what_was_pending_and_disarms_the_watchdog_until_the_next_trace)
 {

@@ -42,6 +42,7 @@ struct NodeOverrides
   std::string enclave;  ///< SROS2 enclave; "" = the default (ROS_SECURITY_ENCLAVE_OVERRIDE wins)
   bool lockstep{false};
   double lockstep_wait_s{-1.0};                     ///< < 0: max_wait
+  double lockstep_watchdog_s{0.0};                  ///< 0: no watchdog tick in lockstep
   std::optional<std::vector<std::string>> cameras;  ///< --cameras a,b | none
 };
 
@@ -84,6 +85,9 @@ struct NodeConfig
   bool lockstep{false};  ///< tick when a trace is ready, not on the wall clock (command line only)
   double lockstep_wait_s{
       -1.0};  ///< lockstep: wall wait for a partial trace's chunks [s], < 0 = max_wait
+  /// lockstep: wall silence after a trace before a watchdog tick [s]; 0 = none, the sim waits
+  /// for its policy however long it thinks (command line only)
+  double lockstep_watchdog_s{0.0};
   /// The Cyclone config the node gives the domain it creates when CYCLONEDDS_URI is unset (the
   /// executable's loopback-only default); never Cyclone's own default, which multicasts on
   /// every interface. The process environment is left as it is.
@@ -111,7 +115,8 @@ struct NodeConfig
   /// Ticks to run: duration_s in ticks (at least one), 0 = unbounded.
   std::uint64_t max_ticks() const;
   /// Lockstep's wall-time waits: a partial trace's missing chunks lockstep_wait_s (default
-  /// max_wait, itself one period by default), any trace command_timeout. The accumulator still
+  /// max_wait, itself one period by default), a watchdog tick lockstep_watchdog_s (0 = never).
+  /// The accumulator still
   /// counts max_wait in ticks, so a replay ticks exactly as the recorded run whatever the wall
   /// waits.
   LockstepConfig lockstep_waits() const;
