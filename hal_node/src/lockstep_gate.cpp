@@ -36,7 +36,7 @@ std::int64_t LockstepGate::next_expiry_ns() const noexcept
 {
   if (pending_id_ != 0) return first_chunk_ns_ + config_.max_wait_ns;
   return armed_ && config_.command_timeout_ns > 0 ? last_tick_ns_ + config_.command_timeout_ns
-                                                : kNever;
+                                                  : kNever;
 }
 
 void LockstepGate::ticked(std::uint64_t last_applied_trace_id, std::int64_t now_ns) noexcept

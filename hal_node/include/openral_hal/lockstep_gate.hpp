@@ -26,7 +26,7 @@ namespace openral::hal
 
 struct LockstepConfig
 {
-  std::int64_t max_wait_ns{50000000};           ///< wall time a partial trace may wait
+  std::int64_t max_wait_ns{50000000};  ///< wall time a partial trace may wait
   std::int64_t command_timeout_ns{0};  ///< wall silence before a watchdog tick; 0 = never
 };
 
