@@ -92,7 +92,7 @@ VENV="$ROOT/.venv"
 PY="$VENV/bin/python"
 PY_REQUIREMENTS=(
   "numpy" "pytest" "pytest-timeout" "hypothesis" "rosbags" "matplotlib" "mcap"
-  "colcon-common-extensions" "ruff==0.17.7" "fast-simplification"
+  "colcon-common-extensions" "ruff==0.17.7" "fast-simplification" "ray==2.61.0" "scikit-build-core"
 )
 # The binding is an sdist built against CDDS_PREFIX (its C extension links that libddsc, found
 # through RPATH; its idlc plugin matches that idlc). It records the library's path, so it is
