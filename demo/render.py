@@ -6,8 +6,9 @@ from __future__ import annotations
 import subprocess
 from pathlib import Path
 
+import openral_joints  # idl/joints.json: the wire's joints, the order of a tick's position
+
 REPO = Path(__file__).resolve().parents[1]
-JOINTS = ["base_x", "base_y", "base_yaw", *[f"panda_joint{i}" for i in range(1, 8)], "panda_gripper"]
 
 
 def _pick(run, phase: str, last: bool):
@@ -23,7 +24,7 @@ def render_at_phases(args, run, out_dir: Path) -> dict:
         return {"rendered": False, "why": f"{exe} not built"}
     frames = {"grasp": _pick(run, "CLOSE", last=True), "lift": _pick(run, "HOLD", last=False)}
     csv = out_dir / "frames.csv"
-    header = ["name", *JOINTS, "obj_x", "obj_y", "obj_z", "obj_qx", "obj_qy", "obj_qz", "obj_qw"]
+    header = ["name", *openral_joints.NAMES, "obj_x", "obj_y", "obj_z", "obj_qx", "obj_qy", "obj_qz", "obj_qw"]
     lines = [",".join(header)]
     for name, tick in frames.items():
         if tick is not None:

@@ -35,7 +35,7 @@ function(openral_generate name script hpp py comment)
   add_custom_command(
     OUTPUT ${out_hpp} ${out_py}
     COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/${script} ${G_ARGS} --cpp ${out_hpp} --py ${out_py}
-    DEPENDS ${G_INPUTS} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/${script}
+    DEPENDS ${G_INPUTS} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/${script} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/generated_file.py
     COMMENT "${comment}"
     VERBATIM)
   add_custom_target(${name} DEPENDS ${out_hpp} ${out_py})
@@ -63,6 +63,10 @@ openral_msg_constants(openral_chunk_limits ChunkHeader.msg chunk_header_constant
 set(_topics ${CMAKE_CURRENT_SOURCE_DIR}/topics.json)
 openral_generate(openral_topics topics.py topics.hpp openral_topics.py
   "Topic table from idl/topics.json" ARGS --json ${_topics} INPUTS ${_topics})
+# The wire's joint names in wire order, for the node, the tools and the clients.
+set(_joints ${CMAKE_CURRENT_SOURCE_DIR}/joints.json)
+openral_generate(openral_joints joints.py joints.hpp openral_joints.py
+  "Wire joint table from idl/joints.json" ARGS --json ${_joints} INPUTS ${_joints})
 
 # Compiled once into one static library (idlc_generate's target would recompile them in every
 # consumer).
@@ -70,7 +74,7 @@ add_library(openral_msgs STATIC)
 target_link_libraries(openral_msgs PRIVATE openral_msgs_idl PUBLIC CycloneDDS::ddsc)
 target_include_directories(openral_msgs PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>)
 add_dependencies(openral_msgs openral_type_hashes openral_drop_reasons openral_reset_results
-  openral_modes openral_chunk_limits openral_topics)
+  openral_modes openral_chunk_limits openral_topics openral_joints)
 add_library(openral::msgs ALIAS openral_msgs)
 
 set(OPENRAL_IDL_FILES ${OPENRAL_IDL_FILES} PARENT_SCOPE)

@@ -30,7 +30,7 @@ add_subdirectory(cpp/tools)
 add_executable(openral_render_tool_tests cpp/tools/test_state_csv.cpp
   ${PROJECT_SOURCE_DIR}/sim_backend/tools/state_csv.cpp)
 target_include_directories(openral_render_tool_tests PRIVATE ${PROJECT_SOURCE_DIR}/sim_backend/tools)
-target_link_libraries(openral_render_tool_tests PRIVATE GTest::gtest_main openral::warnings)
+target_link_libraries(openral_render_tool_tests PRIVATE GTest::gtest_main openral::msgs openral::warnings)
 add_dependencies(openral_test_programs openral_render_tool_tests)
 gtest_discover_tests(openral_render_tool_tests TEST_PREFIX "tools."
   PROPERTIES ENVIRONMENT "${OPENRAL_TEST_ENV}" DISCOVERY_TIMEOUT 30)

@@ -13,8 +13,8 @@ namespace openral::hal
 namespace
 {
 
-constexpr std::size_t kGripperJoint = kJointCount - 1;  // panda_gripper, last in wire order
-constexpr std::size_t kArmFirstJoint = 3;               // panda_joint1
+constexpr std::size_t kGripperJoint = joints::kGripperFirst;
+constexpr std::size_t kArmFirstJoint = joints::kArmFirst;
 
 /// The refusal with everything but `reason`, which the failing rule decides.
 Refusal make_refusal(std::uint64_t trace_id, std::uint8_t mode, std::size_t expected,

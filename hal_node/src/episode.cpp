@@ -9,7 +9,7 @@ namespace openral::hal
 namespace
 {
 
-constexpr std::size_t kArmFirst = 3;
+constexpr std::size_t kArmFirst = joints::kArmFirst;
 constexpr double kQuaternionTolerance = 1e-3;
 
 bool all_finite(const double * v, std::size_t n) noexcept

@@ -21,10 +21,6 @@ namespace
 
 using Ctx = YamlSource;
 
-const char * const kWireJoints[kJointCount] = {
-    "base_x",       "base_y",       "base_yaw",     "panda_joint1", "panda_joint2", "panda_joint3",
-    "panda_joint4", "panda_joint5", "panda_joint6", "panda_joint7", "panda_gripper"};
-
 std::vector<JointSpec> parse_joints(const YAML::Node & node, const Ctx & ctx)
 {
   if (!node.IsSequence()) {
@@ -39,9 +35,11 @@ std::vector<JointSpec> parse_joints(const YAML::Node & node, const Ctx & ctx)
     only_keys(node[i], {"name", "lower", "upper", "velocity", "effort"}, f, ctx);
     JointSpec j;
     j.name = as_string(require(node[i], "name", f, ctx), f + ".name", ctx);
-    if (j.name != kWireJoints[i]) {
+    // Checked against the wire's table (idl/joints.json): a file loaded at run time may be
+    // another robot's, and the node lays its rows and JointState out by the table.
+    if (j.name != joints::kNames[i]) {
       ctx.fail(f + ".name",
-               std::string("'") + kWireJoints[i] + "' (wire order), got '" + j.name + "'");
+               std::string("'") + joints::kNames[i] + "' (wire order), got '" + j.name + "'");
     }
     j.lower = as_double(require(node[i], "lower", f, ctx), f + ".lower", ctx);
     j.upper = as_double(require(node[i], "upper", f, ctx), f + ".upper", ctx);

@@ -12,6 +12,8 @@ import argparse
 import re
 from pathlib import Path
 
+from generated_file import write
+
 _CONST = re.compile(r"^(?P<type>u?int(8|16|32|64))\s+(?P<name>[A-Z][A-Z0-9_]*)=(?P<value>-?\d+)\s*(#\s*(?P<doc>.*))?$")
 _CPP_TYPE = {f"{u}int{n}": f"std::{u}int{n}_t" for u in ("", "u") for n in (8, 16, 32, 64)}
 
@@ -54,10 +56,7 @@ def main() -> int:
     py += [f"{n} = {v}" for _, n, v, _ in consts]
     py += ["", "# value -> name", "NAMES = {", *[f"    {v}: \"{n}\"," for _, n, v, _ in consts], "}", ""]
     for path, lines in ((a.cpp, cpp), (a.py, py)):
-        path.parent.mkdir(parents=True, exist_ok=True)
-        text = "\n".join(lines)
-        if not path.exists() or path.read_text() != text:
-            path.write_text(text)
+        write(path, "\n".join(lines))
     return 0
 
 

@@ -5,18 +5,19 @@
 #include <string>
 
 #include "openral_hal/config_error.hpp"
+#include "openral_msgs/joints.hpp"
 
 namespace openral::sim
 {
 
 namespace
 {
-constexpr std::size_t kBaseX = 0;
-constexpr std::size_t kBaseY = 1;
-constexpr std::size_t kBaseYaw = 2;
-constexpr std::size_t kArmFirst = 3;
-constexpr std::size_t kArmCount = 7;
-constexpr std::size_t kGripper = 10;
+constexpr std::size_t kBaseX = joints::kBaseFirst;
+constexpr std::size_t kBaseY = joints::kBaseFirst + 1;
+constexpr std::size_t kBaseYaw = joints::kBaseFirst + 2;
+constexpr std::size_t kArmFirst = joints::kArmFirst;
+constexpr std::size_t kArmCount = joints::kArmCount;
+constexpr std::size_t kGripper = joints::kGripperFirst;
 
 /// @return `period_ns`; @throws hal::ConfigError unless > 0. Not tick-safe (setup).
 std::int64_t checked_period(std::int64_t period_ns)

@@ -19,8 +19,8 @@
 namespace openral::sim::detail
 {
 
-inline constexpr int kBaseJoints = 3;
-inline constexpr int kArmJoints = 7;
+inline constexpr int kBaseJoints = static_cast<int>(joints::kBaseCount);
+inline constexpr int kArmJoints = static_cast<int>(joints::kArmCount);
 inline constexpr int kBodyJoints =
     kBaseJoints + kArmJoints;  ///< wire joints 0..9 (not the gripper)
 

@@ -34,6 +34,7 @@
 #include <string>
 #include <vector>
 
+#include "openral_msgs/joints.hpp"
 #include "openral_sim/offscreen_gl.hpp"
 #include "openral_sim/ros_mujoco_state.hpp"
 #include "openral_sim/scene_renderer.hpp"
@@ -88,8 +89,7 @@ openral::sim::QposLayout resolve_layout(const mjModel * m, const std::string & o
 {
   openral::sim::QposLayout layout;
   for (std::size_t j = 0; j < layout.qpos.size(); ++j) {
-    layout.qpos[j] =
-        joint_qpos(m, openral::sim::tools::kBodyJointColumns[j], {mjJNT_SLIDE, mjJNT_HINGE});
+    layout.qpos[j] = joint_qpos(m, openral::joints::kNames[j], {mjJNT_SLIDE, mjJNT_HINGE});
   }
   layout.finger_qpos = {joint_qpos(m, "panda_finger_joint1", {mjJNT_SLIDE}),
                         joint_qpos(m, "panda_finger_joint2", {mjJNT_SLIDE})};
@@ -170,9 +170,10 @@ std::optional<Options> parse_args(int argc, char ** argv, int & exit_code)
   app.add_option("--object-joint", o.object_joint,
                  "free joint of the object (default kettle_free)");
   app.add_flag("--check", o.check, "fail (exit 4) if an image has fewer than 16 distinct colours");
-  app.footer(
-      "CSV columns: name,base_x,base_y,base_yaw,panda_joint1..panda_joint7,panda_gripper,\n"
-      "             obj_x,obj_y,obj_z,obj_qx,obj_qy,obj_qz,obj_qw  (quaternion x,y,z,w)");
+  std::string joint_columns;
+  for (const char * joint : openral::joints::kNames) joint_columns += std::string(joint) + ",";
+  app.footer("CSV columns: name," + joint_columns +
+             "\n             obj_x,obj_y,obj_z,obj_qx,obj_qy,obj_qz,obj_qw  (quaternion x,y,z,w)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success & e) {  // --help

@@ -19,7 +19,7 @@ namespace
 
 constexpr std::array<const char *, 7> kObjectColumns = {"obj_x",  "obj_y",  "obj_z", "obj_qx",
                                                         "obj_qy", "obj_qz", "obj_qw"};
-constexpr const char * kGripperColumn = "panda_gripper";
+constexpr const char * kGripperColumn = joints::kNames[joints::kGripperFirst];
 
 bool valid_stem(const std::string & s)
 {
@@ -99,9 +99,8 @@ std::vector<StateRow> read_state_csv(const std::string & path)
   if (!std::getline(in, line)) throw std::invalid_argument("states CSV " + path + " is empty");
   const Columns columns(path, split_csv_line(line));
   const std::size_t name_col = columns.need("name");
-  std::array<std::size_t, kBodyJointColumns.size()> body_cols{};
-  for (std::size_t j = 0; j < kBodyJointColumns.size(); ++j)
-    body_cols[j] = columns.need(kBodyJointColumns[j]);
+  std::array<std::size_t, kBodyJointCount> body_cols{};
+  for (std::size_t j = 0; j < kBodyJointCount; ++j) body_cols[j] = columns.need(joints::kNames[j]);
   const std::size_t gripper_col = columns.need(kGripperColumn);
   std::array<std::size_t, kObjectColumns.size()> object_cols{};
   for (std::size_t j = 0; j < kObjectColumns.size(); ++j) {

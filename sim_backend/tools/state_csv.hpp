@@ -4,23 +4,25 @@
 /// @file
 /// panda_mobile_render's input: a CSV of robot states, one frame a row. A header row names the
 /// columns, which are found by name (extra columns are ignored):
-///   name,base_x,base_y,base_yaw,panda_joint1..panda_joint7,panda_gripper,
-///   obj_x,obj_y,obj_z,obj_qx,obj_qy,obj_qz,obj_qw
-/// `name` is the output file stem, `panda_gripper` the finger opening [m], obj_* the object's
-/// pose with the quaternion in ROS order (x, y, z, w).
+///   name, the wire's joints (idl/joints.json), obj_x,obj_y,obj_z,obj_qx,obj_qy,obj_qz,obj_qw
+/// `name` is the output file stem, the gripper joint's column the finger opening [m], obj_* the
+/// object's pose with the quaternion in ROS order (x, y, z, w).
 
 #include <array>
 #include <string>
 #include <vector>
 
+#include "openral_msgs/joints.hpp"
+
 namespace openral::sim::tools
 {
 
-/// The columns of the wire's body joints (docs/design.md §4 order: the base, then the arm),
-/// named as the joints of the MJCF they are rendered on.
-inline constexpr std::array<const char *, 10> kBodyJointColumns = {
-    "base_x",       "base_y",       "base_yaw",     "panda_joint1", "panda_joint2",
-    "panda_joint3", "panda_joint4", "panda_joint5", "panda_joint6", "panda_joint7"};
+/// The wire's body joints (idl/joints.json: the base, then the arm) are columns
+/// joints::kNames[0, kBodyJointCount), named as the joints of the MJCF they are rendered on; the
+/// gripper's column is joints::kNames[joints::kGripperFirst].
+inline constexpr std::size_t kBodyJointCount = joints::kBaseCount + joints::kArmCount;
+static_assert(joints::kBaseFirst == 0 && joints::kArmFirst == joints::kBaseCount,
+              "the body joints stand first on the wire, the base before the arm");
 
 /// One row: the state one frame is rendered from.
 struct StateRow

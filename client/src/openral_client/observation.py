@@ -27,10 +27,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import openral_joints  # idl/joints.json: the wire's joints, in wire order
 
-ARM_JOINTS = tuple(f"panda_joint{i}" for i in range(1, 8))
-BASE_JOINTS = ("base_x", "base_y", "base_yaw")
-GRIPPER_JOINT = "panda_gripper"
+_BASE, _ARM = openral_joints.BASE_SLICE, openral_joints.ARM_SLICE  # x, y, yaw; panda_joint1..7
+_GRIPPER = openral_joints.GRIPPER_SLICE.start  # the finger opening, one value
 
 
 def quat_to_mat(q) -> np.ndarray:
@@ -125,9 +125,8 @@ def observation(joint_state, ee_pose, object_pose=None, images: dict | None = No
     names = list(joint_state.name)
     pos = dict(zip(names, joint_state.position))
     vel = dict(zip(names, joint_state.velocity)) if len(joint_state.velocity) == len(names) else {}
-    order = (*BASE_JOINTS, *ARM_JOINTS, GRIPPER_JOINT)
-    position = np.array([pos[j] for j in order], dtype=np.float64)
-    velocity = np.array([vel.get(j, 0.0) for j in order], dtype=np.float64)
+    position = np.array([pos[j] for j in openral_joints.NAMES], dtype=np.float64)
+    velocity = np.array([vel.get(j, 0.0) for j in openral_joints.NAMES], dtype=np.float64)
     ee = np.concatenate(_pose(ee_pose))
     obj = None if object_pose is None else np.concatenate(_pose(object_pose))
     imgs = {name: msg if isinstance(msg, np.ndarray) else image_array(msg) for name, msg in (images or {}).items()}
@@ -138,10 +137,10 @@ def state_observation(position, velocity, ee, obj=None, images: dict | None = No
     """The same from arrays in the robot description's wire order (openral_hal.TickState):
     `position`, `velocity` (11: base_x, base_y, base_yaw, panda_joint1..7, panda_gripper), `ee`
     and `obj` (x, y, z, qx, qy, qz, qw), {camera: H x W x 3 uint8}."""
-    arm = np.asarray(position[3:10], dtype=np.float64)
-    arm_vel = np.asarray(velocity[3:10], dtype=np.float64)
-    opening, opening_vel = float(position[10]), float(velocity[10])
-    x, y, yaw = float(position[0]), float(position[1]), float(position[2])
+    arm = np.asarray(position[_ARM], dtype=np.float64)
+    arm_vel = np.asarray(velocity[_ARM], dtype=np.float64)
+    opening, opening_vel = float(position[_GRIPPER]), float(velocity[_GRIPPER])
+    x, y, yaw = (float(v) for v in position[_BASE])
     eef_pos, eef_quat = np.asarray(ee[:3], dtype=np.float64), np.asarray(ee[3:7], dtype=np.float64)
     base_pos, base_quat = np.array([x, y, 0.0]), yaw_quat(yaw)
     base_to_eef_pos, base_to_eef_quat = pose_in(base_pos, base_quat, eef_pos, eef_quat)

@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "openral_msgs/joints.hpp"
+
 namespace openral::hal
 {
 
@@ -135,7 +137,7 @@ struct RobotDescription
   std::size_t joint_index(const std::string & joint_name) const;
 };
 
-inline constexpr std::size_t kJointCount = 11;  ///< panda_mobile wire joint count
+inline constexpr std::size_t kJointCount = joints::kCount;  ///< wire joints (idl/joints.json)
 
 }  // namespace openral::hal
 
