@@ -227,11 +227,11 @@ void bind_chunk(py::module_ & m, const char * cls, const char * doc)
 
 void bind_commands(py::module_ & m)
 {
-  py::enum_<hal::Mode>(m, "Mode", "Control surfaces; values are the legacy control_mode codes.")
-      .value("JOINT_POSITION", hal::Mode::kJointPosition)
-      .value("CARTESIAN_DELTA", hal::Mode::kCartesianDelta)
-      .value("GRIPPER_POSITION", hal::Mode::kGripperPosition)
-      .value("BODY_TWIST", hal::Mode::kBodyTwist);
+  py::enum_<hal::Mode> modes(m, "Mode",
+                             "Control surfaces; values are the legacy control_mode codes.");
+  for (const auto & c : hal::action_chunk::kAll) {
+    modes.value(c.name, static_cast<hal::Mode>(c.value));  // ActionChunk.msg's constants
+  }
   m.def("mode_name", &hal::mode_name, py::arg("mode"));
 
   py::enum_<hal::DropReason> reasons(m, "DropReason",

@@ -11,7 +11,10 @@ from __future__ import annotations
 
 import argparse
 import json
+import re
 from pathlib import Path
+
+from generated_file import write
 
 
 def c_type(ros_type: str) -> str:
@@ -26,6 +29,17 @@ def header(path: str) -> str:
 
 
 CAMERA = "{camera}"  # the camera_outputs entries' placeholder for a camera name
+MODE_FROM_SAMPLE = 0  # CommandTopicSpec::mode of a topic whose samples carry their own mode
+
+
+def mode(entry: dict) -> str:
+    """A command topic's mode as C++: ActionChunk.msg's constant it names, or MODE_FROM_SAMPLE."""
+    name = entry["mode"]
+    if name is None:
+        return str(MODE_FROM_SAMPLE)
+    if not re.fullmatch(r"[A-Z][A-Z0-9_]*", name):
+        raise SystemExit(f"topics: {entry['id']}: mode must name an ActionChunk.msg constant, got {name!r}")
+    return f"openral_msgs::msg::ActionChunk_Constants::{name}"
 
 
 def cpp(table: dict) -> str:
@@ -33,6 +47,7 @@ def cpp(table: dict) -> str:
     lines = ["// Generated from idl/topics.json by idl/cmake/topics.py: edit the table, not this file.",
              "#pragma once", "", "#include <dds/dds.h>", "", "#include <cstdint>", "#include <string>", ""]
     lines += [f'#include "{header(t)}"' for t in sorted({e["type"] for e in cmds + reqs + outs + cams})]
+    lines += ['#include "openral_msgs/action_chunk_constants.hpp"']
     lines += ["", "namespace openral::topics", "{", "",
               "/// ROS names, relative to the node's namespace.",
               *[f'inline constexpr const char * k{e["id"]} = "{e["name"]}";  ///< {e["type"]}'
@@ -49,7 +64,7 @@ def cpp(table: dict) -> str:
               "  const dds_topic_descriptor_t * descriptor;",
               "  std::uint8_t mode;      ///< control_mode a refused sample counts under; 0: the sample's own", "};",
               "", "inline constexpr CommandTopicSpec kCommandTopics[] = {",
-              *[f'  {{CommandTopic::k{e["id"]}, k{e["id"]}, &{c_type(e["type"])}_desc, {e["mode"]}}},  // {e["type"]}'
+              *[f'  {{CommandTopic::k{e["id"]}, k{e["id"]}, &{c_type(e["type"])}_desc, {mode(e)}}},  // {e["type"]}'
                 for e in cmds],
               "};", "static_assert(sizeof(kCommandTopics) / sizeof(kCommandTopics[0]) == "
               "static_cast<int>(CommandTopic::kCount));", "",
@@ -73,12 +88,6 @@ def py(table: dict) -> str:
 def snake(ident: str) -> str:
     """CartesianDelta -> CARTESIAN_DELTA."""
     return "".join(("_" + c if c.isupper() and i else c) for i, c in enumerate(ident)).upper()
-
-
-def write(path: Path, text: str) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    if not path.exists() or path.read_text() != text:
-        path.write_text(text)
 
 
 def main() -> int:
