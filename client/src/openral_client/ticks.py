@@ -1,4 +1,6 @@
-"""Reading a node's outputs tick by tick: TickReader, shared by OpenRalEnv and the demo.
+"""Reading a node's outputs tick by tick: TickReader, on a HalClient's readers (the env and the
+demo read through openral_hal.PolicyLink instead). It only reads: an episode reset is a request
+the policy side writes (PolicyLink.send_reset).
 
 Each tick the node publishes joint_states, ee_pose, object_pose (a backend with an object), the
 camera images (off the tick thread, stamped with the tick's sim time) and, last, its status.
@@ -47,38 +49,8 @@ class TickReader:
         self._readers = {}
         self._waitset = WaitSet(client.participant)
         self._waitset.attach(arrival_condition(client.status))
-        self.reset_writer = self._reset_writer()
         self.recording = False
         self._unrecorded: list = []  # (bag key, sample, stamp) not yet written, while recording
-
-    def _reset_writer(self):
-        try:
-            import openral_topics as topics
-            from openral_msgs.msg.dds_ import ResetRequest_
-        except ImportError:
-            return None
-        if not hasattr(topics, "RESET"):
-            return None
-        from cyclonedds.pub import DataWriter
-        from cyclonedds.topic import Topic
-
-        from openral_client.client import _qos, dds_topic
-
-        dp = self.client.participant
-        self._ResetRequest = ResetRequest_
-        return DataWriter(dp, Topic(dp, dds_topic(self.namespace, topics.RESET), ResetRequest_),
-                          qos=_qos(8, ResetRequest_))
-
-    def send_reset(self, request_id: int, seed: int, initial_state: dict | None) -> None:
-        from openral_client.client import HalClient
-
-        st = initial_state or {}
-        msg = self._ResetRequest(request_id=request_id, seed=seed, has_initial_state=initial_state is not None,
-                                 base_pose=[float(v) for v in st.get("base_pose", [0.0] * 3)],
-                                 arm_joints=[float(v) for v in st.get("arm_joints", [0.0] * 7)],
-                                 object_pose=[float(v) for v in st.get("object_pose", [0.0] * 7)])
-        with HalClient._write_lock:
-            self.reset_writer.write(msg)
 
     # --- reading ---------------------------------------------------------------------------
     def drain(self) -> None:
