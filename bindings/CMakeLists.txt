@@ -14,6 +14,8 @@ target_include_directories(openral_hal_py PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(openral_hal_py PRIVATE openral::hal_node openral::hal_core openral::sim openral::warnings)
 # The slot inverse must round as the packer and Python do: no fused multiply-adds.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/slot_inverse.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# So must the observation, as its Python reference does.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/robosuite_observation.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 if(OPENRAL_PCH)
   target_precompile_headers(openral_hal_py PRIVATE <pybind11/pybind11.h> <pybind11/stl.h> <pybind11/numpy.h>)
 endif()

@@ -8,12 +8,14 @@
 #include <pybind11/stl/filesystem.h>
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "bindings.hpp"
 #include "policy_link.hpp"
+#include "robosuite_observation.hpp"
 #include "slot_inverse.hpp"
 
 namespace openral::bindings
@@ -52,6 +54,46 @@ py::array image(const std::shared_ptr<const Frame> & frame)
   }
   py::detail::array_proxy(out.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
   return out;
+}
+
+/// robosuite's keys, the vectors as numpy arrays.
+py::dict observation_dict(const RobosuiteObservation & o)
+{
+  py::dict d;
+  d["robot0_joint_pos"] = to_numpy(o.joint_pos);
+  d["robot0_joint_pos_cos"] = to_numpy(o.joint_pos_cos);
+  d["robot0_joint_pos_sin"] = to_numpy(o.joint_pos_sin);
+  d["robot0_joint_vel"] = to_numpy(o.joint_vel);
+  d["robot0_eef_pos"] = to_numpy(o.eef_pos);
+  d["robot0_eef_quat"] = to_numpy(o.eef_quat);
+  d["robot0_gripper_qpos"] = to_numpy(o.gripper_qpos);
+  d["robot0_gripper_qvel"] = to_numpy(o.gripper_qvel);
+  d["robot0_base_pos"] = to_numpy(o.base_pos);
+  d["robot0_base_quat"] = to_numpy(o.base_quat);
+  d["robot0_base_to_eef_pos"] = to_numpy(o.base_to_eef_pos);
+  d["robot0_base_to_eef_quat"] = to_numpy(o.base_to_eef_quat);
+  if (o.has_object) {
+    d["obj_pos"] = to_numpy(o.obj_pos);
+    d["obj_quat"] = to_numpy(o.obj_quat);
+    d["obj_to_robot0_eef_pos"] = to_numpy(o.obj_to_eef_pos);
+    d["obj_to_robot0_eef_quat"] = to_numpy(o.obj_to_eef_quat);
+  }
+  return d;
+}
+
+/// TickState.observation: observation_dict, and the images as image().
+py::dict observation(const TickState & t, const std::vector<std::string> & cameras)
+{
+  if (!cameras.empty() && cameras.size() != t.images.size()) {
+    throw py::value_error("observation: " + std::to_string(cameras.size()) + " camera names for " +
+                          std::to_string(t.images.size()) + " images");
+  }
+  py::dict d = observation_dict(
+      robosuite_observation(t.position, t.velocity, t.ee, t.has_object ? &t.obj : nullptr));
+  for (std::size_t i = 0; i < cameras.size(); ++i) {
+    d[py::str(cameras[i] + "_image")] = image(t.images[i]);
+  }
+  return d;
 }
 
 StatusCondition condition(const std::string & name)
@@ -193,6 +235,16 @@ void bind_policy_link(py::module_ & m)
       .def_readonly("arrival_ns", &LinkStatus::arrival_ns)
       .def("conserved", &LinkStatus::conserved, "received == applied + pending + sum(dropped)");
 
+  m.def(
+      "robosuite_observation",
+      [](const std::array<double, 11> & position, const std::array<double, 11> & velocity,
+         const std::array<double, 7> & ee, const std::optional<std::array<double, 7>> & obj) {
+        return observation_dict(
+            robosuite_observation(position, velocity, ee, obj ? &*obj : nullptr));
+      },
+      py::arg("position"), py::arg("velocity"), py::arg("ee"), py::arg("obj") = py::none(),
+      "TickState.observation's vectors from wire-order arrays (11, 11, 7 and 7 or None)");
+
   py::class_<TickState>(m, "TickState", "What the node published for one tick.")
       .def_readonly("stamp_ns", &TickState::stamp_ns)
       .def_property_readonly(
@@ -215,7 +267,11 @@ void bind_policy_link(py::module_ & m)
             return out;
           },
           "one read-only array per open camera, in PolicyLink.cameras order")
-      .def_readonly("stale_images", &TickState::stale_images);
+      .def_readonly("stale_images", &TickState::stale_images)
+      .def("observation", &observation, py::arg("cameras") = std::vector<std::string>{},
+           "robosuite 1.5 PandaOmron's observation dict of this tick (the keys and values of "
+           "openral_client.observation.state_observation), with `<camera>_image` for each of "
+           "`cameras`, the names of this tick's images in order ([] = none)");
 
   py::class_<PolicyLink>(
       m, "PolicyLink",
