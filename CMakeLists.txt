@@ -6,6 +6,9 @@ option(OPENRAL_STRICT "Treat warnings as errors" OFF)
 set(OPENRAL_SANITIZE OFF CACHE STRING "OFF | ON (ASan + UBSan) | thread (TSan)")
 option(OPENRAL_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; ASan + UBSan)" OFF)
 option(OPENRAL_BUILD_PYTHON "Build the openral_hal pybind11 module and Python IDL types" ON)
+# The openral_client wheel (client/pyproject.toml, scikit-build-core sets it): installs the module,
+# the private libddsc, the generated Python modules and the client's data (bindings/wheel.cmake).
+option(OPENRAL_WHEEL "Install the contents of the openral_client wheel (component openral_wheel)" OFF)
 option(BUILD_TESTING "Build the GoogleTest unit tests" ON)
 option(OPENRAL_BUILD_BENCH "Build the benchmark executables in bench/ (no test needs them)" ON)
 

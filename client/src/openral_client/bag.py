@@ -12,7 +12,7 @@ from pathlib import Path
 from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 
-from openral_client.process import REPO
+from openral_client.process import DATA
 
 TOPICS = {
     "joint_states": ("/joint_states", "sensor_msgs/msg/JointState"),
@@ -32,7 +32,7 @@ def typestore():
     """ROS 2 Humble definitions plus our openral_msgs, from the shipped .msg files."""
     store = get_typestore(Stores.ROS2_HUMBLE)
     defs = {}
-    for f in sorted((REPO / "idl" / "openral_msgs" / "msg").glob("*.msg")):
+    for f in sorted((DATA / "idl" / "openral_msgs" / "msg").glob("*.msg")):
         defs.update(get_types_from_msg(f.read_text(), f"openral_msgs/msg/{f.stem}"))
     store.register(defs)
     return store

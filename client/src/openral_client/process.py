@@ -7,24 +7,40 @@ it); `connected_node` imports the DDS client when called.
 
 from __future__ import annotations
 
+import importlib.resources
 import itertools
 import os
+import shutil
 import signal
 import subprocess
 from collections.abc import Sequence
 from contextlib import contextmanager
 from pathlib import Path
 
+NODE = "panda_mobile_hal"
 
-def repo_root() -> Path:
-    """The source checkout: OPENRAL_REPO, else the tree this package lives in (client/src/...)."""
+
+def repo_root() -> Path | None:
+    """The source checkout: OPENRAL_REPO, else the tree this package lives in (client/src/...);
+    None for an installed package (a wheel: docs/python_package.md)."""
     if os.environ.get("OPENRAL_REPO"):
         return Path(os.environ["OPENRAL_REPO"]).resolve()
-    return Path(__file__).resolve().parents[3]
+    here = Path(__file__).resolve().parents
+    root = here[3] if len(here) > 3 else here[-1]
+    return root if (root / "client" / "pyproject.toml").is_file() and (root / "config").is_dir() else None
+
+
+def data_root() -> Path:
+    """The client's data, in the checkout's layout (config/panda_mobile/robot.yaml and tasks/,
+    sim_backend/models/, idl/openral_msgs/msg/, config/cyclonedds-loopback.xml): the checkout,
+    else the copy a wheel installs as openral_client/data (bindings/wheel.cmake)."""
+    repo = repo_root()
+    return repo if repo is not None else Path(str(importlib.resources.files(__package__) / "data"))
 
 
 REPO = repo_root()
-LOOPBACK_CONFIG = REPO / "config" / "cyclonedds-loopback.xml"
+DATA = data_root()
+LOOPBACK_CONFIG = DATA / "config" / "cyclonedds-loopback.xml"
 
 _next = itertools.count()
 
@@ -44,9 +60,11 @@ def use_loopback_dds() -> None:
     os.environ.setdefault("CYCLONEDDS_URI", LOOPBACK_CONFIG.as_uri())
 
 
-def default_build_dir() -> Path:
-    """OPENRAL_BUILD_DIR, else the checkout's build/."""
-    return Path(os.environ.get("OPENRAL_BUILD_DIR") or REPO / "build")
+def default_build_dir() -> Path | None:
+    """OPENRAL_BUILD_DIR, else the checkout's build/; None for an installed package."""
+    if os.environ.get("OPENRAL_BUILD_DIR"):
+        return Path(os.environ["OPENRAL_BUILD_DIR"])
+    return REPO / "build" if REPO is not None else None
 
 
 def fresh_domain() -> int:
@@ -57,9 +75,22 @@ def fresh_domain() -> int:
 
 
 def node_executable(build_dir: Path | str | None = None) -> Path:
-    """The node: OPENRAL_NODE_EXE (e.g. a ThreadSanitizer build's) or build_dir's."""
-    build = Path(build_dir) if build_dir is not None else default_build_dir()
-    exe = Path(os.environ.get("OPENRAL_NODE_EXE") or build / "hal_node" / "panda_mobile_hal")
+    """The node: OPENRAL_NODE_EXE (a ThreadSanitizer build's, openral-eval --node), else
+    build_dir's. No build_dir: OPENRAL_BUILD_DIR's, else the checkout's build/ if it has one, else
+    panda_mobile_hal on PATH (the Debian package's /usr/bin/panda_mobile_hal)."""
+    if os.environ.get("OPENRAL_NODE_EXE"):
+        exe = Path(os.environ["OPENRAL_NODE_EXE"])
+    elif build_dir is not None or os.environ.get("OPENRAL_BUILD_DIR"):
+        exe = Path(build_dir if build_dir is not None else os.environ["OPENRAL_BUILD_DIR"]) / "hal_node" / NODE
+    else:
+        built = REPO / "build" / "hal_node" / NODE if REPO is not None else None
+        if built is not None and built.exists():
+            return built
+        found = shutil.which(NODE)
+        if found is None:
+            where = f"{built} is not built and " if built is not None else ""
+            raise FileNotFoundError(f"{where}no {NODE} is on PATH (install the node's package, or give its path)")
+        return Path(found)
     if not exe.exists():
         raise FileNotFoundError(f"{exe} is not built")
     return exe

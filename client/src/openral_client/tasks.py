@@ -18,9 +18,9 @@ import operator
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from openral_client.process import REPO
+from openral_client.process import DATA
 
-TASKS_DIR = REPO / "config" / "panda_mobile" / "tasks"
+TASKS_DIR = DATA / "config" / "panda_mobile" / "tasks"
 _OPS = {">=": operator.ge, ">": operator.gt, "<=": operator.le, "<": operator.lt}
 
 

@@ -1,0 +1,102 @@
+"""openral_client.process: where the client's data and the node are found, from a checkout and
+from an installed copy of the package (the wheel's layout, bindings/wheel.cmake). The wheel
+itself is built, installed outside the checkout and run by scripts/test_wheel.sh."""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import stat
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+from openral_client import process
+
+REPO = Path(__file__).resolve().parents[2]
+# What the client reads through process.DATA, relative to it; the wheel installs the same paths.
+DATA_FILES = ("config/panda_mobile/robot.yaml", "config/panda_mobile/tasks/pick_kettle.yaml",
+              "config/cyclonedds-loopback.xml", "idl/openral_msgs/msg/HalStatus.msg")
+
+
+def test_a_checkout_is_its_own_data_root():
+    assert process.REPO == REPO and process.DATA == REPO
+    for rel in DATA_FILES:
+        assert (process.DATA / rel).is_file(), rel
+    robot = process.DATA / "config" / "panda_mobile" / "robot.yaml"
+    model = (robot.parent / yaml.safe_load(robot.read_text())["model"]).resolve()
+    assert model == REPO / "sim_backend" / "models" / "panda_mobile.xml" and model.is_file()
+
+
+def test_an_installed_copy_reads_the_data_installed_beside_it(tmp_path):
+    site = tmp_path / "site"
+    shutil.copytree(REPO / "client" / "src" / "openral_client", site / "openral_client",
+                    ignore=shutil.ignore_patterns("__pycache__"))
+    for rel in DATA_FILES:
+        (site / "openral_client" / "data" / rel).parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy(REPO / rel, site / "openral_client" / "data" / rel)
+    code = ("import json, openral_client.process as p, openral_client.tasks as t\n"
+            "print(json.dumps([str(p.REPO), str(p.DATA), str(p.LOOPBACK_CONFIG), str(t.TASKS_DIR),"
+            " str(p.default_build_dir())]))")
+    env = {k: v for k, v in os.environ.items() if not k.startswith("OPENRAL_")}
+    env["PYTHONPATH"] = str(site)
+    out = subprocess.run([sys.executable, "-c", code], env=env, cwd=tmp_path, capture_output=True, text=True,
+                         check=True).stdout
+    repo, data, loopback, tasks, build = json.loads(out)
+    assert repo == "None" and build == "None"
+    assert Path(data) == site / "openral_client" / "data"
+    assert Path(loopback) == Path(data) / "config" / "cyclonedds-loopback.xml"
+    assert Path(tasks) == Path(data) / "config" / "panda_mobile" / "tasks"
+
+
+def _fake_node(bin_dir: Path) -> Path:
+    bin_dir.mkdir(parents=True)
+    exe = bin_dir / process.NODE
+    exe.write_text("#!/bin/sh\nexit 0\n")
+    exe.chmod(exe.stat().st_mode | stat.S_IXUSR)
+    return exe
+
+
+@pytest.fixture
+def no_node_settings(monkeypatch):
+    monkeypatch.delenv("OPENRAL_NODE_EXE", raising=False)
+    monkeypatch.delenv("OPENRAL_BUILD_DIR", raising=False)
+
+
+def test_without_a_build_the_node_on_path_is_used(tmp_path, monkeypatch, no_node_settings):
+    exe = _fake_node(tmp_path / "bin")
+    monkeypatch.setenv("PATH", str(exe.parent))
+    monkeypatch.setattr(process, "REPO", None)  # an installed package
+    assert process.node_executable() == exe
+    monkeypatch.setattr(process, "REPO", tmp_path / "checkout-without-build")
+    assert process.node_executable() == exe
+
+
+def test_a_checkouts_build_comes_before_path(tmp_path, monkeypatch, no_node_settings):
+    on_path = _fake_node(tmp_path / "bin")
+    built = _fake_node(tmp_path / "checkout" / "build" / "hal_node")
+    monkeypatch.setenv("PATH", str(on_path.parent))
+    monkeypatch.setattr(process, "REPO", tmp_path / "checkout")
+    assert process.node_executable() == built
+
+
+def test_a_named_build_or_node_is_never_replaced_by_path(tmp_path, monkeypatch, no_node_settings):
+    monkeypatch.setenv("PATH", str(_fake_node(tmp_path / "bin").parent))
+    with pytest.raises(FileNotFoundError, match="is not built"):
+        process.node_executable(tmp_path / "empty-build")
+    monkeypatch.setenv("OPENRAL_BUILD_DIR", str(tmp_path / "empty-build"))
+    with pytest.raises(FileNotFoundError, match="is not built"):
+        process.node_executable()
+    monkeypatch.setenv("OPENRAL_NODE_EXE", str(tmp_path / "nope"))
+    with pytest.raises(FileNotFoundError, match="nope is not built"):
+        process.node_executable()
+
+
+def test_no_node_anywhere_is_a_typed_refusal(tmp_path, monkeypatch, no_node_settings):
+    monkeypatch.setenv("PATH", str(tmp_path))
+    monkeypatch.setattr(process, "REPO", None)
+    with pytest.raises(FileNotFoundError, match="no panda_mobile_hal is on PATH"):
+        process.node_executable()
