@@ -40,7 +40,7 @@ from openral_reset_results import RESULT_DONE
 from openral_client import process
 from openral_client.base_response import apply_to_action as with_robosuite_base
 from openral_client.dispatcher import Layout
-from openral_client.observation import OBJECT_KEYS, VECTOR_KEYS, state_observation
+from openral_client.observation import OBJECT_KEYS, VECTOR_KEYS
 from openral_client.tasks import Task
 from openral_client.ticks import NodeError
 
@@ -354,12 +354,14 @@ class OpenRalEnv(gym.Env):
             tick = self._await(lambda t: self.link.wait_tick(stamp, t, self.lockstep, 0.05),
                                f"state of the tick at {stamp} ns")
         self.stale_images += bool(tick.stale_images)
-        images = dict(zip(self.cameras, tick.images))
-        if self._flip:
-            images = {k: v[::-1].copy() for k, v in images.items()}
         if self._recorder is not None:
             self._record(stamp)
-        return state_observation(tick.position, tick.velocity, tick.ee, tick.obj if self.has_object else None, images)
+        # openral_hal's observation is state_observation's, computed without Python objects per field.
+        if not self._flip:
+            return tick.observation(list(self.cameras))
+        obs = tick.observation()
+        obs.update({f"{k}_image": v[::-1].copy() for k, v in zip(self.cameras, tick.images)})
+        return obs
 
     def _record(self, up_to: int, new_episode: bool = False) -> None:
         """Write what the link recorded into the bag: this episode's ticks, each once (a
@@ -418,6 +420,8 @@ DROP_REASONS = _drop_reasons()
 
 def _delta(now: np.ndarray, then: np.ndarray) -> dict:
     """The reasons whose count changed, by how much."""
+    if now.tobytes() == then.tobytes():  # the usual step: nothing dropped, and no numpy calls
+        return {}
     d = now.astype(np.int64) - then.astype(np.int64)
     return {DROP_REASONS[i]: int(d[i]) for i in np.flatnonzero(d)}
 
