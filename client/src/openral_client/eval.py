@@ -344,8 +344,6 @@ def _progress(args):
 
 
 def main(argv=None) -> int:
-    from openral_client import process
-
     ap = argparse.ArgumentParser(prog="openral-eval", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--episodes", type=int, required=True)
@@ -365,7 +363,10 @@ def main(argv=None) -> int:
                     help="robosuite: apply robosuite's Omron base dead band to the base action (OpenRalEnv)")
     ap.add_argument("--backend", choices=["mujoco", "twin"], default="mujoco")
     ap.add_argument("--rate", type=int, default=20, help="tick rate [Hz]")
-    ap.add_argument("--build", default=str(process.default_build_dir()), help="the node's build directory")
+    ap.add_argument("--build", default=None,
+                    help="the node's build directory (default: OPENRAL_BUILD_DIR, else the checkout's build/ if built)")
+    ap.add_argument("--node", default=None, metavar="PATH",
+                    help="the node's executable (default: --build's, else panda_mobile_hal on PATH)")
     ap.add_argument("--domain", type=int, default=None, help="DDS domain (default: a fresh one)")
     ap.add_argument("--no-progress", action="store_true", help="no progress bar")
     args = ap.parse_args(argv)
@@ -374,6 +375,8 @@ def main(argv=None) -> int:
     if args.robots > 1 and args.batch_size > 1:
         ap.error("--robots K runs a process per robot, --batch-size B one process: choose one")
     os.environ.setdefault("PYTHONUNBUFFERED", "1")
+    if args.node:  # process.node_executable's first choice, inherited by the workers
+        os.environ["OPENRAL_NODE_EXE"] = str(Path(args.node).resolve())
     s = evaluate(args)
     summary = Path(args.summary or (Path(args.record) / "summary.json" if args.record else "eval-summary.json"))
     summary.parent.mkdir(parents=True, exist_ok=True)
