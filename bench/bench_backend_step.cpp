@@ -2,6 +2,8 @@
 // the raw floor measured in the same run: the same number of bare mj_step calls on the same
 // model (fresh mjData at the home keyframe) with zero control.
 //
+// The table goes to stdout, one JSON line per rate to stderr (json_line.hpp).
+//
 // Reproduce:
 //   cmake -S . -B build-sim -G Ninja -DOPENRAL_STRICT=ON -DOPENRAL_BUILD_PYTHON=OFF
 //   cmake --build build-sim -j2 --target bench_backend_step
@@ -23,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "json_line.hpp"
 #include "openral_hal/packer.hpp"
 #include "openral_hal/robot_description.hpp"
 #include "openral_sim/mujoco_backend.hpp"
@@ -163,11 +166,13 @@ int main(int argc, char ** argv)
   struct Case
   {
     const char * name;
+    const char * key;  ///< the rate in the JSON line (run_all's key)
     std::int64_t period_ns;
     int substeps;
     int ticks_per_round;
   };
-  for (const Case c : {Case{"20 Hz", 50'000'000, 25, 100}, Case{"500 Hz", 2'000'000, 1, 2500}}) {
+  for (const Case c :
+       {Case{"20 Hz", "20Hz", 50'000'000, 25, 100}, Case{"500 Hz", "500Hz", 2'000'000, 1, 2500}}) {
     const Result r = measure(desc, c.period_ns, rounds, c.ticks_per_round);
     const double overhead = 100.0 * (r.backend.median_us - r.floor.median_us) / r.floor.median_us;
     const double overhead_held =
@@ -176,6 +181,19 @@ int main(int argc, char ** argv)
                 c.substeps, rounds * c.ticks_per_round, r.backend.median_us, r.backend.p99_us,
                 r.floor.median_us, r.floor.p99_us, overhead, r.floor_held.median_us,
                 r.floor_held.p99_us, overhead_held);
+    openral::bench::JsonLine()
+        .add("rate", c.key)
+        .add("substeps", c.substeps)
+        .add("ticks", rounds * c.ticks_per_round)
+        .add("step_med_us", r.backend.median_us)
+        .add("step_p99_us", r.backend.p99_us)
+        .add("floor_med_us", r.floor.median_us)
+        .add("floor_p99_us", r.floor.p99_us)
+        .add("overhead_pct", overhead)
+        .add("held_med_us", r.floor_held.median_us)
+        .add("held_p99_us", r.floor_held.p99_us)
+        .add("overhead_held_pct", overhead_held)
+        .print();
   }
   std::printf(
       "times in microseconds per tick; floor = bare mj_step x substeps, zero ctrl (the arm "

@@ -1,7 +1,8 @@
 // Per-frame cost of the camera path's renderer (SceneRenderer on headless GL) for each visual
 // quality and image size: median and p90 over a moving arm, after a warm-up frame, on the
 // physics model's own geometry and (at the node's default quality) on robosuite's look where
-// scripts/fetch_robosuite_assets.sh made it. One JSON object per line, then a table.
+// scripts/fetch_robosuite_assets.sh made it. The table on stdout, one JSON line a row on stderr
+// (json_line.hpp).
 //   cmake --build <build> --target bench_camera_render && <build>/bench/bench_camera_render
 //   [frames]
 // MUJOCO_GL=egl|osmesa picks the GL back end (default: EGL, then OSMesa).
@@ -16,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "json_line.hpp"
 #include "openral_sim/offscreen_gl.hpp"
 #include "openral_sim/scene_renderer.hpp"
 
@@ -83,14 +85,18 @@ int main(int argc, char ** argv)
         const double p90 = quantile(ms, 0.9);
         std::printf("%-10s %-40s %4dx%-4d %9.1f %9.1f\n", scene.name, quality.name, s[0], s[1], med,
                     p90);
-        std::fprintf(
-            stderr,
-            "{\"scene\": \"%s\", \"quality\": \"%s\", \"shadow_size\": %d, \"multisamples\": %d, "
-            "\"width\": %d, "
-            "\"height\": %d, \"median_ms\": %.3f, \"p90_ms\": %.3f, \"frames\": %d, \"gl\": "
-            "\"%s\"}\n",
-            scene.name, quality.name, quality.q.shadow_size, quality.q.multisamples, s[0], s[1],
-            med, p90, frames, gl->name());
+        openral::bench::JsonLine()
+            .add("scene", scene.name)
+            .add("quality", quality.name)
+            .add("shadow_size", quality.q.shadow_size)
+            .add("multisamples", quality.q.multisamples)
+            .add("width", s[0])
+            .add("height", s[1])
+            .add("median_ms", med)
+            .add("p90_ms", p90)
+            .add("frames", frames)
+            .add("gl", gl->name())
+            .print();
       }
     }
   std::printf(

@@ -1,6 +1,7 @@
 // What one joint_states dds_write costs, and on what: the node's writer (JointState,
 // 11 names, the node's QoS) written at a tick's pace, timed around dds_write alone, against a
-// reader in a child process (or none). Loopback config via CYCLONEDDS_URI.
+// reader in a child process (or none). Loopback config via CYCLONEDDS_URI. The table goes to
+// stdout, one JSON line a case to stderr (json_line.hpp).
 //   cmake --build build --target bench_dds_write
 //   CYCLONEDDS_URI=file://$PWD/config/cyclonedds-loopback.xml build/bench/bench_dds_write DOMAIN
 //   [HZ] [N]
@@ -18,6 +19,7 @@
 #include <vector>
 
 #include "dds/dds.h"
+#include "json_line.hpp"
 #include "openral_hal/node/dds_qos.hpp"
 #include "sensor_msgs/msg/JointState.h"
 
@@ -69,6 +71,17 @@ std::pair<double, double> time_writes(dds_entity_t w, const void * sample, doubl
   return {us[us.size() / 2], us[us.size() * 99 / 100]};
 }
 
+void json_case(const char * reader, double hz, int n, std::pair<double, double> p50_p99)
+{
+  openral::bench::JsonLine()
+      .add("reader", reader)
+      .add("hz", hz)
+      .add("n", n)
+      .add("write_p50_us", p50_p99.first)
+      .add("write_p99_us", p50_p99.second)
+      .print();
+}
+
 }  // namespace
 
 int main(int argc, char ** argv)
@@ -105,6 +118,7 @@ int main(int argc, char ** argv)
       q.get(), nullptr);
   const auto [m0, p0] = time_writes(w, &js, hz, n);
   std::printf("no reader:                 dds_write p50 %6.1f us  p99 %7.1f us\n", m0, p0);
+  json_case("none", hz, n, {m0, p0});
 
   const pid_t child = fork();
   if (child == 0) {
@@ -121,8 +135,10 @@ int main(int argc, char ** argv)
   const auto [m1, p1] = time_writes(w, &js, hz, n);
   std::printf("reader in another process: dds_write p50 %6.1f us  p99 %7.1f us  (%.0f Hz, n=%d)\n",
               m1, p1, hz, n);
+  json_case("another process", hz, n, {m1, p1});
   const auto [m2, p2] = time_writes(w, &js, 1e6, n);
   std::printf("same, back to back:        dds_write p50 %6.1f us  p99 %7.1f us\n", m2, p2);
+  json_case("another process, back to back", 1e6, n, {m2, p2});
   kill(child, SIGTERM);
   waitpid(child, nullptr, 0);
   dds_delete(dp);

@@ -7,6 +7,7 @@
 //
 // Velocities are the per-tick snapshot's, as joint_states publishes them; "ratio" = |qd| / the
 // robot description's velocity limit, "past" = how far a joint went outside its declared range.
+// The table goes to stdout, one JSON line a row to stderr (json_line.hpp).
 
 #include <algorithm>
 #include <array>
@@ -15,6 +16,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "json_line.hpp"
 #include "openral_hal/packer.hpp"
 #include "openral_hal/robot_description.hpp"
 #include "openral_sim/mujoco_backend.hpp"
@@ -125,6 +127,8 @@ void osc_step_response(const RobotDescription & d)
   const char * names[] = {"+x", "-x", "+y", "-y", "+z", "-z"};
   std::printf(
       "OSC step response (20 ticks of full delta from home): along axis / worst off-axis [m]\n ");
+  openral::bench::JsonLine step_json;
+  step_json.add("case", "OSC step response");
   for (int k = 0; k < 6; ++k) {
     Rig r(d);
     const Snapshot s0 = r.snap();
@@ -142,6 +146,9 @@ void osc_step_response(const RobotDescription & d)
     }
     const auto a = static_cast<std::size_t>(axis);
     std::printf(" %s %.3f/%.3f", names[k], sign * (s1.ee_position[a] - s0.ee_position[a]), off);
+    step_json.add((std::string(names[k]) + "_along_m").c_str(),
+                  sign * (s1.ee_position[a] - s0.ee_position[a]));
+    step_json.add((std::string(names[k]) + "_off_axis_m").c_str(), off);
   }
   // Rise: ticks until 90 % of a 10 cm goal (two ticks of full delta, then hold).
   Rig r(d);
@@ -157,6 +164,7 @@ void osc_step_response(const RobotDescription & d)
   }
   std::printf("\n  2 ticks of +z then hold: peak rise %.4f m, settled %.4f m\n", peak,
               r.snap().ee_position[2] - z0);
+  step_json.add("peak_rise_m", peak).add("settled_m", r.snap().ee_position[2] - z0).print();
 }
 
 void pick(const RobotDescription & d)
@@ -179,6 +187,14 @@ void pick(const RobotDescription & d)
       "m\n",
       openral::sim::pick_phase_name(script.phase()), ticks, e.object_position[2] - table_z,
       min_hold, e.gripper_opening);
+  openral::bench::JsonLine()
+      .add("case", "scripted pick")
+      .add("phase", openral::sim::pick_phase_name(script.phase()))
+      .add("ticks", ticks)
+      .add("lift_m", e.object_position[2] - table_z)
+      .add("min_hold_lift_m", min_hold)
+      .add("opening_m", e.gripper_opening)
+      .print();
 }
 
 /// Worst of one random-command run, per joint group.
@@ -208,6 +224,13 @@ void print(const RobotDescription & d, const char * what, const Envelope & e)
 {
   std::printf("%-44s peak %.2fx velocity limit (%s), %.4f rad past a limit (%s)\n", what, e.ratio,
               d.joints[e.ratio_joint].name.c_str(), e.past, d.joints[e.past_joint].name.c_str());
+  openral::bench::JsonLine()
+      .add("case", what)
+      .add("ratio", e.ratio)
+      .add("ratio_joint", d.joints[e.ratio_joint].name)
+      .add("past", e.past)
+      .add("past_joint", d.joints[e.past_joint].name)
+      .print();
 }
 
 }  // namespace
@@ -252,12 +275,30 @@ int main(int argc, char ** argv)
                 run.arm.ratio, d.joints[run.arm.ratio_joint].name.c_str(), run.base.ratio,
                 d.joints[run.base.ratio_joint].name.c_str(), run.gripper.ratio, past,
                 ok ? "ok" : "FAIL");
+    openral::bench::JsonLine()
+        .add("case", "random surfaces")
+        .add("seed", seed)
+        .add("ticks", ticks)
+        .add("arm_ratio", run.arm.ratio)
+        .add("base_ratio", run.base.ratio)
+        .add("gripper_ratio", run.gripper.ratio)
+        .add("past", past)
+        .add("ok", ok)
+        .print();
   }
   std::printf(
       "%s: %d of %d seeds x %d ticks within %.2fx the velocity limits and inside the ranges "
       "(worst %.3fx, %.4f past)\n",
       failed == 0 ? "PASS" : "FAIL", seeds - failed, seeds, ticks, kRatioFloor, worst_ratio,
       worst_past);
+  openral::bench::JsonLine()
+      .add("case", "random surfaces, all seeds")
+      .add("seeds", seeds)
+      .add("passed", seeds - failed)
+      .add("ratio_bound", kRatioFloor)
+      .add("worst_ratio", worst_ratio)
+      .add("worst_past", worst_past)
+      .print();
   osc_step_response(d);
   pick(d);
   std::printf(

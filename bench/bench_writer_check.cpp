@@ -1,7 +1,7 @@
 // Per-sample cost of the per-writer record: what CommandReader does for every
 // taken sample once its writer is known — one lookup in WriterRecords, the RIHS01 admit rule,
 // and the header.seq gap check. Runs in the DDS command input (a listener on Cyclone's receive
-// thread), never on the tick thread.
+// thread), never on the tick thread. The line goes to stdout, its JSON to stderr (json_line.hpp).
 //   cmake --build build --target bench_writer_check && ./build/bench/bench_writer_check [writers]
 #include <algorithm>
 #include <chrono>
@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <vector>
 
+#include "json_line.hpp"
 #include "openral_hal/writer_records.hpp"
 
 int main(int argc, char ** argv)
@@ -51,6 +52,16 @@ int main(int argc, char ** argv)
       "admitted %ld, gaps %llu\n",
       writers, kSamples, per_sample_ns[2], per_sample_ns[0], per_sample_ns[4], admitted_count,
       static_cast<unsigned long long>(gaps));
+  openral::bench::JsonLine()
+      .add("writers", writers)
+      .add("samples", kSamples)
+      .add("runs", 5)
+      .add("median_ns_per_sample", per_sample_ns[2])
+      .add("min_ns_per_sample", per_sample_ns[0])
+      .add("max_ns_per_sample", per_sample_ns[4])
+      .add("admitted", admitted_count)
+      .add("gaps", static_cast<unsigned long long>(gaps))
+      .print();
   std::printf(
       "reproduce: cmake --build build --target bench_writer_check && "
       "./build/bench/bench_writer_check %d\n",

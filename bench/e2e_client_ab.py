@@ -22,7 +22,7 @@ REPO = Path(__file__).resolve().parents[1]
 os.environ["CYCLONEDDS_URI"] = (REPO / "config" / "cyclonedds-loopback.xml").as_uri()
 
 from e2e_breakdown import breakdown  # noqa: E402
-from run_all import e2e_cpp  # noqa: E402
+from sections.e2e import e2e_cpp  # noqa: E402
 
 # name in the table -> the e2e_breakdown part it is
 SHOWN = {

@@ -19,6 +19,8 @@ import json
 import sys
 from pathlib import Path
 
+import e2e_goal
+
 REPO = Path(__file__).resolve().parents[1]
 BEGIN = "<!-- figures:begin -->"
 END = "<!-- figures:end -->"
@@ -52,11 +54,8 @@ def missing(header: list[str]) -> list[str]:
 
 
 def goals(rate: int, rtt: dict | None) -> tuple[float, float] | None:
-    """run_all's goal: p50 <= T/2 + 2 RTT p50, p99 <= T + 4 RTT p99 [ms]."""
-    if not rtt:
-        return None
-    t_ms = 1000 / rate
-    return t_ms / 2 + 2 * rtt["p50"] / 1e3, t_ms + 4 * rtt["p99"] / 1e3
+    """run_all's goal (e2e_goal.py) for a measured round trip {"p50", "p99"} [us]; None without one."""
+    return e2e_goal.goals(rate, rtt["p50"], rtt["p99"]) if rtt else None
 
 
 def machine_line(res: dict) -> list[str]:
