@@ -154,9 +154,9 @@ FIFO = ("--rt-priority", "80", "--require-rt")  # the tick as a real-time host r
 
 def measure(build: Path, domain: int, seconds: float, pairs: int = 8) -> dict:
     """The 20 Hz goal's two settings run as `pairs` interleaved off/on pairs of `seconds` each
-    and are pooled: this host's wake-up noise comes in bursts of seconds (a cameras-off p99
-    moved 1.2 -> 2.1 ms between two runs of the same node), and interleaving spreads them over
-    both arms. They run twice: with the node's default scheduling, and with the tick thread
+    and are pooled: a host's wake-up noise comes in bursts of seconds, so two runs of the same
+    node can differ by more than cameras do, and interleaving spreads the bursts over both arms.
+    They run twice: with the node's default scheduling, and with the tick thread
     SCHED_FIFO 80 (keys ending _fifo; skipped where the node cannot get it). The 100 Hz settings
     run once, default scheduling. The 20 Hz pairs run a third time with the subscriber polling
     on its own clock (keys ending _poll), default scheduling."""

@@ -4,10 +4,9 @@
 // Does a joint-space motion keep the hand clear of the table, the floor and the kettle? Forward
 // kinematics in a scratch copy of the MJCF, for RandomCommands. Why: a random joint target can
 // drive the palm or a pad into the table; the contact then pushes a wrist joint past its velocity
-// limit against a saturated 12 N·m motor (palm-table normal force 470 N measured) and drags a
-// finger along its slide by friction (pad-table 130 N normal, 135 N tangential against the
-// finger's 70 N actuator). Those are impacts, not a command the envelope can shape, so the
-// property test's commands stay in free space, as a policy's would.
+// limit against a saturated 12 N·m motor and drags a finger along its slide by friction the
+// finger's 70 N actuator cannot hold against. Those are impacts, not a command the envelope can
+// shape, so the property test's commands stay in free space, as a policy's would.
 
 #include <mujoco/mujoco.h>
 

@@ -14,7 +14,7 @@ and its yaw change. The check: per segment, same sign and |openral| within 20 % 
 base_response="robosuite" (robosuite's base friction dead band); the table also gives the node's
 own base (base_response="direct"). Both arms start
 from the same joints (the node's home; --robosuite-home: PandaOmron's own, where the EE's
-z-rotation response differs by 25-35 % from the node's home).
+z-rotation response differs from the one at the node's home).
 
   .venv/bin/python bench/robosuite_motion.py [--venv .venv-robosuite] [--json out.json]
 """

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Every benchmark figure in one run, with its peers side by side: one table, one JSON file
-# (default out/bench.json, with machine info). Not part of CI (about 5 minutes; --quick ~2).
+# (default out/bench.json, with machine info). Not part of CI (bench/README.md says how long).
 #   bash bench/run_all.sh [--quick] [--json PATH] [--build DIR]
 # From a clean checkout it first runs scripts/setup.sh (project build + venv) and
 # bench/setup_peers.sh (robosuite 1.5.2 venv, stress-ng); both skip what is already there.

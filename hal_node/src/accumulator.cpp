@@ -88,7 +88,8 @@ void Accumulator::refuse(const Refusal & refusal) noexcept
 void Accumulator::lost(DropReason reason, std::uint64_t count) noexcept
 {
   // What `count` refuse() calls would do, in time bounded by the drop-event buffer rather than
-  // by the loss: a writer flooding flat out loses ~10^4 chunks per tick (SEQUENCE_GAP).
+  // by the loss: a writer flooding flat out loses far more chunks per tick than the buffer holds
+  // (SEQUENCE_GAP; the flood benchmark, docs/benchmarks.md).
   counters_.received += count;
   counters_.dropped[static_cast<std::size_t>(reason)] += count;
   const std::uint64_t events = std::min<std::uint64_t>(count, drops_.size() - drop_count_);

@@ -253,8 +253,8 @@ struct MujocoBackend::Impl
     const std::size_t g = hal::kJointCount - 1;
     gripper_reference = limiter.step_toward(g, gripper_reference, gripper_opening, substep_s);
     for (std::size_t f = 0; f < 2; ++f) {
-      // A position servo aimed exactly at a finger's joint stop settles ~0.2 mm into the soft
-      // stop: aim kFingerStopMargin short of it (an object still stops the fingers first).
+      // A position servo aimed exactly at a finger's joint stop settles into the soft stop: aim
+      // kFingerStopMargin short of it (an object still stops the fingers first).
       d->ctrl[map.finger_actuator[f]] =
           std::clamp(0.5 * gripper_reference, map.finger_ctrl_lo[f] + kFingerStopMargin,
                      map.finger_ctrl_hi[f] - kFingerStopMargin);

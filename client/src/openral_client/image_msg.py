@@ -1,10 +1,9 @@
 """sensor_msgs/Image as the node's image readers take it: the pixels as `bytes`.
 
 The cyclonedds binding decodes a sequence<uint8> into a list of Python ints, one per byte, though
-it decodes an array of uint8 as bytes: with turning the list back into bytes, 1.3 ms for a
-128 x 128 rgb8 frame and 15 ms at 640 x 480 (camera_bench.decode_cost; 0.04 and 0.15 ms here).
-A policy process taking two cameras at 20 Hz spent that beside the node, and on a 2-core host it
-showed as the node's tick waking late.
+it decodes an array of uint8 as bytes: the list, and turning it back into bytes, cost many times
+what the bytes do per frame (camera_bench.decode_cost; the figures are in docs/benchmarks.md),
+CPU time a policy process beside the node takes from the cores the node's tick runs on.
 
 ImageBytes_ is sensor_msgs/Image with the same type name, fields and XTypes type information, so
 it matches the same writers, ROS 2's included, and carries the same RIHS01 hash; only `data`

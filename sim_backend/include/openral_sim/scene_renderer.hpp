@@ -20,8 +20,8 @@ struct mjModel_;
 namespace openral::sim
 {
 
-/// The two settings that dominate a software-GL frame's cost (docs/cameras.md): MuJoCo's defaults
-/// (shadow map 4096², 4× multisampling) cost ~70 ms a frame whatever its size; off, ~10 ms at 128².
+/// The two settings that dominate a software-GL frame's cost: MuJoCo's defaults (shadow map
+/// 4096², 4× multisampling) cost most of a frame whatever its size (figures: docs/cameras.md).
 struct RenderQuality
 {
   int shadow_size{0};   ///< shadow map side [px]; 0 = no shadows, < 0 = the model's own

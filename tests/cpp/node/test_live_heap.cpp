@@ -355,7 +355,7 @@ protected:
 
 // A block leaked per trace would be `traces` more blocks and at least 24 bytes each: both bounds
 // are a small fraction of that. Large blocks in flight at the end of a window (an image's sample
-// waiting for its reader's acknowledgement, a frame's GL buffers: up to ~600 KB) are why all
+// waiting for its reader's acknowledgement, a frame's GL buffers) are why all
 // bytes get only a coarse bound, and why the fine one is on bytes in small blocks.
 constexpr std::int64_t kMaxBlocks = 64;
 constexpr std::int64_t kMaxSmallBytes = 16 * 1024;
