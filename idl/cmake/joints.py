@@ -6,12 +6,11 @@
 
 from __future__ import annotations
 
-import argparse
 import json
 import re
 from pathlib import Path
 
-from generated_file import write
+from generated_file import generate
 
 GROUPS = ("base", "arm", "gripper")  # the order the groups stand in on the wire
 _NAME = re.compile(r"^[a-z][a-z0-9_]*$")
@@ -60,17 +59,10 @@ def py(joints: list[dict]) -> str:
     return "\n".join(lines + [""])
 
 
-def main() -> int:
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--json", required=True, type=Path)
-    ap.add_argument("--cpp", required=True, type=Path)
-    ap.add_argument("--py", required=True, type=Path)
-    a = ap.parse_args()
-    joints = json.loads(a.json.read_text(encoding="utf-8"))["joints"]
-    write(a.cpp, cpp(joints))
-    write(a.py, py(joints))
-    return 0
+def texts(table: Path) -> tuple[str, str]:
+    joints = json.loads(table.read_text(encoding="utf-8"))["joints"]
+    return cpp(joints), py(joints)
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    raise SystemExit(generate("json", texts))

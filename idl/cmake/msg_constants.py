@@ -8,11 +8,10 @@ place they are written.
 
 from __future__ import annotations
 
-import argparse
 import re
 from pathlib import Path
 
-from generated_file import write
+from generated_file import generate
 
 _CONST = re.compile(r"^(?P<type>u?int(8|16|32|64))\s+(?P<name>[A-Z][A-Z0-9_]*)=(?P<value>-?\d+)\s*(#\s*(?P<doc>.*))?$")
 _CPP_TYPE = {f"{u}int{n}": f"std::{u}int{n}_t" for u in ("", "u") for n in (8, 16, 32, 64)}
@@ -28,19 +27,15 @@ def constants(text: str) -> list[tuple[str, str, int, str]]:
     return out
 
 
-def main() -> int:
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--msg", required=True, type=Path)
-    ap.add_argument("--cpp", required=True, type=Path)
-    ap.add_argument("--py", required=True, type=Path)
-    a = ap.parse_args()
-    pkg, _, name = a.msg.resolve().parts[-3], None, a.msg.stem
-    consts = constants(a.msg.read_text(encoding="utf-8"))
+def texts(msg: Path) -> tuple[str, str]:
+    """The C++ header and the Python module of `msg`'s constants."""
+    pkg, name = msg.resolve().parts[-3], msg.stem
+    consts = constants(msg.read_text(encoding="utf-8"))
     if not consts:
-        raise SystemExit(f"{a.msg}: no constants")
+        raise SystemExit(f"{msg}: no constants")
     if len({c[1] for c in consts}) != len(consts) or len({c[2] for c in consts}) != len(consts):
-        raise SystemExit(f"{a.msg}: a constant name or value appears twice")
-    source = f"{pkg}/msg/{a.msg.name}"
+        raise SystemExit(f"{msg}: a constant name or value appears twice")
+    source = f"{pkg}/msg/{msg.name}"
     ns = f"{pkg}::msg::{name}_Constants"
     cpp = [f"// Generated from {source} by idl/cmake/msg_constants.py: edit the .msg, not this file.",
            "#pragma once", "", "#include <cstdint>", "", f"namespace {ns}", "{", ""]
@@ -55,10 +50,8 @@ def main() -> int:
     py = [f'"""Generated from {source} by idl/cmake/msg_constants.py: edit the .msg, not this file."""', ""]
     py += [f"{n} = {v}" for _, n, v, _ in consts]
     py += ["", "# value -> name", "NAMES = {", *[f"    {v}: \"{n}\"," for _, n, v, _ in consts], "}", ""]
-    for path, lines in ((a.cpp, cpp), (a.py, py)):
-        write(path, "\n".join(lines))
-    return 0
+    return "\n".join(cpp), "\n".join(py)
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    raise SystemExit(generate("msg", texts))
