@@ -26,7 +26,8 @@ def _eval(build_dir, tmp_path, name: str, *args: str) -> dict:
 
 
 def _outcomes(s: dict) -> list:
-    return [(e["episode"], e["seed"], e["steps"], e["success"], e["dropped"]) for e in s["episodes"]]
+    return [(e["episode"], e["seed"], e["steps"], e["success"], e["dropped"], e["task_progress"], e["digest"])
+            for e in s["episodes"]]
 
 
 def test_batched_and_unbatched_runs_give_every_episode_the_same_result(build_dir, tmp_path):

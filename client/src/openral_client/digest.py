@@ -32,3 +32,29 @@ def trajectory_digest(joint_states, until_ns: int | None = None,
         h.update(struct.pack(f"<{len(m.position)}d", *m.position))
         h.update(struct.pack(f"<{len(m.velocity)}d", *m.velocity))
     return h.hexdigest(), len(by_stamp)
+
+
+class ObservationDigest:
+    """The same idea over an episode's observations as OpenRalEnv returns them (reset's, then
+    each step's): SHA-256 over every non-image key in sorted order, as little-endian float64.
+    Two runs of one seed agree on it exactly when the policy saw the same numbers throughout,
+    however the episodes were spread over processes, batches or hosts."""
+
+    def __init__(self) -> None:
+        import numpy as np
+
+        self._np = np
+        self._h = hashlib.sha256()
+        self.count = 0
+
+    def update(self, obs: dict) -> None:
+        np = self._np
+        for key in sorted(obs):
+            if key.endswith("_image"):
+                continue
+            self._h.update(key.encode())
+            self._h.update(np.ascontiguousarray(obs[key], dtype="<f8").tobytes())
+        self.count += 1
+
+    def hexdigest(self) -> str:
+        return self._h.hexdigest()
