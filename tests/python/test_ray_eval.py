@@ -1,0 +1,107 @@
+"""openral-eval --ray on a real two-node Ray cluster on loopback (tests/python/ray_cluster.py):
+the same episodes, bit for bit, as a plain run, K = 2 and --batch-size 2; env actors on both
+nodes; a batched policy in one policy actor; bags back to the driver; an env actor SIGKILLed
+mid-episode, or only its node, loses no episode (rerun from its start, counted once with
+retries 1) and leaves no node behind; a policy that raises is an episode error with its
+traceback."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+pytestmark = pytest.mark.timeout(300)
+FAULTS = Path(__file__).with_name("fault_policies.py")
+BATCHED = "openral_client.policies:BatchedScriptedPick"
+
+
+@pytest.fixture(scope="module")
+def cluster(build_dir, tmp_path_factory):
+    from ray_cluster import LocalCluster
+
+    marks = tmp_path_factory.mktemp("fault-marks")
+    c = LocalCluster({"OPENRAL_FAULT_MARKS": str(marks), "OPENRAL_BUILD_DIR": str(build_dir)})
+    try:
+        import ray
+
+        ray.init(address=c.address, logging_level="WARNING", log_to_driver=False)
+        try:
+            alive = [n for n in ray.nodes() if n["Alive"]]
+            assert len(alive) == 2 and {n["NodeManagerAddress"] for n in alive} == {"127.0.0.1"}
+        finally:
+            ray.shutdown()
+        yield c
+    finally:
+        c.stop()
+
+
+def _ray(cluster, build_dir, tmp_path, name: str, *args: str, ok: bool = True) -> dict:
+    from openral_client import eval as openral_eval
+
+    summary = tmp_path / f"{name}.json"
+    rc = openral_eval.main(["--episodes", "3", "--seed", "40", "--cameras", "none", "--build", str(build_dir),
+                            "--no-progress", "--summary", str(summary), "--ray", cluster.address, *args])
+    assert (rc == 0) == ok
+    return json.loads(summary.read_text())
+
+
+def _plain(build_dir, tmp_path, name: str, *args: str) -> dict:
+    summary = tmp_path / f"{name}.json"
+    r = subprocess.run([sys.executable, "-m", "openral_client.eval", "--episodes", "3", "--seed", "40",
+                        "--cameras", "none", "--build", str(build_dir), "--no-progress", "--summary", str(summary),
+                        *args], capture_output=True, text=True, timeout=200)
+    assert r.returncode == 0, r.stdout + r.stderr
+    return json.loads(summary.read_text())
+
+
+def _outcomes(s: dict) -> list:
+    return [(e["episode"], e["seed"], e["steps"], e["success"], e["task_progress"], e["digest"])
+            for e in s["episodes"]]
+
+
+@pytest.fixture(scope="module")
+def plain(build_dir, tmp_path_factory):
+    return _plain(build_dir, tmp_path_factory.mktemp("plain"), "plain")
+
+
+def test_every_way_of_running_gives_the_same_episodes(cluster, build_dir, tmp_path, plain):
+    k2 = _plain(build_dir, tmp_path, "k2", "--robots", "2")
+    b2 = _plain(build_dir, tmp_path, "b2", "--batch-size", "2", "--policy", BATCHED)
+    on_ray = _ray(cluster, build_dir, tmp_path, "ray", "--robots", "2")
+    assert _outcomes(plain) == _outcomes(k2) == _outcomes(b2) == _outcomes(on_ray)
+    assert all(e["success"] for e in plain["episodes"])
+    assert on_ray["ray_nodes"] == 2 and on_ray["robots"] == 2 and on_ray["policy_actor"] is None
+    assert len({e["ray_node"] for e in on_ray["episodes"]}) == 2  # the env actors were spread over both nodes
+    assert all(e["host"] and e["actor"].startswith("env") for e in on_ray["episodes"])
+
+
+def test_a_batched_policy_runs_once_in_a_policy_actor_and_bags_come_back(cluster, build_dir, tmp_path, plain):
+    rec = tmp_path / "bags"
+    s = _ray(cluster, build_dir, tmp_path, "policy-actor", "--batch-size", "2", "--policy", BATCHED,
+             "--policy-resources", '{"CPU": 1}', "--record", str(rec))
+    assert _outcomes(s) == _outcomes(plain)
+    assert s["batch_size"] == 2 and s["policy_actor"]["calls"] >= max(e["steps"] for e in s["episodes"])
+    for e in s["episodes"]:
+        assert Path(e["bag"]).parent == rec and list(Path(e["bag"]).glob("*.mcap"))
+
+
+@pytest.mark.parametrize("policy", ["KillSelfOnce", "KillNodeOnce"])
+def test_a_lost_env_actor_or_node_loses_no_episode(cluster, build_dir, tmp_path, plain, policy):
+    s = _ray(cluster, build_dir, tmp_path, policy, "--robots", "2", "--policy", f"{FAULTS}:{policy}")
+    assert _outcomes(s) == _outcomes(plain)
+    assert [e["retries"] for e in s["episodes"]] == [0, 1, 0]
+    assert s["retried"] == 1 and s["successes"] == 3 and s["episodes_lost"] == [] and not s["errors"]
+    assert [f["episode"] for f in s["faults"]] == [1]
+    assert ("env actor" in s["faults"][0]["fault"]) == (policy == "KillSelfOnce")
+    assert cluster.processes(b"panda_mobile_hal") == []  # the killed actor's node went with it
+
+
+def test_a_policy_that_raises_on_ray_is_an_episode_error(cluster, build_dir, tmp_path):
+    s = _ray(cluster, build_dir, tmp_path, "raises", "--robots", "2", "--policy", f"{FAULTS}:Raises", ok=False)
+    assert s["episodes_run"] == 3 and s["successes"] == 2 and s["faults"] == []
+    (err,) = s["errors"]
+    assert err["episode"] == 1 and "a policy bug" in err["error"] and "fault_policies.py" in err["traceback"]
