@@ -9,7 +9,10 @@ second of
   vector K=2     OpenRalVectorEnv with 2 nodes, total env steps per second, against one env's
 
 Rounds of `--steps` steps, the median round; the variants take turns round by round, so each sees
-the load of the same minutes.
+the load of the same minutes. Beside the rates, the CPU time each step costs (the floor's process;
+the env's Python process, its Cyclone threads included, and its node), which a loaded host
+inflates far less than wall time: floor CPU / (env Python + node CPU) bounds what the serial
+lockstep loop can reach against the floor on a quiet host.
 
   .venv/bin/python bench/env_step.py [--steps 300] [--rounds 3] [--json out/env_step.json]
 """
@@ -35,17 +38,28 @@ ACTION = np.array([0.0, 0.0, 0.2, 0.0, 0.0, 0.0, 0.0, 0.1, 0.0, 0.0, 1.0, -1.0])
 LAYOUT = "robosuite_panda_omron"
 
 
-def physics_floor(steps: int) -> float:
+def cpu_s(pid: int | None = None) -> float:
+    """CPU seconds (user + system, every thread) of this process or of `pid`."""
+    if pid is None:
+        return time.process_time()
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def physics_floor(steps: int, cpu: list | None = None) -> float:
     import openral_hal as hal
 
     d = hal.RobotDescription.load(str(REPO / "config" / "panda_mobile" / "robot.yaml"))
     backend = hal.MujocoBackend(d, LAYOUT, 50_000_000)
     action = hal.EnvAction(ACTION)
     backend.step(action)
-    t0 = time.perf_counter()
+    c0, t0 = cpu_s(), time.perf_counter()
     for _ in range(steps):
         backend.step(action)
-    return steps / (time.perf_counter() - t0)
+    rate = steps / (time.perf_counter() - t0)
+    if cpu is not None:
+        cpu.append((cpu_s() - c0) / steps * 1e6)
+    return rate
 
 
 def render_ms(build: Path) -> tuple[float, str]:
@@ -64,12 +78,17 @@ def render_ms(build: Path) -> tuple[float, str]:
     raise RuntimeError("bench_camera_render printed no node-default 128x128 row:\n" + out)
 
 
-def env_rate(env, steps: int) -> float:
+def env_rate(env, steps: int, cpu: dict | None = None) -> float:
     env.step(ACTION)
-    t0 = time.perf_counter()
+    node = env._proc.pid
+    c0, n0, t0 = cpu_s(), cpu_s(node), time.perf_counter()
     for _ in range(steps):
         env.step(ACTION)
-    return steps / (time.perf_counter() - t0)
+    rate = steps / (time.perf_counter() - t0)
+    if cpu is not None:
+        cpu["python"].append((cpu_s() - c0) / steps * 1e6)
+        cpu["node"].append((cpu_s(node) - n0) / steps * 1e6)
+    return rate
 
 
 def vector_rate(envs, steps: int) -> float:
@@ -85,14 +104,15 @@ def measure(build: Path, steps: int, rounds: int) -> dict:
     from openral_client.env import OpenRalEnv
     from openral_client.vector_env import OpenRalVectorEnv
 
-    kw = {"build_dir": build, "task": None}
+    kw = {"build_dir": build, "task": None, "timeout": 30.0}  # a loaded host starts a camera node slowly
     rates: dict[str, list[float]] = {k: [] for k in ("floor", "env", "env_cameras", "vector2", "env_beside_vector")}
+    cpu: dict[str, list[float]] = {"floor": [], "python": [], "node": []}
     with OpenRalEnv(cameras=(), **kw) as env, OpenRalEnv(**kw) as cams:
         env.reset(seed=0)
         cams.reset(seed=0)
         for _ in range(rounds):
-            rates["floor"].append(physics_floor(steps))
-            rates["env"].append(env_rate(env, steps))
+            rates["floor"].append(physics_floor(steps, cpu["floor"]))
+            rates["env"].append(env_rate(env, steps, cpu))
             rates["env_cameras"].append(env_rate(cams, steps // 4))
         n_cams = len(cams.cameras)
     envs = OpenRalVectorEnv(num_envs=2, cameras=(), **kw)
@@ -107,6 +127,7 @@ def measure(build: Path, steps: int, rounds: int) -> dict:
         envs.close()
     frame_ms, scene = render_ms(build)
     med = {k: statistics.median(v) for k, v in rates.items()}
+    cpu_us = {k: statistics.median(v) for k, v in cpu.items()}
     render_floor = 1.0 / (1.0 / med["floor"] + n_cams * frame_ms / 1e3)
     return {
         "steps": steps, "rounds": rounds, "cores": os.cpu_count(), "load_avg": os.getloadavg()[0],
@@ -116,6 +137,8 @@ def measure(build: Path, steps: int, rounds: int) -> dict:
         "env_vs_floor": med["env"] / med["floor"],
         "env_cameras_vs_render_floor": med["env_cameras"] / render_floor,
         "vector2_vs_one_env": med["vector2"] / med["env_beside_vector"],
+        "cpu_us_per_step": cpu_us,
+        "floor_cpu_vs_env_cpu": cpu_us["floor"] / (cpu_us["python"] + cpu_us["node"]),
     }
 
 
@@ -133,6 +156,9 @@ def print_table(r: dict) -> None:
           f"{r['env_cameras_vs_render_floor']:.2f} |")
     print(f"| `OpenRalVectorEnv` K = 2, total | {m['vector2']:.0f} | {r['vector2_vs_one_env']:.2f}x one env's "
           f"({m['env_beside_vector']:.0f}) |")
+    c = r["cpu_us_per_step"]
+    print(f"CPU per step [us]: floor {c['floor']:.0f}; env: Python {c['python']:.0f} (Cyclone threads included) + node "
+          f"{c['node']:.0f}; floor / env = {r['floor_cpu_vs_env_cpu']:.2f}")
 
 
 def main() -> int:
