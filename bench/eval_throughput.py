@@ -5,6 +5,12 @@ process start included, as a user sees it.
   .venv/bin/python bench/eval_throughput.py [--episodes 8] [--robots 1,2] [--seed 0] [--batch-sizes 2]
   # paired against another checkout's client (e.g. the parent commit's, `git worktree add`):
   .venv/bin/python bench/eval_throughput.py --robots 1 --pairs 3 --baseline /tmp/parent/client/src
+  # also on a local Ray cluster of 1 and of 2 nodes (tests/python/ray_cluster.py), 2 env actors:
+  .venv/bin/python bench/eval_throughput.py --robots 1,2 --ray-nodes 1,2 --ray-actors 2
+
+driver CPU: the openral-eval process' own CPU time (all its threads) per episode; with --ray that
+is the driver's whole cost, the episodes running in the actors. Ray rows: also the time to connect
+(ray.init) and from then to the first episode's result (actors placed, nodes started).
 """
 
 from __future__ import annotations
@@ -20,7 +26,7 @@ from pathlib import Path
 
 
 def run(episodes: int, robots: int, seed: int, build: str | None, cameras: str, batch_size: int = 1,
-        policy: str | None = None, pythonpath: str | None = None) -> dict:
+        policy: str | None = None, pythonpath: str | None = None, ray: str | None = None) -> dict:
     """One openral-eval command: K robots (processes) or, batch_size > 1, one process with that many
     nodes; `policy` its --policy; `pythonpath` first on the command's PYTHONPATH (another
     checkout's client, for a paired A/B)."""
@@ -31,6 +37,7 @@ def run(episodes: int, robots: int, seed: int, build: str | None, cameras: str, 
         cmd += ["--build", build] if build else []
         cmd += ["--batch-size", str(batch_size)] if batch_size > 1 else []
         cmd += ["--policy", policy] if policy else []
+        cmd += ["--ray", ray] if ray else []
         env = dict(os.environ)
         if pythonpath:
             env["PYTHONPATH"] = pythonpath + os.pathsep + env.get("PYTHONPATH", "")
@@ -44,7 +51,24 @@ def run(episodes: int, robots: int, seed: int, build: str | None, cameras: str, 
     return {"robots": robots, "batch_size": batch_size, "policy": policy or "ScriptedPick",
             "episodes": s["episodes_run"], "successes": s["successes"], "command_wall_s": wall,
             "episodes_per_hour": s["episodes_run"] / wall * 3600, "eval_wall_s": s["wall_s"],
-            "episodes_per_hour_after_start": s["episodes_per_hour"], "steps": steps, "steps_per_s": steps / wall}
+            "episodes_per_hour_after_start": s["episodes_per_hour"], "steps": steps, "steps_per_s": steps / wall,
+            "driver_cpu_ms_per_episode": s["driver_cpu_s"] / max(1, s["episodes_run"]) * 1e3,
+            "driver_loop_cpu_ms_per_episode": s.get("driver_cpu_ms_per_episode"),
+            "ray_nodes": s.get("ray_nodes", 0), "ray_connect_s": s.get("ray_connect_s"),
+            "first_result_s": s.get("first_result_s"), "load": os.getloadavg()[0]}
+
+
+def run_on_ray(nodes: int, actors: int, args) -> dict:
+    """One openral-eval --ray on a fresh local cluster of `nodes` nodes (started and stopped
+    here, outside the timing)."""
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "python"))
+    from ray_cluster import LocalCluster
+
+    cluster = LocalCluster({"OPENRAL_BUILD_DIR": args.build or ""}, nodes=nodes)
+    try:
+        return run(args.episodes, actors, args.seed, args.build, args.cameras, ray=cluster.address)
+    finally:
+        cluster.stop()
 
 
 def main() -> int:
@@ -61,6 +85,9 @@ def main() -> int:
     ap.add_argument("--baseline", default=None, metavar="SRC",
                     help="a client source tree (.../client/src) to run in turn with this one, K = 1")
     ap.add_argument("--pairs", type=int, default=1, help="with --baseline: rounds of (baseline, this)")
+    ap.add_argument("--ray-nodes", default="", help="comma-separated node counts: also openral-eval --ray on a "
+                    "local cluster of that many nodes")
+    ap.add_argument("--ray-actors", type=int, default=2, help="with --ray-nodes: env actors (--robots)")
     args = ap.parse_args()
     rows = []
     for _ in range(args.pairs if args.baseline else 1):
@@ -72,13 +99,18 @@ def main() -> int:
     rows += [run(args.episodes, 1, args.seed, args.build, args.cameras, int(b),
                  "openral_client.policies:BatchedScriptedPick") | {"variant": "this"}
              for b in args.batch_sizes.split(",") if b]
+    rows += [run_on_ray(int(n), args.ray_actors, args) | {"variant": "this"} for n in args.ray_nodes.split(",") if n]
     print(f"openral-eval throughput: {args.episodes} episodes of the scripted pick, lockstep MuJoCo, cameras "
           f"{args.cameras}, {os.cpu_count()} cores, load {os.getloadavg()[0]:.1f}")
-    print("| client | robots (K) | batch | episodes | successes | wall [s] | episodes/hour | steps/s |")
-    print("|---|---|---|---|---|---|---|---|")
+    print("| client | Ray nodes | robots (K) | batch | episodes | successes | wall [s] | episodes/hour | steps/s "
+          "| driver CPU [ms/episode] | after the first [ms/episode] | ray.init [s] | first result [s] | load |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
-        print(f"| {r['variant']} | {r['robots']} | {r['batch_size']} | {r['episodes']} | {r['successes']} | "
-              f"{r['command_wall_s']:.1f} | {r['episodes_per_hour']:.0f} | {r['steps_per_s']:.0f} |")
+        ray_s = [f"{r[k]:.1f}" if r.get(k) is not None else "–"
+                 for k in ("driver_loop_cpu_ms_per_episode", "ray_connect_s", "first_result_s")]
+        print(f"| {r['variant']} | {r['ray_nodes'] or '–'} | {r['robots']} | {r['batch_size']} | {r['episodes']} | "
+              f"{r['successes']} | {r['command_wall_s']:.1f} | {r['episodes_per_hour']:.0f} | {r['steps_per_s']:.0f} | "
+              f"{r['driver_cpu_ms_per_episode']:.1f} | {' | '.join(ray_s)} | {r['load']:.1f} |")
     print("reproduce: .venv/bin/python bench/eval_throughput.py " + " ".join(sys.argv[1:]))
     if args.json:
         args.json.write_text(json.dumps(rows, indent=2))

@@ -85,3 +85,24 @@ class BatchedKillNodeOnce(BatchedScriptedPick):
             for pid in my_nodes(f"/robot{victim + 1}"):
                 os.kill(pid, signal.SIGKILL)
         return super().__call__(obs)
+
+
+class BatchedKillEnvActorOnce(BatchedKillNodeOnce):
+    """For a Ray policy actor: SIGKILLs the env actor (the parent of the node under that env's
+    namespace, among this run's nodes: those with this OPENRAL_FAULT_MARKS) whose episode has seed
+    SEED, at its step STEP."""
+
+    def __call__(self, obs):
+        self.steps = getattr(self, "steps", 0) + 1
+        victim = getattr(self, "victim", None)
+        if victim is not None and self.steps == STEP and first_time("batched-actor"):
+            mark = f"OPENRAL_FAULT_MARKS={os.environ['OPENRAL_FAULT_MARKS']}".encode()
+            for d in Path("/proc").iterdir():
+                try:
+                    cmd = (d / "cmdline").read_bytes().split(b"\0")
+                    if cmd[0].endswith(b"panda_mobile_hal") and f"/robot{victim + 1}".encode() in cmd and \
+                            mark in (d / "environ").read_bytes().split(b"\0"):
+                        os.kill(int((d / "stat").read_text().rsplit(")", 1)[1].split()[1]), signal.SIGKILL)
+                except (OSError, IndexError, ValueError):
+                    continue
+        return BatchedScriptedPick.__call__(self, obs)

@@ -7,7 +7,9 @@ address and its servers listen there; otherwise it replaces 127.0.0.1 by the hos
 address and listens on every interface (and `ray start` for a second node refuses that setting,
 hence Cluster rather than two `ray start`s). RAY_TMPDIR: the session, and the address file Ray
 writes, in a directory of this run, not the host's shared /tmp/ray. Token authentication with a
-token made for the run; no dashboard, no usage stats.
+token made for the run; no dashboard, no usage stats. RAY_worker_niceness=0: Ray starts its
+workers at nice 15, and the nodes the env actors start inherit it, which on a busy host starves
+them against a plain run's.
 """
 
 from __future__ import annotations
@@ -21,7 +23,7 @@ from pathlib import Path
 
 def ray_env(token: str, tmpdir: Path) -> dict[str, str]:
     return {"RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER": "0", "RAY_AUTH_MODE": "token", "RAY_AUTH_TOKEN": token,
-            "RAY_USAGE_STATS_ENABLED": "0", "RAY_TMPDIR": str(tmpdir)}
+            "RAY_USAGE_STATS_ENABLED": "0", "RAY_TMPDIR": str(tmpdir), "RAY_worker_niceness": "0"}
 
 
 class LocalCluster:

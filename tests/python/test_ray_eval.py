@@ -100,6 +100,15 @@ def test_a_lost_env_actor_or_node_loses_no_episode(cluster, build_dir, tmp_path,
     assert cluster.processes(b"panda_mobile_hal") == []  # the killed actor's node went with it
 
 
+def test_an_env_actor_lost_under_the_policy_actor_holds_no_batch_up(cluster, build_dir, tmp_path, plain):
+    s = _ray(cluster, build_dir, tmp_path, "actor-batched", "--batch-size", "2", "--policy",
+             f"{FAULTS}:BatchedKillEnvActorOnce")
+    assert _outcomes(s) == _outcomes(plain)  # the other env's episode went on, unchanged
+    assert [e["retries"] for e in s["episodes"]] == [0, 1, 0] and s["retried"] == 1
+    assert [f["episode"] for f in s["faults"]] == [1] and "env actor" in s["faults"][0]["fault"]
+    assert cluster.processes(b"panda_mobile_hal") == []
+
+
 def test_a_policy_that_raises_on_ray_is_an_episode_error(cluster, build_dir, tmp_path):
     s = _ray(cluster, build_dir, tmp_path, "raises", "--robots", "2", "--policy", f"{FAULTS}:Raises", ok=False)
     assert s["episodes_run"] == 3 and s["successes"] == 2 and s["faults"] == []

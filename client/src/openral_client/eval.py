@@ -195,9 +195,18 @@ def run_batched(args: dict, episodes: int, on_result) -> list[dict]:
 
 
 def evaluate(args) -> dict:
-    from openral_client import domains, process
+    from openral_client import process
 
     process.use_loopback_dds()  # inherited by the workers
+    cpu0 = time.process_time()
+    s = _evaluate(args)
+    s["driver_cpu_s"] = time.process_time() - cpu0  # this process' threads: with --ray, the driver's cost
+    return s
+
+
+def _evaluate(args) -> dict:
+    from openral_client import domains
+
     if args.ray is not None:
         from openral_client.ray_eval import evaluate_ray
 

@@ -153,6 +153,7 @@ def evaluate_ray(args) -> dict:
         cfg["task"] = str(Path(args.task).resolve())
     if args.record:
         Path(args.record).mkdir(parents=True, exist_ok=True)
+    t_init = time.monotonic()
     ray.init(address=args.ray, logging_level="WARNING", log_to_driver=False)
     try:
         env_cls = ray.remote(num_cpus=1, max_restarts=0, max_task_retries=0)(EnvActorImpl)
@@ -171,6 +172,7 @@ def evaluate_ray(args) -> dict:
         idle = set(actors)
         episodes, fatal, lost_faults = [], [], {}
         failures_in_a_row = 0
+        first_result = None
         bar = _progress(args)
         while pending or inflight:
             while idle and pending:
@@ -214,11 +216,17 @@ def evaluate_ray(args) -> dict:
                         r["bag"] = str(bag)
                     episodes.append(r)
                     _tick(bar, episodes)
+                    if first_result is None:  # actors placed, nodes started, one episode run
+                        first_result, cpu_first = time.monotonic() - t0, time.process_time()
                 idle.add(slot)
         wall = time.monotonic() - t0
         if bar is not None:
             bar.close()
         extra = {"ray": args.ray, "ray_nodes": sum(1 for n in ray.nodes() if n.get("Alive")),
+                 "ray_connect_s": t0 - t_init, "first_result_s": first_result,
+                 # The driver's steady cost: its CPU time per episode after the first result.
+                 "driver_cpu_ms_per_episode": (time.process_time() - cpu_first) / (len(episodes) - 1) * 1e3
+                 if first_result is not None and len(episodes) > 1 else None,
                  "policy_actor": ray.get(policy.info.remote()) if policy is not None else None}
         for a in actors.values():
             try:
