@@ -6,7 +6,7 @@ process start included, as a user sees it.
   # paired against another checkout's client (e.g. the parent commit's, `git worktree add`):
   .venv/bin/python bench/eval_throughput.py --robots 1 --pairs 3 --baseline /tmp/parent/client/src
   # also on a local Ray cluster of 1 and of 2 nodes (tests/python/ray_cluster.py), 2 env actors:
-  .venv/bin/python bench/eval_throughput.py --robots 1,2 --ray-nodes 1,2 --ray-actors 2
+  .venv/bin/python bench/eval_throughput.py --robots 1,2 --ray-nodes 1,2 --ray-actors 2 --ray-batch-sizes 2
 
 driver CPU: the openral-eval process' own CPU time (all its threads) per episode; with --ray that
 is the driver's whole cost, the episodes running in the actors. Ray rows: also the time to connect
@@ -58,14 +58,18 @@ def run(episodes: int, robots: int, seed: int, build: str | None, cameras: str, 
             "first_result_s": s.get("first_result_s"), "load": os.getloadavg()[0]}
 
 
-def run_on_ray(nodes: int, actors: int, args) -> dict:
+def run_on_ray(nodes: int, actors: int, args, batch_size: int = 1) -> dict:
     """One openral-eval --ray on a fresh local cluster of `nodes` nodes (started and stopped
-    here, outside the timing)."""
+    here, outside the timing); batch_size > 1: that many env actors and the batched scripted pick
+    in a policy actor."""
     sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "python"))
     from ray_cluster import LocalCluster
 
     cluster = LocalCluster({"OPENRAL_BUILD_DIR": args.build or ""}, nodes=nodes)
     try:
+        if batch_size > 1:
+            return run(args.episodes, 1, args.seed, args.build, args.cameras, batch_size,
+                       "openral_client.policies:BatchedScriptedPick", ray=cluster.address)
         return run(args.episodes, actors, args.seed, args.build, args.cameras, ray=cluster.address)
     finally:
         cluster.stop()
@@ -88,6 +92,8 @@ def main() -> int:
     ap.add_argument("--ray-nodes", default="", help="comma-separated node counts: also openral-eval --ray on a "
                     "local cluster of that many nodes")
     ap.add_argument("--ray-actors", type=int, default=2, help="with --ray-nodes: env actors (--robots)")
+    ap.add_argument("--ray-batch-sizes", default="", help="comma-separated B values: also --ray --batch-size B "
+                    "(the batched scripted pick in a policy actor) on a local cluster of 2 nodes")
     args = ap.parse_args()
     rows = []
     for _ in range(args.pairs if args.baseline else 1):
@@ -100,6 +106,7 @@ def main() -> int:
                  "openral_client.policies:BatchedScriptedPick") | {"variant": "this"}
              for b in args.batch_sizes.split(",") if b]
     rows += [run_on_ray(int(n), args.ray_actors, args) | {"variant": "this"} for n in args.ray_nodes.split(",") if n]
+    rows += [run_on_ray(2, int(b), args, int(b)) | {"variant": "this"} for b in args.ray_batch_sizes.split(",") if b]
     print(f"openral-eval throughput: {args.episodes} episodes of the scripted pick, lockstep MuJoCo, cameras "
           f"{args.cameras}, {os.cpu_count()} cores, load {os.getloadavg()[0]:.1f}")
     print("| client | Ray nodes | robots (K) | batch | episodes | successes | wall [s] | episodes/hour | steps/s "
