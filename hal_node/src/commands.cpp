@@ -6,10 +6,7 @@ namespace openral::hal
 
 const char * mode_name(Mode mode) noexcept
 {
-  for (const auto & c : action_chunk::kAll) {
-    if (c.value == static_cast<std::uint8_t>(mode)) return c.name;
-  }
-  return "UNKNOWN";
+  return action_chunk::name_of(static_cast<std::uint8_t>(mode));
 }
 
 Mode chunk_mode(const AnyChunk & chunk) noexcept
@@ -40,10 +37,7 @@ Refusal refusal_of(const AnyChunk & chunk, DropReason reason) noexcept
 
 const char * drop_reason_name(DropReason reason) noexcept
 {
-  for (const auto & c : drop_event::kAll) {
-    if (c.value == static_cast<std::uint8_t>(reason)) return c.name;
-  }
-  return "UNKNOWN";
+  return drop_event::name_of(static_cast<std::uint8_t>(reason));
 }
 
 }  // namespace openral::hal

@@ -46,7 +46,10 @@ def texts(msg: Path) -> tuple[str, str]:
             "/// Every constant with its name, in the .msg's order.",
             "inline constexpr Named kAll[] = {"]
     cpp += [f"  {{{n}, \"{n}\"}}," for _, n, _, _ in consts]
-    cpp += ["};", "", f"}}  // namespace {ns}", ""]
+    cpp += ["};", "", "/// The name of the constant of `value`, \"UNKNOWN\" if none has it. Tick-safe.",
+            f"constexpr const char * name_of({ctype} value) noexcept", "{",
+            "  for (const Named & c : kAll) {", "    if (c.value == value) return c.name;", "  }",
+            '  return "UNKNOWN";', "}", "", f"}}  // namespace {ns}", ""]
     py = [f'"""Generated from {source} by idl/cmake/msg_constants.py: edit the .msg, not this file."""', ""]
     py += [f"{n} = {v}" for _, n, v, _ in consts]
     py += ["", "# value -> name", "NAMES = {", *[f"    {v}: \"{n}\"," for _, n, v, _ in consts], "}", ""]

@@ -14,23 +14,6 @@ namespace
 
 constexpr int kTakeBatch = 8;
 
-const char * result_name(ResetResult r) noexcept
-{
-  switch (r) {
-    case ResetResult::kNone:
-      return "RESULT_NONE";
-    case ResetResult::kDone:
-      return "RESULT_DONE";
-    case ResetResult::kRefusedNotHeld:
-      return "REFUSED_NOT_HELD";
-    case ResetResult::kRefusedInvalid:
-      return "REFUSED_INVALID";
-    case ResetResult::kRefusedUnsupported:
-      return "REFUSED_UNSUPPORTED";
-  }
-  return "UNKNOWN";
-}
-
 ResetAsk ask_of(const openral_msgs_msg_dds__ResetRequest_ & m) noexcept
 {
   ResetAsk a;
@@ -106,7 +89,8 @@ void ResetReader::take()
       order.request_id = ask.request_id;
       if (const auto refused = rules_.prepare(ask, order.state)) {
         order.refused = *refused;
-        spdlog::warn("reset request {}: refused {} ({})", ask.request_id, result_name(*refused),
+        spdlog::warn("reset request {}: refused {} ({})", ask.request_id,
+                     reset_result::name_of(static_cast<std::uint8_t>(*refused)),
                      *refused == ResetResult::kRefusedUnsupported
                          ? "a seeded draw needs a reset: section in the robot description"
                          : "request_id 0, or a non-finite or out-of-limits initial state");
