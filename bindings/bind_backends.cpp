@@ -74,10 +74,10 @@ Snapshot snapshot_of(const Backend & b)
 
 void bind_backends(py::module_ & m)
 {
-  py::enum_<StepResult>(m, "StepResult")
-      .value("OK", StepResult::kOk)
-      .value("REJECTED_ACTION", StepResult::kRejectedAction)
-      .value("DIVERGED", StepResult::kDiverged);
+  py::enum_<StepResult> results(m, "StepResult");
+  for (std::size_t i = 0; i < sim::kStepResultNames.size(); ++i) {
+    results.value(sim::kStepResultNames[i], static_cast<StepResult>(i));
+  }
 
   py::class_<Snapshot> snap(m, "Snapshot",
                             "World state after a step (docs/design.md §4 joint order).");
@@ -143,15 +143,10 @@ void bind_backends(py::module_ & m)
            }),
            py::arg("description"), py::arg("layout") = "", py::arg("period_ns") = 50000000);
 
-  py::enum_<sim::PickPhase>(m, "PickPhase")
-      .value("DRIVE", sim::PickPhase::kDrive)
-      .value("ALIGN", sim::PickPhase::kAlign)
-      .value("DESCEND", sim::PickPhase::kDescend)
-      .value("CLOSE", sim::PickPhase::kClose)
-      .value("LIFT", sim::PickPhase::kLift)
-      .value("HOLD", sim::PickPhase::kHold)
-      .value("DONE", sim::PickPhase::kDone)
-      .value("FAILED", sim::PickPhase::kFailed);
+  py::enum_<sim::PickPhase> phases(m, "PickPhase");
+  for (std::size_t i = 0; i < sim::kPickPhaseNames.size(); ++i) {
+    phases.value(sim::kPickPhaseNames[i], static_cast<sim::PickPhase>(i));
+  }
 
   py::class_<sim::PickScriptParams>(m, "PickScriptParams", "Phases and gains of the scripted pick.")
       .def(py::init<>())

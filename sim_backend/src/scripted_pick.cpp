@@ -30,29 +30,6 @@ Eigen::Vector3d handle_position(const Snapshot & s, const PickScriptParams & p) 
 
 }  // namespace
 
-const char * pick_phase_name(PickPhase phase) noexcept
-{
-  switch (phase) {
-    case PickPhase::kDrive:
-      return "DRIVE";
-    case PickPhase::kAlign:
-      return "ALIGN";
-    case PickPhase::kDescend:
-      return "DESCEND";
-    case PickPhase::kClose:
-      return "CLOSE";
-    case PickPhase::kLift:
-      return "LIFT";
-    case PickPhase::kHold:
-      return "HOLD";
-    case PickPhase::kDone:
-      return "DONE";
-    case PickPhase::kFailed:
-      return "FAILED";
-  }
-  return "UNKNOWN";
-}
-
 ScriptedPick::ScriptedPick(const PickScriptParams & params) noexcept : p_(params) {}
 
 void ScriptedPick::enter(PickPhase phase) noexcept

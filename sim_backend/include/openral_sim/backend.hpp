@@ -50,18 +50,16 @@ enum class StepResult : std::uint8_t
   kDiverged,        ///< physics produced NaN/Inf: state reset to the last good one, time advanced
 };
 
-/// @return "OK", "REJECTED_ACTION" or "DIVERGED". Tick-safe.
+/// The results' names, indexed by StepResult: the one list of them (the bindings' enum too).
+inline constexpr std::array<const char *, 3> kStepResultNames = {"OK", "REJECTED_ACTION",
+                                                                 "DIVERGED"};
+static_assert(kStepResultNames.size() == static_cast<std::size_t>(StepResult::kDiverged) + 1);
+
+/// @return "OK", "REJECTED_ACTION" or "DIVERGED", "UNKNOWN" for a value out of range. Tick-safe.
 constexpr const char * step_result_name(StepResult result) noexcept
 {
-  switch (result) {
-    case StepResult::kOk:
-      return "OK";
-    case StepResult::kRejectedAction:
-      return "REJECTED_ACTION";
-    case StepResult::kDiverged:
-      return "DIVERGED";
-  }
-  return "UNKNOWN";
+  const auto i = static_cast<std::size_t>(result);
+  return i < kStepResultNames.size() ? kStepResultNames[i] : "UNKNOWN";
 }
 
 /// A world driven one tick at a time. Construction (in the implementations) is setup code and

@@ -20,6 +20,7 @@
 /// R_ee^T) / 0.5, +-max_delta). Every phase times out after `phase_timeout` ticks -> kFailed.
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 
 #include "openral_hal/tick_command.hpp"
@@ -40,8 +41,17 @@ enum class PickPhase : std::uint8_t
   kFailed,
 };
 
-/// @return "DRIVE", "ALIGN", ... Tick-safe.
-const char * pick_phase_name(PickPhase phase) noexcept;
+/// The phases' names, indexed by PickPhase: the one list of them (the bindings' enum too).
+inline constexpr std::array<const char *, 8> kPickPhaseNames = {
+    "DRIVE", "ALIGN", "DESCEND", "CLOSE", "LIFT", "HOLD", "DONE", "FAILED"};
+static_assert(kPickPhaseNames.size() == static_cast<std::size_t>(PickPhase::kFailed) + 1);
+
+/// @return "DRIVE", "ALIGN", ..., "UNKNOWN" for a value out of range. Tick-safe.
+constexpr const char * pick_phase_name(PickPhase phase) noexcept
+{
+  const auto i = static_cast<std::size_t>(phase);
+  return i < kPickPhaseNames.size() ? kPickPhaseNames[i] : "UNKNOWN";
+}
 
 struct PickScriptParams
 {
