@@ -46,27 +46,20 @@ __attribute__((constructor)) static void open_live_heap(void)
   __atomic_store_n(&heap, h, __ATOMIC_RELEASE);
 }
 
-static inline void taken(void * p)
+/// Block `p` counted in (sign +1, an allocation) or out (-1, a free).
+static inline void account(void * p, int64_t sign)
 {
   struct LiveHeap * h = __atomic_load_n(&heap, __ATOMIC_ACQUIRE);
   if (h == NULL || p == NULL) return;
   const int64_t n = (int64_t)malloc_usable_size(p);
-  __atomic_fetch_add(&h->bytes, n, __ATOMIC_RELAXED);
-  if (n < LIVE_HEAP_SMALL) __atomic_fetch_add(&h->small_bytes, n, __ATOMIC_RELAXED);
-  __atomic_fetch_add(&h->blocks, 1, __ATOMIC_RELAXED);
-  __atomic_fetch_add(&h->allocations, 1, __ATOMIC_RELAXED);
+  __atomic_fetch_add(&h->bytes, sign * n, __ATOMIC_RELAXED);
+  if (n < LIVE_HEAP_SMALL) __atomic_fetch_add(&h->small_bytes, sign * n, __ATOMIC_RELAXED);
+  __atomic_fetch_add(&h->blocks, sign, __ATOMIC_RELAXED);
+  __atomic_fetch_add(sign > 0 ? &h->allocations : &h->frees, 1, __ATOMIC_RELAXED);
 }
 
-static inline void given_back(void * p)
-{
-  struct LiveHeap * h = __atomic_load_n(&heap, __ATOMIC_ACQUIRE);
-  if (h == NULL || p == NULL) return;
-  const int64_t n = (int64_t)malloc_usable_size(p);
-  __atomic_fetch_sub(&h->bytes, n, __ATOMIC_RELAXED);
-  if (n < LIVE_HEAP_SMALL) __atomic_fetch_sub(&h->small_bytes, n, __ATOMIC_RELAXED);
-  __atomic_fetch_sub(&h->blocks, 1, __ATOMIC_RELAXED);
-  __atomic_fetch_add(&h->frees, 1, __ATOMIC_RELAXED);
-}
+static inline void taken(void * p) { account(p, 1); }
+static inline void given_back(void * p) { account(p, -1); }
 
 void * malloc(size_t n)
 {
