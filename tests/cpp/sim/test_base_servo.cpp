@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "backend_at_20hz.hpp"
 #include "openral_sim/mujoco_backend.hpp"
 #include "sim_test_util.hpp"
 
@@ -12,15 +13,11 @@ namespace openral::sim
 namespace
 {
 
-using testing::ActionMaker;
-using testing::k20Hz;
+using BaseServo = testing::BackendAt20Hz;
 using testing::snap;
 
-TEST(BaseServo, forward_0_3_m_per_s_for_40_ticks_moves_0_6_m_within_10_percent)
+TEST_F(BaseServo, forward_0_3_m_per_s_for_40_ticks_moves_0_6_m_within_10_percent)
 {
-  const auto d = testing::description();
-  const ActionMaker make(d);
-  MujocoBackend b(d, "", k20Hz);
   ASSERT_TRUE(testing::run(b, make.twist(0.3, 0, 0), 40));
   const Snapshot s = snap(b);
   EXPECT_NEAR(s.base_pose[0], 0.6, 0.06);
@@ -31,11 +28,8 @@ TEST(BaseServo, forward_0_3_m_per_s_for_40_ticks_moves_0_6_m_within_10_percent)
   EXPECT_LT(std::abs(snap(b).velocity[0]), 0.01);
 }
 
-TEST(BaseServo, yaw_twist_turns_the_base)
+TEST_F(BaseServo, yaw_twist_turns_the_base)
 {
-  const auto d = testing::description();
-  const ActionMaker make(d);
-  MujocoBackend b(d, "", k20Hz);
   ASSERT_TRUE(testing::run(b, make.twist(0, 0, 0.5), 20));
   const Snapshot s = snap(b);
   EXPECT_NEAR(s.base_pose[2], 0.5, 0.05);
@@ -47,11 +41,8 @@ TEST(BaseServo, yaw_twist_turns_the_base)
   EXPECT_NEAR(snap(b).base_pose[2], 0.5 - 0.025 - (0.5 - 0.1), 0.03);
 }
 
-TEST(BaseServo, forward_after_a_90_degree_turn_moves_along_the_new_heading)
+TEST_F(BaseServo, forward_after_a_90_degree_turn_moves_along_the_new_heading)
 {
-  const auto d = testing::description();
-  const ActionMaker make(d);
-  MujocoBackend b(d, "", k20Hz);
   ASSERT_TRUE(testing::run(b, make.twist(0, 0, M_PI / 4), 40));
   ASSERT_TRUE(testing::run(b, make.idle(), 5));
   const Snapshot s0 = snap(b);

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "backend_at_20hz.hpp"
 #include "openral_sim/mujoco_backend.hpp"
 #include "sim_test_util.hpp"
 
@@ -10,15 +11,11 @@ namespace openral::sim
 namespace
 {
 
-using testing::ActionMaker;
-using testing::k20Hz;
+using GripperServo = testing::BackendAt20Hz;
 using testing::snap;
 
-TEST(GripperServo, close_then_open_reaches_the_commanded_width_within_10_ticks)
+TEST_F(GripperServo, close_then_open_reaches_the_commanded_width_within_10_ticks)
 {
-  const auto d = testing::description();
-  const ActionMaker make(d);
-  MujocoBackend b(d, "", k20Hz);
   ASSERT_NEAR(snap(b).gripper_opening, 0.08, 1e-6);
   ASSERT_TRUE(testing::run(b, make.gripper(0.0), 10));
   EXPECT_LT(snap(b).gripper_opening, 0.005);
@@ -28,11 +25,8 @@ TEST(GripperServo, close_then_open_reaches_the_commanded_width_within_10_ticks)
   EXPECT_NEAR(snap(b).gripper_opening, 0.04, 0.005);
 }
 
-TEST(GripperServo, an_uncommanded_gripper_holds_in_a_layout_without_a_default_change)
+TEST_F(GripperServo, an_uncommanded_gripper_holds_in_a_layout_without_a_default_change)
 {
-  const auto d = testing::description();
-  const ActionMaker make(d);
-  MujocoBackend b(d, "", k20Hz);
   ASSERT_TRUE(testing::run(b, make.gripper(0.03), 10));
   // The accumulator re-sends the held opening every tick; the backend keeps it while arm / base
   // move.
