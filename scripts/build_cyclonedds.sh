@@ -32,19 +32,17 @@ CMAKE_OPTIONS=(
   -DBUILD_IDLC=ON -DBUILD_DDSPERF=ON -DBUILD_EXAMPLES=OFF -DBUILD_TESTING=OFF -DBUILD_DOCS=OFF
 )
 
+# shellcheck source=prefix_cache.sh
+source "$ROOT/scripts/prefix_cache.sh"
 log() { printf '[cyclonedds %(%H:%M:%S)T] %s\n' -1 "$*" >&2; }
 die() { echo "build_cyclonedds.sh: $*" >&2; exit 1; }
 
 key="$( { echo "$TARBALL_SHA256"; echo "${CMAKE_OPTIONS[*]}"; cat "$PATCH_DIR"/*.patch; } | sha256sum | cut -c1-12)"
 [[ "${1:-}" == --print-key ]] && { echo "$key"; exit 0; }
 PREFIX="$DEPS/cyclonedds-$VERSION-$key"
-if [[ -f "$PREFIX/.openral-complete" ]]; then
-  ln -sfn "$(basename "$PREFIX")" "$DEPS/cyclonedds"
-  echo "$PREFIX"
-  exit 0
-fi
+reuse_prefix "$PREFIX" "$DEPS/cyclonedds" "$PREFIX"
 
-verified() { [[ -f "$1" ]] && echo "$TARBALL_SHA256  $1" | sha256sum --quiet -c - 2>/dev/null; }
+verified() { has_sha256 "$1" "$TARBALL_SHA256"; }
 
 fetch_with_apt() {
   local dest="$1" uri work
@@ -97,7 +95,6 @@ log "building ($(nproc) cores)"
 cmake --build "$BUILD/build" -j "$(nproc)" >&2
 cmake --install "$BUILD/build" >&2
 cp "$PATCH_DIR"/*.patch "$PREFIX/" 2>/dev/null || true
-touch "$PREFIX/.openral-complete"
-ln -sfn "$(basename "$PREFIX")" "$DEPS/cyclonedds"
+finish_prefix "$PREFIX" "$DEPS/cyclonedds"
 log "installed into $PREFIX in $((SECONDS - T0)) s"
 echo "$PREFIX"

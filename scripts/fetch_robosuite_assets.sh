@@ -30,6 +30,8 @@ CACHE="${OPENRAL_CACHE_DIR:-${XDG_CACHE_HOME:-$HOME/.cache}/openral}/robosuite-$
 PY="${PYTHON:-$ROOT/.venv/bin/python}"
 TOOLS="$ROOT/sim_backend/tools"
 
+# shellcheck source=prefix_cache.sh
+source "$ROOT/scripts/prefix_cache.sh"
 log() { printf '[robosuite-assets %(%H:%M:%S)T] %s\n' -1 "$*" >&2; }
 die() { echo "fetch_robosuite_assets.sh: $*" >&2; exit 1; }
 
@@ -39,13 +41,9 @@ key="$( { echo "$WHEEL_SHA256 $FACE_FRACTION"; cat "$TOOLS/robosuite_look.py" "$
 [[ "${1:-}" == --print-key ]] && { echo "$key"; exit 0; }
 PREFIX="$DEPS/robosuite-look-$VERSION-$key"
 SCENE="$PREFIX/panda_mobile_look.xml"
-if [[ -f "$PREFIX/.openral-complete" ]]; then
-  ln -sfn "$(basename "$PREFIX")" "$DEPS/robosuite-look"
-  echo "$SCENE"
-  exit 0
-fi
+reuse_prefix "$PREFIX" "$DEPS/robosuite-look" "$SCENE"
 
-verified() { [[ -f "$1" ]] && echo "$WHEEL_SHA256  $1" | sha256sum --quiet -c - 2>/dev/null; }
+verified() { has_sha256 "$1" "$WHEEL_SHA256"; }
 
 WHEEL="$CACHE/$WHEEL_NAME"
 if [[ -n "${OPENRAL_ROBOSUITE_WHEEL:-}" ]]; then
@@ -64,6 +62,5 @@ rm -rf "$PREFIX"
 mkdir -p "$PREFIX"
 (cd "$TOOLS" && "$PY" robosuite_look.py --wheel "$WHEEL" --model "$ROOT/sim_backend/models/panda_mobile.xml" \
   --out "$PREFIX" --face-fraction "$FACE_FRACTION") >&2
-touch "$PREFIX/.openral-complete"
-ln -sfn "$(basename "$PREFIX")" "$DEPS/robosuite-look"
+finish_prefix "$PREFIX" "$DEPS/robosuite-look"
 echo "$SCENE"
