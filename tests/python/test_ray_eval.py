@@ -114,3 +114,17 @@ def test_a_policy_that_raises_on_ray_is_an_episode_error(cluster, build_dir, tmp
     assert s["episodes_run"] == 3 and s["successes"] == 2 and s["faults"] == []
     (err,) = s["errors"]
     assert err["episode"] == 1 and "a policy bug" in err["error"] and "fault_policies.py" in err["traceback"]
+
+
+def test_what_the_cluster_cannot_place_is_refused_not_waited_for(cluster, build_dir, tmp_path):
+    with pytest.raises(SystemExit, match="GPU 0, not the GPU 1 needed"):
+        _ray(cluster, build_dir, tmp_path, "gpu", "--batch-size", "2", "--policy", BATCHED,
+             "--policy-resources", '{"GPU": 1}')
+
+
+def test_env_actors_that_cannot_start_end_the_run_with_a_fatal_error(cluster, build_dir, tmp_path, monkeypatch):
+    monkeypatch.delenv("OPENRAL_NODE_EXE", raising=False)  # --node sets it in this process: undone after
+    s = _ray(cluster, build_dir, tmp_path, "no-node", "--robots", "1", "--node", str(tmp_path / "no-such-node"),
+             ok=False)
+    assert s["episodes_run"] == 0 and any("keep failing" in e.get("fatal", "") for e in s["errors"])
+    assert "no-such-node" in json.dumps(s["errors"]) or "no-such-node" in json.dumps(s["faults"])

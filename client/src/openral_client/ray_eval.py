@@ -30,6 +30,7 @@ from collections import deque
 from pathlib import Path
 
 from openral_client.episodes import MAX_RETRIES, PolicyError
+from openral_client.ticks import NodeError
 
 
 def resources(spec: str) -> dict:
@@ -45,6 +46,19 @@ def resources(spec: str) -> dict:
     if res:
         out["resources"] = res
     return out
+
+
+def _check_resources(cluster: dict, policy: dict | None) -> None:
+    """Refuse what the cluster cannot place (Ray would wait for it for ever): an env actor needs
+    a CPU, the policy actor its --policy-resources."""
+    need = {"CPU": 1.0}
+    if policy is not None:
+        need = {"CPU": max(1.0, policy["num_cpus"]), "GPU": policy["num_gpus"], **policy.get("resources", {})}
+    short = {k: v for k, v in need.items() if v > 0 and cluster.get(k, 0.0) < v}
+    if short:
+        raise SystemExit(f"openral-eval --ray: the cluster has {', '.join(f'{k} {cluster.get(k, 0.0):g}' for k in short)}"
+                         f", not the {', '.join(f'{k} {v:g}' for k, v in short.items())} needed "
+                         "(an env actor takes one CPU; the policy actor its --policy-resources)")
 
 
 def _absolute(spec: str) -> str:
@@ -99,15 +113,21 @@ class EnvActorImpl:
         kw = _env_kwargs(cfg | {"domain": self.reservation.id})
         self.slot = EnvSlot(lambda: OpenRalEnv(namespace=f"/robot{slot + 1}", **kw))
         if policy_actor is not None:
+            def call(method, *args):
+                # Waited for, one by one: a threaded actor runs calls in any order. A lost policy
+                # actor is a fault of the machinery, not the policy's failure.
+                try:
+                    return ray.get(method.remote(slot, *args))
+                except ray.exceptions.RayActorError as e:
+                    raise NodeError(f"the policy actor is lost: {e}") from e
+
             def act(obs):
-                got = ray.get(policy_actor.act.remote(slot, obs))
+                got = call(policy_actor.act, obs)
                 if got[0] != "ok":
                     raise PolicyError(got[1], got[2])
                 return got[1]
 
-            # Waited for, one by one: a threaded actor runs calls in any order.
-            self.calls = (act, lambda seed: ray.get(policy_actor.begin.remote(slot, seed)),
-                          lambda: ray.get(policy_actor.end.remote(slot)))
+            self.calls = (act, lambda seed: call(policy_actor.begin, seed), lambda: call(policy_actor.end))
         else:
             self.calls = policy_calls(load_policy(cfg["policy"]))
         self.where = {"host": f"{socket.gethostname()} ({ray.util.get_node_ip_address()})",
@@ -156,6 +176,7 @@ def evaluate_ray(args) -> dict:
     t_init = time.monotonic()
     ray.init(address=args.ray, logging_level="WARNING", log_to_driver=False)
     try:
+        _check_resources(ray.cluster_resources(), resources(args.policy_resources) if remote_policy else None)
         env_cls = ray.remote(num_cpus=1, max_restarts=0, max_task_retries=0)(EnvActorImpl)
         policy = None
         if remote_policy:
