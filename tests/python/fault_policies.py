@@ -106,3 +106,13 @@ class BatchedKillEnvActorOnce(BatchedKillNodeOnce):
                 except (OSError, IndexError, ValueError):
                     continue
         return BatchedScriptedPick.__call__(self, obs)
+
+
+class BatchedKillSelfOnce(BatchedKillNodeOnce):
+    """For a Ray policy actor: SIGKILLs its own process at step STEP of the episode with seed SEED."""
+
+    def __call__(self, obs):
+        self.steps = getattr(self, "steps", 0) + 1
+        if getattr(self, "victim", None) is not None and self.steps == STEP and first_time("batched-self"):
+            os.kill(os.getpid(), signal.SIGKILL)
+        return BatchedScriptedPick.__call__(self, obs)

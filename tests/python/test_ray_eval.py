@@ -109,6 +109,14 @@ def test_an_env_actor_lost_under_the_policy_actor_holds_no_batch_up(cluster, bui
     assert cluster.processes(b"panda_mobile_hal") == []
 
 
+def test_a_lost_policy_actor_is_restarted_and_the_episodes_in_flight_rerun(cluster, build_dir, tmp_path, plain):
+    s = _ray(cluster, build_dir, tmp_path, "policy-lost", "--batch-size", "2", "--policy",
+             f"{FAULTS}:BatchedKillSelfOnce")
+    assert _outcomes(s) == _outcomes(plain)
+    assert s["episodes"][1]["retries"] == 1 and s["retried"] >= 1 and not s["errors"] and s["episodes_lost"] == []
+    assert all("policy actor is lost" in f["fault"] for f in s["faults"])
+
+
 def test_a_policy_that_raises_on_ray_is_an_episode_error(cluster, build_dir, tmp_path):
     s = _ray(cluster, build_dir, tmp_path, "raises", "--robots", "2", "--policy", f"{FAULTS}:Raises", ok=False)
     assert s["episodes_run"] == 3 and s["successes"] == 2 and s["faults"] == []

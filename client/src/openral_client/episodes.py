@@ -134,7 +134,8 @@ def run_episode(slot: EnvSlot, index: int, seed: int, act, begin=lambda seed: No
                         "error": faults[-1], "retries": retries, "faults": faults}
             retries += 1
         finally:
-            end()
+            with contextlib.suppress(NodeError):  # a lost policy actor: this attempt's fault already
+                end()
             if recorder is not None:
                 with contextlib.suppress(Exception):
                     recorder.close()

@@ -9,7 +9,7 @@ its MCAP bag's bytes, written under the driver's --record directory.
 Policy: a per-observation policy runs in every env actor (an instance each). A batched policy
 (`batched = True`) with --batch-size B runs once, in a policy actor (--policy-resources, e.g.
 '{"GPU": 1}'), behind an openral_client.batcher for the B env actors: each step's observations
-reach it as one batch, its actions go back.
+reach it as one batch, its actions go back. Ray restarts it if its process dies.
 
 Faults: a node that dies or hangs is restarted by its actor, which reruns the episode
 (openral_client.episodes). An actor that dies (its process killed, its host lost) is replaced by
@@ -180,7 +180,9 @@ def evaluate_ray(args) -> dict:
         env_cls = ray.remote(num_cpus=1, max_restarts=0, max_task_retries=0)(EnvActorImpl)
         policy = None
         if remote_policy:
-            policy = ray.remote(PolicyActorImpl).options(max_concurrency=n_env + 4,
+            # Restarted by Ray if its process dies: the calls in flight fail, so each env actor's
+            # attempt is a fault and reruns from its start (begin) on the new instance.
+            policy = ray.remote(PolicyActorImpl).options(max_concurrency=n_env + 4, max_restarts=MAX_RETRIES + 1,
                                                          **resources(args.policy_resources)).remote(spec, n_env)
 
         def new_actor(slot: int):
