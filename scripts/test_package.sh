@@ -18,7 +18,9 @@
 # /pkgtest; --require-rt succeeds with the unit's grant (and exits 3 without it); the tick thread
 # is SCHED_FIFO at the configured priority on its CPU, memory is locked, the process runs on the
 # unit's CPUs as the service user; SIGTERM stops it with exit 0; after `dpkg -r` only conffiles
-# remain of the package's files, and after the purge nothing.
+# remain of the package's files, and after the purge nothing. Then, with the package installed,
+# the openral_client wheel (scripts/test_wheel.sh): built, installed into a fresh venv outside the
+# checkout, `openral-eval --episodes 2` there against /usr/bin/panda_mobile_hal.
 #
 # Needs root, the venv of scripts/setup.sh (.venv with cyclonedds, build/python's types).
 # Usage: bash scripts/test_package.sh
@@ -368,4 +370,14 @@ if [[ $SYSTEMD == no ]]; then
   log "without the grant: exit 3: $(grep -- '--require-rt:' "$WORK/neg.log" | sed -E 's/^\[[^]]*\] //' | head -n 1)"
 fi
 
-log "package $SIZE bytes; build $BUILD_S s; install test (dpkg -i .. checks, before dpkg -r) $(elapsed "$T_INSTALL") s"
+INSTALL_S="$(elapsed "$T_INSTALL")"
+
+# --- the openral_client wheel against the installed node -------------------------------------
+# The package's CMake flags, so that ccache hands the wheel's tree the objects of build/.
+T_WHEEL=$(date +%s.%N)
+log "the openral_client wheel (scripts/test_wheel.sh)"
+CMAKE_ARGS="${OPENRAL_PACKAGE_CMAKE_ARGS:-}" OPENRAL_TEST_DOMAIN="$DOMAIN" PATH="/usr/bin:$PATH" \
+  bash scripts/test_wheel.sh || fail "scripts/test_wheel.sh"
+
+log "package $SIZE bytes; build $BUILD_S s; install test (dpkg -i .. checks, before dpkg -r) $INSTALL_S s;" \
+  "wheel test $(elapsed "$T_WHEEL") s"
