@@ -1,5 +1,7 @@
 #include "openral_hal/node/camera_feed.hpp"
 
+#include "openral_hal/node/stop_slice.hpp"
+
 namespace openral::hal
 {
 namespace
@@ -59,10 +61,9 @@ void CameraFeed::published(const FrameState & state, std::uint32_t rendered) noe
 
 void CameraFeed::wait_published(std::uint64_t tick, const std::atomic<bool> & stop) noexcept
 {
-  constexpr std::int64_t kSlice = 100000000;  // 100 ms: bounds how long a stop request waits
   while (published_through_.load(std::memory_order_acquire) < tick + 1 &&
          !stop.load(std::memory_order_acquire)) {
-    (void)published_.wait_for(kSlice);
+    (void)published_.wait_for(kStopSliceNs);
   }
 }
 

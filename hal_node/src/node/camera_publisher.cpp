@@ -13,6 +13,7 @@
 
 #include "openral_hal/config_error.hpp"
 #include "openral_hal/node/dds_qos.hpp"
+#include "openral_hal/node/stop_slice.hpp"
 #include "openral_hal/ros_names.hpp"
 #include "openral_msgs/topics.hpp"
 #include "openral_sim/offscreen_gl.hpp"
@@ -125,7 +126,7 @@ CameraPublisher::CameraPublisher(const std::filesystem::path & model_path,
       return;
     }
     while (!stop_.load(std::memory_order_acquire)) {
-      const FrameState * state = feed_.wait_next(100000000);  // 100 ms: bounds shutdown latency
+      const FrameState * state = feed_.wait_next(kStopSliceNs);
       if (state == nullptr) continue;
       std::uint32_t rendered = 0;
       for (std::size_t i = 0; i < cameras_.size(); ++i) {

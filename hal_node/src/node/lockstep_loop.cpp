@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "openral_hal/node/stop_slice.hpp"
 #include "openral_hal/node/tick_loop.hpp"
 
 namespace openral::hal
@@ -13,7 +14,7 @@ void TickLoop::run_lockstep(const std::atomic<bool> & stop, std::uint64_t max_ti
                             const LockstepConfig & config) noexcept
 {
   // Bounds how long a stop request waits, and how often the tick-0 state is re-sent.
-  constexpr std::int64_t kSlice = 100000000;  // 100 ms
+  constexpr std::int64_t kSlice = kStopSliceNs;
   LockstepGate gate(config);
   bool in_watchdog_episode = false;  // logged once per episode
   std::int64_t last_initial_ns = 0;

@@ -6,6 +6,7 @@
 
 #include "geometry_msgs/msg/PoseStamped.h"
 #include "openral_hal/deadline_timer.hpp"
+#include "openral_hal/node/stop_slice.hpp"
 #include "openral_msgs/msg/DropEvent.h"
 #include "openral_msgs/msg/HalStatus.h"
 #include "rosgraph_msgs/msg/Clock.h"
@@ -247,7 +248,7 @@ void StatePublisher::run()
     publish_drops();
   };
   while (!stop_.load(std::memory_order_acquire)) {
-    (void)channels_.doorbell.wait_for(100000000);  // 100 ms: also bounds shutdown latency
+    (void)channels_.doorbell.wait_for(kStopSliceNs);
     drain();
     log_drops(false);
   }

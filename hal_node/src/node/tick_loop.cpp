@@ -6,6 +6,8 @@
 #include <atomic>
 #include <cstdint>
 
+#include "openral_hal/node/stop_slice.hpp"
+
 namespace openral::hal
 {
 namespace
@@ -215,16 +217,15 @@ void TickLoop::resolve_step_and_record(std::int64_t start, std::int64_t lateness
 
 void TickLoop::run(const std::atomic<bool> & stop, std::uint64_t max_ticks) noexcept
 {
-  // At slow rates the wait is sliced so a stop request is seen within kStopSlice.
-  constexpr std::int64_t kStopSlice = 100000000;  // 100 ms
+  // At slow rates the wait is sliced so a stop request is seen within kStopSliceNs.
   // A normal thread's sleeps may end up to its timer slack late (50 us by default), and every
   // command waits for the tick: ask for the tightest wake-up (SCHED_FIFO ignores the slack).
   (void)prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
   timer_.restart(monotonic_now_ns());
   while (!stop.load(std::memory_order_acquire) && (max_ticks == 0 || ticks_ < max_ticks)) {
-    while (timer_.deadline_ns() - monotonic_now_ns() > kStopSlice &&
+    while (timer_.deadline_ns() - monotonic_now_ns() > kStopSliceNs &&
            !stop.load(std::memory_order_acquire)) {
-      sleep_until_ns(monotonic_now_ns() + kStopSlice);
+      sleep_until_ns(monotonic_now_ns() + kStopSliceNs);
     }
     if (stop.load(std::memory_order_acquire)) {
       break;
