@@ -43,8 +43,9 @@ def test_an_installed_copy_reads_the_data_installed_beside_it(tmp_path):
             " str(p.default_build_dir())]))")
     env = {k: v for k, v in os.environ.items() if not k.startswith("OPENRAL_")}
     env["PYTHONPATH"] = str(site)
-    out = subprocess.run([sys.executable, "-c", code], env=env, cwd=tmp_path, capture_output=True, text=True,
-                         check=True).stdout
+    # -S: no site-packages, whose editable install of the checkout would be found before PYTHONPATH.
+    out = subprocess.run([sys.executable, "-S", "-c", code], env=env, cwd=tmp_path, capture_output=True,
+                         text=True, check=True).stdout
     repo, data, loopback, tasks, build = json.loads(out)
     assert repo == "None" and build == "None"
     assert Path(data) == site / "openral_client" / "data"
