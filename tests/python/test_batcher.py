@@ -34,8 +34,7 @@ class Counter:
         return out
 
 
-def _env(b: Batcher, k: int, seed: int, steps: int, delay: float, out: list) -> None:
-    b.begin(k, seed)
+def _env(b: Batcher, k: int, steps: int, delay: float, out: list) -> None:
     for i in range(steps):
         time.sleep(delay)  # envs of different pace
         out.append(tuple(b.act(k, {"x": np.array([k, i], dtype=float)})))
@@ -46,16 +45,20 @@ def test_each_env_gets_its_own_actions_whatever_the_pace():
     policy = Counter()
     b = Batcher(policy, 2)
     got: dict[int, list] = {0: [], 1: []}
-    threads = [threading.Thread(target=_env, args=(b, 0, 7, 5, 0.0, got[0])),
-               threading.Thread(target=_env, args=(b, 1, 9, 3, 0.01, got[1]))]
+    b.begin(0, 7)
+    b.begin(1, 9)  # both in their episodes before either acts
+    threads = [threading.Thread(target=_env, args=(b, 0, 5, 0.0, got[0])),
+               threading.Thread(target=_env, args=(b, 1, 3, 0.01, got[1]))]
     for t in threads:
         t.start()
     for t in threads:
         t.join(timeout=10)
     assert got[0] == [(7, i) for i in range(1, 6)]
     assert got[1] == [(9, i) for i in range(1, 4)]
-    # Env 1's three steps each rode in one of env 0's five batches: none ran without it.
+    # The fast env 0 waited for env 1 while it was in its episode: env 1's three steps rode in
+    # env 0's first three batches, whatever the threads' timing.
     assert len(policy.batches) == 5
+    assert [list(batch[1]) for batch in policy.batches[:3]] == [[1, 0], [1, 1], [1, 2]]
 
 
 def test_an_env_that_ends_mid_wait_releases_the_other():

@@ -131,7 +131,7 @@ def test_what_the_cluster_cannot_place_is_refused_not_waited_for(cluster, build_
 
 
 def test_env_actors_that_cannot_start_end_the_run_with_a_fatal_error(cluster, build_dir, tmp_path, monkeypatch):
-    monkeypatch.delenv("OPENRAL_NODE_EXE", raising=False)  # --node sets it in this process: undone after
+    monkeypatch.setenv("OPENRAL_NODE_EXE", "")  # --node sets it in this process: undone after
     s = _ray(cluster, build_dir, tmp_path, "no-node", "--robots", "1", "--node", str(tmp_path / "no-such-node"),
              ok=False)
     assert s["episodes_run"] == 0 and any("keep failing" in e.get("fatal", "") for e in s["errors"])
