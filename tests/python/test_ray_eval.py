@@ -119,7 +119,7 @@ def test_a_lost_policy_actor_is_restarted_and_the_episodes_in_flight_rerun(clust
 
 def test_a_policy_that_raises_on_ray_is_an_episode_error(cluster, build_dir, tmp_path):
     s = _ray(cluster, build_dir, tmp_path, "raises", "--robots", "2", "--policy", f"{FAULTS}:Raises", ok=False)
-    assert s["episodes_run"] == 3 and s["successes"] == 2 and s["faults"] == []
+    assert s["episodes_run"] == 3 and s["successes"] == 2 and s["episodes_lost"] == []
     (err,) = s["errors"]
     assert err["episode"] == 1 and "a policy bug" in err["error"] and "fault_policies.py" in err["traceback"]
 
