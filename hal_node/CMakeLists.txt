@@ -46,7 +46,7 @@ set(OPENRAL_PACKAGE_LIBDIR lib/openral-panda-mobile-hal CACHE INTERNAL "private 
 if(OPENRAL_INSTALL_LAYOUT)
   set(_openral_node_config ${OPENRAL_PACKAGE_SYSCONFDIR}/panda_mobile/node.yaml)
   set(_openral_loopback_config ${OPENRAL_PACKAGE_SYSCONFDIR}/cyclonedds-loopback.xml)
-  set(_openral_robosuite_scene ${CMAKE_INSTALL_PREFIX}/share/openral/robosuite-look/panda_mobile_look.xml)
+  set(_openral_robosuite_scene ${CMAKE_INSTALL_PREFIX}/share/openral-panda-mobile-hal/robosuite-look/panda_mobile_look.xml)
   set_target_properties(panda_mobile_hal PROPERTIES
     INSTALL_RPATH ${CMAKE_INSTALL_PREFIX}/${OPENRAL_PACKAGE_LIBDIR})
 else()

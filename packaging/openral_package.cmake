@@ -70,6 +70,17 @@ set(OPENRAL_PACKAGE_CONFFILES
 # --- MJCF assets -------------------------------------------------------------------------------
 install(DIRECTORY ${OPENRAL_SIM_MODEL_DIR}/ DESTINATION ${_share}/models)
 
+# --- robosuite's look: the cameras' render scene (scripts/fetch_robosuite_assets.sh, MIT) -------
+# Its meshes, textures, manifest and robosuite's LICENSE and AUTHORS, where the installed node
+# looks for it (hal_node/CMakeLists.txt). A package without it would render other images than a
+# source build of the same commit, so its absence stops the build.
+get_filename_component(_look ${PROJECT_SOURCE_DIR}/.deps/robosuite-look REALPATH)
+if(NOT EXISTS ${_look}/panda_mobile_look.xml)
+  message(FATAL_ERROR "packaging: robosuite's look is missing (${_look}): run scripts/setup.sh or "
+    "scripts/fetch_robosuite_assets.sh first")
+endif()
+install(DIRECTORY ${_look}/ DESTINATION ${_share}/robosuite-look)
+
 # --- systemd: template unit, generator, system user -------------------------------------------
 install(FILES ${_pkg_src}/openral-hal@.service DESTINATION lib/systemd/system)
 install(PROGRAMS ${_pkg_src}/openral-hal-generator DESTINATION lib/systemd/system-generators)

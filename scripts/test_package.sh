@@ -183,6 +183,12 @@ env -u CYCLONEDDS_URI setpriv --reuid=openral-hal --regid=openral-hal --init-gro
 grep -q 'using the loopback-only config /etc/openral/cyclonedds-loopback.xml' "$WORK/defaults.log" \
   && grep -q 'stopped after' "$WORK/defaults.log" || { cat "$WORK/defaults.log" >&2; fail "installed defaults not used"; }
 log "installed defaults: /etc/openral/panda_mobile/node.yaml, /etc/openral/cyclonedds-loopback.xml (ran 0.2 s as openral-hal)"
+# The cameras render robosuite's look from the package, as a source build's do.
+LOOK=/usr/share/openral-panda-mobile-hal/robosuite-look
+grep -q "cameras: scene $LOOK/panda_mobile_look.xml" "$WORK/defaults.log" \
+  || { cat "$WORK/defaults.log" >&2; fail "the installed node's cameras do not render $LOOK"; }
+cmp -s "$LOOK/MANIFEST.tsv" .deps/robosuite-look/MANIFEST.tsv || fail "$LOOK is not the build's robosuite look"
+log "cameras: robosuite's look from $LOOK"
 
 # --- the instance's settings -------------------------------------------------------------------
 # The instance file of this test: its own DDS domain (no other run sees it).
