@@ -36,9 +36,9 @@ import numpy as np  # noqa: E402
 import openral_hal as hal  # noqa: E402
 from openral_client import process  # noqa: E402
 from openral_client.digest import trajectory_digest  # noqa: E402
+from openral_client.errors import NodeError  # noqa: E402
 from openral_client.latency import first_tick_stamps, trace_latencies_ms  # noqa: E402
 from openral_client.sros2_qos import security_env  # noqa: E402
-from openral_client.ticks import NodeError  # noqa: E402
 
 RETURN_TICKS = 30          # drive back this long after the hold
 RETURN_SPEED = -0.15       # [m/s]

@@ -10,7 +10,7 @@
   openral_client.tasks       a task's success / failure / time limit as data (YAML)
   openral_client.eval        openral-eval: success rate over N episodes on K parallel nodes
   openral_client.policies    example policies (the scripted pick from observations)
-  openral_client.ticks       TickReader: a node's outputs by tick stamp, on HalClient's readers
+  openral_client.errors      NodeError: the node did not do what was asked in time, or exited
   openral_client.cameras     readers of the node's camera topics
   openral_client.bag         BagRecorder: a ROS 2 bag of what the node published and the policy sent
   openral_client.digest      trajectory_digest: SHA-256 over a joint_states trajectory

@@ -40,9 +40,9 @@ from openral_reset_results import RESULT_DONE
 from openral_client import process
 from openral_client.base_response import apply_to_action as with_robosuite_base
 from openral_client.dispatcher import Layout
+from openral_client.errors import NodeError
 from openral_client.observation import OBJECT_KEYS, VECTOR_KEYS
 from openral_client.tasks import Task
-from openral_client.ticks import NodeError
 
 ROBOT_YAML = process.DATA / "config" / "panda_mobile" / "robot.yaml"
 LAYOUT = "robosuite_panda_omron"

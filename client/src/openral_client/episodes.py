@@ -1,6 +1,6 @@
 """One evaluation episode on one env, run again from its start when the machinery fails.
 
-A fault of the machinery (the node died, hung or refused: openral_client.ticks.NodeError) is
+A fault of the machinery (the node died, hung or refused: openral_client.errors.NodeError) is
 never the policy's failure: the env's node is restarted (a fresh OpenRalEnv from `make`) and the
 episode runs again, up to MAX_RETRIES times; the result says how often (`retries`) and why
 (`faults`). A policy that raises ends its episode as an error of kind "policy" with its
@@ -22,7 +22,7 @@ import traceback
 from pathlib import Path
 
 from openral_client.digest import ObservationDigest
-from openral_client.ticks import NodeError
+from openral_client.errors import NodeError
 
 MAX_RETRIES = 2
 

@@ -30,7 +30,7 @@ from collections import deque
 from pathlib import Path
 
 from openral_client.episodes import MAX_RETRIES, PolicyError
-from openral_client.ticks import NodeError
+from openral_client.errors import NodeError
 
 
 def resources(spec: str) -> dict:
