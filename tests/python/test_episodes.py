@@ -7,32 +7,23 @@ ends its episode as a scored failure with its traceback; the run goes on."""
 
 from __future__ import annotations
 
-import json
-import subprocess
-import sys
+import os
 from pathlib import Path
 
 import pytest
+from eval_runs import outcomes, run_eval
 
 pytestmark = pytest.mark.timeout(240)
 FAULTS = Path(__file__).with_name("fault_policies.py")
 
 
 def _eval(build_dir, tmp_path, name: str, *args: str, ok: bool = True) -> dict:
-    summary = tmp_path / f"{name}.json"
     marks = tmp_path / f"marks-{name}"
     marks.mkdir()
-    env = {**__import__("os").environ, "OPENRAL_FAULT_MARKS": str(marks)}
-    r = subprocess.run([sys.executable, "-m", "openral_client.eval", "--episodes", "3", "--seed", "40",
-                        "--cameras", "none", "--build", str(build_dir), "--no-progress", "--summary", str(summary),
-                        *args], capture_output=True, text=True, timeout=200, env=env)
-    assert (r.returncode == 0) == ok, r.stdout + r.stderr
-    return json.loads(summary.read_text())
+    return run_eval(build_dir, tmp_path, name, *args, ok=ok, env={**os.environ, "OPENRAL_FAULT_MARKS": str(marks)})
 
 
-def _outcomes(s: dict) -> list:
-    return [(e["episode"], e["seed"], e["steps"], e["success"], e["task_progress"], e["digest"])
-            for e in s["episodes"]]
+_outcomes = outcomes
 
 
 @pytest.fixture(scope="module")

@@ -4,12 +4,12 @@ instance per env; episode i uses seed S + i and gives the same result whatever t
 
 from __future__ import annotations
 
-import json
 import subprocess
 import sys
 
 import numpy as np
 import pytest
+from eval_runs import OUTCOME, outcomes, run_eval
 from openral_client.eval import is_batched, load_policy
 from openral_client.policies import BatchedScriptedPick, ScriptedPick
 
@@ -17,17 +17,11 @@ pytestmark = pytest.mark.timeout(240)
 
 
 def _eval(build_dir, tmp_path, name: str, *args: str) -> dict:
-    summary = tmp_path / f"{name}.json"
-    r = subprocess.run([sys.executable, "-m", "openral_client.eval", "--episodes", "3", "--seed", "40",
-                        "--cameras", "none", "--build", str(build_dir), "--no-progress", "--summary", str(summary),
-                        *args], capture_output=True, text=True, timeout=200)
-    assert r.returncode == 0, r.stdout + r.stderr
-    return json.loads(summary.read_text())
+    return run_eval(build_dir, tmp_path, name, *args)
 
 
 def _outcomes(s: dict) -> list:
-    return [(e["episode"], e["seed"], e["steps"], e["success"], e["dropped"], e["task_progress"], e["digest"])
-            for e in s["episodes"]]
+    return outcomes(s, (*OUTCOME[:4], "dropped", *OUTCOME[4:]))
 
 
 def test_batched_and_unbatched_runs_give_every_episode_the_same_result(build_dir, tmp_path):

@@ -8,11 +8,10 @@ traceback."""
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+from eval_runs import outcomes, run_eval
 
 pytestmark = pytest.mark.timeout(300)
 FAULTS = Path(__file__).with_name("fault_policies.py")
@@ -50,17 +49,10 @@ def _ray(cluster, build_dir, tmp_path, name: str, *args: str, ok: bool = True) -
 
 
 def _plain(build_dir, tmp_path, name: str, *args: str) -> dict:
-    summary = tmp_path / f"{name}.json"
-    r = subprocess.run([sys.executable, "-m", "openral_client.eval", "--episodes", "3", "--seed", "40",
-                        "--cameras", "none", "--build", str(build_dir), "--no-progress", "--summary", str(summary),
-                        *args], capture_output=True, text=True, timeout=200)
-    assert r.returncode == 0, r.stdout + r.stderr
-    return json.loads(summary.read_text())
+    return run_eval(build_dir, tmp_path, name, *args)
 
 
-def _outcomes(s: dict) -> list:
-    return [(e["episode"], e["seed"], e["steps"], e["success"], e["task_progress"], e["digest"])
-            for e in s["episodes"]]
+_outcomes = outcomes
 
 
 @pytest.fixture(scope="module")
