@@ -67,6 +67,11 @@ openral_generate(openral_topics topics.py topics.hpp openral_topics.py
 set(_joints ${CMAKE_CURRENT_SOURCE_DIR}/joints.json)
 openral_generate(openral_joints joints.py joints.hpp openral_joints.py
   "Wire joint table from idl/joints.json" ARGS --json ${_joints} INPUTS ${_joints})
+# The components of each chunk row an action layout reads, for the description parser and the
+# Python dispatcher.
+set(_row_fields ${CMAKE_CURRENT_SOURCE_DIR}/row_fields.json)
+openral_generate(openral_row_fields row_fields.py row_fields.hpp openral_row_fields.py
+  "Layout source fields from idl/row_fields.json" ARGS --json ${_row_fields} INPUTS ${_row_fields})
 
 # Compiled once into one static library (idlc_generate's target would recompile them in every
 # consumer).
@@ -74,7 +79,7 @@ add_library(openral_msgs STATIC)
 target_link_libraries(openral_msgs PRIVATE openral_msgs_idl PUBLIC CycloneDDS::ddsc)
 target_include_directories(openral_msgs PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>)
 add_dependencies(openral_msgs openral_type_hashes openral_drop_reasons openral_reset_results
-  openral_modes openral_chunk_limits openral_topics openral_joints)
+  openral_modes openral_chunk_limits openral_topics openral_joints openral_row_fields)
 add_library(openral::msgs ALIAS openral_msgs)
 
 set(OPENRAL_IDL_FILES ${OPENRAL_IDL_FILES} PARENT_SCOPE)

@@ -12,6 +12,7 @@
 #include "camera_specs.hpp"
 #include "openral_hal/commands.hpp"
 #include "openral_hal/config_error.hpp"
+#include "openral_msgs/row_fields.hpp"
 #include "yaml_fields.hpp"
 
 namespace openral::hal
@@ -68,19 +69,20 @@ SliceSource parse_source(const std::string & s, const std::string & field, const
   ctx.fail(field, "one of body_twist, cartesian_delta, gripper, constant; got '" + s + "'");
 }
 
+constexpr bool source_is(SliceSource s, std::string_view name)
+{
+  return row_fields::kSources[static_cast<std::size_t>(s)].name == name;
+}
+static_assert(source_is(SliceSource::kBodyTwist, "body_twist") &&
+                  source_is(SliceSource::kCartesianDelta, "cartesian_delta") &&
+                  source_is(SliceSource::kGripper, "gripper") &&
+                  source_is(SliceSource::kConstant, "constant"),
+              "SliceSource's order is idl/row_fields.json's");
+
 std::vector<std::string> field_names(SliceSource source)
 {
-  switch (source) {
-    case SliceSource::kBodyTwist:
-      return {"vx", "vy", "vz", "wx", "wy", "wz"};
-    case SliceSource::kCartesianDelta:
-      return {"dx", "dy", "dz", "ax", "ay", "az"};
-    case SliceSource::kGripper:
-      return {"opening"};
-    case SliceSource::kConstant:
-      return {};
-  }
-  return {};
+  const row_fields::Source & s = row_fields::kSources[static_cast<std::size_t>(source)];
+  return {s.fields.begin(), s.fields.begin() + static_cast<std::ptrdiff_t>(s.count)};
 }
 
 LayoutSlice parse_slice(const YAML::Node & node, const std::string & f, const Ctx & ctx)

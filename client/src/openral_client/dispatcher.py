@@ -30,14 +30,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import openral_chunk_limits
+import openral_row_fields
 
-# The components of each source's row, in wire order (hal_node/src/robot_description.cpp).
-SOURCE_FIELDS = {
-    "body_twist": ("vx", "vy", "vz", "wx", "wy", "wz"),
-    "cartesian_delta": ("dx", "dy", "dz", "ax", "ay", "az"),
-    "gripper": ("opening",),
-    "constant": (),
-}
+# The components of each source's row, in wire order (idl/row_fields.json, as the node's parser).
+SOURCE_FIELDS = openral_row_fields.FIELDS
 MAX_HORIZON = openral_chunk_limits.MAX_HORIZON  # rows per chunk the wire types hold (ChunkHeader.msg)
 _SEARCH_STEPS = 4096  # float64 neighbours tried around (value - offset) / scale
 

@@ -30,11 +30,12 @@ struct JointSpec
 };
 
 /// Where a layout slice takes its values from.
+/// A slice's fields are named by idl/row_fields.json, in this order (openral_msgs/row_fields.hpp).
 enum class SliceSource
 {
-  kBodyTwist,       ///< fields from {vx, vy, vz, wx, wy, wz}
-  kCartesianDelta,  ///< fields from {dx, dy, dz, ax, ay, az}
-  kGripper,         ///< field {opening}
+  kBodyTwist,       ///< a BODY_TWIST row's components
+  kCartesianDelta,  ///< a CARTESIAN_DELTA row's components
+  kGripper,         ///< a GRIPPER_POSITION row's opening
   kConstant,        ///< no command: the slice always holds its defaults
 };
 
