@@ -222,7 +222,7 @@ def main() -> int:
     print(f"  RSS        {result['rss_after_warmup_mib']:.2f} -> {result['rss_end_mib']:.2f} MiB, "
           f"slope {result['rss_slope_mib_per_h']:+.3f} MiB/h (goal <= 0.1)")
     print(f"  live heap  {first['live']} -> {last['live']} bytes ({result['live_growth_bytes']:+d}), "
-          f"slope {result['live_slope_mib_per_h']:+.4f} MiB/h; in blocks < 64 KiB {result['small_growth_bytes']:+d}; "
+          f"slope {result['live_slope_mib_per_h']:+.4f} MiB/h; in blocks < 4 KiB {result['small_growth_bytes']:+d}; "
           f"blocks {first['blocks']} -> {last['blocks']}")
     print(f"  chunks     sent {result['sent']}, received {result['received']}, applied {result['applied']}, "
           f"pending {result['pending']}, dropped {result['dropped']}, conservation "

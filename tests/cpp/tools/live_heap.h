@@ -7,7 +7,9 @@
 
 #include <stdint.h>
 
-#define LIVE_HEAP_SMALL 65536 /* bytes */
+/* Below the smallest large buffer a node keeps in flight: a 128x128 rgb8 camera sample is 48 KiB,
+ * and with 64 KiB as the bound a loaded host's few frames awaiting their reader counted as small. */
+#define LIVE_HEAP_SMALL 4096 /* bytes */
 
 struct LiveHeap
 {
