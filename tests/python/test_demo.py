@@ -43,7 +43,9 @@ def test_pick_demo_lifts_the_kettle_with_one_step_per_tick_and_no_drops(build_di
     assert set(s["gifs"]) == {"robot0_eye_in_hand", "robot0_agentview_left"}
     for g in s["gifs"].values():
         with Image.open(g["path"]) as gif:
-            assert gif.n_frames == g["frames"] > 20 and gif.size == (128, 128)
+            # Pillow merges identical consecutive frames (a real-time node that skipped a render
+            # under load sends the previous image again), so the GIF may hold fewer.
+            assert 20 < gif.n_frames <= g["frames"] and gif.size == (128, 128)
 
     # The recording reads back with rosbags: one joint_states per recorded tick.
     from openral_client.bag import typestore
