@@ -8,7 +8,7 @@
 #include <stdint.h>
 
 /* Below the smallest large buffer a node keeps in flight: a 128x128 rgb8 camera sample is 48 KiB,
- * and with 64 KiB as the bound a loaded host's few frames awaiting their reader counted as small. */
+ * and with 64 KiB as the bound the frames awaiting their reader on a loaded host counted. */
 #define LIVE_HEAP_SMALL 4096 /* bytes */
 
 struct LiveHeap
