@@ -22,9 +22,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import re
 import statistics
-import subprocess
 import sys
 import time
 from pathlib import Path
@@ -32,18 +30,12 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[1]
 os.environ["CYCLONEDDS_URI"] = (REPO / "config" / "cyclonedds-loopback.xml").as_uri()
 
+import cpp_bench  # noqa: E402
 import numpy as np  # noqa: E402
+from node_latency import cpu_seconds  # noqa: E402
 
 ACTION = np.array([0.0, 0.0, 0.2, 0.0, 0.0, 0.0, 0.0, 0.1, 0.0, 0.0, 1.0, -1.0])
 LAYOUT = "robosuite_panda_omron"
-
-
-def cpu_s(pid: int | None = None) -> float:
-    """CPU seconds (user + system, every thread) of this process or of `pid`."""
-    if pid is None:
-        return time.process_time()
-    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
-    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
 def physics_floor(steps: int, cpu: list | None = None) -> float:
@@ -53,12 +45,12 @@ def physics_floor(steps: int, cpu: list | None = None) -> float:
     backend = hal.MujocoBackend(d, LAYOUT, 50_000_000)
     action = hal.EnvAction(ACTION)
     backend.step(action)
-    c0, t0 = cpu_s(), time.perf_counter()
+    c0, t0 = time.process_time(), time.perf_counter()
     for _ in range(steps):
         backend.step(action)
     rate = steps / (time.perf_counter() - t0)
     if cpu is not None:
-        cpu.append((cpu_s() - c0) / steps * 1e6)
+        cpu.append((time.process_time() - c0) / steps * 1e6)
     return rate
 
 
@@ -66,28 +58,25 @@ def render_ms(build: Path) -> tuple[float, str]:
     """Median ms of one 128x128 frame at the node's default quality (bench_camera_render), of the
     scene the node renders: robosuite's look where it is installed (node.yaml camera_render.scene),
     else the model's own primitives. @return (ms, scene)."""
-    out = subprocess.run([str(build / "bench" / "bench_camera_render"), "20"], capture_output=True, text=True,
-                         check=True, timeout=600).stdout
-    rows = {}
-    for line in out.splitlines():
-        if "node default" in line and "128x128" in line:
-            rows[line.split()[0]] = float(re.split(r"\s+", line.strip())[-2])
+    rows = {r["scene"]: r["median_ms"] for r in cpp_bench.results(build / "bench" / "bench_camera_render", "20",
+                                                                  timeout=600)
+            if r["shadow_size"] == 0 and r["multisamples"] == 0 and (r["width"], r["height"]) == (128, 128)}
     for scene in ("robosuite", "primitive"):
         if scene in rows:
             return rows[scene], scene
-    raise RuntimeError("bench_camera_render printed no node-default 128x128 row:\n" + out)
+    raise RuntimeError(f"bench_camera_render gave no node-default 128x128 result: {rows}")
 
 
 def env_rate(env, steps: int, cpu: dict | None = None) -> float:
     env.step(ACTION)
     node = env._proc.pid
-    c0, n0, t0 = cpu_s(), cpu_s(node), time.perf_counter()
+    c0, n0, t0 = time.process_time(), cpu_seconds(node), time.perf_counter()
     for _ in range(steps):
         env.step(ACTION)
     rate = steps / (time.perf_counter() - t0)
     if cpu is not None:
-        cpu["python"].append((cpu_s() - c0) / steps * 1e6)
-        cpu["node"].append((cpu_s(node) - n0) / steps * 1e6)
+        cpu["python"].append((time.process_time() - c0) / steps * 1e6)  # every thread
+        cpu["node"].append((cpu_seconds(node) - n0) / steps * 1e6)
     return rate
 
 
