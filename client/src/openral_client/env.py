@@ -358,7 +358,7 @@ class OpenRalEnv(gym.Env):
             self._record(stamp)
         # openral_hal's observation is state_observation's, computed without Python objects per field.
         if not self._flip:
-            return tick.observation(list(self.cameras))
+            return tick.observation(self.cameras)
         obs = tick.observation()
         obs.update({f"{k}_image": v[::-1].copy() for k, v in zip(self.cameras, tick.images)})
         return obs
