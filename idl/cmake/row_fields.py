@@ -18,12 +18,13 @@ _NAME = re.compile(r"^[a-z][a-z0-9_]*$")
 
 
 def checked(sources: dict) -> dict[str, list[str]]:
-    """The table, refused unless it names exactly SOURCES, each with unique lower-case fields."""
+    """The table, refused unless it names exactly SOURCES, each with at most 6 unique lower-case
+    fields (the header's fixed array)."""
     if tuple(sources) != SOURCES:
         raise SystemExit(f"row_fields: sources must be {SOURCES} in that order, got {tuple(sources)}")
     for name, fields in sources.items():
-        if len(set(fields)) != len(fields) or not all(_NAME.match(f) for f in fields):
-            raise SystemExit(f"row_fields: {name}'s fields must be unique [a-z][a-z0-9_]*, got {fields}")
+        if len(fields) > 6 or len(set(fields)) != len(fields) or not all(_NAME.match(f) for f in fields):
+            raise SystemExit(f"row_fields: {name}'s fields must be at most 6 unique [a-z][a-z0-9_]*, got {fields}")
     return sources
 
 
@@ -51,8 +52,6 @@ def py(sources: dict) -> str:
 
 def texts(table: Path) -> tuple[str, str]:
     sources = checked(json.loads(table.read_text(encoding="utf-8"))["sources"])
-    if max(len(f) for f in sources.values()) > 6:
-        raise SystemExit("row_fields: at most 6 fields a row")
     return cpp(sources), py(sources)
 
 
