@@ -8,13 +8,15 @@ second of
   env cameras    OpenRalEnv.step with two 128x128 cameras (node.yaml's), each step's frames in the observation
   vector K=2     OpenRalVectorEnv with 2 nodes, total env steps per second, against one env's
 
-Rounds of `--steps` steps, the median round; the variants take turns round by round, so each sees
-the load of the same minutes. Beside the rates, the CPU time each step costs (the floor's process;
+Rounds of `--steps` steps, the median round. Within a round the loops compared take turns every
+`--block` steps (the floor and the env; the vector env and one env), so both see the same seconds
+of the host: this VM's speed moves by tens of percent from one second to the next, and loops
+timed a round apart compare that, not themselves. Beside the rates, the CPU time each step costs (the floor's process;
 the env's Python process, its Cyclone threads included, and its node), which a loaded host
 inflates far less than wall time: floor CPU / (env Python + node CPU) bounds what the serial
 lockstep loop can reach against the floor on a quiet host.
 
-  .venv/bin/python bench/env_step.py [--steps 300] [--rounds 3] [--json out/env_step.json]
+  .venv/bin/python bench/env_step.py [--steps 300] [--rounds 3] [--block 10] [--json out/env_step.json]
 """
 
 from __future__ import annotations
@@ -38,22 +40,6 @@ ACTION = np.array([0.0, 0.0, 0.2, 0.0, 0.0, 0.0, 0.0, 0.1, 0.0, 0.0, 1.0, -1.0])
 LAYOUT = "robosuite_panda_omron"
 
 
-def physics_floor(steps: int, cpu: list | None = None) -> float:
-    import openral_hal as hal
-
-    d = hal.RobotDescription.load(str(REPO / "config" / "panda_mobile" / "robot.yaml"))
-    backend = hal.MujocoBackend(d, LAYOUT, 50_000_000)
-    action = hal.EnvAction(ACTION)
-    backend.step(action)
-    c0, t0 = time.process_time(), time.perf_counter()
-    for _ in range(steps):
-        backend.step(action)
-    rate = steps / (time.perf_counter() - t0)
-    if cpu is not None:
-        cpu.append((time.process_time() - c0) / steps * 1e6)
-    return rate
-
-
 def render_ms(build: Path) -> tuple[float, str]:
     """Median ms of one 128x128 frame at the node's default quality (bench_camera_render), of the
     scene the node renders: robosuite's look where it is installed (node.yaml camera_render.scene),
@@ -67,55 +53,107 @@ def render_ms(build: Path) -> tuple[float, str]:
     raise RuntimeError(f"bench_camera_render gave no node-default 128x128 result: {rows}")
 
 
-def env_rate(env, steps: int, cpu: dict | None = None) -> float:
-    env.step(ACTION)
-    node = env._proc.pid
-    c0, n0, t0 = time.process_time(), cpu_seconds(node), time.perf_counter()
-    for _ in range(steps):
+class Floor:
+    """openral_hal.MujocoBackend stepped in-process with ACTION: the physics floor."""
+
+    def __init__(self) -> None:
+        import openral_hal as hal
+
+        d = hal.RobotDescription.load(str(REPO / "config" / "panda_mobile" / "robot.yaml"))
+        self.backend = hal.MujocoBackend(d, LAYOUT, 50_000_000)
+        self.action = hal.EnvAction(ACTION)
+        self.backend.step(self.action)
+
+    def run(self, steps: int, cpu: list) -> float:
+        """@return the wall time of `steps` steps; their CPU time [s] is added to cpu[0]."""
+        step, action = self.backend.step, self.action
+        c0, t0 = time.process_time(), time.perf_counter()
+        for _ in range(steps):
+            step(action)
+        cpu[0] += time.process_time() - c0
+        return time.perf_counter() - t0
+
+
+class EnvLoop:
+    """An OpenRalEnv stepped with ACTION; cpu: [Python process, node] seconds."""
+
+    def __init__(self, env) -> None:
+        self.env = env
         env.step(ACTION)
-    rate = steps / (time.perf_counter() - t0)
-    if cpu is not None:
-        cpu["python"].append((time.process_time() - c0) / steps * 1e6)  # every thread
-        cpu["node"].append((cpu_seconds(node) - n0) / steps * 1e6)
-    return rate
+
+    def run(self, steps: int, cpu: list) -> float:
+        env, node = self.env, self.env._proc.pid
+        c0, n0, t0 = time.process_time(), cpu_seconds(node), time.perf_counter()
+        for _ in range(steps):
+            env.step(ACTION)
+        wall = time.perf_counter() - t0
+        cpu[0] += time.process_time() - c0  # every thread
+        cpu[1] += cpu_seconds(node) - n0
+        return wall
 
 
-def vector_rate(envs, steps: int) -> float:
-    actions = np.tile(ACTION, (envs.num_envs, 1))
-    envs.step(actions)
-    t0 = time.perf_counter()
-    for _ in range(steps):
-        envs.step(actions)
-    return envs.num_envs * steps / (time.perf_counter() - t0)
+class VectorLoop:
+    """An OpenRalVectorEnv stepped with ACTION in every env; run() counts env steps."""
+
+    def __init__(self, envs) -> None:
+        self.envs = envs
+        self.actions = np.tile(ACTION, (envs.num_envs, 1))
+        envs.step(self.actions)
+
+    def run(self, steps: int, cpu: list) -> float:
+        envs, actions = self.envs, self.actions
+        t0 = time.perf_counter()
+        for _ in range(steps // envs.num_envs):
+            envs.step(actions)
+        return time.perf_counter() - t0
 
 
-def measure(build: Path, steps: int, rounds: int) -> dict:
+def interleaved(loops: dict, steps: int, rounds: int, block: int) -> tuple[dict, dict]:
+    """Rounds of `steps` steps of each loop, taken in turns of `block` steps: every loop sees the
+    same seconds of the host (this VM's speed moves by tens of percent within a second).
+    @return (steps/s of each round, CPU seconds per step of each round) by loop name."""
+    rates: dict[str, list[float]] = {k: [] for k in loops}
+    cpus: dict[str, list[list[float]]] = {k: [] for k in loops}
+    for _ in range(rounds):
+        wall = dict.fromkeys(loops, 0.0)
+        cpu = {k: [0.0, 0.0] for k in loops}
+        for _ in range(max(1, steps // block)):
+            for k, loop in loops.items():
+                wall[k] += loop.run(block, cpu[k])
+        n = max(1, steps // block) * block
+        for k in loops:
+            rates[k].append(n / wall[k])
+            cpus[k].append([c / n for c in cpu[k]])
+    return rates, cpus
+
+
+def measure(build: Path, steps: int, rounds: int, block: int = 10) -> dict:
     from openral_client.env import OpenRalEnv
     from openral_client.vector_env import OpenRalVectorEnv
 
     kw = {"build_dir": build, "task": None, "timeout": 30.0}  # a loaded host starts a camera node slowly
-    rates: dict[str, list[float]] = {k: [] for k in ("floor", "env", "env_cameras", "vector2", "env_beside_vector")}
-    cpu: dict[str, list[float]] = {"floor": [], "python": [], "node": []}
     with OpenRalEnv(cameras=(), **kw) as env, OpenRalEnv(**kw) as cams:
         env.reset(seed=0)
         cams.reset(seed=0)
-        for _ in range(rounds):
-            rates["floor"].append(physics_floor(steps, cpu["floor"]))
-            rates["env"].append(env_rate(env, steps, cpu))
-            rates["env_cameras"].append(env_rate(cams, steps // 4))
+        rates, cpus = interleaved({"floor": Floor(), "env": EnvLoop(env)}, steps, rounds, block)
+        cam_rates, _ = interleaved({"env_cameras": EnvLoop(cams)}, steps // 4, rounds, steps // 4)
+        rates.update(cam_rates)
         n_cams = len(cams.cameras)
     envs = OpenRalVectorEnv(num_envs=2, cameras=(), **kw)
     try:
         envs.reset(seed=0)
         with OpenRalEnv(cameras=(), **kw) as one:
             one.reset(seed=0)
-            for _ in range(rounds):
-                rates["vector2"].append(vector_rate(envs, steps))
-                rates["env_beside_vector"].append(env_rate(one, steps))
+            vec, _ = interleaved({"vector2": VectorLoop(envs), "env_beside_vector": EnvLoop(one)}, steps, rounds,
+                                 2 * block)
+            rates.update(vec)
     finally:
         envs.close()
+    cpu = {"floor": [c[0] * 1e6 for c in cpus["floor"]], "python": [c[0] * 1e6 for c in cpus["env"]],
+           "node": [c[1] * 1e6 for c in cpus["env"]]}
     frame_ms, scene = render_ms(build)
     med = {k: statistics.median(v) for k, v in rates.items()}
+    ratio = [e / f for e, f in zip(rates["env"], rates["floor"])]
     cpu_us = {k: statistics.median(v) for k, v in cpu.items()}
     render_floor = 1.0 / (1.0 / med["floor"] + n_cams * frame_ms / 1e3)
     return {
@@ -123,9 +161,11 @@ def measure(build: Path, steps: int, rounds: int) -> dict:
         "rounds_steps_per_s": rates, "median_steps_per_s": med, "cameras": n_cams, "render_128_ms": frame_ms,
         "render_scene": scene,
         "render_floor_steps_per_s": render_floor,
-        "env_vs_floor": med["env"] / med["floor"],
+        "block": block,
+        "env_vs_floor": statistics.median(ratio), "env_vs_floor_rounds": ratio,
         "env_cameras_vs_render_floor": med["env_cameras"] / render_floor,
-        "vector2_vs_one_env": med["vector2"] / med["env_beside_vector"],
+        "vector2_vs_one_env": statistics.median(
+            v / e for v, e in zip(rates["vector2"], rates["env_beside_vector"])),
         "cpu_us_per_step": cpu_us,
         "floor_cpu_vs_env_cpu": cpu_us["floor"] / (cpu_us["python"] + cpu_us["node"]),
     }
@@ -133,7 +173,8 @@ def measure(build: Path, steps: int, rounds: int) -> dict:
 
 def print_table(r: dict) -> None:
     m = r["median_steps_per_s"]
-    print(f"policy loop vs its floors: {r['steps']} steps x {r['rounds']} rounds (median), 20 Hz lockstep, "
+    print(f"policy loop vs its floors: {r['steps']} steps x {r['rounds']} rounds (median), in turns of "
+          f"{r['block']} steps, 20 Hz lockstep, "
           f"{r['cores']} cores, load {r['load_avg']:.1f}")
     print("| loop | steps/s | against the floor |")
     print("|---|---|---|")
@@ -155,11 +196,12 @@ def main() -> int:
     ap.add_argument("--build", default=os.environ.get("OPENRAL_BUILD_DIR", str(REPO / "build")))
     ap.add_argument("--steps", type=int, default=300)
     ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--block", type=int, default=10, help="steps of one loop before the other's turn")
     ap.add_argument("--json", type=Path, default=None)
     a = ap.parse_args()
-    r = measure(Path(a.build), a.steps, a.rounds)
+    r = measure(Path(a.build), a.steps, a.rounds, a.block)
     print_table(r)
-    print(f"reproduce: .venv/bin/python bench/env_step.py --steps {a.steps} --rounds {a.rounds}")
+    print(f"reproduce: .venv/bin/python bench/env_step.py --steps {a.steps} --rounds {a.rounds} --block {a.block}")
     if a.json:
         a.json.write_text(json.dumps(r, indent=2))
     return 0

@@ -18,6 +18,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -52,7 +53,9 @@ def run(episodes: int, robots: int, seed: int, build: str | None, cameras: str, 
             "episodes": s["episodes_run"], "successes": s["successes"], "command_wall_s": wall,
             "episodes_per_hour": s["episodes_run"] / wall * 3600, "eval_wall_s": s["wall_s"],
             "episodes_per_hour_after_start": s["episodes_per_hour"], "steps": steps, "steps_per_s": steps / wall,
-            "driver_cpu_ms_per_episode": s["driver_cpu_s"] / max(1, s["episodes_run"]) * 1e3,
+            # An older client's summary (a --baseline) may not say it.
+            "driver_cpu_ms_per_episode": (s["driver_cpu_s"] / max(1, s["episodes_run"]) * 1e3
+                                          if "driver_cpu_s" in s else None),
             "driver_loop_cpu_ms_per_episode": s.get("driver_cpu_ms_per_episode"),
             "ray_nodes": s.get("ray_nodes", 0), "ray_connect_s": s.get("ray_connect_s"),
             "first_result_s": s.get("first_result_s"), "load": os.getloadavg()[0]}
@@ -114,10 +117,17 @@ def main() -> int:
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         ray_s = [f"{r[k]:.1f}" if r.get(k) is not None else "–"
-                 for k in ("driver_loop_cpu_ms_per_episode", "ray_connect_s", "first_result_s")]
+                 for k in ("driver_cpu_ms_per_episode", "driver_loop_cpu_ms_per_episode", "ray_connect_s",
+                           "first_result_s")]
         print(f"| {r['variant']} | {r['ray_nodes'] or '–'} | {r['robots']} | {r['batch_size']} | {r['episodes']} | "
               f"{r['successes']} | {r['command_wall_s']:.1f} | {r['episodes_per_hour']:.0f} | {r['steps_per_s']:.0f} | "
-              f"{r['driver_cpu_ms_per_episode']:.1f} | {' | '.join(ray_s)} | {r['load']:.1f} |")
+              f"{' | '.join(ray_s)} | {r['load']:.1f} |")
+    if args.baseline:
+        ratios = [this["episodes_per_hour"] / base["episodes_per_hour"] for base, this in
+                  zip([r for r in rows if r["variant"] == "baseline"],
+                      [r for r in rows if r["variant"] == "this" and r["robots"] == 1 and r["batch_size"] == 1])]
+        print("this / baseline at K = 1, pair by pair: " + ", ".join(f"{x:.2f}" for x in ratios) +
+              f" (median {statistics.median(ratios):.2f})")
     print("reproduce: .venv/bin/python bench/eval_throughput.py " + " ".join(sys.argv[1:]))
     if args.json:
         args.json.write_text(json.dumps(rows, indent=2))
