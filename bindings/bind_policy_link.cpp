@@ -232,6 +232,10 @@ void bind_policy_link(py::module_ & m)
       .def_readonly("camera_names", &LinkStatus::camera_names)
       .def_readonly("frames_rendered", &LinkStatus::frames_rendered)
       .def_readonly("frames_skipped", &LinkStatus::frames_skipped)
+      .def_readonly("camera_frames_rendered", &LinkStatus::camera_frames_rendered,
+                    "per camera, in camera_names' order")
+      .def_readonly("camera_frames_skipped", &LinkStatus::camera_frames_skipped,
+                    "per camera, in camera_names' order")
       .def_readonly("arrival_ns", &LinkStatus::arrival_ns)
       .def("conserved", &LinkStatus::conserved, "received == applied + pending + sum(dropped)");
 
@@ -303,6 +307,8 @@ void bind_policy_link(py::module_ & m)
       .def("open_cameras", &PolicyLink::open_cameras, py::arg("names"),
            py::call_guard<py::gil_scoped_release>())
       .def_property_readonly("cameras", &PolicyLink::camera_names)
+      .def_property_readonly("frames_received", &PolicyLink::frames_received,
+                             "frames taken per open camera (each stamp once), in cameras' order")
       .def_property_readonly("refused", &PolicyLink::refused,
                              "DDS topics whose writer the enclave's permissions refused")
       .def_property_readonly("action_size", [](const PolicyLink & l) { return l.inverse().size(); })

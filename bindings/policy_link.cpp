@@ -117,9 +117,11 @@ LinkStatus to_status(const openral_msgs_msg_dds__HalStatus_ & m)
   }
   for (std::uint32_t i = 0; i < m.frames_rendered._length; ++i) {
     s.frames_rendered += m.frames_rendered._buffer[i];
+    s.camera_frames_rendered.push_back(m.frames_rendered._buffer[i]);
   }
   for (std::uint32_t i = 0; i < m.frames_skipped._length; ++i) {
     s.frames_skipped += m.frames_skipped._buffer[i];
+    s.camera_frames_skipped.push_back(m.frames_skipped._buffer[i]);
   }
   return s;
 }
@@ -368,7 +370,8 @@ void PolicyLink::on_data(dds_entity_t reader, const ReaderSlot & slot)
           if (slot.index < frames_.size()) {
             const std::int64_t stamp = frame->stamp_ns;
             auto & store = frames_[slot.index];
-            store.emplace(stamp, std::move(frame));  // a re-sent frame counts once
+            // A re-sent frame counts once.
+            if (store.emplace(stamp, std::move(frame)).second) ++frames_received_[slot.index];
             while (store.size() > options_.keep) store.erase(store.begin());
             if (recording_) record_locked(slot.key, stamp, 0, sd);
           }
@@ -420,6 +423,7 @@ void PolicyLink::open_cameras(const std::vector<std::string> & names)
     if (!cameras_.empty() || names.empty()) return;
     cameras_ = names;
     frames_.resize(names.size());
+    frames_received_.assign(names.size(), 0);
   }
   for (std::size_t i = 0; i < names.size(); ++i) {
     const std::string key = "camera/" + names[i];
@@ -432,6 +436,12 @@ std::vector<std::string> PolicyLink::camera_names() const
 {
   const std::lock_guard<std::mutex> lock(mutex_);
   return cameras_;
+}
+
+std::vector<std::uint64_t> PolicyLink::frames_received() const
+{
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return frames_received_;
 }
 
 bool PolicyLink::send(const double * rows, std::size_t n_rows, std::uint64_t trace_id,

@@ -79,6 +79,8 @@ struct LinkStatus
   std::vector<std::string> camera_names;
   std::uint64_t frames_rendered{0};  ///< sum over cameras
   std::uint64_t frames_skipped{0};   ///< sum over cameras
+  std::vector<std::uint64_t> camera_frames_rendered;  ///< per camera, camera_names' order
+  std::vector<std::uint64_t> camera_frames_skipped;   ///< per camera, camera_names' order
   std::int64_t arrival_ns{0};        ///< CLOCK_MONOTONIC when the link took it
 
   /// received == applied + pending + sum(dropped).
@@ -168,6 +170,9 @@ public:
   /// Readers for `names`' camera/<name>/image_raw. Once; before that, no images. Not tick-safe.
   void open_cameras(const std::vector<std::string> & names);
   std::vector<std::string> camera_names() const;
+  /// Frames taken per open camera since open_cameras (each stamp once), camera_names() order.
+  /// Not tick-safe (takes the lock).
+  std::vector<std::uint64_t> frames_received() const;
 
   /// Invert `rows` rows of the layout's size and write them as one trace `trace_id` (row k
   /// for the k-th tick). @return false with `error` set if a row cannot be inverted or a
@@ -281,6 +286,7 @@ private:
   bool has_object_{false};
   std::vector<std::string> cameras_;
   std::vector<std::map<std::int64_t, std::shared_ptr<const Frame>>> frames_;
+  std::vector<std::uint64_t> frames_received_;
   std::vector<LinkDrop> drops_;
   std::vector<LinkStatus> status_history_;
   std::vector<JointStatesRecord> js_history_;

@@ -204,6 +204,12 @@ def test_images_are_the_frames_of_the_tick_without_a_copy(build_dir):
             trace += 1
             status, tick = link.step(_action(arm=(0, 0, 0.5, 0, 0, 0), base=(0.3, 0, 0)), trace, 10.0)
         assert tick is not None and tick.stale_images == 0
+        # Per camera, in camera_names' order: the node's counts, and the frames this link took.
+        assert len(status.camera_frames_rendered) == len(status.camera_names) == 2
+        assert sum(status.camera_frames_rendered) == status.frames_rendered
+        assert list(status.camera_frames_skipped) == [0, 0]
+        received = link.frames_received
+        assert len(received) == 2 and all(n >= 4 for n in received), received  # tick 0 and the 3 steps
         images = tick.images
         for name, img in zip(link.cameras, images):
             assert img.shape == (128, 128, 3) and img.dtype == np.uint8
