@@ -77,11 +77,11 @@ struct LinkStatus
   std::int64_t episode_start_ns{0};
   std::array<std::int64_t, 8> phases{};  ///< tick_deadline_ns .. joint_states_written_ns
   std::vector<std::string> camera_names;
-  std::uint64_t frames_rendered{0};  ///< sum over cameras
-  std::uint64_t frames_skipped{0};   ///< sum over cameras
+  std::uint64_t frames_rendered{0};                   ///< sum over cameras
+  std::uint64_t frames_skipped{0};                    ///< sum over cameras
   std::vector<std::uint64_t> camera_frames_rendered;  ///< per camera, camera_names' order
   std::vector<std::uint64_t> camera_frames_skipped;   ///< per camera, camera_names' order
-  std::int64_t arrival_ns{0};        ///< CLOCK_MONOTONIC when the link took it
+  std::int64_t arrival_ns{0};                         ///< CLOCK_MONOTONIC when the link took it
 
   /// received == applied + pending + sum(dropped).
   bool conserved() const noexcept;
