@@ -4,7 +4,7 @@ process start included, as a user sees it.
 
   .venv/bin/python bench/eval_throughput.py [--episodes 8] [--robots 1,2] [--seed 0] [--batch-sizes 2]
   # paired against another checkout's client (e.g. the parent commit's, `git worktree add`):
-  .venv/bin/python bench/eval_throughput.py --robots 1 --pairs 3 --baseline /tmp/parent/client/src
+  .venv/bin/python bench/eval_throughput.py --robots 1 --pairs 3 --baseline /tmp/parent/client/src [--floor]
   # also on a local Ray cluster of 1 and of 2 nodes (tests/python/ray_cluster.py), 2 env actors:
   .venv/bin/python bench/eval_throughput.py --robots 1,2 --ray-nodes 1,2 --ray-actors 2 --ray-batch-sizes 2
 
@@ -57,8 +57,28 @@ def run(episodes: int, robots: int, seed: int, build: str | None, cameras: str, 
             "driver_cpu_ms_per_episode": (s["driver_cpu_s"] / max(1, s["episodes_run"]) * 1e3
                                           if "driver_cpu_s" in s else None),
             "driver_loop_cpu_ms_per_episode": s.get("driver_cpu_ms_per_episode"),
+            "episode_steps": [e["steps"] for e in sorted(s["episodes"], key=lambda e: e["episode"])],
             "ray_nodes": s.get("ray_nodes", 0), "ray_connect_s": s.get("ray_connect_s"),
             "first_result_s": s.get("first_result_s"), "load": os.getloadavg()[0]}
+
+
+def in_process_floor(episode_steps: list[int], seed: int) -> dict:
+    """The same episodes without a node or a client: openral_hal.MujocoBackend reset to each seed's
+    draw (EpisodeRules, bit for bit the node's), the built-in scripted pick on its snapshot, as
+    many steps as the command's episode took. What no client can beat on this host."""
+    import openral_hal as hal
+
+    d = hal.RobotDescription.load(str(Path(__file__).resolve().parents[1] / "config" / "panda_mobile" / "robot.yaml"))
+    backend = hal.MujocoBackend(d, "robosuite_panda_omron", 50_000_000)
+    rules, packer = hal.EpisodeRules(d), hal.Packer(d, "robosuite_panda_omron")
+    t0 = time.monotonic()
+    for i, steps in enumerate(episode_steps):
+        backend.reset(*rules.draw(seed + i))
+        script = hal.ScriptedPick()
+        for _ in range(steps):
+            backend.step(packer.pack(script.next(backend.snapshot())))
+    wall = time.monotonic() - t0
+    return {"episodes": len(episode_steps), "wall_s": wall, "episodes_per_hour": len(episode_steps) / wall * 3600}
 
 
 def run_on_ray(nodes: int, actors: int, args, batch_size: int = 1) -> dict:
@@ -92,19 +112,23 @@ def main() -> int:
     ap.add_argument("--baseline", default=None, metavar="SRC",
                     help="a client source tree (.../client/src) to run in turn with this one, K = 1")
     ap.add_argument("--pairs", type=int, default=1, help="with --baseline: rounds of (baseline, this)")
+    ap.add_argument("--floor", action="store_true", help="with --baseline: after each pair, the same episodes "
+                    "in-process (no node, no client: the physics and the script), the bound on any client's ratio")
     ap.add_argument("--ray-nodes", default="", help="comma-separated node counts: also openral-eval --ray on a "
                     "local cluster of that many nodes")
     ap.add_argument("--ray-actors", type=int, default=2, help="with --ray-nodes: env actors (--robots)")
     ap.add_argument("--ray-batch-sizes", default="", help="comma-separated B values: also --ray --batch-size B "
                     "(the batched scripted pick in a policy actor) on a local cluster of 2 nodes")
     args = ap.parse_args()
-    rows = []
+    rows, floors = [], []
     for _ in range(args.pairs if args.baseline else 1):
         if args.baseline:
             base = run(args.episodes, 1, args.seed, args.build, args.cameras, pythonpath=args.baseline)
             rows.append(base | {"variant": "baseline"})
         rows += [run(args.episodes, int(k), args.seed, args.build, args.cameras) | {"variant": "this"}
                  for k in args.robots.split(",")]
+        if args.baseline and args.floor:
+            floors.append(in_process_floor(rows[-1]["episode_steps"], args.seed))
     rows += [run(args.episodes, 1, args.seed, args.build, args.cameras, int(b),
                  "openral_client.policies:BatchedScriptedPick") | {"variant": "this"}
              for b in args.batch_sizes.split(",") if b]
@@ -128,6 +152,12 @@ def main() -> int:
                       [r for r in rows if r["variant"] == "this" and r["robots"] == 1 and r["batch_size"] == 1])]
         print("this / baseline at K = 1, pair by pair: " + ", ".join(f"{x:.2f}" for x in ratios) +
               f" (median {statistics.median(ratios):.2f})")
+        if floors:
+            bases = [r for r in rows if r["variant"] == "baseline"]
+            print("in-process floor (the same episodes, no node or client, no start-up) [episodes/h]: " +
+                  ", ".join(f"{f['episodes_per_hour']:.0f}" for f in floors) + "; floor / baseline, the most any "
+                  "client could reach: " + ", ".join(f"{f['episodes_per_hour'] / b['episodes_per_hour']:.2f}"
+                                                     for f, b in zip(floors, bases)))
     print("reproduce: .venv/bin/python bench/eval_throughput.py " + " ".join(sys.argv[1:]))
     if args.json:
         args.json.write_text(json.dumps(rows, indent=2))

@@ -103,8 +103,9 @@ StatusCondition condition(const std::string & name)
   if (name == "applied") return StatusCondition::kApplied;
   if (name == "reset") return StatusCondition::kReset;
   if (name == "watchdog") return StatusCondition::kWatchdogHeld;
+  if (name == "arrived_after") return StatusCondition::kArrivedAfter;
   throw py::value_error("condition '" + name +
-                        "': expected any, after_tick, applied, reset or watchdog");
+                        "': expected any, after_tick, applied, reset, watchdog or arrived_after");
 }
 
 /// The action as rows of the layout's size. @throws ValueError naming the shape.
@@ -349,7 +350,8 @@ void bind_policy_link(py::module_ & m)
           },
           py::arg("condition") = "any", py::arg("value") = 0, py::arg("timeout") = 1.0,
           "The newest status meeting the condition (any, after_tick: tick > value, applied: "
-          "last_applied_trace_id >= value, reset: reset_request_id >= value, watchdog), or None.")
+          "last_applied_trace_id >= value, reset: reset_request_id >= value, watchdog, "
+          "arrived_after: arrival_ns > value, a later sample whatever its tick), or None.")
       .def("wait_tick", &PolicyLink::wait_tick, py::arg("stamp_ns"), py::arg("timeout"),
            py::arg("exact_images") = true, py::arg("image_grace") = 0.05,
            py::call_guard<py::gil_scoped_release>(),

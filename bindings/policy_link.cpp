@@ -63,6 +63,8 @@ bool meets(const LinkStatus & s, StatusCondition c, std::uint64_t value)
       return s.reset_request_id >= value;
     case StatusCondition::kWatchdogHeld:
       return s.watchdog_tripped;
+    case StatusCondition::kArrivedAfter:
+      return s.arrival_ns > 0 && static_cast<std::uint64_t>(s.arrival_ns) > value;
   }
   return false;
 }

@@ -147,6 +147,7 @@ enum class StatusCondition
   kApplied,       ///< last_applied_trace_id >= value
   kReset,         ///< reset_request_id >= value
   kWatchdogHeld,  ///< watchdog_tripped
+  kArrivedAfter,  ///< arrival_ns > value: a later sample, whatever its tick (a re-sent one too)
 };
 
 class PolicyLink

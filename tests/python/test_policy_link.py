@@ -338,3 +338,18 @@ def test_history_keeps_every_status_and_joint_states_with_their_arrival(lockstep
     assert all(r.arrival_ns > 0 for r in joint_states)
     assert link.take_history() == ([], [])  # taken once
     link.close()
+
+
+def test_arrived_after_is_the_next_copy_of_a_lockstep_nodes_initial_tick(build_dir):
+    # Before its first trace a lockstep node re-sends tick 0 (every 100 ms): `after_tick` would wait
+    # for a trace, `arrived_after` takes the next copy.
+    domain = fresh_domain()
+    with hal_node(build_dir, domain, *LOCKSTEP, cameras="none"):
+        link = _link(domain)
+        first = link.wait_status("any", 0, 10.0)
+        assert first is not None and first.tick == 0
+        assert link.wait_status("after_tick", 0, 0.3) is None
+        later = link.wait_status("arrived_after", first.arrival_ns, 1.0)
+        assert later is not None and later.tick == 0 and later.arrival_ns > first.arrival_ns
+        assert link.wait_status("arrived_after", later.arrival_ns + 10**12, 0.05) is None
+        link.close()
