@@ -3,7 +3,8 @@ the joint_states of the tick that applied it, split at the node's own timestamps
 fields tick_*_ns ... joint_states_written_ns, CLOCK_MONOTONIC, the same clock as the client's on
 one host). The parts add up to the e2e figure exactly, trace by trace.
 
-A row (bench/e2e_client.cpp prints them, node_latency.Arrivals collects them) is, in ns:
+A row (bench/e2e_client.cpp prints them, node_latency.end_to_end builds them from a link's
+history) is, in ns:
   sent, arrival, previous tick's start, then the applying tick's phases in PHASES order.
 """
 
@@ -27,10 +28,6 @@ PARTS = (
     ("joint_states dds_write", "joint_states_write_ns", "joint_states_written_ns"),
     ("DDS out + client wake-up and take", "joint_states_written_ns", "arrival"),
 )
-
-
-def phases_of(status) -> tuple:
-    return tuple(int(getattr(status, p)) for p in PHASES)
 
 
 def rows_from(sent: dict, first_tick: dict, ticks: dict, js_arrival: dict) -> list:

@@ -1,5 +1,5 @@
 """Fleet benchmark: N namespaced HAL nodes (/robot1../robotN) at 50 Hz on one DDS domain, each
-driven by its own policy client (one trace of three typed chunks per tick), on this machine.
+driven by its own openral_hal.PolicyLink (one trace of three typed chunks per tick), on this machine.
 
 For each N it reports
   - discovery: node processes started -> every client matched every command writer and has a
@@ -29,11 +29,13 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[1]
 os.environ["CYCLONEDDS_URI"] = (REPO / "config" / "cyclonedds-loopback.xml").as_uri()
 
-from node_latency import cpu_seconds  # noqa: E402
+import openral_hal  # noqa: E402
+from node_latency import ROBOT_YAML, cpu_seconds  # noqa: E402
 from openral_client import process  # noqa: E402
-from openral_client.client import HalClient, conserved  # noqa: E402
 
 RATE_HZ = 50
+# The default layout's action: zero base twist, zero arm delta, gripper at 0.04 m: three chunks.
+ACTION = [0.0] * 9 + [0.04]
 
 
 def run_fleet(exe: Path, n: int, domain: int, seconds: float, backend: str) -> dict:
@@ -41,21 +43,22 @@ def run_fleet(exe: Path, n: int, domain: int, seconds: float, backend: str) -> d
     nodes = [process.start_node(None, domain, "--backend", backend, "--rate", str(RATE_HZ), "--namespace", f"/robot{i}",
                                 exe=exe, stdout=subprocess.DEVNULL)
              for i in range(1, n + 1)]
-    clients = [HalClient(domain, namespace=f"/robot{i}") for i in range(1, n + 1)]
+    clients = [openral_hal.PolicyLink(domain, namespace=f"/robot{i}", robot_yaml=str(ROBOT_YAML))
+               for i in range(1, n + 1)]
     try:
-        for c in clients:
-            c.wait_matched(timeout=60)
-            c.wait_status(lambda s: s.tick > 0, timeout=60)
+        for i, c in enumerate(clients, 1):
+            if not c.wait_matched(60.0) or c.wait_status("after_tick", 0, 60.0) is None:
+                raise TimeoutError(f"/robot{i}: the link found no node, or no status of a tick > 0, within 60 s")
         discovery_s = time.monotonic() - t0
 
         sent = [0] * n
         stop = threading.Event()
-        first_trace = [c.latest_status().last_applied_trace_id + 1 for c in clients]
+        first_trace = [c.status.last_applied_trace_id + 1 for c in clients]
 
         def policy(k: int) -> None:
             c, trace, next_t = clients[k], first_trace[k], time.monotonic()
             while not stop.is_set():
-                c.send_trace(trace, cartesian=[[0.0] * 6], gripper=[0.04], body_twist=[[0.0] * 6])
+                c.send(ACTION, trace)
                 sent[k] += 3
                 trace += 1
                 next_t += 1.0 / RATE_HZ
@@ -73,11 +76,11 @@ def run_fleet(exe: Path, n: int, domain: int, seconds: float, backend: str) -> d
         window = time.monotonic() - w0
         cpu = [100.0 * (cpu_seconds(p.pid) - c0) / window for p, c0 in zip(nodes, cpu0)]
         time.sleep(0.5)  # let the last traces land
-        finals = [c.latest_status() for c in clients]
+        finals = [c.status for c in clients]
         # Exact: every node received exactly what its own policy sent (no cross-talk, no loss) and
         # conserved it. A trace superseded because the Python sender slipped two traces into one
         # tick is the accumulator's receding-horizon rule, reported, not a loss.
-        exact = all(f.received == s and conserved(f) for f, s in zip(finals, sent))
+        exact = all(f.received == s and f.conserved() for f, s in zip(finals, sent))
         superseded = sum(int(f.dropped[13]) for f in finals)
         other_drops = sum(int(sum(f.dropped)) - int(f.dropped[13]) for f in finals)
         return {

@@ -29,9 +29,10 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 
-from node_latency import stat_cpu_seconds  # noqa: E402
+import openral_hal  # noqa: E402
+from node_latency import ROBOT_YAML, stat_cpu_seconds  # noqa: E402
 from openral_client import process  # noqa: E402
-from openral_client.client import HalClient, conserved, dropped_by_reason  # noqa: E402
+from openral_drop_reasons import NAMES as DROP_REASONS  # noqa: E402
 
 
 def rss_kib(pid: int) -> int:
@@ -66,19 +67,24 @@ def stop(proc: subprocess.Popen) -> None:
     process.stop_node(proc, timeout=10)
 
 
-def observe(domain: int) -> HalClient:
-    client = HalClient(domain, depth=1)
-    end = time.monotonic() + 20
-    while (client.latest_status() is None) and time.monotonic() < end:
-        time.sleep(0.1)
-    return client
+def dropped_by_reason(status) -> dict[str, int]:
+    return {DROP_REASONS.get(i, f"REASON_{i}"): int(n) for i, n in enumerate(status.dropped) if n}
 
 
-def settled_status(client: HalClient, quiet_s: float = 1.0, timeout: float = 30.0):
+def observe(domain: int) -> openral_hal.PolicyLink:
+    """A link that only reads: its status is the newest the node published (it sends nothing)."""
+    link = openral_hal.PolicyLink(domain, robot_yaml=str(ROBOT_YAML))
+    if link.wait_status("any", 0, 20.0) is None:
+        link.close()
+        raise TimeoutError(f"no status from the node on domain {domain}")
+    return link
+
+
+def settled_status(link: openral_hal.PolicyLink, quiet_s: float = 1.0, timeout: float = 30.0):
     """The status once `received` stopped changing for quiet_s."""
     last, since, end = None, time.monotonic(), time.monotonic() + timeout
     while time.monotonic() < end:
-        s = client.latest_status()
+        s = link.status
         if last is None or s.received != last.received or s.pending:
             last, since = s, time.monotonic()
         elif time.monotonic() - since >= quiet_s:
@@ -99,10 +105,10 @@ def node_config(tmp: Path, rate_hz: int, depth: int = 0) -> Path:
 def idle_status(exe: Path, config: Path, domain: int, seconds: float):
     """The status of a node that ran idle for `seconds` (the "idle before" reference, `lateness_p99_idle_us`)."""
     proc = node(exe, config, domain)
-    client = observe(domain)
+    link = observe(domain)
     time.sleep(seconds)
-    s = client.latest_status()
-    client.close()
+    s = link.status
+    link.close()
     stop(proc)
     return s
 
@@ -114,9 +120,9 @@ def flood(exe: Path, build: Path, config: Path, domain: int, seconds: float, rat
     count, the node's RSS and CPU per thread during the flood, the 1-min load average, and, with
     `control_domain`, the lateness of an idle control node run beside it on that domain."""
     control = node(exe, config, control_domain) if control_domain is not None else None
-    control_client = observe(control_domain) if control_domain is not None else None
+    control_link = observe(control_domain) if control_domain is not None else None
     proc = node(exe, config, domain)
-    client = observe(domain)
+    link = observe(domain)
     time.sleep(2.0)
     load = {"flood_start": load1()}
     cpu0, t_cpu0 = thread_cpu_s(proc.pid), time.monotonic()
@@ -131,14 +137,14 @@ def flood(exe: Path, build: Path, config: Path, domain: int, seconds: float, rat
         rss.append(rss_kib(proc.pid))
     cpu1, t_cpu1 = thread_cpu_s(proc.pid), time.monotonic()
     load["flood_end"] = load1()
-    control_status = control_client.latest_status() if control_client is not None else None
+    control_status = control_link.status if control_link is not None else None
     out = json.loads(writer.stdout.read().strip().splitlines()[-1])
-    s = settled_status(client)
+    s = settled_status(link)
     rss.append(rss_kib(proc.pid))
-    client.close()
+    link.close()
     stop(proc)
     if control is not None:
-        control_client.close()
+        control_link.close()
         stop(control)
     wall = t_cpu1 - t_cpu0
     cpu = {k: round(100.0 * (cpu1.get(k, 0.0) - v) / wall, 1) for k, v in cpu0.items() if cpu1.get(k, 0.0) - v > 0.05 * wall}
@@ -146,7 +152,7 @@ def flood(exe: Path, build: Path, config: Path, domain: int, seconds: float, rat
             "lateness_p99_control_us": control_status.lateness_p99_ns / 1e3 if control_status else None,
             "seconds": seconds, "rate_hz": rate_hz, "nominal_chunks_per_s": 3 * rate_hz, "target_chunks_per_s": chunks_per_s,
             "writer_written": out["written"], "writer_per_s": out["written_per_s"], "node_received": int(s.received),
-            "received_per_s": int(s.received) / seconds, "node_applied": int(s.applied), "conserved": conserved(s),
+            "received_per_s": int(s.received) / seconds, "node_applied": int(s.applied), "conserved": s.conserved(),
             "exact": int(s.received) == out["written"], "dropped": dropped_by_reason(s),
             "lateness_p99_flood_us": s.lateness_p99_ns / 1e3,
             "rss_start_kib": rss[0], "rss_end_kib": rss[-1], "rss_max_kib": max(rss),

@@ -26,18 +26,15 @@ import statistics
 import struct
 import subprocess
 import tempfile
-import threading
 import time
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
+ROBOT_YAML = REPO / "config" / "panda_mobile" / "robot.yaml"
 os.environ["CYCLONEDDS_URI"] = (REPO / "config" / "cyclonedds-loopback.xml").as_uri()
 
-from cyclonedds.internal import InvalidSample  # noqa: E402
-from e2e_breakdown import phases_of, rows_from  # noqa: E402
+from e2e_breakdown import rows_from  # noqa: E402
 from openral_client import process  # noqa: E402
-from openral_client.client import HalClient  # noqa: E402
-from openral_client.digest import stamp_ns  # noqa: E402
 from openral_client.latency import trace_latencies_ms  # noqa: E402
 from openral_client.process import loopback_env  # noqa: E402
 from openral_client.sros2_qos import security_env  # noqa: E402
@@ -74,43 +71,6 @@ def stop_node(proc: subprocess.Popen) -> str:
     return out
 
 
-class Arrivals:
-    """A thread per output topic that stamps each sample as it is taken (blocking take_iter)."""
-
-    def __init__(self, client: HalClient) -> None:
-        self.joint_states: dict[int, int] = {}  # sim stamp ns -> arrival monotonic ns
-        self.status_by_trace: dict[int, int] = {}  # trace id -> sim stamp ns of first tick with it
-        self.tick_by_trace: dict[int, int] = {}  # trace id -> first tick with it
-        self.ticks: dict[int, tuple] = {}  # tick -> (sim stamp ns, its phases: e2e_breakdown.PHASES)
-        self._stop = False
-        self._threads = [
-            threading.Thread(target=self._run, args=(client.joint_states, self._on_js), daemon=True),
-            threading.Thread(target=self._run, args=(client.status, self._on_status), daemon=True),
-        ]
-        for t in self._threads:
-            t.start()
-
-    def _run(self, reader, handle) -> None:
-        while not self._stop:
-            for sample in reader.take_iter(timeout=100_000_000):
-                if not isinstance(sample, InvalidSample):
-                    handle(sample, time.monotonic_ns())
-
-    def _on_js(self, js, now) -> None:
-        self.joint_states.setdefault(stamp_ns(js), now)
-
-    def _on_status(self, s, now) -> None:
-        self.ticks[s.tick] = (s.sim_time_ns, phases_of(s))
-        if s.trace_id:
-            self.status_by_trace.setdefault(s.trace_id, s.sim_time_ns)
-            self.tick_by_trace.setdefault(s.trace_id, s.tick)
-
-    def stop(self) -> None:
-        self._stop = True
-        for t in self._threads:
-            t.join(timeout=1)
-
-
 def end_to_end(exe: Path, domain: int, rate: int, traces: int, cpu: dict | None = None,
                rows: list | None = None) -> list[float]:
     """Latencies [ms] of the Python client (openral_hal.PolicyLink, the one transport the
@@ -121,8 +81,7 @@ def end_to_end(exe: Path, domain: int, rate: int, traces: int, cpu: dict | None 
 
     proc = start_node(exe, domain, rate)
     try:
-        link = openral_hal.PolicyLink(domain, robot_yaml=str(REPO / "config" / "panda_mobile" / "robot.yaml"),
-                                      history=True)
+        link = openral_hal.PolicyLink(domain, robot_yaml=str(ROBOT_YAML), history=True)
         if not link.wait_matched(10.0):
             raise TimeoutError("the link's chunk writers matched no node")
         # The default layout: base (vx vy wz), arm OSC delta, gripper opening: three chunks.
@@ -169,7 +128,7 @@ def security_cost(exe: Path, domain: int, traces: int) -> None:
             for n, secure in enumerate((False, True)):
                 for k in [k for k in os.environ if k.startswith("ROS_SECURITY_")]:
                     del os.environ[k]
-                if secure:  # node: its default enclave /panda_mobile_hal; client: HalClient's /policy
+                if secure:  # node: its default enclave /panda_mobile_hal; client: the link's /policy
                     os.environ.update(security_env(tmp))
                 cpu: dict = {}
                 # A fresh domain per run: Cyclone keeps one security set-up per domain and process.
@@ -223,16 +182,21 @@ def cpu_dma_latency(max_us: int):
 
 
 def lateness(exe: Path, domain: int, rate: int, seconds: int, extra: list[str]) -> dict:
+    """The node's own tick figures from the newest status a link saw before the node exited."""
+    import openral_hal
+
     proc = start_node(exe, domain, rate, "--duration", str(seconds), *extra)
-    client = HalClient(domain)
-    last = None
-    end = time.monotonic() + seconds + 15
-    while proc.poll() is None and time.monotonic() < end:
-        s = client.latest_status()
-        last = s or last
-        time.sleep(0.2)
-    s = client.latest_status() or last
-    stop_node(proc)
+    link = openral_hal.PolicyLink(domain, robot_yaml=str(ROBOT_YAML))
+    try:
+        end = time.monotonic() + seconds + 15
+        while proc.poll() is None and time.monotonic() < end:
+            time.sleep(0.2)
+        s = link.status
+    finally:
+        link.close()
+        stop_node(proc)
+    if s is None:
+        raise TimeoutError(f"no status from the {rate} Hz node on domain {domain}")
     return {"ticks": s.tick, "overruns": s.overruns, "missed": s.missed_ticks,
             "p50_us": s.lateness_p50_ns / 1e3, "p99_us": s.lateness_p99_ns / 1e3,
             "max_us": s.lateness_max_ns / 1e3, "work_p50_us": s.work_p50_ns / 1e3,

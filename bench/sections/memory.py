@@ -8,8 +8,8 @@ import re
 from pathlib import Path
 
 import node_latency
+import openral_hal
 from openral_client import process
-from openral_client.client import HalClient
 
 from sections.context import Run
 
@@ -18,19 +18,19 @@ def node_memory(build: Path, domain: int, out: Path, ticks: int) -> dict:
     count_file = out / "node-allocs.bin"
     count_file.unlink(missing_ok=True)
     env = dict(os.environ, LD_PRELOAD=str(build / "bench" / "alloc_counter.so"), OPENRAL_ALLOC_COUNT_FILE=str(count_file))
+    # Without history a link keeps a bounded window of ticks: this process stays flat too.
+    link = openral_hal.PolicyLink(domain, robot_yaml=str(node_latency.ROBOT_YAML))
     proc = process.start_node(build, domain, "--lockstep", "--backend", "mujoco", env=env)
     try:
-        client = HalClient(domain)
-        client.wait_matched(timeout=15)
-        client.wait_status(lambda s: s.tick == 0)
+        if not link.wait_matched(15.0) or link.wait_status("any", 0, 15.0) is None:
+            raise TimeoutError("the link found no lockstep node, or no status of it")
 
         def run(first: int, n: int) -> None:
             for t in range(first, first + n):
-                client.send_trace(t, cartesian=[[0.0, 0, 0.05 * ((t // 20) % 2 * 2 - 1), 0, 0, 0]], gripper=[0.04],
-                                  body_twist=[[0.0, 0, 0, 0, 0, 0]])
-                client.wait_status(lambda s, t=t: s.last_applied_trace_id == t, poll_s=0.0002)
-                client.received["status"].samples.clear()
-                client.received["joint_states"].samples.clear()
+                # The arm's z delta flips sign every 20 traces, so the episode moves and stays in reach.
+                link.send([0.0, 0, 0, 0, 0, 0.05 * ((t // 20) % 2 * 2 - 1), 0, 0, 0, 0.04], t)
+                if link.wait_status("applied", t, 10.0) is None:
+                    raise TimeoutError(f"trace {t} not applied within 10 s")
 
         run(1, 50)  # warm-up: DDS buffers and caches reach their steady size
         c0 = int.from_bytes(count_file.read_bytes()[:8], "little")
@@ -40,6 +40,7 @@ def node_memory(build: Path, domain: int, out: Path, ticks: int) -> dict:
         kib = {k: int(re.search(rf"{k}:\s+(\d+)", status).group(1)) for k in ("VmRSS", "VmHWM")}
         return {"ticks": ticks, "allocs_per_tick": (c1 - c0) / ticks, "rss_kib": kib["VmRSS"], "hwm_kib": kib["VmHWM"]}
     finally:
+        link.close()
         node_latency.stop_node(proc)
 
 
