@@ -4,7 +4,9 @@
 
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <memory>
 #include <string>
 
@@ -63,6 +65,49 @@ StepResult step_values(Backend & b, const DoubleArray & values, const hal::Joint
   return step_checked(b, a);
 }
 
+/// obs[key]'s first N values. @throws ValueError naming the key if it is missing or shorter.
+template <std::size_t N>
+std::array<double, N> leading(const py::dict & obs, const char * key)
+{
+  if (!obs.contains(key)) throw py::value_error(std::string("observation: no '") + key + "'");
+  const auto v = obs[key].cast<DoubleArray>();
+  if (v.ndim() != 1 || static_cast<std::size_t>(v.size()) < N) {
+    throw py::value_error(std::string("observation '") + key + "': expected at least " +
+                          std::to_string(N) + " values, got shape " + shape_str(v));
+  }
+  std::array<double, N> out{};
+  std::copy(v.data(), v.data() + N, out.begin());
+  return out;
+}
+
+/// The scripted pick's input rebuilt from an OpenRalEnv observation (robosuite's keys): the same
+/// arithmetic as openral_client.policies' Python reference, so the same actions follow.
+Snapshot from_observation(const py::dict & obs)
+{
+  const auto base = leading<3>(obs, "robot0_base_pos");
+  const auto base_q = leading<4>(obs, "robot0_base_quat");
+  const auto fingers = leading<2>(obs, "robot0_gripper_qpos");
+  const auto arm = leading<7>(obs, "robot0_joint_pos");
+  Snapshot s;
+  const double yaw = 2.0 * std::atan2(base_q[2], base_q[3]);
+  const double opening = fingers[0] - fingers[1];
+  s.base_pose = {base[0], base[1], yaw};
+  s.position[0] = base[0];
+  s.position[1] = base[1];
+  s.position[2] = yaw;
+  std::copy(arm.begin(), arm.end(), s.position.begin() + 3);
+  s.position[10] = opening;
+  s.gripper_opening = opening;
+  s.ee_position = leading<3>(obs, "robot0_eef_pos");
+  s.ee_orientation = leading<4>(obs, "robot0_eef_quat");
+  if (obs.contains("obj_pos")) {
+    s.has_object = true;
+    s.object_position = leading<3>(obs, "obj_pos");
+    s.object_orientation = leading<4>(obs, "obj_quat");
+  }
+  return s;
+}
+
 Snapshot snapshot_of(const Backend & b)
 {
   Snapshot s;
@@ -86,7 +131,10 @@ void bind_backends(py::module_ & m)
       .def_readwrite("ticks", &Snapshot::ticks)
       .def_readwrite("physics_steps", &Snapshot::physics_steps)
       .def_readwrite("gripper_opening", &Snapshot::gripper_opening)
-      .def_readwrite("has_object", &Snapshot::has_object);
+      .def_readwrite("has_object", &Snapshot::has_object)
+      .def_static("from_observation", &from_observation, py::arg("observation"),
+                  "The scripted pick's input from an OpenRalEnv observation dict (robosuite's "
+                  "keys): base pose, arm joints, gripper opening, EE and object poses.");
   array_property(snap, "position", &Snapshot::position, "[m]/[rad], 11 joints");
   array_property(snap, "velocity", &Snapshot::velocity, "[m/s]/[rad/s]");
   array_property(snap, "effort", &Snapshot::effort, "[N]/[N·m]");

@@ -24,3 +24,17 @@ def test_the_digest_sees_every_bit_and_the_order_but_no_image():
     nudged[0] = np.nextafter(nudged[0], 1.0)
     assert _digest([a | {"obj_pos": nudged}, b]) != base
     assert _digest([b, a]) != base
+
+
+def test_the_digest_is_sha256_over_sorted_keys_and_little_endian_float64_whatever_the_input():
+    import hashlib
+
+    seq = [{"b": np.arange(6.0)[::2], "a": np.array([1, 2], dtype=np.float32), "c": [0.5, 1.5],
+            "d": np.array([3.0], dtype=">f8"), "e_image": np.ones((2, 2))},
+           {"a": np.array([3.0, 4.0]), "b": np.zeros(3), "c": np.array([7, 8]), "d": np.array([2.0])}]
+    h = hashlib.sha256()
+    for obs in seq:
+        for key in sorted(k for k in obs if not k.endswith("_image")):
+            h.update(key.encode())
+            h.update(np.ascontiguousarray(obs[key], dtype="<f8").tobytes())
+    assert _digest(seq) == h.hexdigest()

@@ -44,16 +44,22 @@ class ObservationDigest:
         import numpy as np
 
         self._np = np
+        self._f8 = np.dtype("<f8")
+        self._keys: dict[tuple, list] = {}
         self._h = hashlib.sha256()
         self.count = 0
 
     def update(self, obs: dict) -> None:
-        np = self._np
-        for key in sorted(obs):
-            if key.endswith("_image"):
-                continue
-            self._h.update(key.encode())
-            self._h.update(np.ascontiguousarray(obs[key], dtype="<f8").tobytes())
+        np, h = self._np, self._h
+        keys = self._keys.get(tuple(obs))
+        if keys is None:  # an env's observations share their keys: sorted and encoded once
+            keys = self._keys[tuple(obs)] = [(k, k.encode()) for k in sorted(obs) if not k.endswith("_image")]
+        for key, name in keys:
+            v = obs[key]
+            h.update(name)
+            # The array's own buffer where it is little-endian float64 already (the env's are).
+            h.update(v if type(v) is np.ndarray and v.dtype == self._f8 and v.flags.c_contiguous
+                     else np.ascontiguousarray(v, dtype="<f8").tobytes())
         self.count += 1
 
     def hexdigest(self) -> str:

@@ -10,8 +10,6 @@ no --policy is given. `BatchedScriptedPick` is the same for a batch of envs: a b
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from openral_client.env import LAYOUT, ROBOT_YAML
@@ -64,22 +62,9 @@ class BatchedScriptedPick:
 
 
 def snapshot(hal, obs: dict):
-    """The script's input (openral_hal.Snapshot) rebuilt from an OpenRalEnv observation."""
-    s = hal.Snapshot()
-    x, y = obs["robot0_base_pos"][:2]
-    qz, qw = obs["robot0_base_quat"][2:]
-    yaw = 2.0 * math.atan2(qz, qw)
-    opening = float(obs["robot0_gripper_qpos"][0] - obs["robot0_gripper_qpos"][1])
-    s.base_pose = [float(x), float(y), yaw]
-    s.position = [float(x), float(y), yaw, *map(float, obs["robot0_joint_pos"]), opening]
-    s.gripper_opening = opening
-    s.ee_position = list(map(float, obs["robot0_eef_pos"]))
-    s.ee_orientation = list(map(float, obs["robot0_eef_quat"]))
-    if "obj_pos" in obs:
-        s.has_object = True
-        s.object_position = list(map(float, obs["obj_pos"]))
-        s.object_orientation = list(map(float, obs["obj_quat"]))
-    return s
+    """The script's input (openral_hal.Snapshot) rebuilt from an OpenRalEnv observation, in C++
+    (Snapshot.from_observation; tests/python/test_policies.py holds the Python reference)."""
+    return hal.Snapshot.from_observation(obs)
 
 
 def zero(obs: dict) -> np.ndarray:

@@ -108,11 +108,11 @@ class TaskCheck:
             self.initial = {k: list(map(float, obs[k])) for k in self.task.keys}
         else:
             self.steps += 1
-        for c in self.task.success:
-            m = c.measure(obs, self.initial)
+        measures = [c.measure(obs, self.initial) for c in self.task.success]
+        for c, m in zip(self.task.success, measures):
             name = f"{c.key}[{c.index}]"
             self.best[name] = max(self.best.get(name, m), m)
-        if all(c.holds(obs, self.initial) for c in self.task.success):
+        if all(_OPS[c.op](m, c.value) for c, m in zip(self.task.success, measures)):
             self.held += 1
         else:
             self.held = 0
