@@ -54,12 +54,14 @@ class ObservationDigest:
         keys = self._keys.get(tuple(obs))
         if keys is None:  # an env's observations share their keys: sorted and encoded once
             keys = self._keys[tuple(obs)] = [(k, k.encode()) for k in sorted(obs) if not k.endswith("_image")]
+        parts = []
         for key, name in keys:
             v = obs[key]
-            h.update(name)
+            parts.append(name)
             # The array's own buffer where it is little-endian float64 already (the env's are).
-            h.update(v if type(v) is np.ndarray and v.dtype == self._f8 and v.flags.c_contiguous
-                     else np.ascontiguousarray(v, dtype="<f8").tobytes())
+            parts.append(v if type(v) is np.ndarray and v.dtype == self._f8 and v.flags.c_contiguous
+                         else np.ascontiguousarray(v, dtype="<f8").tobytes())
+        h.update(b"".join(parts))  # one update of the concatenation is the same hash as one per part
         self.count += 1
 
     def hexdigest(self) -> str:
