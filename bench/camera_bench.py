@@ -1,15 +1,18 @@
 """The cameras' cost on the node: tick lateness, node CPU, frames rendered and delivered.
 
 For each (tick rate, camera rate) the MuJoCo node runs real-time for `--seconds` with cameras off
-and with two 128² cameras (robot0_eye_in_hand, robot0_agentview_left); a client subscribes to
-both image topics. The subscriber takes samples as they arrive (a WaitSet on the status and image
-readers, as openral_client's env does); rows ending _poll have it wake on a 50 ms clock of its
-own instead, which drifts against the tick's. Reported: tick lateness p50/p99 over the measured
-window (from each tick's HalStatus: tick_start_ns - tick_deadline_ns), and since start (the
-node's own histogram, which also holds the GL set-up and the renderer's first frames), node CPU
-[% of one core], frames/s each camera published and skipped (HalStatus), and the share of the
-frames due that the subscriber received. Goals: lateness p99 over the window with the cameras on
-within 1.2x of off at 20 Hz, >= 95 % of frames delivered.
+and with two 128² cameras (robot0_eye_in_hand, robot0_agentview_left); the subscriber is an
+openral_hal.PolicyLink (the one transport, docs/policy.md) with open_cameras(CAMERAS) and
+history=True: it takes every status and every frame in Cyclone's listener as they arrive, as
+OpenRalEnv's link does. There are no rows of a subscriber polling on a clock of its own (the
+former _poll rows): a listener-based link takes each sample on arrival whatever the Python side
+does, so such a consumer would measure the same path as the event rows. Reported: tick lateness
+p50/p99 over the measured window (from each tick's status: phases tick_start_ns -
+tick_deadline_ns), and since start (the node's own histogram, which also holds the GL set-up and
+the renderer's first frames), node CPU [% of one core], frames/s each camera published and
+skipped (camera_frames_rendered/skipped), and the share of the frames due that the link took
+(frames_received). Goals: lateness p99 over the window with the cameras on within 1.2x of off at
+20 Hz, >= 95 % of frames delivered.
 
 Reproduce: bash bench/run_all.sh --only cameras   (or .venv/bin/python bench/camera_bench.py)
 """
@@ -26,12 +29,9 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[1]
 os.environ["CYCLONEDDS_URI"] = (REPO / "config" / "cyclonedds-loopback.xml").as_uri()
 
-from cyclonedds.core import WaitSet  # noqa: E402
-from cyclonedds.util import duration  # noqa: E402
+import openral_hal  # noqa: E402
 from node_latency import cpu_seconds, percentile  # noqa: E402
 from openral_client import process  # noqa: E402
-from openral_client.cameras import CameraReader  # noqa: E402
-from openral_client.client import HalClient, arrival_condition  # noqa: E402
 
 CAMERAS = ("robot0_eye_in_hand", "robot0_agentview_left")
 
@@ -73,61 +73,73 @@ def decode_cost(sizes=((128, 128), (224, 224), (640, 480)), repeats: int = 50) -
     return rows
 
 
+TICK_DEADLINE, TICK_START = 0, 1  # LinkStatus.phases: tick_deadline_ns, tick_start_ns, ...
+
+
 def window_lateness_us(statuses: list, first_tick: int, last_tick: int) -> list[float]:
     """Wake-up lateness [us] of each tick in (first_tick, last_tick] that has a status (one per tick
     with status_every_ticks 1), from the tick's own phase stamps."""
     seen = {s.tick: s for s in statuses if first_tick < s.tick <= last_tick}
-    return [(s.tick_start_ns - s.tick_deadline_ns) / 1e3 for s in seen.values()]
+    return [(s.phases[TICK_START] - s.phases[TICK_DEADLINE]) / 1e3 for s in seen.values()]
+
+
+def per_camera(status, name: str, field: str) -> int:
+    """`field` (camera_frames_rendered or camera_frames_skipped) of camera `name` in `status`."""
+    return int(getattr(status, field)[list(status.camera_names).index(name)])
+
+
+def wait_second(link: openral_hal.PolicyLink, proc, rate: int, timeout: float = 10.0) -> None:
+    """Until a status past tick `rate` (a second in: GL set up, readers matched). @throws
+    TimeoutError if none comes within `timeout` or the node exits first (no SCHED_FIFO)."""
+    deadline = time.monotonic() + timeout
+    while link.wait_status("after_tick", rate, 0.5) is None:
+        if proc.poll() is not None or time.monotonic() > deadline:
+            raise TimeoutError(f"no status after tick {rate} within {timeout:g} s (node exit code {proc.poll()})")
 
 
 def run(build: Path, domain: int, rate: int, seconds: float, cameras: bool, camera_rate: float,
-        extra: tuple[str, ...] = (), consumer: str = "event") -> dict:
-    """One node run; consumer "event" takes samples when they arrive, "poll" every 50 ms."""
+        extra: tuple[str, ...] = ()) -> dict:
+    """One node run, its outputs taken through one PolicyLink as they arrive."""
     with tempfile.TemporaryDirectory() as tmp:
         config = config_with_camera_rate(camera_rate, Path(tmp))
         proc = process.start_node(build, domain, "--config", str(config), "--backend", "mujoco", "--rate", str(rate),
                                   "--duration", str(seconds + 3), *extra, cameras=",".join(CAMERAS) if cameras else "none")
-        client = HalClient(domain)
-        readers = [CameraReader(client.participant, n, history=256) for n in CAMERAS] if cameras else []
-        arrived = WaitSet(client.participant)
-        arrived.attach(arrival_condition(client.status))
-        for r in readers:
-            r.attach(arrived)
+        link = None
         try:
-            client.wait_status(lambda s: s.tick > rate)  # a second in: GL set up, readers matched
-            first, cpu0, t0 = client.latest_status(), cpu_seconds(proc.pid), time.monotonic()
-            for r in readers:
-                r.poll()
-                r.frames.images.clear()
+            link = openral_hal.PolicyLink(domain, robot_yaml=str(REPO / "config" / "panda_mobile" / "robot.yaml"),
+                                          history=True)
+            if cameras:
+                link.open_cameras(list(CAMERAS))
+            wait_second(link, proc, rate)
+            # History emptied before `first` is read: every status after first's tick is kept.
+            link.take_history()
+            first, frames0, cpu0, t0 = link.status, list(link.frames_received), cpu_seconds(proc.pid), time.monotonic()
+            statuses: list = []
             while time.monotonic() - t0 < seconds:
-                client.poll()  # every tick's status, for the window's lateness
-                for r in readers:
-                    r.poll()
-                if consumer == "event":
-                    arrived.wait(duration(milliseconds=100))
-                else:
-                    time.sleep(0.05)
-            last, cpu1, t1 = client.latest_status(), cpu_seconds(proc.pid), time.monotonic()
-            for r in readers:
-                r.poll()
-            statuses = list(client.received["status"].samples)
+                statuses += link.take_history()[0]  # every tick's status, for the window's lateness
+                time.sleep(0.1)
+            last, frames1, cpu1, t1 = link.status, list(link.frames_received), cpu_seconds(proc.pid), time.monotonic()
+            statuses += link.take_history()[0]
         finally:
-            client.close()
+            if link:
+                link.close()
             process.stop_node(proc)
     wall = t1 - t0
     late = window_lateness_us(statuses, first.tick, last.tick)
-    out = {"rate_hz": rate, "consumer": consumer, "camera_rate_hz": camera_rate if cameras else 0, "cameras": len(readers),
+    names = list(CAMERAS) if cameras else []
+    out = {"rate_hz": rate, "camera_rate_hz": camera_rate if cameras else 0, "cameras": len(names),
            "seconds": wall, "window_lateness_us": late, "ticks": last.tick - first.tick, "ticks_with_status": len(late),
            "lateness_p50_us": percentile(late, 0.50), "lateness_p99_us": percentile(late, 0.99),
            "lateness_max_us": max(late, default=0.0),
            "since_start_lateness_p99_us": last.lateness_p99_ns / 1e3, "overruns": last.overruns,
            "node_cpu_pct": 100 * (cpu1 - cpu0) / wall, "per_camera": []}
     due = (last.tick - first.tick) * camera_rate / rate
-    for i, r in enumerate(readers):
-        rendered = last.frames_rendered[i] - first.frames_rendered[i]
-        skipped = last.frames_skipped[i] - first.frames_skipped[i]
-        out["per_camera"].append({"name": r.name, "frames_per_s": rendered / wall, "skipped_per_s": skipped / wall,
-                                  "delivered_pct": 100 * min(len(r.frames.images), due) / due if due else 0.0})
+    for i, name in enumerate(names):
+        rendered = per_camera(last, name, "camera_frames_rendered") - per_camera(first, name, "camera_frames_rendered")
+        skipped = per_camera(last, name, "camera_frames_skipped") - per_camera(first, name, "camera_frames_skipped")
+        taken = frames1[i] - frames0[i]
+        out["per_camera"].append({"name": name, "frames_per_s": rendered / wall, "skipped_per_s": skipped / wall,
+                                  "delivered_pct": 100 * min(taken, due) / due if due else 0.0})
     return out
 
 
@@ -158,9 +170,8 @@ def measure(build: Path, domain: int, seconds: float, pairs: int = 8) -> dict:
     node can differ by more than cameras do, and interleaving spreads the bursts over both arms.
     They run twice: with the node's default scheduling, and with the tick thread
     SCHED_FIFO 80 (keys ending _fifo; skipped where the node cannot get it). The 100 Hz settings
-    run once, default scheduling. The 20 Hz pairs run a third time with the subscriber polling
-    on its own clock (keys ending _poll), default scheduling."""
-    plan = [(20, 20, cams, sched) for _ in range(pairs) for sched in ("", "_fifo", "_poll") for cams in (False, True)]
+    run once, default scheduling."""
+    plan = [(20, 20, cams, sched) for _ in range(pairs) for sched in ("", "_fifo") for cams in (False, True)]
     plan += [(100, 20, False, ""), (100, 20, True, ""), (100, 100, True, "")]
     runs: dict[str, list[dict]] = {}
     fifo = True
@@ -170,7 +181,7 @@ def measure(build: Path, domain: int, seconds: float, pairs: int = 8) -> dict:
         key = f"{rate}Hz_{'cams' + str(camera_rate) if cams else 'off'}{sched}"
         try:
             runs.setdefault(key, []).append(run(build, domain + i % DOMAINS, rate, seconds, cams, camera_rate,
-                                                FIFO if sched == "_fifo" else (), "poll" if sched == "_poll" else "event"))
+                                                FIFO if sched == "_fifo" else ()))
             print(f"camera_bench: run {i + 1}/{len(plan)} {key}: lateness p99 {runs[key][-1]['lateness_p99_us']:.0f} us",
                   flush=True)
         except TimeoutError as e:
@@ -181,7 +192,7 @@ def measure(build: Path, domain: int, seconds: float, pairs: int = 8) -> dict:
     return {key: pooled(rs) for key, rs in runs.items() if rs and (fifo or not key.endswith("_fifo"))}
 
 
-SCHEDULES = {"": "default scheduling", "_fifo": "tick SCHED_FIFO 80", "_poll": "subscriber polling on its own clock"}
+SCHEDULES = {"": "default scheduling", "_fifo": "tick SCHED_FIFO 80"}
 GOAL_RATIO = 1.2  # lateness p99 with two cameras at 20 Hz over cameras off
 
 

@@ -3,9 +3,10 @@
 The full load: a real-time MuJoCo node at 100 Hz with node.yaml's cameras, a
 policy sending a three-chunk trace (CARTESIAN_DELTA, GRIPPER_POSITION, BODY_TWIST; 5 rows each,
 zero-mean motions, so the robot stays near home for hours) at 20 Hz, and a subscriber of one
-camera (openral_client.cameras.CameraReader on the Python cyclonedds binding: the same node code
-path as an rclpy subscriber, a remote reliable reader of camera/<name>/image_raw and
-camera_info), taking frames as they arrive. The node runs under tests/cpp/tools/live_heap.c
+camera, taking frames as they arrive. Both go through one openral_hal.PolicyLink (the one
+transport, docs/policy.md): its send writes the trace, its listeners take every output (status,
+joint_states, poses, drops) and, after open_cameras, the camera's image_raw (a remote reliable
+reader: the node's code path for any subscriber). The node runs under tests/cpp/tools/live_heap.c
 (LD_PRELOAD), so the live heap (bytes in malloc blocks) is sampled beside RSS
 (/proc/<pid>/status VmRSS): a leak grows both, fragmentation grows RSS alone.
 
@@ -32,14 +33,13 @@ import threading
 import time
 from pathlib import Path
 
+import numpy as np
+
 REPO = Path(__file__).resolve().parents[1]
 os.environ.setdefault("CYCLONEDDS_URI", (REPO / "config" / "cyclonedds-loopback.xml").as_uri())
 
-from cyclonedds.core import WaitSet  # noqa: E402
-from cyclonedds.util import duration  # noqa: E402
+import openral_hal  # noqa: E402
 from openral_client import process  # noqa: E402
-from openral_client.cameras import CameraReader  # noqa: E402
-from openral_client.client import HalClient, conserved, take_all, valid  # noqa: E402
 
 MIB = 1024.0 * 1024.0
 LIVE_HEAP = struct.Struct("<qqQQQq")  # tests/cpp/tools/live_heap.h: bytes, blocks, allocations, frees, pid, small
@@ -78,54 +78,46 @@ class LiveHeap:
         return {"bytes": b, "blocks": blocks, "allocations": allocs, "frees": frees, "pid": pid, "small": small}
 
 
-class Policy(threading.Thread):
-    """A trace of three 5-row chunks every 1/hz s on its own participant; takes the node's
-    outputs as a policy does (keeping only the last status)."""
+def open_link(domain: int) -> openral_hal.PolicyLink:
+    """The bench's one link, in the default layout (adr_panda_mobile: base vx vy wz, arm OSC
+    delta, gripper opening [m]); history off, so it keeps only the last few ticks of each output,
+    as a policy does."""
+    return openral_hal.PolicyLink(domain, robot_yaml=str(REPO / "config" / "panda_mobile" / "robot.yaml"))
 
-    def __init__(self, domain: int, hz: float, stop: threading.Event) -> None:
+
+class Policy(threading.Thread):
+    """A trace of three 5-row chunks (body twist, Cartesian delta, gripper) every 1/hz s."""
+
+    ROWS = 5
+    CHUNKS = 3  # the default layout's three sources, one chunk each per trace
+
+    def __init__(self, link: openral_hal.PolicyLink, hz: float, stop: threading.Event) -> None:
         super().__init__(daemon=True)
-        self.client = HalClient(domain)
-        self.hz, self.stop, self.sent, self.last_status = hz, stop, 0, None
+        self.link, self.hz, self.stop, self.sent = link, hz, stop, 0
         self.error: BaseException | None = None
 
     def run(self) -> None:
         try:
-            self.client.wait_matched()
+            if not self.link.wait_matched(10.0):
+                raise TimeoutError("the link's chunk writers matched no node within 10 s")
             period = 1.0 / self.hz
             next_t = time.monotonic()
             trace = 0
             while not self.stop.is_set():
                 trace += 1
                 s = math.sin(trace * period * 2 * math.pi / 8.0)  # 8 s cycles, zero mean
-                self.client.send_trace(trace, cartesian=[[0.1 * s, 0, 0, 0, 0, 0]] * 5,
-                                       gripper=[0.04 + 0.03 * s] * 5, body_twist=[[0.05 * s, 0, 0, 0, 0, 0.1 * s]] * 5)
-                self.sent += 3
-                for name in ("joint_states", "drops", "ee_pose", "object_pose"):
-                    take_all(getattr(self.client, name))
-                statuses = valid(take_all(self.client.status))
-                if statuses:
-                    self.last_status = statuses[-1]
+                row = [0.05 * s, 0.0, 0.1 * s, 0.1 * s, 0.0, 0.0, 0.0, 0.0, 0.0, 0.04 + 0.03 * s]
+                self.link.send(np.tile(row, (self.ROWS, 1)), trace)
+                self.sent += self.CHUNKS
                 next_t += period
                 time.sleep(max(0.0, next_t - time.monotonic()))
         except BaseException as e:  # noqa: BLE001 -- reported by the main thread
             self.error = e
 
 
-class Subscriber(threading.Thread):
-    """One camera's frames, taken as they arrive and counted (not kept)."""
-
-    def __init__(self, participant, camera: str, stop: threading.Event) -> None:
-        super().__init__(daemon=True)
-        self.reader = CameraReader(participant, camera)
-        self.waitset = WaitSet(participant)
-        self.reader.attach(self.waitset)
-        self.stop, self.frames = stop, 0
-
-    def run(self) -> None:
-        while not self.stop.is_set():
-            self.waitset.wait(duration(milliseconds=100))
-            self.frames += self.reader.poll()
-            self.reader.frames.images.clear()
+def frames_taken(link: openral_hal.PolicyLink) -> int:
+    """Frames the link took of its open camera (0 without one)."""
+    return int(sum(link.frames_received))
 
 
 def main() -> int:
@@ -157,39 +149,40 @@ def main() -> int:
     proc = process.start_node(build, domain, *node_args, env=env, stdout=log, cameras=args.cameras)
     stop = threading.Event()
     samples: list[dict] = []
-    statuses: list = []
+    policy = None
     trace_file = Path(args.trace).open("w") if args.trace else None
+    link = None
     try:
-        policy = Policy(domain, args.policy_hz, stop) if args.policy_hz > 0 else None
-        probe = policy.client if policy else HalClient(domain)
-        sub = Subscriber(probe.participant, args.camera, stop) if args.camera else None
-        for t in (policy, sub):
-            if t:
-                t.start()
+        link = open_link(domain)
+        if args.camera:
+            link.open_cameras([args.camera])
+        policy = Policy(link, args.policy_hz, stop) if args.policy_hz > 0 else None
+        if policy:
+            policy.start()
         t0 = time.monotonic()
         while (now := time.monotonic() - t0) < args.duration:
             if proc.poll() is not None:
                 raise RuntimeError(f"the node exited with {proc.returncode}; log {tmp / 'node.log'}")
             if policy and policy.error:
                 raise policy.error
-            if not policy:
-                got = valid(take_all(probe.status))
-                if got:
-                    statuses.append(got[-1])
-            status = policy.last_status if policy else (statuses[-1] if statuses else None)
+            status = link.status
             h = heap.read()
             s = {"t": now, "rss": rss_bytes(proc.pid), "live": h["bytes"], "small": h["small"], "blocks": h["blocks"],
-                 "frames_received": sub.frames if sub else 0,
+                 "frames_received": frames_taken(link),
                  "tick": status.tick if status else 0,
-                 "rendered": list(status.frames_rendered) if status else []}
+                 "rendered": list(status.camera_frames_rendered) if status else []}
             samples.append(s)
             if trace_file:
                 trace_file.write(json.dumps(s) + "\n")
                 trace_file.flush()
             time.sleep(args.sample)
-        final = policy.last_status if policy else (statuses[-1] if statuses else None)
+        final = link.status
     finally:
         stop.set()
+        if policy:
+            policy.join(timeout=2)
+        if link:
+            link.close()
         process.stop_node(proc, timeout=10)
         log.close()
 
@@ -211,7 +204,7 @@ def main() -> int:
         "live_blocks_after_warmup": first["blocks"], "live_blocks_end": last["blocks"],
         "ticks": int(final.tick), "overruns": int(final.overruns), "missed_ticks": int(final.missed_ticks),
         "received": int(final.received), "applied": int(final.applied), "pending": int(final.pending),
-        "dropped": int(sum(final.dropped)), "conserved": conserved(final),
+        "dropped": int(sum(final.dropped)), "conserved": final.conserved(),
         "sent": policy.sent if policy else 0,
         "rendered_fps": [round((b - a) / span, 2) for a, b in zip(first["rendered"], last["rendered"])],
         "received_fps": round((last["frames_received"] - first["frames_received"]) / span, 2),
