@@ -7,6 +7,8 @@ second of
                  the scene the node renders)
   env cameras    OpenRalEnv.step with two 128x128 cameras (node.yaml's), each step's frames in the observation
   vector K=2     OpenRalVectorEnv with 2 nodes, total env steps per second, against one env's
+  links K=2      the vector env's two PolicyLinks alone (send both traces, await both ticks), against one
+                 link's: the transport's own ceiling for the vector env on this host
 
 Rounds of `--steps` steps, the median round. Within a round the loops compared take turns every
 `--block` steps (the floor and the env; the vector env and one env), so both see the same seconds
@@ -108,6 +110,28 @@ class VectorLoop:
         return time.perf_counter() - t0
 
 
+class BareLinks:
+    """The vector env's transport alone: each env's openral_hal.PolicyLink sent its trace, then
+    every link's tick awaited, no observation, info or Gymnasium (the most a vector env of these
+    nodes can reach on this host); run() counts env steps."""
+
+    def __init__(self, envs) -> None:
+        self.envs = list(envs)
+
+    def run(self, steps: int, cpu: list) -> float:
+        envs = self.envs
+        t0 = time.perf_counter()
+        for _ in range(steps // len(envs)):
+            for e in envs:
+                e._trace += 1
+                e.link.send(ACTION, e._trace)
+            for e in envs:
+                s = e.link.wait_status("applied", e._trace, 10.0)
+                if s is None or e.link.wait_tick(s.sim_time_ns, 10.0) is None:
+                    raise RuntimeError(f"no tick for trace {e._trace}")
+        return time.perf_counter() - t0
+
+
 def interleaved(loops: dict, steps: int, rounds: int, block: int) -> tuple[dict, dict]:
     """Rounds of `steps` steps of each loop, taken in turns of `block` steps: every loop sees the
     same seconds of the host (this VM's speed moves by tens of percent within a second).
@@ -144,8 +168,9 @@ def measure(build: Path, steps: int, rounds: int, block: int = 10) -> dict:
         envs.reset(seed=0)
         with OpenRalEnv(cameras=(), **kw) as one:
             one.reset(seed=0)
-            vec, _ = interleaved({"vector2": VectorLoop(envs), "env_beside_vector": EnvLoop(one)}, steps, rounds,
-                                 2 * block)
+            vec, _ = interleaved({"vector2": VectorLoop(envs), "env_beside_vector": EnvLoop(one),
+                                  "links2": BareLinks(envs.envs), "link_beside_links": BareLinks([one])}, steps,
+                                 rounds, 2 * block)
             rates.update(vec)
     finally:
         envs.close()
@@ -166,6 +191,8 @@ def measure(build: Path, steps: int, rounds: int, block: int = 10) -> dict:
         "env_cameras_vs_render_floor": med["env_cameras"] / render_floor,
         "vector2_vs_one_env": statistics.median(
             v / e for v, e in zip(rates["vector2"], rates["env_beside_vector"])),
+        "links2_vs_one_link": statistics.median(
+            v / e for v, e in zip(rates["links2"], rates["link_beside_links"])),
         "cpu_us_per_step": cpu_us,
         "floor_cpu_vs_env_cpu": cpu_us["floor"] / (cpu_us["python"] + cpu_us["node"]),
     }
@@ -186,6 +213,8 @@ def print_table(r: dict) -> None:
           f"{r['env_cameras_vs_render_floor']:.2f} |")
     print(f"| `OpenRalVectorEnv` K = 2, total | {m['vector2']:.0f} | {r['vector2_vs_one_env']:.2f}x one env's "
           f"({m['env_beside_vector']:.0f}) |")
+    print(f"| its transport alone: 2 links sent, then both ticks awaited | {m['links2']:.0f} | "
+          f"{r['links2_vs_one_link']:.2f}x one link's ({m['link_beside_links']:.0f}) |")
     c = r["cpu_us_per_step"]
     print(f"CPU per step [us]: floor {c['floor']:.0f}; env: Python {c['python']:.0f} (Cyclone threads included) + node "
           f"{c['node']:.0f}; floor / env = {r['floor_cpu_vs_env_cpu']:.2f}")

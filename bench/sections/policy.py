@@ -21,4 +21,6 @@ def run(ctx: Run) -> dict:
         f"({'>= 0.6: met' if r['env_cameras_vs_render_floor'] >= 0.6 else '< 0.6: NOT met'})")
     row("OpenRalVectorEnv K = 2, total", f"{m['vector2']:.0f} steps/s", f"one env beside it {m['env_beside_vector']:.0f}",
         f"{r['vector2_vs_one_env']:.2f}x ({'>= 1.6x: met' if r['vector2_vs_one_env'] >= 1.6 else '< 1.6x: NOT met'})")
+    row("its 2 PolicyLinks alone (no env)", f"{m['links2']:.0f} steps/s", f"one link beside them {m['link_beside_links']:.0f}",
+        f"{r['links2_vs_one_link']:.2f}x (the transport's ceiling for the row above)")
     return {"policy_loop": r}
