@@ -261,9 +261,11 @@ def section_cameras(res: dict) -> list[str]:
             "binding's generated type (a Python int per byte) and with `openral_client`'s `ImageBytes_` "
             "(`camera_bench.decode_cost`):", ""]
     out += table(header, rows) if rows else missing(header)
+    polling = any(k.endswith("_poll") for k in c.get("node") or {})  # a HalClient subscriber's rows
+    subscriber = ("a WaitSet, as `openral_client`'s env did; the _poll rows wake on a 50 ms clock of their own instead"
+                  if polling else "an `openral_hal.PolicyLink`, in Cyclone's listener, as `openral_client`'s env does")
     out += ["", "The node with two 128² cameras (robot0_eye_in_hand, robot0_agentview_left) against cameras off, a "
-            "subscriber taking both as they arrive (an `openral_hal.PolicyLink`, in Cyclone's listener, as "
-            "`openral_client`'s env does); tick lateness over the measured windows (at 20 Hz, interleaved off/on "
+            f"subscriber taking both as they arrive ({subscriber}); tick lateness over the measured windows (at 20 Hz, interleaved off/on "
             "pairs pooled; `bench/camera_bench.py`):", ""]
     header = ["tick rate, cameras", "lateness p50 / p99 [µs]", "node CPU [% of a core]", "frames/s per camera",
               "skipped/s", "delivered to a subscriber"]
@@ -271,7 +273,8 @@ def section_cameras(res: dict) -> list[str]:
     for key, label in (("20Hz_off", "20 Hz, off"), ("20Hz_cams20", "20 Hz, 2 × 20 Hz"),
                        ("20Hz_off_fifo", "20 Hz, off, tick SCHED_FIFO 80"),
                        ("20Hz_cams20_fifo", "20 Hz, 2 × 20 Hz, tick SCHED_FIFO 80"),
-                       ("100Hz_off", "100 Hz, off"),
+                       ("20Hz_off_poll", "20 Hz, off, subscriber polling every 50 ms"),
+                       ("20Hz_cams20_poll", "20 Hz, 2 × 20 Hz, subscriber polling every 50 ms"), ("100Hz_off", "100 Hz, off"),
                        ("100Hz_cams20", "100 Hz, 2 × 20 Hz"), ("100Hz_cams100", "100 Hz, 2 × 100 Hz")):
         r = (c.get("node") or {}).get(key)
         if not r:
