@@ -265,8 +265,8 @@ def section_cameras(res: dict) -> list[str]:
     subscriber = ("a WaitSet, as `openral_client`'s env did; the _poll rows wake on a 50 ms clock of their own instead"
                   if polling else "an `openral_hal.PolicyLink`, in Cyclone's listener, as `openral_client`'s env does")
     out += ["", "The node with two 128² cameras (robot0_eye_in_hand, robot0_agentview_left) against cameras off, a "
-            f"subscriber taking both as they arrive ({subscriber}); tick lateness over the measured windows (at 20 Hz, interleaved off/on "
-            "pairs pooled; `bench/camera_bench.py`):", ""]
+            f"subscriber taking both as they arrive ({subscriber}); tick lateness over the measured windows (at 20 Hz, "
+            "interleaved off/on pairs pooled; `bench/camera_bench.py`):", ""]
     header = ["tick rate, cameras", "lateness p50 / p99 [µs]", "node CPU [% of a core]", "frames/s per camera",
               "skipped/s", "delivered to a subscriber"]
     rows = []
