@@ -47,7 +47,11 @@ class Condition:
         return x - float(initial[self.key][self.index]) if self.relative == "initial" else x
 
     def holds(self, obs: dict, initial: dict) -> bool:
-        return _OPS[self.op](self.measure(obs, initial), self.value)
+        return self.holds_at(self.measure(obs, initial))
+
+    def holds_at(self, measure: float) -> bool:
+        """Whether the condition holds for a measure() already taken."""
+        return _OPS[self.op](measure, self.value)
 
 
 @dataclass(frozen=True)
@@ -112,7 +116,7 @@ class TaskCheck:
         for c, m in zip(self.task.success, measures):
             name = f"{c.key}[{c.index}]"
             self.best[name] = max(self.best.get(name, m), m)
-        if all(_OPS[c.op](m, c.value) for c, m in zip(self.task.success, measures)):
+        if all(c.holds_at(m) for c, m in zip(self.task.success, measures)):
             self.held += 1
         else:
             self.held = 0
