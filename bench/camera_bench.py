@@ -32,6 +32,7 @@ os.environ["CYCLONEDDS_URI"] = (REPO / "config" / "cyclonedds-loopback.xml").as_
 import openral_hal  # noqa: E402
 from node_latency import cpu_seconds, percentile  # noqa: E402
 from openral_client import process  # noqa: E402
+from openral_client.env import ROBOT_YAML  # noqa: E402
 
 CAMERAS = ("robot0_eye_in_hand", "robot0_agentview_left")
 
@@ -106,7 +107,7 @@ def run(build: Path, domain: int, rate: int, seconds: float, cameras: bool, came
                                   "--duration", str(seconds + 3), *extra, cameras=",".join(CAMERAS) if cameras else "none")
         link = None
         try:
-            link = openral_hal.PolicyLink(domain, robot_yaml=str(REPO / "config" / "panda_mobile" / "robot.yaml"),
+            link = openral_hal.PolicyLink(domain, robot_yaml=str(ROBOT_YAML),
                                           history=True)
             if cameras:
                 link.open_cameras(list(CAMERAS))

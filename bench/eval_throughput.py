@@ -67,10 +67,11 @@ def in_process_floor(episode_steps: list[int], seed: int) -> dict:
     draw (EpisodeRules, bit for bit the node's), the built-in scripted pick on its snapshot, as
     many steps as the command's episode took. What no client can beat on this host."""
     import openral_hal as hal
+    from openral_client.env import LAYOUT, ROBOT_YAML
 
-    d = hal.RobotDescription.load(str(Path(__file__).resolve().parents[1] / "config" / "panda_mobile" / "robot.yaml"))
-    backend = hal.MujocoBackend(d, "robosuite_panda_omron", 50_000_000)
-    rules, packer = hal.EpisodeRules(d), hal.Packer(d, "robosuite_panda_omron")
+    d = hal.RobotDescription.load(str(ROBOT_YAML))
+    backend = hal.MujocoBackend(d, LAYOUT, 50_000_000)
+    rules, packer = hal.EpisodeRules(d), hal.Packer(d, LAYOUT)
     t0 = time.monotonic()
     for i, steps in enumerate(episode_steps):
         backend.reset(*rules.draw(seed + i))

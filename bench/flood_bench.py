@@ -32,7 +32,7 @@ REPO = Path(__file__).resolve().parents[1]
 import openral_hal  # noqa: E402
 from node_latency import ROBOT_YAML, stat_cpu_seconds  # noqa: E402
 from openral_client import process  # noqa: E402
-from openral_drop_reasons import NAMES as DROP_REASONS  # noqa: E402
+from openral_client.env import DROP_REASONS  # noqa: E402
 
 
 def rss_kib(pid: int) -> int:
@@ -68,7 +68,7 @@ def stop(proc: subprocess.Popen) -> None:
 
 
 def dropped_by_reason(status) -> dict[str, int]:
-    return {DROP_REASONS.get(i, f"REASON_{i}"): int(n) for i, n in enumerate(status.dropped) if n}
+    return {DROP_REASONS[i]: int(n) for i, n in enumerate(status.dropped) if n}
 
 
 def observe(domain: int) -> openral_hal.PolicyLink:

@@ -30,11 +30,11 @@ import time
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
-ROBOT_YAML = REPO / "config" / "panda_mobile" / "robot.yaml"
 os.environ["CYCLONEDDS_URI"] = (REPO / "config" / "cyclonedds-loopback.xml").as_uri()
 
 from e2e_breakdown import rows_from  # noqa: E402
 from openral_client import process  # noqa: E402
+from openral_client.env import ROBOT_YAML  # noqa: E402
 from openral_client.latency import trace_latencies_ms  # noqa: E402
 from openral_client.process import loopback_env  # noqa: E402
 from openral_client.sros2_qos import security_env  # noqa: E402

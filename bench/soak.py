@@ -40,6 +40,7 @@ os.environ.setdefault("CYCLONEDDS_URI", (REPO / "config" / "cyclonedds-loopback.
 
 import openral_hal  # noqa: E402
 from openral_client import process  # noqa: E402
+from openral_client.env import ROBOT_YAML  # noqa: E402
 
 MIB = 1024.0 * 1024.0
 LIVE_HEAP = struct.Struct("<qqQQQq")  # tests/cpp/tools/live_heap.h: bytes, blocks, allocations, frees, pid, small
@@ -82,7 +83,7 @@ def open_link(domain: int) -> openral_hal.PolicyLink:
     """The bench's one link, in the default layout (adr_panda_mobile: base vx vy wz, arm OSC
     delta, gripper opening [m]); history off, so it keeps only the last few ticks of each output,
     as a policy does."""
-    return openral_hal.PolicyLink(domain, robot_yaml=str(REPO / "config" / "panda_mobile" / "robot.yaml"))
+    return openral_hal.PolicyLink(domain, robot_yaml=str(ROBOT_YAML))
 
 
 class Policy(threading.Thread):
