@@ -243,11 +243,16 @@ void HalNode::deactivate() noexcept
 {
   if (state_ != State::kActive) return;
   stop_.store(true, std::memory_order_release);
+  // Each thread sees its stop flag at its next wake-up; ring it now rather than wait out a
+  // stop slice (a lockstep tick between traces, the publisher between records).
+  channels_->input_doorbell.ring();
+  if (camera_feed_) camera_feed_->wake_lockstep();
   if (tick_thread_.joinable()) tick_thread_.join();
   reader_->stop();
   resets_->stop();
   if (command_reader_thread_.joinable()) command_reader_thread_.join();
   publisher_->stop();
+  channels_->doorbell.ring();
   if (state_publisher_thread_.joinable()) state_publisher_thread_.join();
   state_ = State::kInactive;
 }

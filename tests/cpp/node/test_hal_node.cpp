@@ -15,6 +15,7 @@
 #include "dds_policy.hpp"
 #include "openral_hal/config_error.hpp"
 #include "openral_hal/node/channels.hpp"
+#include "openral_hal/node/stop_slice.hpp"
 #include "openral_msgs/msg/HalStatus.h"
 #include "sensor_msgs/msg/JointState.h"
 
@@ -142,6 +143,39 @@ TEST(HalNode, its_steps_run_in_order_and_once)
   node.shutdown();
   node.shutdown();
   EXPECT_EQ(node.state(), HalNode::State::kFinalized);
+}
+
+// A stop is rung through to every thread: it does not wait out their stop slices (a lockstep
+// tick thread between traces, the publisher between records), which every env's close and
+// every eval command would otherwise pay.
+TEST(HalNode, an_idle_lockstep_node_stops_without_waiting_out_a_stop_slice)
+{
+  const std::uint32_t domain = testing::own_domain();
+  NodeConfig c = twin_config(domain);
+  c.lockstep = true;
+  HalNode node(std::move(c));
+  node.configure();
+  Listener status(domain, &openral_msgs_msg_dds__HalStatus__desc, "rt/openral/hal/status");
+  testing::Policy policy(domain);
+  ASSERT_TRUE(policy.matched());
+  node.activate();
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  std::uint64_t applied = 0;
+  policy.send(1);
+  while (applied == 0 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    status.take<openral_msgs_msg_dds__HalStatus_>(
+        [&](const openral_msgs_msg_dds__HalStatus_ & s) { applied = s.applied; });
+  }
+  ASSERT_EQ(applied, 1U) << "the trace ticked the node";
+  // Idle past a tick's slice: both threads are now in a wait of their own.
+  std::this_thread::sleep_for(std::chrono::nanoseconds(kStopSliceNs) * 3 / 2);
+  const auto t0 = std::chrono::steady_clock::now();
+  node.deactivate();
+  const auto took = std::chrono::steady_clock::now() - t0;
+  EXPECT_LT(took, std::chrono::nanoseconds(kStopSliceNs) / 2)
+      << std::chrono::duration_cast<std::chrono::milliseconds>(took).count() << " ms";
+  EXPECT_TRUE(node.last_record().counters.conserved());
 }
 
 TEST(HalNode, without_cyclonedds_uri_the_fallback_config_is_its_domains_not_the_environments)

@@ -58,6 +58,8 @@ public:
   /// Lockstep tick: waits until the frames of `tick` are published or `stop` is set. Not
   /// real-time (blocks in 100 ms slices).
   void wait_published(std::uint64_t tick, const std::atomic<bool> & stop) noexcept;
+  /// Wakes wait_published() to look at its stop flag (shutdown). Thread-safe.
+  void wake_lockstep() noexcept { published_.ring(); }
 
   /// Frames of camera `i` published / skipped so far. Thread-safe.
   std::uint64_t rendered(std::size_t i) const noexcept
