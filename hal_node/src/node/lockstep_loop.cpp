@@ -13,8 +13,12 @@ namespace openral::hal
 void TickLoop::run_lockstep(const std::atomic<bool> & stop, std::uint64_t max_ticks,
                             const LockstepConfig & config) noexcept
 {
-  // Bounds how long a stop request waits, and how often the tick-0 state is re-sent.
+  // Bounds how long a stop request waits.
   constexpr std::int64_t kSlice = kStopSliceNs;
+  // How often the tick-0 state is re-sent until the first trace: a policy that has just matched
+  // waits this long at most for a state to act on, twice for the copy after it (OpenRalEnv's
+  // start), so it is a start-up time of every env; 40 Hz of idle state is cheap.
+  constexpr std::int64_t kInitialResendNs = 25'000'000;
   LockstepGate gate(config);
   bool in_watchdog_episode = false;  // logged once per episode
   std::int64_t last_initial_ns = 0;
@@ -38,14 +42,15 @@ void TickLoop::run_lockstep(const std::atomic<bool> & stop, std::uint64_t max_ti
     const std::int64_t now = monotonic_now_ns();
     const LockstepWake wake = gate.decide(now);
     if (wake == LockstepWake::kWait) {
-      if (ticks_ == 0 && now - last_initial_ns >= kSlice) {
+      if (ticks_ == 0 && now - last_initial_ns >= kInitialResendNs) {
         // Nothing moves before the first trace, but a policy needs the initial state to
         // compute it: re-send tick 0's record (the same stamp) until then.
         if (channels_.records.try_push(record_)) channels_.doorbell.ring();
         if (cameras_ != nullptr) (void)cameras_->capture(0, record_.snapshot.sim_time_ns);
         last_initial_ns = now;
       }
-      const std::int64_t until = std::min(gate.next_expiry_ns(), now + kSlice);
+      const std::int64_t until = std::min(
+          gate.next_expiry_ns(), ticks_ == 0 ? last_initial_ns + kInitialResendNs : now + kSlice);
       (void)channels_.input_doorbell.wait_for(std::max<std::int64_t>(until - now, 0));
       continue;
     }
