@@ -3,8 +3,11 @@ robots in parallel, for each K given: the wall time of the whole command, node s
 process start included, as a user sees it.
 
   .venv/bin/python bench/eval_throughput.py [--episodes 8] [--robots 1,2] [--seed 0] [--batch-sizes 2]
-  # paired against another checkout's client (e.g. the parent commit's, `git worktree add`):
+  # paired against another checkout's client (e.g. the parent commit's, `git worktree add`), on
+  # this build's node, or on that checkout's own build (its node and module: the commit as a whole):
   .venv/bin/python bench/eval_throughput.py --robots 1 --pairs 3 --baseline /tmp/parent/client/src [--floor]
+  .venv/bin/python bench/eval_throughput.py --robots 1 --pairs 3 --baseline /tmp/parent-wt/client/src \
+      --baseline-build /tmp/parent-wt/build
   # also on a local Ray cluster of 1 and of 2 nodes (tests/python/ray_cluster.py), 2 env actors:
   .venv/bin/python bench/eval_throughput.py --robots 1,2 --ray-nodes 1,2 --ray-actors 2 --ray-batch-sizes 2
 
@@ -40,6 +43,8 @@ def run(episodes: int, robots: int, seed: int, build: str | None, cameras: str, 
         cmd += ["--policy", policy] if policy else []
         cmd += ["--ray", ray] if ray else []
         env = dict(os.environ)
+        if build:
+            env["OPENRAL_BUILD_DIR"] = str(build)
         if pythonpath:
             env["PYTHONPATH"] = pythonpath + os.pathsep + env.get("PYTHONPATH", "")
         t0 = time.monotonic()
@@ -112,6 +117,9 @@ def main() -> int:
                     "the batched scripted pick")
     ap.add_argument("--baseline", default=None, metavar="SRC",
                     help="a client source tree (.../client/src) to run in turn with this one, K = 1")
+    ap.add_argument("--baseline-build", default=None, metavar="BUILD",
+                    help="with --baseline: that checkout's own build tree (its node and its openral_hal module, "
+                    "first on the PYTHONPATH), so the baseline is that commit as a whole; default: this build")
     ap.add_argument("--pairs", type=int, default=1, help="with --baseline: rounds of (baseline, this)")
     ap.add_argument("--floor", action="store_true", help="with --baseline: after each pair, the same episodes "
                     "in-process (no node, no client: the physics and the script), the bound on any client's ratio")
@@ -124,7 +132,10 @@ def main() -> int:
     rows, floors = [], []
     for _ in range(args.pairs if args.baseline else 1):
         if args.baseline:
-            base = run(args.episodes, 1, args.seed, args.build, args.cameras, pythonpath=args.baseline)
+            base_build = args.baseline_build or args.build
+            base_path = args.baseline + (os.pathsep + str(Path(args.baseline_build) / "python")
+                                         if args.baseline_build else "")
+            base = run(args.episodes, 1, args.seed, base_build, args.cameras, pythonpath=base_path)
             rows.append(base | {"variant": "baseline"})
         rows += [run(args.episodes, int(k), args.seed, args.build, args.cameras) | {"variant": "this"}
                  for k in args.robots.split(",")]
