@@ -101,3 +101,29 @@ def test_no_node_anywhere_is_a_typed_refusal(tmp_path, monkeypatch, no_node_sett
     monkeypatch.setattr(process, "REPO", None)
     with pytest.raises(FileNotFoundError, match="no panda_mobile_hal is on PATH"):
         process.node_executable()
+
+
+def test_fresh_domain_skips_an_id_another_process_holds(tmp_path, monkeypatch):
+    # Two suites, an openral-eval or a Ray actor on one host: the id another process reserved
+    # is not handed out, even when this process's count arrives at it.
+    monkeypatch.setenv("OPENRAL_DOMAIN_DIR", str(tmp_path))
+    monkeypatch.setenv("OPENRAL_TEST_DOMAIN", "100")
+    hold = ("import sys; from openral_client import domains; r = domains.reserve({start}); "
+            "print(r.id, flush=True); sys.stdin.read()")
+    monkeypatch.setattr(process, "_next", iter(range(0, 10**6)))
+    monkeypatch.setattr(process, "_held_domains", type(process._held_domains)())
+    holder = subprocess.Popen([sys.executable, "-c", hold.format(start=102)], stdin=subprocess.PIPE,
+                              stdout=subprocess.PIPE, text=True,
+                              env={**os.environ, "PYTHONPATH": str(REPO / "client" / "src")})
+    try:
+        assert holder.stdout.readline().strip() == "102"
+        got = [process.fresh_domain() for _ in range(3)]
+        assert got == [101, 103, 104]  # 102 skipped; each of ours held while we may use it
+        assert all((tmp_path / f"{d}.lock").exists() for d in got)
+    finally:
+        holder.kill()
+        holder.wait()
+    # Only the last _HELD_DOMAINS stay held: a long session does not use up the range.
+    for _ in range(2 * process._HELD_DOMAINS):
+        process.fresh_domain()
+    assert len(process._held_domains) == process._HELD_DOMAINS

@@ -7,6 +7,7 @@ it); `connected_node` imports the DDS client when called.
 
 from __future__ import annotations
 
+import collections
 import importlib.resources
 import itertools
 import os
@@ -43,6 +44,8 @@ DATA = data_root()
 LOOPBACK_CONFIG = DATA / "config" / "cyclonedds-loopback.xml"
 
 _next = itertools.count()
+_HELD_DOMAINS = 16  # more nodes than one test (or one benchmark) runs at once
+_held_domains: collections.deque = collections.deque()
 
 
 def loopback_env(**extra: str) -> dict[str, str]:
@@ -68,10 +71,19 @@ def default_build_dir() -> Path | None:
 
 
 def fresh_domain() -> int:
-    """A domain id nobody else in this run uses (counting up from OPENRAL_TEST_DOMAIN, else
-    from the process id): no test sees another test's traffic."""
+    """A domain id nobody else on this host uses: the next free one counting up from
+    OPENRAL_TEST_DOMAIN (else from the process id), reserved (openral_client.domains), so that
+    another process's fresh_domain, an `openral-eval` or a Ray actor skips it while this process
+    may still use it: no test sees another run's traffic. This process holds its last
+    `_HELD_DOMAINS` ids; each call frees the oldest (its node long stopped)."""
+    from openral_client import domains
+
     base = int(os.environ.get("OPENRAL_TEST_DOMAIN") or 1 + os.getpid() % 200)
-    return 1 + (base + next(_next)) % 230
+    got = domains.reserve(start=1 + (base + next(_next)) % 230)
+    _held_domains.append(got)
+    while len(_held_domains) > _HELD_DOMAINS:
+        _held_domains.popleft().release()
+    return got.id
 
 
 def node_executable(build_dir: Path | str | None = None) -> Path:
