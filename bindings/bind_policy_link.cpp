@@ -295,12 +295,15 @@ void bind_policy_link(py::module_ & m)
              o.enclave = enclave;
              o.check_constants = check_constants;
              o.keep = keep;
+             // Only the participant's start-up without the GIL: pybind11 registers the new
+             // instance after this returns, in its own tables, which only the GIL guards (a
+             // call_guard over the whole init raced other threads' objects and corrupted them).
+             const py::gil_scoped_release release;
              return std::make_unique<PolicyLink>(o);
            }),
            py::arg("domain"), py::arg("namespace") = "/", py::arg("robot_yaml"),
            py::arg("layout") = "", py::arg("enclave") = "/policy",
-           py::arg("check_constants") = true, py::arg("keep") = 8, py::arg("history") = false,
-           py::call_guard<py::gil_scoped_release>())
+           py::arg("check_constants") = true, py::arg("keep") = 8, py::arg("history") = false)
       .def("close", &PolicyLink::close, py::call_guard<py::gil_scoped_release>())
       .def("wait_matched", &PolicyLink::wait_matched, py::arg("timeout"),
            py::call_guard<py::gil_scoped_release>(),

@@ -5,6 +5,8 @@ returns is the one the node published; resets, drops, images, recording and thre
 
 from __future__ import annotations
 
+import subprocess
+import sys
 import threading
 import time
 
@@ -303,6 +305,40 @@ def test_threads_drive_two_links_at_once_and_share_one(build_dir):
         assert t2.position[0] > t1.position[0] > 0.05  # each node drove at its own link's speed
         for link in links:
             link.close()
+
+
+_MAKE_IN_THREADS = """
+import sys, threading
+import openral_hal as hal
+done = False
+def others():  # pybind11 objects made and freed all along, as an env's step does
+    while not done:
+        hal.Snapshot()
+def links(domain):
+    for _ in range(15):
+        hal.PolicyLink(domain, robot_yaml=sys.argv[1], layout="robosuite_panda_omron", check_constants=False).close()
+threads = [threading.Thread(target=others) for _ in range(2)]
+makers = [threading.Thread(target=links, args=(int(d),)) for d in sys.argv[2:]]
+for t in threads + makers:
+    t.start()
+for t in makers:
+    t.join()
+done = True
+for t in threads:
+    t.join()
+print("ok")
+"""
+
+
+def test_links_made_in_several_threads_at_once_leave_the_modules_objects_intact():
+    # A vector env starts its nodes' links side by side, and openral-eval --batch-size starts
+    # one per thread: a link's construction releases the GIL only for the participant, never
+    # while pybind11 registers the new object (that corrupted other threads' objects: "Tried to
+    # deallocate unregistered instance", an abort). In a process of its own, so an abort fails
+    # this test and not the session.
+    r = subprocess.run([sys.executable, "-c", _MAKE_IN_THREADS, str(ROBOT_YAML),
+                        *(str(fresh_domain()) for _ in range(3))], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0 and r.stdout.strip() == "ok", r.stdout + r.stderr
 
 
 def test_a_link_without_a_node_says_so():
