@@ -17,11 +17,14 @@ void TickLoop::run_lockstep(const std::atomic<bool> & stop, std::uint64_t max_ti
   constexpr std::int64_t kSlice = kStopSliceNs;
   // How often the tick-0 state is re-sent until the first trace: a policy that has just matched
   // waits this long at most for a state to act on, twice for the copy after it (OpenRalEnv's
-  // start), so it is a start-up time of every env; 40 Hz of idle state is cheap.
+  // start), so it is a start-up time of every env; 40 Hz of idle state is cheap. Its images
+  // are rendered again only once a slice: a render can take longer than the state's period,
+  // and a frame superseded before it is out counts as skipped.
   constexpr std::int64_t kInitialResendNs = 25'000'000;
   LockstepGate gate(config);
   bool in_watchdog_episode = false;  // logged once per episode
   std::int64_t last_initial_ns = 0;
+  std::int64_t last_initial_frames_ns = 0;
   while (!stop.load(std::memory_order_acquire) && (max_ticks == 0 || ticks_ < max_ticks)) {
     drain_input(&gate);
     const ResetResult reset = take_reset(false);
@@ -46,7 +49,10 @@ void TickLoop::run_lockstep(const std::atomic<bool> & stop, std::uint64_t max_ti
         // Nothing moves before the first trace, but a policy needs the initial state to
         // compute it: re-send tick 0's record (the same stamp) until then.
         if (channels_.records.try_push(record_)) channels_.doorbell.ring();
-        if (cameras_ != nullptr) (void)cameras_->capture(0, record_.snapshot.sim_time_ns);
+        if (cameras_ != nullptr && now - last_initial_frames_ns >= kSlice) {
+          (void)cameras_->capture(0, record_.snapshot.sim_time_ns);
+          last_initial_frames_ns = now;
+        }
         last_initial_ns = now;
       }
       const std::int64_t until = std::min(
