@@ -1,11 +1,15 @@
 // panda_mobile_hal: the HAL node executable. Parses flags, builds one HalNode, runs it until
-// SIGINT/SIGTERM or --duration.
+// SIGINT/SIGTERM, --duration, or the exit of the process --exit-with names.
 
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 
 #include <pthread.h>
 #include <signal.h>
+#include <sys/types.h>
+#include <unistd.h>
+
+#include <cerrno>
 
 #include <string>
 #include <utility>
@@ -24,9 +28,34 @@ namespace
 
 using namespace openral::hal;
 
-/// Builds the node, runs it until its duration ends or SIGINT/SIGTERM arrives, stops it cleanly.
-int run(const std::string & config_file, const NodeOverrides & overrides)
+/// Whether the process that owns this node (--exit-with) is gone: it was the parent and this
+/// process has been handed to another, or no process has its id. A policy that dies (SIGKILL,
+/// abort) so leaves no node behind to answer the next run that reserves its domain.
+class OwnerWatch
 {
+public:
+  explicit OwnerWatch(pid_t owner) : owner_(owner), parent_(getppid()) {}
+  [[nodiscard]] bool gone() const
+  {
+    if (owner_ <= 0) return false;
+    if (owner_ == parent_ && getppid() != parent_) return true;
+    return kill(owner_, 0) != 0 && errno == ESRCH;
+  }
+
+private:
+  pid_t owner_;
+  pid_t parent_;
+};
+
+/// Builds the node, runs it until its duration ends, SIGINT/SIGTERM arrives or its owner exits;
+/// stops it cleanly.
+int run(const std::string & config_file, const NodeOverrides & overrides, pid_t owner)
+{
+  const OwnerWatch watch(owner);
+  if (watch.gone()) {
+    spdlog::warn("--exit-with {}: that process is gone already; not starting", owner);
+    return 0;
+  }
   // Signals are taken synchronously by this thread only; block them before any thread (ours or
   // Cyclone's) exists, so a SIGTERM during start-up is also a clean stop.
   sigset_t signals;
@@ -46,6 +75,10 @@ int run(const std::string & config_file, const NodeOverrides & overrides)
     const int sig = sigtimedwait(&signals, nullptr, &poll);
     if (sig == SIGINT || sig == SIGTERM) {
       spdlog::info("signal {}: stopping", sig);
+      break;
+    }
+    if (watch.gone()) {
+      spdlog::warn("process {} (--exit-with) exited: stopping", owner);
       break;
     }
   }
@@ -109,6 +142,11 @@ int main(int argc, char ** argv)
                  "lockstep: wall time [s] without a trace before a watchdog tick (base stops, arm "
                  "holds); default 0 = none, the sim waits for its policy")
       ->check(CLI::NonNegativeNumber);
+  pid_t owner = 0;
+  app.add_option("--exit-with", owner,
+                 "stop cleanly when process PID exits (the client that started this node: if it "
+                 "dies, no node is left behind)")
+      ->check(CLI::PositiveNumber);
   std::string cameras;
   app.add_option("--cameras", cameras,
                  "cameras to render, a comma list of the robot description's, or none "
@@ -124,7 +162,7 @@ int main(int argc, char ** argv)
   }
   try {
     if (app.count("--cameras") > 0) o.cameras = parse_camera_list(cameras);
-    return run(config_file, o);
+    return run(config_file, o, owner);
   } catch (const ConfigError & e) {
     spdlog::error("configuration error: {}", e.what());
     return 2;

@@ -10,6 +10,7 @@ import shutil
 import stat
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -127,3 +128,43 @@ def test_fresh_domain_skips_an_id_another_process_holds(tmp_path, monkeypatch):
     for _ in range(2 * process._HELD_DOMAINS):
         process.fresh_domain()
     assert len(process._held_domains) == process._HELD_DOMAINS
+
+
+_STARTER = """
+import sys
+from openral_client import process
+node = process.start_node(sys.argv[1], int(sys.argv[2]), "--lockstep", stdout=open(sys.argv[3], "w"))
+print(node.pid, flush=True)
+sys.stdin.read()
+"""
+
+
+def _running(pid: int) -> bool:
+    """pid is a process that has not exited (a zombie has: its parent has not reaped it yet)."""
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] not in ("Z", "X")
+    except FileNotFoundError:
+        return False
+
+
+def test_a_node_stops_by_itself_when_the_client_that_started_it_dies(build_dir, tmp_path):
+    # A policy killed mid-run (SIGKILL, an abort) must not leave its node answering on a domain
+    # that its reservation no longer holds.
+    log = tmp_path / "node.log"
+    starter = subprocess.Popen([sys.executable, "-c", _STARTER, str(build_dir), str(process.fresh_domain()), str(log)],
+                               stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True, env=process.loopback_env())
+    try:
+        node = int(starter.stdout.readline())
+        deadline = time.monotonic() + 20
+        while "until signalled" not in log.read_text() and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert _running(node), log.read_text()
+        starter.kill()
+        starter.wait()
+        while _running(node) and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert not _running(node), "the node outlived its client"
+        assert "exited: stopping" in log.read_text() and "conservation ok" in log.read_text(), log.read_text()
+    finally:
+        starter.kill()
+        starter.wait()

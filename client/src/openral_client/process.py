@@ -116,10 +116,14 @@ def start_node(build_dir: Path | str | None, domain: int | None, *args: str, env
     domain None: `args` give --domain themselves. stdout (and stderr) go to `stdout`: a pipe
     (text) by default, or a file. `cameras` becomes `--cameras` unless `args` has one: "none" by
     default, since rendering costs CPU and lockstep time that only a camera client wants; None
-    keeps node.yaml's selection."""
+    keeps node.yaml's selection. The node stops by itself when this process exits (`--exit-with`
+    its pid, unless `args` give one): a client that dies (SIGKILL, an abort) leaves no node
+    behind on a domain that the next run may reserve."""
     exe = Path(exe) if exe is not None else node_executable(build_dir)
     if cameras is not None and "--cameras" not in args:
         args = (*args, "--cameras", cameras)
+    if "--exit-with" not in args:
+        args = (*args, "--exit-with", str(os.getpid()))
     return subprocess.Popen(
         [*prefix, str(exe), *([] if domain is None else ["--domain", str(domain)]), *args],
         env=loopback_env() if env is None else env, stdout=stdout, stderr=subprocess.STDOUT, text=True,
