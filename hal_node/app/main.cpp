@@ -19,6 +19,7 @@
 #include "openral_hal/node/backend_factory.hpp"
 #include "openral_hal/node/hal_node.hpp"
 #include "openral_hal/node/malloc_policy.hpp"
+#include "openral_hal/node/realtime.hpp"
 #include "openral_hal/node/version.hpp"
 
 #include "default_paths.hpp"
@@ -65,6 +66,17 @@ int run(const std::string & config_file, const NodeOverrides & overrides, pid_t 
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
   NodeConfig config = NodeConfig::load(config_file, overrides);
+  if (config.lockstep) {
+    // Before any thread exists, so that every one (Cyclone's too) inherits it; a tick thread
+    // with --rt-priority still takes SCHED_FIFO.
+    const RealtimeResult batch = set_batch_scheduling();
+    if (batch.ok) {
+      spdlog::debug("lockstep: {} for every thread (they do not preempt the policy)",
+                    batch.message);
+    } else {
+      spdlog::warn("lockstep: {}", batch.message);
+    }
+  }
   config.fallback_cyclone_config = openral::hal::app::kLoopbackCycloneConfig;
   config.robosuite_scene = openral::hal::app::kRobosuiteScene;
   HalNode node(std::move(config));

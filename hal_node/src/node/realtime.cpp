@@ -46,6 +46,14 @@ RealtimeResult set_fifo_priority(int priority)
   return {true, "SCHED_FIFO priority " + std::to_string(priority)};
 }
 
+RealtimeResult set_batch_scheduling()
+{
+  const sched_param param{};  // SCHED_BATCH has the one static priority, 0
+  const int rc = pthread_setschedparam(pthread_self(), SCHED_BATCH, &param);
+  if (rc != 0) return {false, std::string("SCHED_BATCH failed: ") + std::strerror(rc)};
+  return {true, "SCHED_BATCH"};
+}
+
 RealtimeResult pin_to_cpu(int cpu)
 {
   cpu_set_t set;

@@ -32,6 +32,21 @@ TEST(Realtime, pinning_moves_the_thread_to_that_cpu)
   t.join();
 }
 
+TEST(Realtime, batch_scheduling_holds_for_the_thread_and_the_threads_it_starts)
+{
+  std::thread t([] {
+    ASSERT_EQ(sched_getscheduler(0), SCHED_OTHER);
+    const RealtimeResult r = set_batch_scheduling();
+    ASSERT_TRUE(r.ok) << r.message;
+    EXPECT_EQ(sched_getscheduler(0), SCHED_BATCH);
+    int child = -1;
+    std::thread([&child] { child = sched_getscheduler(0); }).join();
+    EXPECT_EQ(child, SCHED_BATCH);
+  });
+  t.join();
+  EXPECT_EQ(sched_getscheduler(0), SCHED_OTHER) << "only that thread's";
+}
+
 TEST(Realtime, pinning_to_a_cpu_that_does_not_exist_fails)
 {
   std::thread t([] { EXPECT_FALSE(pin_to_cpu(100000).ok); });

@@ -25,6 +25,12 @@ RealtimeResult lock_memory(std::size_t stack_bytes = 256 * 1024);
 RealtimeResult set_fifo_priority(int priority);
 /// Pin the calling thread to one CPU.
 RealtimeResult pin_to_cpu(int cpu);
+/// SCHED_BATCH for the calling thread, and so for every thread it starts afterwards (see
+/// sched(7)): a woken thread of this class never preempts the one running. A lockstep node's
+/// threads are woken by the policy's own writes; as SCHED_BATCH they wait for a free core
+/// instead of preempting the policy mid-way through sending the next environment's trace.
+/// Needs no privilege. Not tick-safe.
+RealtimeResult set_batch_scheduling();
 /// @return true if the running kernel reports PREEMPT_RT (/sys/kernel/realtime).
 bool kernel_is_preempt_rt();
 
