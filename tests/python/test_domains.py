@@ -5,13 +5,10 @@ its id without any clean-up."""
 from __future__ import annotations
 
 import signal
-import subprocess
-import sys
 
 import pytest
+from domain_holder import hold_in_another_process
 from openral_client import domains
-
-HOLD = "import sys; from openral_client import domains; r = domains.reserve({start}); print(r.id, flush=True); sys.stdin.read()"
 
 
 @pytest.fixture
@@ -29,10 +26,9 @@ def test_two_reservations_in_one_process_differ(domain_dir):
 
 
 def test_another_process_holds_its_id_until_it_is_killed(domain_dir):
-    holder = subprocess.Popen([sys.executable, "-c", HOLD.format(start=60)], stdin=subprocess.PIPE,
-                              stdout=subprocess.PIPE, text=True)
+    holder, held = hold_in_another_process(60)
     try:
-        assert holder.stdout.readline().strip() == "60"
+        assert held == "60"
         with domains.reserve(60) as mine:
             assert mine.id == 61
         holder.send_signal(signal.SIGKILL)

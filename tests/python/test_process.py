@@ -15,6 +15,7 @@ from pathlib import Path
 
 import pytest
 import yaml
+from domain_holder import hold_in_another_process
 from openral_client import process
 
 REPO = Path(__file__).resolve().parents[2]
@@ -109,15 +110,11 @@ def test_fresh_domain_skips_an_id_another_process_holds(tmp_path, monkeypatch):
     # is not handed out, even when this process's count arrives at it.
     monkeypatch.setenv("OPENRAL_DOMAIN_DIR", str(tmp_path))
     monkeypatch.setenv("OPENRAL_TEST_DOMAIN", "100")
-    hold = ("import sys; from openral_client import domains; r = domains.reserve({start}); "
-            "print(r.id, flush=True); sys.stdin.read()")
     monkeypatch.setattr(process, "_next", iter(range(0, 10**6)))
     monkeypatch.setattr(process, "_held_domains", type(process._held_domains)())
-    holder = subprocess.Popen([sys.executable, "-c", hold.format(start=102)], stdin=subprocess.PIPE,
-                              stdout=subprocess.PIPE, text=True,
-                              env={**os.environ, "PYTHONPATH": str(REPO / "client" / "src")})
+    holder, held = hold_in_another_process(102)
     try:
-        assert holder.stdout.readline().strip() == "102"
+        assert held == "102"
         got = [process.fresh_domain() for _ in range(3)]
         assert got == [101, 103, 104]  # 102 skipped; each of ours held while we may use it
         assert all((tmp_path / f"{d}.lock").exists() for d in got)
