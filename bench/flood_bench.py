@@ -32,7 +32,7 @@ REPO = Path(__file__).resolve().parents[1]
 import openral_hal  # noqa: E402
 from node_latency import ROBOT_YAML, stat_cpu_seconds  # noqa: E402
 from openral_client import process  # noqa: E402
-from openral_client.env import DROP_REASONS  # noqa: E402
+from openral_client.env import dropped_by_reason  # noqa: E402
 
 
 def rss_kib(pid: int) -> int:
@@ -65,10 +65,6 @@ def node(exe: Path, config: Path, domain: int) -> subprocess.Popen:
 
 def stop(proc: subprocess.Popen) -> None:
     process.stop_node(proc, timeout=10)
-
-
-def dropped_by_reason(status) -> dict[str, int]:
-    return {DROP_REASONS[i]: int(n) for i, n in enumerate(status.dropped) if n}
 
 
 def observe(domain: int) -> openral_hal.PolicyLink:

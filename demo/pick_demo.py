@@ -434,14 +434,10 @@ def conserved(status) -> bool:
     return status.conserved()
 
 
-def dropped_by_reason(status) -> dict[str, int]:
-    from openral_client.env import DROP_REASONS
-
-    return {DROP_REASONS[i]: int(n) for i, n in enumerate(status.dropped) if n}
-
-
 def summarize(args, run, last, statuses, lat, arm0, snap, lift_max, hold_lift, final_lift, wall) -> dict:
     one_step = all(s.physics_steps == s.tick and s.sim_time_ns == s.tick * s.period_ns for s in statuses)
+    from openral_client.env import dropped_by_reason
+
     dropped = dropped_by_reason(last)
     summary = {
         "backend": args.backend,

@@ -172,3 +172,13 @@ def test_load_policy_function_or_class(tmp_path):
     assert pick.phase == "DRIVE" and hasattr(pick, "reset")
     with pytest.raises(SystemExit):
         load_policy("openral_client.policies")
+
+
+def test_dropped_by_reason_names_only_the_reasons_that_dropped():
+    from openral_client.env import DROP_REASONS, dropped_by_reason
+
+    counts = np.zeros(len(DROP_REASONS), dtype=np.uint64)
+    counts[13], counts[2] = 5, 1
+    assert dropped_by_reason(SimpleNamespace(dropped=counts)) == {DROP_REASONS[2]: 1, DROP_REASONS[13]: 5}
+    assert dropped_by_reason(SimpleNamespace(dropped=np.zeros(len(DROP_REASONS)))) == {}
+    assert DROP_REASONS[13] == "SUPERSEDED"  # the names are the node's (fleet_bench reads index 13)

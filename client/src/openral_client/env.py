@@ -420,6 +420,11 @@ def _drop_reasons() -> list[str]:
 DROP_REASONS = _drop_reasons()
 
 
+def dropped_by_reason(status) -> dict[str, int]:
+    """A status' non-zero drop counts (openral_hal.LinkStatus.dropped), by reason name."""
+    return {DROP_REASONS[i]: int(n) for i, n in enumerate(status.dropped) if n}
+
+
 def _delta(now: np.ndarray, then: np.ndarray) -> dict:
     """The reasons whose count changed, by how much."""
     if now.tobytes() == then.tobytes():  # the usual step: nothing dropped, and no numpy calls
