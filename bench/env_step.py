@@ -16,7 +16,8 @@ of the host: this VM's speed moves by tens of percent from one second to the nex
 timed a round apart compare that, not themselves. Beside the rates, the CPU time each step costs (the floor's process;
 the env's Python process, its Cyclone threads included, and its node), which a loaded host
 inflates far less than wall time: floor CPU / (env Python + node CPU) bounds what the serial
-lockstep loop can reach against the floor on a quiet host.
+lockstep loop can reach against the floor on a quiet host, and the vector env's CPU per env step
+(its process and both nodes) bounds K = 2: cores / that CPU is its rate with every core busy.
 
   .venv/bin/python bench/env_step.py [--steps 300] [--rounds 3] [--block 10] [--json out/env_step.json]
 """
@@ -104,10 +105,14 @@ class VectorLoop:
 
     def run(self, steps: int, cpu: list) -> float:
         envs, actions = self.envs, self.actions
-        t0 = time.perf_counter()
+        nodes = [e._proc.pid for e in envs.envs]
+        c0, n0, t0 = time.process_time(), sum(map(cpu_seconds, nodes)), time.perf_counter()
         for _ in range(steps // envs.num_envs):
             envs.step(actions)
-        return time.perf_counter() - t0
+        wall = time.perf_counter() - t0
+        cpu[0] += time.process_time() - c0
+        cpu[1] += sum(map(cpu_seconds, nodes)) - n0
+        return wall
 
 
 class BareLinks:
@@ -168,14 +173,15 @@ def measure(build: Path, steps: int, rounds: int, block: int = 10) -> dict:
         envs.reset(seed=0)
         with OpenRalEnv(cameras=(), **kw) as one:
             one.reset(seed=0)
-            vec, _ = interleaved({"vector2": VectorLoop(envs), "env_beside_vector": EnvLoop(one),
+            vec, vec_cpus = interleaved({"vector2": VectorLoop(envs), "env_beside_vector": EnvLoop(one),
                                   "links2": BareLinks(envs.envs), "link_beside_links": BareLinks([one])}, steps,
                                  rounds, 2 * block)
             rates.update(vec)
     finally:
         envs.close()
     cpu = {"floor": [c[0] * 1e6 for c in cpus["floor"]], "python": [c[0] * 1e6 for c in cpus["env"]],
-           "node": [c[1] * 1e6 for c in cpus["env"]]}
+           "node": [c[1] * 1e6 for c in cpus["env"]],
+           "vector2": [(c[0] + c[1]) * 1e6 for c in vec_cpus["vector2"]]}
     frame_ms, scene = render_ms(build)
     med = {k: statistics.median(v) for k, v in rates.items()}
     ratio = [e / f for e, f in zip(rates["env"], rates["floor"])]
@@ -194,6 +200,10 @@ def measure(build: Path, steps: int, rounds: int, block: int = 10) -> dict:
         "links2_vs_one_link": statistics.median(
             v / e for v, e in zip(rates["links2"], rates["link_beside_links"])),
         "cpu_us_per_step": cpu_us,
+        # With every core busy all the time, K = 2 can step no faster than cores / (its CPU per
+        # env step, policy process and both nodes): the most it can reach on this host.
+        "vector2_cpu_bound_vs_one_env": statistics.median(
+            os.cpu_count() / (c[0] + c[1]) / e for c, e in zip(vec_cpus["vector2"], rates["env_beside_vector"])),
         "floor_cpu_vs_env_cpu": cpu_us["floor"] / (cpu_us["python"] + cpu_us["node"]),
     }
 
@@ -218,6 +228,8 @@ def print_table(r: dict) -> None:
     c = r["cpu_us_per_step"]
     print(f"CPU per step [us]: floor {c['floor']:.0f}; env: Python {c['python']:.0f} (Cyclone threads included) + node "
           f"{c['node']:.0f}; floor / env = {r['floor_cpu_vs_env_cpu']:.2f}")
+    print(f"K = 2: {c['vector2']:.0f} us of CPU per env step (its Python process and both nodes), so with all "
+          f"{r['cores']} cores busy it would reach {r['vector2_cpu_bound_vs_one_env']:.2f}x one env's rate at most")
 
 
 def main() -> int:
