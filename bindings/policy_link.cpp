@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <deque>
 #include <stdexcept>
@@ -42,6 +43,24 @@ dds_entity_t must(dds_entity_t e, const std::string & what)
     throw std::runtime_error("policy link: " + what + ": " + dds_strretcode(e));
   }
   return e;
+}
+
+/// The link's domain: CYCLONEDDS_URI's configuration (the loopback-only file), with no writer
+/// linger. Cyclone keeps a deleted reliable writer with unacknowledged samples alive for up to
+/// WriterLingerDuration (1 s), and the node acknowledges the chunks only when a heartbeat asks,
+/// every 100 ms: so every close waited about 0.1 s. A closing link has seen the node apply its
+/// last trace; it has nothing to linger for. @return the domain's handle, or 0 if this process
+/// has the domain already (another link or client: its configuration stays). Setup, not tick-safe.
+dds_entity_t create_domain_without_linger(int domain)
+{
+  const char * uri = std::getenv("CYCLONEDDS_URI");
+  const std::string config =
+      std::string(uri != nullptr ? uri : "") +
+      ",<Internal><WriterLingerDuration>0 s</WriterLingerDuration></Internal>";
+  const dds_entity_t d = dds_create_domain(static_cast<dds_domainid_t>(domain), config.c_str());
+  if (d == DDS_RETCODE_PRECONDITION_NOT_MET) return 0;
+  return must(d, "domain " + std::to_string(domain) + " (CYCLONEDDS_URI " +
+                     (uri != nullptr ? uri : "unset") + ")");
 }
 
 Clock::time_point deadline_after(double seconds)
@@ -178,9 +197,15 @@ PolicyLink::PolicyLink(const LinkOptions & options)
                            std::to_string(joint_order_.size()));
   }
   const hal::QosPtr pqos = hal::participant_qos_from_environment(options.enclave);
+  owned_domain_ = create_domain_without_linger(options.domain);
   participant_ =
-      must(dds_create_participant(static_cast<dds_domainid_t>(options.domain), pqos.get(), nullptr),
-           "participant on domain " + std::to_string(options.domain));
+      dds_create_participant(static_cast<dds_domainid_t>(options.domain), pqos.get(), nullptr);
+  if (participant_ < 0) {
+    const dds_entity_t failed = participant_;
+    participant_ = 0;
+    close();
+    must(failed, "participant on domain " + std::to_string(options.domain));
+  }
   try {
     const hal::QosPtr cmd = hal::make_qos(options.command_depth);
     const auto writer = [&](const dds_topic_descriptor_t * d, const char * ros_name,
@@ -218,7 +243,7 @@ PolicyLink::PolicyLink(const LinkOptions & options)
     reader(Output::kDrops, &openral_msgs_msg_dds__DropEvent__desc, topics::kDrops, "drops");
     reader(Output::kStatus, &openral_msgs_msg_dds__HalStatus__desc, topics::kStatus, "status");
   } catch (...) {
-    dds_delete(participant_);
+    close();
     throw;
   }
 }
@@ -235,6 +260,14 @@ void PolicyLink::close()
   // Deleting the participant waits for listeners in progress (they take mutex_: not held here).
   if (dp > 0) dds_delete(dp);
   arrived_.notify_all();
+  dds_entity_t domain = 0;
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    std::swap(domain, owned_domain_);
+  }
+  // A domain this link made goes with it, unless other participants of this process joined it
+  // since (deleting it would delete them): it then stays until the process exits.
+  if (domain > 0 && dds_get_children(domain, nullptr, 0) == 0) dds_delete(domain);
 }
 
 PolicyLink::ReaderSlot * PolicyLink::add_slot(Output output, std::size_t index,

@@ -270,6 +270,7 @@ private:
   std::string ns_;
   std::vector<std::string> joint_order_;  ///< the description's wire order
   SlotInverse inverse_;
+  dds_entity_t owned_domain_{0};  ///< the domain this link made (0: the process had it already)
   dds_entity_t participant_{0};
   dds_entity_t w_cartesian_{0}, w_gripper_{0}, w_twist_{0}, w_reset_{0};  ///< 0: refused
   std::vector<std::string> refused_;

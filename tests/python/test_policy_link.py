@@ -307,6 +307,44 @@ def test_threads_drive_two_links_at_once_and_share_one(build_dir):
             link.close()
 
 
+def test_a_link_closed_after_a_step_does_not_wait_for_the_nodes_acknowledgement(build_dir):
+    """The node acknowledges chunks only when a writer's heartbeat asks (every 100 ms): a link whose
+    writers lingered for that waited about 0.12 s in every close (every env's, every test's)."""
+    took = []
+    for _ in range(2):  # the faster of two: a loaded host may stall one close
+        domain = fresh_domain()
+        with hal_node(build_dir, domain, *LOCKSTEP):
+            link = _link(domain)
+            trace = link.wait_status("any", 0, 10.0).last_applied_trace_id
+            for _ in range(20):  # the first write asks for an acknowledgement; those soon after do not
+                trace += 1
+                assert link.step(_action(), trace, 10.0) is not None
+            t0 = time.monotonic()
+            link.close()
+            took.append(time.monotonic() - t0)
+    assert min(took) < 0.06, took
+
+
+def test_closing_the_link_that_made_the_domain_leaves_one_that_joined_it_working(build_dir):
+    """A link makes its process' participant domain (without writer linger) unless another link or
+    client has it: closing the first link must not take the domain from under the second."""
+    domain = fresh_domain()
+    with hal_node(build_dir, domain, *LOCKSTEP, "--namespace", "/robot1"), \
+            hal_node(build_dir, domain, *LOCKSTEP, "--namespace", "/robot2"):
+        first, second = _link(domain, "/robot1"), _link(domain, "/robot2")
+        trace = second.wait_status("any", 0, 10.0).last_applied_trace_id
+        first.close()
+        for _ in range(5):
+            trace += 1
+            got = second.step(_action(base=(0.2, 0, 0)), trace, 10.0)
+            assert got is not None and got[0].last_applied_trace_id == trace
+        assert got[0].conserved() and got[0].dropped.sum() == 0
+        second.close()
+        again = _link(domain, "/robot1")  # the domain id is usable again in this process
+        assert again.wait_status("any", 0, 10.0) is not None
+        again.close()
+
+
 _MAKE_IN_THREADS = """
 import sys, threading
 import openral_hal as hal
