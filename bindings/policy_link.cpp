@@ -198,15 +198,10 @@ PolicyLink::PolicyLink(const LinkOptions & options)
   }
   const hal::QosPtr pqos = hal::participant_qos_from_environment(options.enclave);
   owned_domain_ = create_domain_without_linger(options.domain);
-  participant_ =
-      dds_create_participant(static_cast<dds_domainid_t>(options.domain), pqos.get(), nullptr);
-  if (participant_ < 0) {
-    const dds_entity_t failed = participant_;
-    participant_ = 0;
-    close();
-    must(failed, "participant on domain " + std::to_string(options.domain));
-  }
   try {
+    participant_ = must(
+        dds_create_participant(static_cast<dds_domainid_t>(options.domain), pqos.get(), nullptr),
+        "participant on domain " + std::to_string(options.domain));
     const hal::QosPtr cmd = hal::make_qos(options.command_depth);
     const auto writer = [&](const dds_topic_descriptor_t * d, const char * ros_name,
                             const dds_qos_t * base) {
@@ -253,18 +248,15 @@ PolicyLink::~PolicyLink() { close(); }
 void PolicyLink::close()
 {
   dds_entity_t dp = 0;
+  dds_entity_t domain = 0;
   {
     const std::lock_guard<std::mutex> lock(mutex_);
     std::swap(dp, participant_);
+    std::swap(domain, owned_domain_);
   }
   // Deleting the participant waits for listeners in progress (they take mutex_: not held here).
   if (dp > 0) dds_delete(dp);
   arrived_.notify_all();
-  dds_entity_t domain = 0;
-  {
-    const std::lock_guard<std::mutex> lock(mutex_);
-    std::swap(domain, owned_domain_);
-  }
   // A domain this link made goes with it, unless other participants of this process joined it
   // since (deleting it would delete them): it then stays until the process exits.
   if (domain > 0 && dds_get_children(domain, nullptr, 0) == 0) dds_delete(domain);
