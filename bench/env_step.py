@@ -77,6 +77,17 @@ class Floor:
         return time.perf_counter() - t0
 
 
+def timed(loop, nodes: list[int], cpu: list) -> float:
+    """Run loop(); its CPU time [s] is added: this process' (every thread) to cpu[0], the `nodes`'
+    processes' to cpu[1]. @return its wall time."""
+    c0, n0, t0 = time.process_time(), sum(map(cpu_seconds, nodes)), time.perf_counter()
+    loop()
+    wall = time.perf_counter() - t0
+    cpu[0] += time.process_time() - c0
+    cpu[1] += sum(map(cpu_seconds, nodes)) - n0
+    return wall
+
+
 class EnvLoop:
     """An OpenRalEnv stepped with ACTION; cpu: [Python process, node] seconds."""
 
@@ -85,14 +96,13 @@ class EnvLoop:
         env.step(ACTION)
 
     def run(self, steps: int, cpu: list) -> float:
-        env, node = self.env, self.env._proc.pid
-        c0, n0, t0 = time.process_time(), cpu_seconds(node), time.perf_counter()
-        for _ in range(steps):
-            env.step(ACTION)
-        wall = time.perf_counter() - t0
-        cpu[0] += time.process_time() - c0  # every thread
-        cpu[1] += cpu_seconds(node) - n0
-        return wall
+        env = self.env
+
+        def loop() -> None:
+            for _ in range(steps):
+                env.step(ACTION)
+
+        return timed(loop, [env._proc.pid], cpu)
 
 
 class VectorLoop:
@@ -105,14 +115,12 @@ class VectorLoop:
 
     def run(self, steps: int, cpu: list) -> float:
         envs, actions = self.envs, self.actions
-        nodes = [e._proc.pid for e in envs.envs]
-        c0, n0, t0 = time.process_time(), sum(map(cpu_seconds, nodes)), time.perf_counter()
-        for _ in range(steps // envs.num_envs):
-            envs.step(actions)
-        wall = time.perf_counter() - t0
-        cpu[0] += time.process_time() - c0
-        cpu[1] += sum(map(cpu_seconds, nodes)) - n0
-        return wall
+
+        def loop() -> None:
+            for _ in range(steps // envs.num_envs):
+                envs.step(actions)
+
+        return timed(loop, [e._proc.pid for e in envs.envs], cpu)
 
 
 class BareLinks:
@@ -203,7 +211,7 @@ def measure(build: Path, steps: int, rounds: int, block: int = 10) -> dict:
         # With every core busy all the time, K = 2 can step no faster than cores / (its CPU per
         # env step, policy process and both nodes): the most it can reach on this host.
         "vector2_cpu_bound_vs_one_env": statistics.median(
-            os.cpu_count() / (c[0] + c[1]) / e for c, e in zip(vec_cpus["vector2"], rates["env_beside_vector"])),
+            os.cpu_count() / (us * 1e-6) / e for us, e in zip(cpu["vector2"], rates["env_beside_vector"])),
         "floor_cpu_vs_env_cpu": cpu_us["floor"] / (cpu_us["python"] + cpu_us["node"]),
     }
 
