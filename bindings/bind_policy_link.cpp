@@ -7,6 +7,7 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <algorithm>
 #include <memory>
 #include <optional>
 #include <string>
@@ -79,6 +80,70 @@ py::dict observation_dict(const RobosuiteObservation & o)
     d["obj_to_robot0_eef_quat"] = to_numpy(o.obj_to_eef_quat);
   }
   return d;
+}
+
+/// Field `field` of K observations as one (K, N) array, row i the i-th's.
+template <std::size_t N>
+py::array_t<double> batched_rows(const std::vector<RobosuiteObservation> & obs,
+                                 std::array<double, N> RobosuiteObservation::*field)
+{
+  py::array_t<double> out({static_cast<py::ssize_t>(obs.size()), static_cast<py::ssize_t>(N)});
+  double * p = out.mutable_data();
+  for (const RobosuiteObservation & o : obs) p = std::copy_n((o.*field).data(), N, p);
+  return out;
+}
+
+/// observation_dict of K ticks at once, each array with a leading K: a vector env's batch
+/// without K dicts of small arrays to copy out of. All ticks with an object or none.
+py::dict batched_observation(const std::vector<const TickState *> & ticks)
+{
+  if (ticks.empty()) throw py::value_error("batched_observation: no ticks");
+  std::vector<RobosuiteObservation> obs;
+  obs.reserve(ticks.size());
+  for (const TickState * t : ticks) {
+    if (t->has_object != ticks.front()->has_object) {
+      throw py::value_error("batched_observation: ticks with and without an object");
+    }
+    obs.push_back(
+        robosuite_observation(t->position, t->velocity, t->ee, t->has_object ? &t->obj : nullptr));
+  }
+  using O = RobosuiteObservation;
+  py::dict d;
+  d["robot0_joint_pos"] = batched_rows(obs, &O::joint_pos);
+  d["robot0_joint_pos_cos"] = batched_rows(obs, &O::joint_pos_cos);
+  d["robot0_joint_pos_sin"] = batched_rows(obs, &O::joint_pos_sin);
+  d["robot0_joint_vel"] = batched_rows(obs, &O::joint_vel);
+  d["robot0_eef_pos"] = batched_rows(obs, &O::eef_pos);
+  d["robot0_eef_quat"] = batched_rows(obs, &O::eef_quat);
+  d["robot0_gripper_qpos"] = batched_rows(obs, &O::gripper_qpos);
+  d["robot0_gripper_qvel"] = batched_rows(obs, &O::gripper_qvel);
+  d["robot0_base_pos"] = batched_rows(obs, &O::base_pos);
+  d["robot0_base_quat"] = batched_rows(obs, &O::base_quat);
+  d["robot0_base_to_eef_pos"] = batched_rows(obs, &O::base_to_eef_pos);
+  d["robot0_base_to_eef_quat"] = batched_rows(obs, &O::base_to_eef_quat);
+  if (obs.front().has_object) {
+    d["obj_pos"] = batched_rows(obs, &O::obj_pos);
+    d["obj_quat"] = batched_rows(obs, &O::obj_quat);
+    d["obj_to_robot0_eef_pos"] = batched_rows(obs, &O::obj_to_eef_pos);
+    d["obj_to_robot0_eef_quat"] = batched_rows(obs, &O::obj_to_eef_quat);
+  }
+  return d;
+}
+
+/// The status of the tick that applied `trace_id` and that tick's state, without the GIL:
+/// (status, tick or None), or None if no such status came within `timeout_s`.
+py::object await_applied(PolicyLink & l, std::uint64_t trace_id, double timeout_s,
+                         bool exact_images)
+{
+  std::optional<LinkStatus> status;
+  std::optional<TickState> tick;
+  {
+    const py::gil_scoped_release release;
+    status = l.wait_status(StatusCondition::kApplied, trace_id, timeout_s);
+    if (status) tick = l.wait_tick(status->sim_time_ns, timeout_s, exact_images, 0.05);
+  }
+  if (!status) return py::none();
+  return py::make_tuple(*status, tick ? py::cast(std::move(*tick)) : py::none());
 }
 
 /// TickState.observation: observation_dict, and the images as image().
@@ -250,6 +315,10 @@ void bind_policy_link(py::module_ & m)
       py::arg("position"), py::arg("velocity"), py::arg("ee"), py::arg("obj") = py::none(),
       "TickState.observation's vectors from wire-order arrays (11, 11, 7 and 7 or None)");
 
+  m.def("batched_observation", &batched_observation, py::arg("ticks"),
+        "TickState.observation's vectors of K ticks (all with an object or none), each array "
+        "with a leading K: row i is ticks[i].observation()'s");
+
   py::class_<TickState>(m, "TickState", "What the node published for one tick.")
       .def_readonly("stamp_ns", &TickState::stamp_ns)
       .def_property_readonly(
@@ -366,23 +435,22 @@ void bind_policy_link(py::module_ & m)
             std::size_t n_rows = 0;
             const std::vector<double> rows = action_rows(action, l.inverse().size(), n_rows);
             std::string error;
-            std::optional<LinkStatus> status;
-            std::optional<TickState> tick;
+            bool sent = false;
             {
               const py::gil_scoped_release release;
-              if (l.send(rows.data(), n_rows, trace_id, error)) {
-                status = l.wait_status(StatusCondition::kApplied, trace_id, timeout);
-                if (status) tick = l.wait_tick(status->sim_time_ns, timeout, exact_images, 0.05);
-              }
+              sent = l.send(rows.data(), n_rows, trace_id, error);
             }
-            if (!error.empty()) throw py::value_error(error);
-            if (!status) return py::none();
-            return py::make_tuple(*status, tick ? py::cast(std::move(*tick)) : py::none());
+            if (!sent) throw py::value_error(error);
+            return await_applied(l, trace_id, timeout, exact_images);
           },
           py::arg("action"), py::arg("trace_id"), py::arg("timeout"),
           py::arg("exact_images") = true,
           "send, then the status of the tick that applied the trace and that tick's state: "
           "(status, tick or None), or None if no such status came within timeout.")
+      .def("await_applied", &await_applied, py::arg("trace_id"), py::arg("timeout"),
+           py::arg("exact_images") = true,
+           "step()'s waits alone, for a trace sent already: (status, tick or None), or None if "
+           "no status of the tick that applied it came within timeout.")
       .def_property_readonly("status", &PolicyLink::status)
       .def_property_readonly("has_object", &PolicyLink::has_object)
       .def("take_history", &PolicyLink::take_history,

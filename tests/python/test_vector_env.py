@@ -113,3 +113,32 @@ def test_reset_mask_resets_only_those_envs(build_dir):
         assert obs["robot0_base_pos"][0, 0] != moved[0] and list(infos["_seed"]) == [True, False]
     finally:
         envs.close()
+
+
+def test_batched_images_are_each_envs_own_frames_in_its_convention(build_dir):
+    seeds, steps = [5, 6], 2
+    actions = [_actions(s)[:steps] for s in seeds]
+
+    def lone(i: int) -> list:
+        with OpenRalEnv(build_dir=build_dir, task=None, image_convention="opengl", timeout=30.0) as env:
+            out = [env.reset(seed=seeds[i])[0]]
+            out += [env.step(a)[0] for a in actions[i]]
+            return out
+
+    expected = [lone(i) for i in range(K)]
+    envs = OpenRalVectorEnv(num_envs=K, build_dir=build_dir, task=None, image_convention="opengl", timeout=30.0)
+    try:
+        cameras = envs.envs[0].cameras
+        got = [envs.reset(seed=seeds)[0]]
+        got += [envs.step(np.stack([actions[i][n] for i in range(K)]))[0] for n in range(steps)]
+    finally:
+        envs.close()
+    assert cameras and set(expected[0][0]) == set(got[0])
+    for n in range(steps + 1):
+        for key in got[n]:
+            if key.endswith("_image"):
+                assert got[n][key].shape == (K, *expected[0][n][key].shape) and got[n][key].dtype == np.uint8
+            for i in range(K):
+                np.testing.assert_array_equal(got[n][key][i], expected[i][n][key], err_msg=f"env {i} step {n} {key}")
+    # opengl: row 0 at the bottom, the lone env's own flip of the node's frame
+    assert not np.array_equal(got[1][f"{cameras[0]}_image"][0], got[1][f"{cameras[0]}_image"][0][::-1])

@@ -296,30 +296,43 @@ class OpenRalEnv(gym.Env):
         a = np.clip(np.asarray(action, dtype=np.float64).reshape(-1), -1.0, 1.0)
         if a.shape != (self.link.action_size,):
             raise ValueError(f"action of shape {np.shape(action)}: expected ({self.link.action_size},)")
+        return self._as_sent(a)
+
+    def _as_sent(self, a: np.ndarray) -> np.ndarray:
+        """A clipped action of action_size as its trace carries it (robosuite's base response)."""
         if self._check is None and self.task is not None:
             raise gym.error.ResetNeeded("call reset() before step()")
         if self._base_slots is not None:
             a = with_robosuite_base(a, *self._base_slots)
         return a
 
-    def _send_step(self, action) -> None:
-        """step() in two halves, for the vector env: every env's trace sent first, ..."""
-        a = self._prepared(action)
+    def _send_step(self, action, clipped: bool = False) -> None:
+        """step() in two halves, for the vector env: every env's trace sent first, ...
+        `clipped`: `action` is a float64 row of action_size in [-1, 1] already (the vector env
+        clips all K at once)."""
+        a = self._as_sent(action) if clipped else self._prepared(action)
         self._trace += 1
         self.link.send(a, self._trace)
 
     def _await_step(self):
         """... then each env's tick that applied it, as step()'s 5-tuple."""
-        status = self._await(lambda t: self.link.wait_status("applied", self._trace, t),
-                             f"status of the tick that applied trace {self._trace}")
-        return self._step_result(status, None)
+        return self._step_result(*self._await_applied())
+
+    def _await_applied(self):
+        """(status, tick or None) of the tick that applied the last trace sent."""
+        got = self.link.await_applied(self._trace, _SLICE_S, self.lockstep)
+        if got is not None:
+            return got
+        return self._await(lambda t: self.link.wait_status("applied", self._trace, t),
+                           f"status of the tick that applied trace {self._trace}"), None
 
     def _step_result(self, status, tick):
-        self._steps_since_start += 1
         obs = self._observation(int(status.sim_time_ns), tick)
         return self._finish_step(obs, status)
 
     def _finish_step(self, obs, status):
+        """step()'s 5-tuple from the observation of the tick that `status` reports."""
+        self._steps_since_start += 1
         terminated = truncated = False
         reward = 0.0
         if self._check is not None:
@@ -352,18 +365,27 @@ class OpenRalEnv(gym.Env):
 
     # --- internals -------------------------------------------------------------------------
     def _observation(self, stamp: int, tick=None) -> dict:
+        tick = self._took(stamp, tick)
+        # openral_hal's observation is state_observation's, computed without Python objects per field.
+        if not self._flip:
+            return tick.observation(self.cameras)
+        obs = tick.observation()
+        obs.update({f"{k}_image": v.copy() for k, v in zip(self.cameras, self._images(tick))})
+        return obs
+
+    def _took(self, stamp: int, tick=None):
+        """The tick at `stamp` (awaited if not given), its stale images counted and recorded."""
         if tick is None:
             tick = self._await(lambda t: self.link.wait_tick(stamp, t, self.lockstep, 0.05),
                                f"state of the tick at {stamp} ns")
         self.stale_images += bool(tick.stale_images)
         if self._recorder is not None:
             self._record(stamp)
-        # openral_hal's observation is state_observation's, computed without Python objects per field.
-        if not self._flip:
-            return tick.observation(self.cameras)
-        obs = tick.observation()
-        obs.update({f"{k}_image": v[::-1].copy() for k, v in zip(self.cameras, tick.images)})
-        return obs
+        return tick
+
+    def _images(self, tick) -> list:
+        """`tick`'s images in self.cameras order, as read-only views in this env's convention."""
+        return [v[::-1] for v in tick.images] if self._flip else tick.images
 
     def _record(self, up_to: int, new_episode: bool = False) -> None:
         """Write what the link recorded into the bag: this episode's ticks, each once (a

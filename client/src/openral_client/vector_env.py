@@ -19,6 +19,7 @@ so the same seeds give each env the results of a lone OpenRalEnv with that seed.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
@@ -26,6 +27,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from openral_client.env import OpenRalEnv
+from openral_client.vector_infos import merged
 
 
 class OpenRalVectorEnv(VectorEnv):
@@ -96,27 +98,43 @@ class OpenRalVectorEnv(VectorEnv):
         """One tick of every node at once: all traces sent (or, after an episode ended, the
         reset request), then each tick awaited. @return batched (obs, rewards, terminations,
         truncations, infos)."""
-        actions = np.asarray(actions)
-        if actions.shape[0] != self.num_envs:
-            raise ValueError(f"actions of shape {actions.shape}: expected a leading {self.num_envs}")
+        actions = np.asarray(actions, dtype=np.float64)
+        expected = (self.num_envs, *self.single_action_space.shape)
+        if actions.shape != expected:
+            raise ValueError(f"actions of shape {actions.shape}: expected {expected}")
+        actions = np.clip(actions, -1.0, 1.0)  # all K at once
         for i, env in enumerate(self.envs):
             if self._autoreset[i]:
                 env._send_reset(None, None)
             else:
-                env._send_step(actions[i])
-        obs, infos = [], {}
-        rewards = np.zeros(self.num_envs, dtype=np.float64)
-        terminations = np.zeros(self.num_envs, dtype=bool)
-        truncations = np.zeros(self.num_envs, dtype=bool)
+                env._send_step(actions[i], clipped=True)
+        k = self.num_envs
+        rewards = np.zeros(k, dtype=np.float64)
+        terminations = np.zeros(k, dtype=bool)
+        truncations = np.zeros(k, dtype=bool)
+        resets, applied = {}, [None] * k
         for i, env in enumerate(self.envs):
             if self._autoreset[i]:
-                o, info = env._await_reset()
+                resets[i] = env._await_reset()
             else:
-                o, rewards[i], terminations[i], truncations[i], info = env._await_step()
-            obs.append(o)
-            infos = self._add_info(infos, info, i)
+                status, tick = env._await_applied()
+                applied[i] = (status, env._took(int(status.sim_time_ns), tick))
+        if resets:
+            rows = [resets[i][0] if i in resets else self.envs[i]._observation(0, applied[i][1])
+                    for i in range(k)]
+            obs = self._batch(rows)
+        else:
+            obs = self._batch_ticks([tick for _, tick in applied])
+            rows = [BatchRow(obs, i) for i in range(k)]
+        infos = []
+        for i, env in enumerate(self.envs):
+            if i in resets:
+                infos.append(resets[i][1])
+                continue
+            _, rewards[i], terminations[i], truncations[i], info = env._finish_step(rows[i], applied[i][0])
+            infos.append(info)
         self._autoreset = terminations | truncations
-        return self._batch(obs), rewards, terminations, truncations, infos
+        return obs, rewards, terminations, truncations, merged(infos, self._add_info)
 
     def render(self):
         """Each env's render(), as a tuple (None where an env has no camera)."""
@@ -125,6 +143,23 @@ class OpenRalVectorEnv(VectorEnv):
     def close_extras(self, **kwargs) -> None:
         for env in getattr(self, "envs", []):
             env.close()
+
+    def _batch_ticks(self, ticks: list) -> dict:
+        """Every env's tick as one batched observation: openral_hal's vectors of all K ticks in
+        one call (each row what the env's own observation holds), the images copied in once."""
+        import openral_hal
+
+        vectors = openral_hal.batched_observation(ticks)
+        out = {}
+        for key, space in self.single_observation_space.spaces.items():
+            if key in vectors:
+                out[key] = vectors[key]
+                continue
+            a = np.empty((self.num_envs, *space.shape), dtype=space.dtype)
+            for i, (env, tick) in enumerate(zip(self.envs, ticks)):
+                a[i] = env._images(tick)[env.cameras.index(key.removesuffix("_image"))]
+            out[key] = a
+        return out
 
     def _batch(self, observations: list[dict]) -> dict:
         # Into arrays made once per key and step: np.stack's per-call cost on small vectors was
@@ -136,3 +171,22 @@ class OpenRalVectorEnv(VectorEnv):
                 a[i] = o[k]
             out[k] = a
         return out
+
+
+class BatchRow(Mapping):
+    """Env i's observation as a view of the batch: its arrays are made only for the keys read
+    (the task's few), not all of them every step."""
+
+    __slots__ = ("_batch", "_i")
+
+    def __init__(self, batch: dict, i: int) -> None:
+        self._batch, self._i = batch, i
+
+    def __getitem__(self, key):
+        return self._batch[key][self._i]
+
+    def __iter__(self):
+        return iter(self._batch)
+
+    def __len__(self) -> int:
+        return len(self._batch)
