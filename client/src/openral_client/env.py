@@ -365,7 +365,9 @@ class OpenRalEnv(gym.Env):
 
     # --- internals -------------------------------------------------------------------------
     def _observation(self, stamp: int, tick=None) -> dict:
-        tick = self._took(stamp, tick)
+        return self._tick_observation(self._took(stamp, tick))
+
+    def _tick_observation(self, tick) -> dict:
         # openral_hal's observation is state_observation's, computed without Python objects per field.
         if not self._flip:
             return tick.observation(self.cameras)

@@ -120,7 +120,7 @@ class OpenRalVectorEnv(VectorEnv):
                 status, tick = env._await_applied()
                 applied[i] = (status, env._took(int(status.sim_time_ns), tick))
         if resets:
-            rows = [resets[i][0] if i in resets else self.envs[i]._observation(0, applied[i][1])
+            rows = [resets[i][0] if i in resets else self.envs[i]._tick_observation(applied[i][1])
                     for i in range(k)]
             obs = self._batch(rows)
         else:
@@ -150,14 +150,15 @@ class OpenRalVectorEnv(VectorEnv):
         import openral_hal
 
         vectors = openral_hal.batched_observation(ticks)
+        images = [dict(zip(env.cameras, env._images(tick))) for env, tick in zip(self.envs, ticks)]
         out = {}
         for key, space in self.single_observation_space.spaces.items():
             if key in vectors:
                 out[key] = vectors[key]
                 continue
             a = np.empty((self.num_envs, *space.shape), dtype=space.dtype)
-            for i, (env, tick) in enumerate(zip(self.envs, ticks)):
-                a[i] = env._images(tick)[env.cameras.index(key.removesuffix("_image"))]
+            for i, by_camera in enumerate(images):
+                a[i] = by_camera[key.removesuffix("_image")]
             out[key] = a
         return out
 
