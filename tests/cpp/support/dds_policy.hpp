@@ -4,11 +4,17 @@
 // A policy-side Cyclone DDS participant for node tests, on a domain of the running test's own.
 
 #include <dds/dds.h>
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdint>
+#include <cstdlib>
 #include <functional>
+#include <map>
 #include <string>
 #include <thread>
 
@@ -18,14 +24,43 @@
 namespace openral::hal::testing
 {
 
-/// A domain for the running test: ctest starts each test as its own process, all children of
-/// one ctest, so the parent's pid plus the test's name gives the tests of one run distinct domains.
+/// Domain `id` reserved as openral_client.domains reserves one: an exclusive flock(2) on
+/// DIR/<id>.lock (DIR: OPENRAL_DOMAIN_DIR, else /tmp/openral-domains), held by a descriptor left
+/// open until the process exits. @return false if another live process holds it.
+inline bool reserve_domain(std::uint32_t id)
+{
+  const char * dir_env = std::getenv("OPENRAL_DOMAIN_DIR");
+  const std::string dir = dir_env != nullptr && *dir_env != '\0' ? dir_env : "/tmp/openral-domains";
+  if (::mkdir(dir.c_str(), 01777) == 0) (void)::chmod(dir.c_str(), 01777);
+  const std::string path = dir + "/" + std::to_string(id) + ".lock";
+  int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+  if (fd < 0) fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);  // another user's file
+  if (fd < 0) return false;
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd);
+    return false;
+  }
+  const std::string pid = std::to_string(::getpid()) + "\n";  // for a human: who holds it
+  if (::ftruncate(fd, 0) == 0) (void)!::write(fd, pid.data(), pid.size());
+  return true;  // fd stays open: the lock lives as long as this process
+}
+
+/// A domain for the running test, of its own on this host: ctest runs the tests side by side,
+/// each its own process, and a node that discovered another test's participants would count
+/// their proxies as its own heap and take their chunks. Ids 201-230 first, then 1-200 (the
+/// same locks keep them apart from openral_client's); the same test asking again gets its id.
 inline std::uint32_t own_domain()
 {
+  static std::map<std::string, std::uint32_t> reserved;
   const std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-  const std::size_t h =
-      static_cast<std::size_t>(getppid()) % 29 + std::hash<std::string>{}(name) % 29;
-  return 201 + static_cast<std::uint32_t>(h % 29);
+  const auto found = reserved.find(name);
+  if (found != reserved.end()) return found->second;
+  for (std::uint32_t k = 0; k < 230; ++k) {
+    const std::uint32_t id = k < 30 ? 201 + k : k - 29;
+    if (reserve_domain(id)) return reserved[name] = id;
+  }
+  ADD_FAILURE() << "no DDS domain id free on this host (every /tmp/openral-domains lock is held)";
+  return 0;
 }
 
 /// A policy-side participant with one CARTESIAN_DELTA writer that announces our type hash.
