@@ -236,6 +236,8 @@ PolicyLink::PolicyLink(const LinkOptions & options)
     reader(Output::kObjectPose, &geometry_msgs_msg_dds__PoseStamped__desc, topics::kObjectPose,
            "object_pose");
     reader(Output::kDrops, &openral_msgs_msg_dds__DropEvent__desc, topics::kDrops, "drops");
+    // Status last, as the node makes its status writer last: the node matches our readers in
+    // the order we made them, so a status it sends us means it sends the tick's poses too.
     reader(Output::kStatus, &openral_msgs_msg_dds__HalStatus__desc, topics::kStatus, "status");
   } catch (...) {
     close();

@@ -60,11 +60,15 @@ DdsGraph::DdsGraph(std::uint32_t domain, std::uint32_t command_depth, const std:
                    std::string("writer ") + name);
     };
     joint_states = writer(&sensor_msgs_msg_dds__JointState__desc, topics::kJointStates);
-    status = writer(&openral_msgs_msg_dds__HalStatus__desc, topics::kStatus);
     drops = writer(&openral_msgs_msg_dds__DropEvent__desc, topics::kDrops);
     ee_pose = writer(&geometry_msgs_msg_dds__PoseStamped__desc, topics::kEePose);
     object_pose = writer(&geometry_msgs_msg_dds__PoseStamped__desc, topics::kObjectPose);
     clock = writer(&rosgraph_msgs_msg_dds__Clock__desc, topics::kClock);
+    // Status last: a peer learns of our writers in the order they were made (SEDP is reliable
+    // and in order), so one that has a status knows every writer of that tick's state too and
+    // has not missed its first samples (the policy link tells "no object" from object poses
+    // that never came).
+    status = writer(&openral_msgs_msg_dds__HalStatus__desc, topics::kStatus);
   } catch (...) {
     dds_delete(participant_);
     throw;
