@@ -57,28 +57,36 @@ py::array image(const std::shared_ptr<const Frame> & frame)
   return out;
 }
 
+/// visit(key, member) for each of robosuite's observation vectors in its key order, the
+/// object's four with `with_object`: the one list of keys both dicts below are made from.
+template <class Visit>
+void for_each_vector(bool with_object, Visit && visit)
+{
+  using O = RobosuiteObservation;
+  visit("robot0_joint_pos", &O::joint_pos);
+  visit("robot0_joint_pos_cos", &O::joint_pos_cos);
+  visit("robot0_joint_pos_sin", &O::joint_pos_sin);
+  visit("robot0_joint_vel", &O::joint_vel);
+  visit("robot0_eef_pos", &O::eef_pos);
+  visit("robot0_eef_quat", &O::eef_quat);
+  visit("robot0_gripper_qpos", &O::gripper_qpos);
+  visit("robot0_gripper_qvel", &O::gripper_qvel);
+  visit("robot0_base_pos", &O::base_pos);
+  visit("robot0_base_quat", &O::base_quat);
+  visit("robot0_base_to_eef_pos", &O::base_to_eef_pos);
+  visit("robot0_base_to_eef_quat", &O::base_to_eef_quat);
+  if (!with_object) return;
+  visit("obj_pos", &O::obj_pos);
+  visit("obj_quat", &O::obj_quat);
+  visit("obj_to_robot0_eef_pos", &O::obj_to_eef_pos);
+  visit("obj_to_robot0_eef_quat", &O::obj_to_eef_quat);
+}
+
 /// robosuite's keys, the vectors as numpy arrays.
 py::dict observation_dict(const RobosuiteObservation & o)
 {
   py::dict d;
-  d["robot0_joint_pos"] = to_numpy(o.joint_pos);
-  d["robot0_joint_pos_cos"] = to_numpy(o.joint_pos_cos);
-  d["robot0_joint_pos_sin"] = to_numpy(o.joint_pos_sin);
-  d["robot0_joint_vel"] = to_numpy(o.joint_vel);
-  d["robot0_eef_pos"] = to_numpy(o.eef_pos);
-  d["robot0_eef_quat"] = to_numpy(o.eef_quat);
-  d["robot0_gripper_qpos"] = to_numpy(o.gripper_qpos);
-  d["robot0_gripper_qvel"] = to_numpy(o.gripper_qvel);
-  d["robot0_base_pos"] = to_numpy(o.base_pos);
-  d["robot0_base_quat"] = to_numpy(o.base_quat);
-  d["robot0_base_to_eef_pos"] = to_numpy(o.base_to_eef_pos);
-  d["robot0_base_to_eef_quat"] = to_numpy(o.base_to_eef_quat);
-  if (o.has_object) {
-    d["obj_pos"] = to_numpy(o.obj_pos);
-    d["obj_quat"] = to_numpy(o.obj_quat);
-    d["obj_to_robot0_eef_pos"] = to_numpy(o.obj_to_eef_pos);
-    d["obj_to_robot0_eef_quat"] = to_numpy(o.obj_to_eef_quat);
-  }
+  for_each_vector(o.has_object, [&](const char * key, auto field) { d[key] = to_numpy(o.*field); });
   return d;
 }
 
@@ -107,26 +115,9 @@ py::dict batched_observation(const std::vector<const TickState *> & ticks)
     obs.push_back(
         robosuite_observation(t->position, t->velocity, t->ee, t->has_object ? &t->obj : nullptr));
   }
-  using O = RobosuiteObservation;
   py::dict d;
-  d["robot0_joint_pos"] = batched_rows(obs, &O::joint_pos);
-  d["robot0_joint_pos_cos"] = batched_rows(obs, &O::joint_pos_cos);
-  d["robot0_joint_pos_sin"] = batched_rows(obs, &O::joint_pos_sin);
-  d["robot0_joint_vel"] = batched_rows(obs, &O::joint_vel);
-  d["robot0_eef_pos"] = batched_rows(obs, &O::eef_pos);
-  d["robot0_eef_quat"] = batched_rows(obs, &O::eef_quat);
-  d["robot0_gripper_qpos"] = batched_rows(obs, &O::gripper_qpos);
-  d["robot0_gripper_qvel"] = batched_rows(obs, &O::gripper_qvel);
-  d["robot0_base_pos"] = batched_rows(obs, &O::base_pos);
-  d["robot0_base_quat"] = batched_rows(obs, &O::base_quat);
-  d["robot0_base_to_eef_pos"] = batched_rows(obs, &O::base_to_eef_pos);
-  d["robot0_base_to_eef_quat"] = batched_rows(obs, &O::base_to_eef_quat);
-  if (obs.front().has_object) {
-    d["obj_pos"] = batched_rows(obs, &O::obj_pos);
-    d["obj_quat"] = batched_rows(obs, &O::obj_quat);
-    d["obj_to_robot0_eef_pos"] = batched_rows(obs, &O::obj_to_eef_pos);
-    d["obj_to_robot0_eef_quat"] = batched_rows(obs, &O::obj_to_eef_quat);
-  }
+  for_each_vector(obs.front().has_object,
+                  [&](const char * key, auto field) { d[key] = batched_rows(obs, field); });
   return d;
 }
 

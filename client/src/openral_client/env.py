@@ -306,20 +306,18 @@ class OpenRalEnv(gym.Env):
             a = with_robosuite_base(a, *self._base_slots)
         return a
 
-    def _send_step(self, action, clipped: bool = False) -> None:
-        """step() in two halves, for the vector env: every env's trace sent first, ...
-        `clipped`: `action` is a float64 row of action_size in [-1, 1] already (the vector env
-        clips all K at once)."""
-        a = self._as_sent(action) if clipped else self._prepared(action)
+    def _send_trace(self, a: np.ndarray) -> None:
+        """step() in two halves, for the vector env: every env's trace sent first (an action as
+        _as_sent gives it: the vector env clips all K at once), ..."""
         self._trace += 1
         self.link.send(a, self._trace)
 
     def _await_step(self):
-        """... then each env's tick that applied it, as step()'s 5-tuple."""
+        """step()'s 5-tuple once a slice passed without the tick that applied the trace."""
         return self._step_result(*self._await_applied())
 
     def _await_applied(self):
-        """(status, tick or None) of the tick that applied the last trace sent."""
+        """... then (status, tick or None) of the tick that applied the last trace sent."""
         got = self.link.await_applied(self._trace, _SLICE_S, self.lockstep)
         if got is not None:
             return got

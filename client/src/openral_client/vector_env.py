@@ -107,7 +107,7 @@ class OpenRalVectorEnv(VectorEnv):
             if self._autoreset[i]:
                 env._send_reset(None, None)
             else:
-                env._send_step(actions[i], clipped=True)
+                env._send_trace(env._as_sent(actions[i]))
         k = self.num_envs
         rewards = np.zeros(k, dtype=np.float64)
         terminations = np.zeros(k, dtype=bool)
