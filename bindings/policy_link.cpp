@@ -170,6 +170,15 @@ extern "C" void link_on_data(dds_entity_t reader, void * arg)
   if (slot->ready.load(std::memory_order_acquire)) slot->link->on_data(reader, *slot);
 }
 
+extern "C" void link_on_matched(dds_entity_t, const dds_subscription_matched_status_t status,
+                                void * arg)
+{
+  auto * slot = static_cast<PolicyLink::ReaderSlot *>(arg);
+  if (status.current_count > 0 && slot->ready.load(std::memory_order_acquire)) {
+    slot->link->on_object_writer_matched();
+  }
+}
+
 char kFrameId[] = "base_link";
 char kEeName[] = "panda_hand";
 
@@ -287,6 +296,7 @@ dds_entity_t PolicyLink::make_reader(const dds_topic_descriptor_t * type, const 
   const hal::QosPtr q = hal::with_type_hash(base.get(), type);
   dds_listener_t * l = dds_create_listener(slot);
   dds_lset_data_available(l, link_on_data);
+  if (slot->output == Output::kObjectPose) dds_lset_subscription_matched(l, link_on_matched);
   const dds_entity_t r = dds_create_reader(participant_, topic, q.get(), l);
   dds_delete_listener(l);
   return must(r, "reader " + name);
@@ -569,6 +579,15 @@ std::optional<LinkStatus> PolicyLink::wait_status(StatusCondition condition, std
                                       [&] { return status_ && meets(*status_, condition, value); });
   if (!ok) return std::nullopt;
   return status_;
+}
+
+void PolicyLink::on_object_writer_matched()
+{
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    has_object_ = true;
+  }
+  arrived_.notify_all();
 }
 
 bool PolicyLink::tick_ready_locked(std::int64_t stamp) const

@@ -201,7 +201,9 @@ public:
 
   /// The newest status (std::nullopt before the first). Not tick-safe (takes the lock).
   std::optional<LinkStatus> status() const;
-  /// An object pose has arrived at least once (the backend has an object). Not tick-safe.
+  /// The node has an object: its object_pose writer is matched (a node makes it only for a
+  /// scene with an object, and before its status writer, so this is known by the first status)
+  /// or an object pose has arrived. Not tick-safe.
   bool has_object() const;
   /// History (LinkOptions::history): every status and joint_states since the last call, in
   /// arrival order. Not tick-safe.
@@ -245,6 +247,9 @@ public:
   /// Take everything `reader` holds (a listener's body, on Cyclone's receive thread). Not for
   /// callers; not tick-safe (allocates).
   void on_data(dds_entity_t reader, const ReaderSlot & slot);
+  /// The object_pose reader matched a writer (a listener's body): the node has an object, known
+  /// before its first status (it makes that writer first). Not for callers; not tick-safe.
+  void on_object_writer_matched();
 
 private:
   struct Pose7

@@ -390,6 +390,40 @@ def test_a_link_without_a_node_says_so():
         openral_hal.PolicyLink(fresh_domain(), namespace="/bad//ns", robot_yaml=str(ROBOT_YAML))
 
 
+def test_an_object_is_known_from_its_pose_writer_before_any_pose():
+    """has_object comes from discovery: a pose in flight (a lost datagram is repaired only on a
+    heartbeat) would leave a tick without its object otherwise."""
+    from cyclonedds.domain import DomainParticipant
+    from cyclonedds.pub import DataWriter
+    from cyclonedds.topic import Topic
+    from geometry_msgs.msg.dds_ import PoseStamped_
+
+    domain = fresh_domain()
+    link = openral_hal.PolicyLink(domain, robot_yaml=str(ROBOT_YAML), layout="robosuite_panda_omron")
+    dp = DomainParticipant(domain)
+    DataWriter(dp, Topic(dp, "rt/openral/hal/ee_pose", PoseStamped_))
+    time.sleep(0.3)
+    assert not link.has_object  # another pose writer is not an object's
+    writer = DataWriter(dp, Topic(dp, "rt/openral/hal/object_pose", PoseStamped_))  # never writes
+    end = time.monotonic() + 5.0
+    while not link.has_object and time.monotonic() < end:
+        time.sleep(0.01)
+    assert link.has_object
+    del writer
+    link.close()
+
+
+def test_a_node_without_an_object_offers_no_object_pose_and_its_ticks_have_none(build_dir):
+    domain = fresh_domain()
+    with hal_node(build_dir, domain, "--backend", "twin", "--rate", "50"):
+        link = _link(domain)
+        status = link.wait_status("any", 0, 10.0)
+        tick = link.wait_tick(status.sim_time_ns, 5.0)
+        assert tick is not None and tick.obj is None and not link.has_object
+        assert "obj_pos" not in tick.observation()
+        link.close()
+
+
 def test_history_keeps_every_status_and_joint_states_with_their_arrival(lockstep_node):
     domain, _ = lockstep_node
     link = _link(domain, history=True)

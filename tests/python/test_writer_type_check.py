@@ -163,13 +163,14 @@ def test_every_node_endpoint_announces_its_ros2_type_hash(build_dir):
         seen: dict[str, tuple[str, bytes]] = {}
         readers = [BuiltinDataReader(dp, BuiltinTopicDcpsPublication), BuiltinDataReader(dp, BuiltinTopicDcpsSubscription)]
         end = time.monotonic() + 10
-        while len(seen) < 14 and time.monotonic() < end:
+        while len(seen) < 13 and time.monotonic() < end:
             for r in readers:
                 for e in r.take(N=100):
                     if e.participant_key != dp.guid:
                         seen[e.topic_name] = (e.type_name, e.qos[Policy.Userdata].data)
             time.sleep(0.05)
-    assert len(seen) == 14, sorted(seen)  # 6 command readers, the reset reader, 6 outputs, ros_discovery_info
+    # 6 command readers, the reset reader, 5 outputs (the twin has no object: no object_pose), ros_discovery_info
+    assert len(seen) == 13 and "rt/openral/hal/object_pose" not in seen, sorted(seen)
     for topic, (type_name, user_data) in seen.items():
         assert user_data == f"typehash={by_dds[type_name]};".encode(), topic
     assert seen["rt/joint_states"][1] == b"typehash=RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e;"

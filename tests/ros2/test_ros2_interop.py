@@ -170,11 +170,13 @@ def test_rclpy_typed_chunks_and_legacy_chunk_move_arm_gripper_and_base_exactly(p
 def test_rclpy_cartesian_delta_moves_the_simulated_arm(peer_and_node):
     peer, _ = peer_and_node
     ee = peer.subscribe("/openral/hal/ee_pose", PoseStamped, depth=500)
-    obj = peer.subscribe("/openral/hal/object_pose", PoseStamped, depth=500)
+    obj = peer.subscribe(OBJECT_POSE, PoseStamped, depth=500)
     status = peer.subscribe("/openral/hal/status", HalStatus, depth=500)
     pub = peer.publisher("/openral/safe_action/cartesian_delta", CartesianDeltaChunk)
     peer.heard(pub, nan_probe(CartesianDeltaChunk), status, received)
     peer.spin_until(lambda: ee and obj, what="ee_pose and object_pose")
+    [info] = node_endpoints(peer.node, OBJECT_POSE, "pub")
+    assert str(info.topic_type_hash) == wheel_hash("geometry_msgs/msg/PoseStamped")
     peer.spin_for(0.5)
     z0 = latest(ee).pose.position.z
     pub.publish(CartesianDeltaChunk(header=header(1), rows=[CartesianDeltaRow(delta=[0, 0, 0.5, 0, 0, 0])] * 40))
@@ -189,7 +191,6 @@ ENDPOINTS = {  # ROS topic -> (pkg, type, the node's side)
     "/openral/hal/status": ("openral_msgs", "HalStatus", "pub"),
     "/openral/hal/drops": ("openral_msgs", "DropEvent", "pub"),
     "/openral/hal/ee_pose": ("geometry_msgs", "PoseStamped", "pub"),
-    "/openral/hal/object_pose": ("geometry_msgs", "PoseStamped", "pub"),
     "/cmd_vel": ("geometry_msgs", "Twist", "sub"),
     "/openral/safe_action": ("openral_msgs", "ActionChunk", "sub"),
     "/openral/safe_action/joint_position": ("openral_msgs", "JointPositionChunk", "sub"),
@@ -197,6 +198,9 @@ ENDPOINTS = {  # ROS topic -> (pkg, type, the node's side)
     "/openral/safe_action/gripper_position": ("openral_msgs", "GripperPositionChunk", "sub"),
     "/openral/safe_action/body_twist": ("openral_msgs", "BodyTwistChunk", "sub"),
 }
+
+
+OBJECT_POSE = "/openral/hal/object_pose"  # a node whose scene has an object (MuJoCo's) only
 
 
 def node_endpoints(node, topic: str, side: str) -> list:
@@ -216,6 +220,8 @@ def test_the_node_is_in_the_ros2_graph_with_ros2s_own_type_hashes(peer_and_node)
         assert info.topic_type == f"{pkg}/msg/{name}"
         assert str(info.topic_type_hash) == wheel_hash(f"{pkg}/msg/{name}"), topic
     assert dict(node.get_topic_names_and_types())["/joint_states"] == ["sensor_msgs/msg/JointState"]
+    # The twin has no object, so no object_pose writer: the status writer, seen above, comes after it.
+    assert node_endpoints(node, OBJECT_POSE, "pub") == []
 
 
 def test_the_nodes_endpoints_carry_its_node_name(peer_and_node):

@@ -193,14 +193,12 @@ class OpenRalEnv(gym.Env):
                 raise NodeError(f"no {what} within {self.timeout:.1f} s")
 
     def _first_tick(self):
-        """A status and its tick; then whether object poses come (the node writes a tick's
-        object pose before its status: one status later, a backend with an object has shown it).
-        A lockstep node re-sends its tick 0 until the first trace, so that later status is the
-        next copy of the same tick (a status after tick 0 would not come before a trace)."""
+        """A status and its tick. Whether the node has an object is known by then (the link
+        matched its object_pose writer, which the node makes before its status writer and only
+        for a scene with one), so that tick waits for its object pose too."""
         status = self._await(lambda t: self.link.wait_status("any", 0, t), "status from the node")
         self._await(lambda t: self.link.wait_tick(status.sim_time_ns, t, False, 0.0), "first tick from the node")
-        self.link.wait_status("arrived_after", status.arrival_ns, 0.5)
-        return self.link.status
+        return status
 
     def _open_cameras(self, cameras, status) -> None:
         names = sorted(status.camera_names) if cameras == "auto" else list(cameras or ())

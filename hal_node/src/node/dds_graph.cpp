@@ -29,7 +29,7 @@ dds_entity_t check(dds_entity_t e, const std::string & what)
 }  // namespace
 
 DdsGraph::DdsGraph(std::uint32_t domain, std::uint32_t command_depth, const std::string & ns,
-                   const dds_qos_t * participant_qos)
+                   const dds_qos_t * participant_qos, bool with_object)
 {
   participant_ = check(dds_create_participant(domain, participant_qos, nullptr),
                        "participant on domain " + std::to_string(domain));
@@ -62,12 +62,13 @@ DdsGraph::DdsGraph(std::uint32_t domain, std::uint32_t command_depth, const std:
     joint_states = writer(&sensor_msgs_msg_dds__JointState__desc, topics::kJointStates);
     drops = writer(&openral_msgs_msg_dds__DropEvent__desc, topics::kDrops);
     ee_pose = writer(&geometry_msgs_msg_dds__PoseStamped__desc, topics::kEePose);
-    object_pose = writer(&geometry_msgs_msg_dds__PoseStamped__desc, topics::kObjectPose);
+    if (with_object) {
+      object_pose = writer(&geometry_msgs_msg_dds__PoseStamped__desc, topics::kObjectPose);
+    }
     clock = writer(&rosgraph_msgs_msg_dds__Clock__desc, topics::kClock);
     // Status last: a peer learns of our writers in the order they were made (SEDP is reliable
-    // and in order), so one that has a status knows every writer of that tick's state too and
-    // has not missed its first samples (the policy link tells "no object" from object poses
-    // that never came).
+    // and in order), so one that has a status knows every writer of that tick's state too: the
+    // policy link knows whether there is an object before its first status.
     status = writer(&openral_msgs_msg_dds__HalStatus__desc, topics::kStatus);
   } catch (...) {
     dds_delete(participant_);

@@ -126,8 +126,11 @@ void HalNode::configure()
                         domain_config + ": " + dds_strretcode(domain_));
     }
   }
-  graph_ = std::make_unique<DdsGraph>(config_.domain, config_.command_qos_depth,
-                                      config_.node_namespace, participant_qos_.get());
+  sim::Snapshot scene;
+  backend_->snapshot(scene);
+  graph_ =
+      std::make_unique<DdsGraph>(config_.domain, config_.command_qos_depth, config_.node_namespace,
+                                 participant_qos_.get(), scene.has_object);
   reader_ = std::make_unique<CommandReader>(*graph_, *description_, *channels_,
                                             config_.allow_hashless_writers, config_.stamp_limits());
   resets_ = std::make_unique<ResetReader>(*graph_, *description_, *channels_);

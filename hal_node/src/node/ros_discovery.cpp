@@ -67,7 +67,7 @@ void announce_ros_node(const DdsGraph & graph, const std::string & node_name,
   std::vector<Gid> writers;
   for (dds_entity_t w : {graph.joint_states, graph.status, graph.drops, graph.ee_pose,
                          graph.object_pose, graph.clock}) {
-    writers.push_back(gid_of(w));
+    if (w != 0) writers.push_back(gid_of(w));
   }
   for (dds_entity_t w : more_writers) writers.push_back(gid_of(w));
 

@@ -111,7 +111,7 @@ void StatePublisher::publish_poses_and_status(const TickRecord & rec)
 {
   const sim::Snapshot & s = rec.snapshot;
   write_pose(graph_.ee_pose, s.sim_time_ns, s.ee_position, s.ee_orientation);
-  if (s.has_object) {
+  if (s.has_object && graph_.object_pose != 0) {
     write_pose(graph_.object_pose, s.sim_time_ns, s.object_position, s.object_orientation);
   }
   if (rec.publish_status) {

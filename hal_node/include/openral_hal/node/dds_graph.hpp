@@ -29,9 +29,11 @@ class DdsGraph
 public:
   /// Create everything on `domain`, every topic under the normalized ROS namespace `ns`;
   /// `participant_qos` (may be null) carries e.g. the DDS Security properties
-  /// (participant_security.hpp). @throws std::runtime_error. Not tick-safe.
+  /// (participant_security.hpp); `with_object`: the scene has an object, so there is an
+  /// object_pose writer (none otherwise: a peer tells "no object" from discovery, not from
+  /// samples that may still be on their way). @throws std::runtime_error. Not tick-safe.
   DdsGraph(std::uint32_t domain, std::uint32_t command_depth, const std::string & ns = "/",
-           const dds_qos_t * participant_qos = nullptr);
+           const dds_qos_t * participant_qos = nullptr, bool with_object = true);
   ~DdsGraph();
   DdsGraph(const DdsGraph &) = delete;
   DdsGraph & operator=(const DdsGraph &) = delete;
@@ -45,7 +47,7 @@ public:
   dds_entity_t status{0};
   dds_entity_t drops{0};
   dds_entity_t ee_pose{0};
-  dds_entity_t object_pose{0};
+  dds_entity_t object_pose{0};  ///< 0 without an object
   dds_entity_t clock{0};
 
 private:
