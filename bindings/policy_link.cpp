@@ -364,8 +364,7 @@ void PolicyLink::on_data(dds_entity_t reader, const ReaderSlot & slot)
                 const std::lock_guard<std::mutex> lock(mutex_);
                 if (slot.output == Output::kEePose) {
                   keep(ee_, stamp, Pose7{to_pose(m)});
-                } else {
-                  has_object_ = true;
+                } else {  // has_object_ is set already: its writer matched first
                   keep(obj_, stamp, Pose7{to_pose(m)});
                 }
                 if (recording_) record_locked(slot.key, stamp, 0, sd);

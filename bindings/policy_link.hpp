@@ -202,8 +202,8 @@ public:
   /// The newest status (std::nullopt before the first). Not tick-safe (takes the lock).
   std::optional<LinkStatus> status() const;
   /// The node has an object: its object_pose writer is matched (a node makes it only for a
-  /// scene with an object, and before its status writer, so this is known by the first status)
-  /// or an object pose has arrived. Not tick-safe.
+  /// scene with an object, and before its status writer, so this is known by the first status;
+  /// a pose comes only from a matched writer). Not tick-safe.
   bool has_object() const;
   /// History (LinkOptions::history): every status and joint_states since the last call, in
   /// arrival order. Not tick-safe.
