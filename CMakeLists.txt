@@ -54,6 +54,11 @@ if(OPENRAL_CYCLONEDDS STREQUAL "bundled")
     message(FATAL_ERROR "OPENRAL_CYCLONEDDS=bundled: scripts/build_cyclonedds.sh failed (see above); "
       "or configure with -DOPENRAL_CYCLONEDDS=system to use an installed Cyclone DDS 0.10")
   endif()
+  # A changed patch is a new prefix: forget the one an earlier configure cached.
+  string(FIND "${CycloneDDS_DIR}" "${OPENRAL_CYCLONEDDS_PREFIX}/" _openral_cdds_at)
+  if(CycloneDDS_DIR AND NOT _openral_cdds_at EQUAL 0)
+    unset(CycloneDDS_DIR CACHE)
+  endif()
   find_package(CycloneDDS 0.10.5 EXACT REQUIRED PATHS ${OPENRAL_CYCLONEDDS_PREFIX} NO_DEFAULT_PATH)
   foreach(_p IN LISTS _openral_cdds_patches)
     get_filename_component(_n ${_p} NAME_WE)
