@@ -1,5 +1,6 @@
 #include "openral_hal/node/camera_publisher.hpp"
 
+#include <pthread.h>
 #include <spdlog/spdlog.h>
 #include <sys/resource.h>
 #include <sys/syscall.h>
@@ -76,6 +77,7 @@ CameraPublisher::CameraPublisher(const std::filesystem::path & model_path,
   std::promise<void> ready;
   std::future<void> started = ready.get_future();
   thread_ = std::thread([this, model_path, render, ready = std::move(ready)]() mutable {
+    pthread_setname_np(pthread_self(), "hal_camera");
     // The GL context is current on this thread only: everything GL is made, used and freed here.
     // Nice 10 (this thread, and the rasteriser threads it starts): on a busy host CFS gives the
     // tick and DDS threads the CPU first, and a late frame is skipped rather than a tick delayed.

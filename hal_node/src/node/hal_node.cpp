@@ -1,5 +1,6 @@
 #include "openral_hal/node/hal_node.hpp"
 
+#include <pthread.h>
 #include <spdlog/spdlog.h>
 
 #include <cmath>
@@ -227,6 +228,9 @@ void HalNode::start_tick_thread()
   std::promise<RealtimeResult> applied;
   std::future<RealtimeResult> outcome = applied.get_future();
   tick_thread_ = std::thread([this, applied = std::move(applied)]() mutable {
+    // Named, as every thread of the node is, so that top -H, perf and bench/step_phases.py
+    // attribute its CPU.
+    pthread_setname_np(pthread_self(), "hal_tick");
     const RealtimeResult r = apply_tick_thread_realtime(config_.realtime);
     const bool refused = !r.ok && config_.realtime.require;
     applied.set_value(r);

@@ -1,5 +1,6 @@
 #include "openral_hal/node/state_publisher.hpp"
 
+#include <pthread.h>
 #include <spdlog/spdlog.h>
 
 #include <stdexcept>
@@ -88,7 +89,7 @@ void StatePublisher::set_cameras(const CameraFeed * feed, std::vector<std::strin
   frames_skipped_.assign(camera_names_.size(), 0);
 }
 
-void StatePublisher::publish_joint_states_and_clock(TickRecord & rec)
+void StatePublisher::publish_joint_states(TickRecord & rec)
 {
   const sim::Snapshot & s = rec.snapshot;
   sensor_msgs_msg_dds__JointState_ js{};
@@ -101,9 +102,12 @@ void StatePublisher::publish_joint_states_and_clock(TickRecord & rec)
   rec.phases.joint_states_write_ns = monotonic_now_ns();
   (void)dds_write(graph_.joint_states, &js);
   rec.phases.joint_states_written_ns = monotonic_now_ns();
+}
 
+void StatePublisher::publish_clock(const TickRecord & rec)
+{
   rosgraph_msgs_msg_dds__Clock_ clock{};
-  clock.clock = js.header.stamp;
+  clock.clock = to_time(rec.snapshot.sim_time_ns);
   (void)dds_write(graph_.clock, &clock);
 }
 
@@ -229,6 +233,7 @@ void StatePublisher::log_drops(bool force)
 
 void StatePublisher::run()
 {
+  pthread_setname_np(pthread_self(), "hal_publish");
   DropRecord drop;
   const auto publish_drops = [&]() {
     while (channels_.drops.try_pop(drop)) {
@@ -238,10 +243,12 @@ void StatePublisher::run()
   const auto drain = [&]() {
     while (channels_.records.try_pop(*record_)) {
       // joint_states is what a policy waits for: it goes out before everything else, drop
-      // events before the status that counts them.
-      publish_joint_states_and_clock(*record_);
+      // events before the status that counts them, and the clock, which no policy waits for,
+      // after the status that completes a lockstep step.
+      publish_joint_states(*record_);
       publish_drops();
       publish_poses_and_status(*record_);
+      publish_clock(*record_);
       ++records_published_;
       std::swap(record_, last_);
     }

@@ -6,11 +6,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "dds_policy.hpp"
 #include "openral_hal/config_error.hpp"
@@ -176,6 +180,44 @@ TEST(HalNode, an_idle_lockstep_node_stops_without_waiting_out_a_stop_slice)
   EXPECT_LT(took, std::chrono::nanoseconds(kStopSliceNs) / 2)
       << std::chrono::duration_cast<std::chrono::milliseconds>(took).count() << " ms";
   EXPECT_TRUE(node.last_record().counters.conserved());
+}
+
+/// The names of this process' threads (their /proc comm).
+std::vector<std::string> thread_names()
+{
+  std::vector<std::string> names;
+  for (const auto & task : std::filesystem::directory_iterator("/proc/self/task")) {
+    std::ifstream comm(task.path() / "comm");
+    std::string name;
+    std::getline(comm, name);
+    names.push_back(name);
+  }
+  return names;
+}
+
+TEST(HalNode, names_its_tick_publisher_and_reader_threads_while_active)
+{
+  const auto has = [](const std::vector<std::string> & names, const char * name) {
+    return std::find(names.begin(), names.end(), name) != names.end();
+  };
+  HalNode node(twin_config(testing::own_domain()));
+  node.configure();
+  EXPECT_FALSE(has(thread_names(), "hal_tick")) << "no tick thread before activate";
+  node.activate();
+  // Each thread names itself as it starts, which may be just after activate() returns.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  const auto all_named = [&](const std::vector<std::string> & names) {
+    return has(names, "hal_tick") && has(names, "hal_publish") && has(names, "hal_status");
+  };
+  std::vector<std::string> names = thread_names();
+  while (!all_named(names) && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    names = thread_names();
+  }
+  node.deactivate();
+  for (const char * name : {"hal_tick", "hal_publish", "hal_status"}) {
+    EXPECT_TRUE(has(names, name)) << name;
+  }
 }
 
 TEST(HalNode, without_cyclonedds_uri_the_fallback_config_is_its_domains_not_the_environments)

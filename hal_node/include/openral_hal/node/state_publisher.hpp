@@ -43,8 +43,10 @@ public:
   const TickRecord & last() const noexcept { return *last_; }
 
 private:
-  /// joint_states and clock of one tick; stamps the write into rec.phases.
-  void publish_joint_states_and_clock(TickRecord & rec);
+  /// joint_states of one tick; stamps the write into rec.phases.
+  void publish_joint_states(TickRecord & rec);
+  /// The clock at one tick's sim time.
+  void publish_clock(const TickRecord & rec);
   /// Poses and (at status rate) status of one tick.
   void publish_poses_and_status(const TickRecord & rec);
   void publish_status(const TickRecord & rec);
