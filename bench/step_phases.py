@@ -4,7 +4,8 @@ of the same steps:
 
   phases     each step split at the node's own stamps in the status of the tick that applied it
              (TickPhases: CLOCK_MONOTONIC, the same clock as this process' on one host) and at the
-             link's arrival stamp of that status; medians [us]. The parts add up to the step.
+             link's arrival stamp of that status; medians and means [us] (the means add up to
+             the step's).
   datagrams  UDP datagrams sent on this host per step (/proc/net/snmp, Udp OutDatagrams): the
              policy's chunks and the node's state, one datagram a sample on loopback. The count is
              host-wide: run it on a quiet host.
@@ -50,10 +51,14 @@ def parts_us(row: dict) -> dict:
 
 
 def breakdown(rows: list[dict]) -> dict:
-    """Median [us] of each part over the rows, and of the whole step (call to return)."""
+    """Median and mean [us] of each part over the rows, and of the whole step (call to return):
+    the means add up to the whole step's, the medians need not."""
     per = [parts_us(r) for r in rows]
-    return {"n": len(rows), "parts_median_us": {name: statistics.median(p[name] for p in per) for name, _, _ in PARTS},
-            "step_median_us": statistics.median((r["return"] - r["call"]) / 1e3 for r in rows)}
+    whole = [(r["return"] - r["call"]) / 1e3 for r in rows]
+    return {"n": len(rows),
+            "parts_median_us": {name: statistics.median(p[name] for p in per) for name, _, _ in PARTS},
+            "parts_mean_us": {name: statistics.fmean(p[name] for p in per) for name, _, _ in PARTS},
+            "step_median_us": statistics.median(whole), "step_mean_us": statistics.fmean(whole)}
 
 
 def udp_out_datagrams(snmp: str) -> int:
@@ -128,10 +133,10 @@ def run(steps: int, warmup: int, build: Path | None) -> dict:
 def print_report(r: dict, argv: list[str]) -> None:
     print(f"one lockstep env step of the scripted pick, {r['steps']} steps ({r['episodes']} episodes), "
           f"{r['steps_per_s']:.0f} steps/s, load {r['load_avg']:.1f}")
-    print("| part | median us |\n|---|---|")
+    print("| part | median us | mean us |\n|---|---|---|")
     for name, us in r["parts_median_us"].items():
-        print(f"| {name} | {us:.0f} |")
-    print(f"| the whole step (medians do not add up) | {r['step_median_us']:.0f} |")
+        print(f"| {name} | {us:.0f} | {r['parts_mean_us'][name]:.0f} |")
+    print(f"| the whole step | {r['step_median_us']:.0f} | {r['step_mean_us']:.0f} |")
     print(f"UDP datagrams sent on this host per step: {r['datagrams_per_step']:.2f}")
     for side, threads in r["thread_cpu_us_per_step"].items():
         shown = ", ".join(f"{name} {us:.0f}" for name, us in threads.items() if us >= 0.5)
