@@ -28,9 +28,8 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[1]
 os.environ["CYCLONEDDS_URI"] = (REPO / "config" / "cyclonedds-loopback.xml").as_uri()
 
-# TickPhases in LinkStatus.phases order; then the status' arrival in the link.
-PHASES = ("tick_deadline_ns", "tick_start_ns", "input_queued_ns", "step_start_ns", "step_end_ns",
-          "record_queued_ns", "joint_states_write_ns", "joint_states_written_ns")
+from e2e_breakdown import PHASES  # noqa: E402  (TickPhases, in LinkStatus.phases order)
+
 # (part, from, to): "call" is env.step's call, "status" the status' arrival, "return" its return.
 PARTS = (
     ("the policy's send until the node's reader has the whole trace", "call", "input_queued_ns"),
