@@ -30,7 +30,7 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[1]
 
 import openral_hal  # noqa: E402
-from node_latency import ROBOT_YAML, stat_cpu_seconds  # noqa: E402
+from node_latency import ROBOT_YAML, thread_cpu_ns  # noqa: E402
 from openral_client import process  # noqa: E402
 from openral_client.env import dropped_by_reason  # noqa: E402
 
@@ -43,15 +43,10 @@ def rss_kib(pid: int) -> int:
 
 
 def thread_cpu_s(pid: int) -> dict[str, float]:
-    """CPU seconds (user + system) per thread name of process `pid`."""
+    """CPU seconds per thread name of process `pid` (threads of one name summed)."""
     out: dict[str, float] = {}
-    for task in Path(f"/proc/{pid}/task").iterdir():
-        try:
-            stat = (task / "stat").read_text()
-        except OSError:
-            continue
-        name = stat[stat.index("(") + 1:stat.rindex(")")]
-        out[name] = out.get(name, 0.0) + stat_cpu_seconds(stat)
+    for (_, name), ns in thread_cpu_ns(pid).items():
+        out[name] = out.get(name, 0.0) + ns / 1e9
     return out
 
 

@@ -64,6 +64,19 @@ def cpu_seconds(pid: int) -> float:
     return stat_cpu_seconds(Path(f"/proc/{pid}/stat").read_text())
 
 
+def thread_cpu_ns(pid: int) -> dict[tuple[int, str], int]:
+    """(tid, name) -> ns on CPU so far (/proc/<pid>/task/<tid>/schedstat: nanoseconds, not clock
+    ticks), for every thread of `pid` alive now."""
+    out = {}
+    for task in Path(f"/proc/{pid}/task").iterdir():
+        try:
+            name = (task / "comm").read_text().strip()
+            out[(int(task.name), name)] = int((task / "schedstat").read_text().split()[0])
+        except (OSError, ValueError, IndexError):
+            continue  # gone meanwhile
+    return out
+
+
 def stop_node(proc: subprocess.Popen) -> str:
     if proc.poll() is None:
         proc.send_signal(signal.SIGTERM)

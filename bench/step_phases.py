@@ -29,6 +29,7 @@ REPO = Path(__file__).resolve().parents[1]
 os.environ["CYCLONEDDS_URI"] = (REPO / "config" / "cyclonedds-loopback.xml").as_uri()
 
 from e2e_breakdown import PHASES  # noqa: E402  (TickPhases, in LinkStatus.phases order)
+from node_latency import thread_cpu_ns  # noqa: E402
 
 # (part, from, to): "call" is env.step's call, "status" the status' arrival, "return" its return.
 PARTS = (
@@ -64,18 +65,6 @@ def udp_out_datagrams(snmp: str) -> int:
     """Udp OutDatagrams of a /proc/net/snmp text."""
     udp = [line.split() for line in snmp.splitlines() if line.startswith("Udp:")]
     return int(udp[1][udp[0].index("OutDatagrams")])
-
-
-def thread_cpu_ns(pid: int) -> dict[tuple[int, str], int]:
-    """(tid, name) -> ns on CPU so far, for every thread of `pid` alive now."""
-    out = {}
-    for task in Path(f"/proc/{pid}/task").iterdir():
-        try:
-            name = (task / "comm").read_text().strip()
-            out[(int(task.name), name)] = int((task / "schedstat").read_text().split()[0])
-        except (OSError, ValueError, IndexError):
-            continue  # gone meanwhile
-    return out
 
 
 def per_step_by_name(before: dict, after: dict, steps: int) -> dict[str, float]:
